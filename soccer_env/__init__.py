@@ -1,0 +1,47 @@
+"""soccer_env: RoboCup Middle Size League soccer for multi-agent RL (MuJoCo + PettingZoo).
+
+    import soccer_env
+    env = soccer_env.parallel_env(team_size=5, controlled="blue", opponent="chase")
+    obs, infos = env.reset(seed=0)
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from soccer_env.config import BallSpec, EnvConfig, RewardSpec, RobotSpec, RulesSpec
+from soccer_env.env import SoccerParallelEnv
+from soccer_env.field import FieldSpec
+from soccer_env.match import MatchResult, play_match
+from soccer_env.referee import EVENTS, PHASES
+from soccer_env.vector import SoccerVectorEnv
+
+__version__ = "0.1.0"
+
+
+def parallel_env(render_mode: str | None = None, **options: Any) -> SoccerParallelEnv:
+    """Make the PettingZoo parallel env.
+
+    Args:
+        render_mode: None, "rgb_array" (top-down, no OpenGL) or "rgb_array_3d" (MuJoCo
+            camera; falls back to top-down when no GL is available).
+        **options: `EnvConfig` options: team_size, controlled, opponent, action_level,
+            control_period, physics_step, duration, end_on_goal, field, robot, ball,
+            rules, reward (sections as spec objects or dicts). See the README table.
+
+    Returns:
+        A `SoccerParallelEnv`.
+
+    Raises:
+        TypeError: an unknown option. ValueError: an invalid value.
+    """
+    return SoccerParallelEnv(render_mode=render_mode, **options)
+
+
+def vector_env(num_fields: int = 1, nthread: int = 0, autoreset: bool = True, **options: Any) -> SoccerVectorEnv:
+    """Make a `SoccerVectorEnv` of ``num_fields`` fields (same options as `parallel_env`)."""
+    return SoccerVectorEnv(num_fields=num_fields, nthread=nthread, autoreset=autoreset, **options)
+
+
+__all__ = ["parallel_env", "vector_env", "play_match", "MatchResult", "SoccerParallelEnv", "SoccerVectorEnv",
+           "EnvConfig", "FieldSpec", "RobotSpec", "BallSpec", "RulesSpec", "RewardSpec", "EVENTS", "PHASES"]

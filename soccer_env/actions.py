@@ -1,0 +1,34 @@
+"""The motion action level: one Box(-1, 1, (6,)) per robot.
+
+| index | name    | meaning (robot frame: x forward/kicker, y left)                       |
+|-------|---------|------------------------------------------------------------------------|
+| 0     | vx      | forward velocity, fraction of `RobotSpec.max_speed` (3 m/s)            |
+| 1     | vy      | leftward velocity, fraction of max_speed; the norm of (vx, vy) is       |
+|       |         | clipped to max_speed (ball_max_speed while holding)                    |
+| 2     | omega   | turn rate, fraction of `max_turn_rate` (9.4 rad/s; pi while holding)   |
+| 3     | kick    | > 0: kick with power = this value (0..1]; <= 0: no kick                |
+| 4     | lob     | > 0: the kick is a lob (37 deg) instead of flat                        |
+| 5     | dribble | > 0: dribbler on                                                       |
+
+Out-of-range values are clipped to [-1, 1]; NaN or infinite values raise ValueError.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from soccer_env.config import RobotSpec
+
+ACTION_NAMES: tuple[str, ...] = ("vx", "vy", "omega", "kick", "lob", "dribble")
+ACT_DIM = len(ACTION_NAMES)
+
+
+def decode(actions: np.ndarray, robot: RobotSpec) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Map clipped (B, N, 6) actions to physical commands for `Physics.control`.
+
+    Returns command (B, N, 3) in m/s, m/s, rad/s; kick power (B, N) in [0, 1];
+    lob (B, N) bool; dribble (B, N) bool.
+    """
+    a = np.clip(actions, -1.0, 1.0)
+    command = a[..., :3] * (robot.max_speed, robot.max_speed, robot.max_turn_rate)
+    return command, np.maximum(a[..., 3], 0.0), a[..., 4] > 0, a[..., 5] > 0

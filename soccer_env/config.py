@@ -1,0 +1,235 @@
+"""Typed configuration of the environment: robot, ball, rules, reward and the env itself.
+
+Every field has a default and a docstring (units given). Unknown keys are rejected by
+``EnvConfig.from_dict``. The field dimensions live in `soccer_env.field.FieldSpec`.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from typing import Any, Literal
+
+from soccer_env.field import FieldSpec
+
+Team = Literal["blue", "yellow"]
+TEAMS: tuple[str, str] = ("blue", "yellow")
+
+
+@dataclasses.dataclass(frozen=True)
+class RobotSpec:
+    """A CAMBADA-like holonomic robot (DOMAIN.md section 2)."""
+
+    radius: float = 0.24
+    """Hull radius, m."""
+    height: float = 0.8
+    """Hull height, m."""
+    mass: float = 30.0
+    """Mass, kg."""
+    max_speed: float = 3.0
+    """Linear speed limit of the controllers, m/s (norm of (vx, vy))."""
+    max_turn_rate: float = 9.4
+    """Angular speed limit, rad/s."""
+    max_accel: float = 4.0
+    """Linear acceleration limit, m/s^2 (norm), applied to the velocity target."""
+    max_turn_accel: float = 21.0
+    """Angular acceleration limit, rad/s^2."""
+    ball_max_speed: float = 3.0
+    """Linear speed limit while the dribbler holds the ball, m/s."""
+    ball_max_turn_rate: float = math.pi
+    """Angular speed limit while holding the ball, rad/s."""
+    ball_max_turn_accel: float = 4.0
+    """Angular acceleration limit while holding the ball, rad/s^2 (0.08 rad/s per 20 ms)."""
+    velocity_time_constant: float = 0.02
+    """Time constant of the wheel velocity loop (actuator gain = mass / this), s."""
+    traction_force: float = 180.0
+    """Largest force the wheels exert along each world axis, N (pushing contests)."""
+    traction_torque: float = 30.0
+    """Largest yaw torque of the wheels, N m."""
+    mouth_distance: float = 0.26
+    """Distance from the robot centre to a held ball's centre, m."""
+    grab_angle: float = math.radians(25.0)
+    """Half-angle of the dribbler/kicker zone around the heading, rad."""
+    grab_distance: float = 0.40
+    """Largest ball-centre distance from the robot centre for dribbler and kicker, m."""
+    grab_height: float = 0.15 + 0.11
+    """Largest ball-centre height for dribbler and flat kick, m."""
+    flat_kick_speed: float = 8.0
+    """Ball speed of a full-power flat kick, m/s (power scales it linearly)."""
+    lob_kick_speed: float = 10.5
+    """Ball exit speed of a full-power lob, m/s."""
+    lob_angle: float = math.radians(37.0)
+    """Elevation of a lob, rad."""
+    min_kick_speed: float = 1.0
+    """Exit speed of the weakest kick (power just above 0), m/s."""
+    kick_cooldown: float = 0.4
+    """Time the kicker needs to recharge between kicks, s."""
+
+
+@dataclasses.dataclass(frozen=True)
+class BallSpec:
+    """FIFA size-5 ball on MSL carpet."""
+
+    radius: float = 0.11
+    """Ball radius, m."""
+    mass: float = 0.43
+    """Ball mass, kg."""
+    rolling_friction: float = 0.01
+    """MuJoCo rolling-friction coefficient of ball-floor contact (m); it sets a constant
+    deceleration of about 0.6 * this * g / radius (0.5 m/s^2 at the default)."""
+    sliding_friction: float = 0.8
+    """Sliding friction coefficient of the ball against floor and robots."""
+
+
+@dataclasses.dataclass(frozen=True)
+class RulesSpec:
+    """The MSL rules as the referee applies them (DOMAIN.md section 1)."""
+
+    duration: float = 180.0
+    """Match (episode) duration in simulated seconds (an MSL half is 900 s)."""
+    end_on_goal: bool = False
+    """End the episode (terminated) at the first goal instead of restarting with a kickoff."""
+    setpiece_distance: float = 3.0
+    """Distance the defending team keeps from the ball at a set piece, m."""
+    dropped_ball_distance: float = 1.0
+    """Distance every robot keeps from the ball when it is dropped, m."""
+    setpiece_time: float = 7.0
+    """Time the taking team has to put the ball in play, s; after it, a dropped ball."""
+    in_play_distance: float = 0.3
+    """A set-piece ball is in play once it has moved this far from its spot, m."""
+    free_kick_goal_line_margin: float = 3.5
+    """A free-kick or dropped-ball spot closer than this to a goal line moves out to it, m."""
+    stuck_time: float = 10.0
+    """Play is stuck (dropped ball) when the ball moved less than `stuck_radius` for this long, s."""
+    stuck_radius: float = 0.5
+    """See `stuck_time`, m."""
+    touch_distance: float = 0.40
+    """A robot touches the ball when their centres are closer than this in the plane, m."""
+    double_touch_free_kick: bool = True
+    """The robot that put a set piece in play may not be the next to touch it (FIFA/MSL):
+    doing so gives a free kick to the other team."""
+    kickoff_team: Literal["blue", "yellow", "random"] = "random"
+    """Who kicks off at reset ("random": drawn from the reset seed)."""
+    start_noise: float = 0.1
+    """Uniform noise on the kickoff placement of robots, m (seeded)."""
+
+
+@dataclasses.dataclass(frozen=True)
+class RewardSpec:
+    """Reward = sum of weighted named terms, each from the robot's team perspective.
+
+    Each term is reported in ``infos[agent]["reward_terms"]`` before weighting.
+    """
+
+    goal: float = 1.0
+    """Weight of the goal term: +1 when the team scores, -1 when it concedes."""
+    ball_progress: float = 0.0
+    """Weight of the ball's advance towards the opponent goal this step (m, team frame x)."""
+    approach: float = 0.0
+    """Weight of the decrease of this robot's distance to the ball this step (m)."""
+    possession: float = 0.0
+    """Weight of +1 per step while the team has last touched the ball, -1 if the opponent has, times dt."""
+    violation: float = 0.0
+    """Weight of -1 per set-piece-distance violation by this robot."""
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        return tuple(f.name for f in dataclasses.fields(self))
+
+
+ActionLevel = Literal["motion"]
+Controlled = Literal["blue", "yellow", "both"]
+
+
+@dataclasses.dataclass(frozen=True)
+class EnvConfig:
+    """Everything that defines a game. See the README's option table."""
+
+    team_size: int | tuple[int, int] = 5
+    """Robots per side (1-5); a pair (blue, yellow) for uneven sides."""
+    controlled: Controlled = "blue"
+    """Which team(s) the caller controls; the other is driven by `opponent`."""
+    opponent: Any = "chase"
+    """TeamPolicy (or its name: "random", "chase", "static") for the uncontrolled side."""
+    action_level: ActionLevel = "motion"
+    """"motion": per-robot Box (vx, vy, omega, kick, lob, dribble), see the README."""
+    control_period: float = 0.04
+    """Time between two agent decisions, s (the seed's CAMBADA cycle)."""
+    physics_step: float = 0.005
+    """MuJoCo time step, s; control_period must be a multiple of it."""
+    field: FieldSpec = dataclasses.field(default_factory=FieldSpec)
+    """Field dimensions."""
+    robot: RobotSpec = dataclasses.field(default_factory=RobotSpec)
+    """Robot limits, kicker and dribbler."""
+    ball: BallSpec = dataclasses.field(default_factory=BallSpec)
+    """Ball size, mass and rolling resistance."""
+    rules: RulesSpec = dataclasses.field(default_factory=RulesSpec)
+    """Referee settings, match duration and `end_on_goal`."""
+    reward: RewardSpec = dataclasses.field(default_factory=RewardSpec)
+    """Reward weights."""
+
+    def __post_init__(self) -> None:
+        sizes = self.sizes
+        for s in sizes:
+            if not isinstance(s, int) or not 1 <= s <= 5:
+                raise ValueError(f"team_size must be an int 1-5 or a pair of them, got {self.team_size!r}")
+        if self.controlled not in ("blue", "yellow", "both"):
+            raise ValueError(f"controlled must be 'blue', 'yellow' or 'both', got {self.controlled!r}")
+        if self.action_level != "motion":
+            raise ValueError(f"action_level {self.action_level!r} is not available (only 'motion' for now)")
+        if self.physics_step <= 0 or self.control_period <= 0:
+            raise ValueError("control_period and physics_step must be > 0")
+        ratio = self.control_period / self.physics_step
+        if abs(ratio - round(ratio)) > 1e-6 or round(ratio) < 1:
+            raise ValueError(
+                f"control_period ({self.control_period}) must be a multiple of physics_step ({self.physics_step})")
+        if self.rules.duration <= 0:
+            raise ValueError("rules.duration must be > 0")
+
+    @property
+    def sizes(self) -> tuple[int, int]:
+        """(blue robots, yellow robots)."""
+        if isinstance(self.team_size, (tuple, list)):
+            if len(self.team_size) != 2:
+                raise ValueError(f"team_size pair must have 2 entries, got {self.team_size!r}")
+            return int(self.team_size[0]), int(self.team_size[1])
+        return self.team_size, self.team_size
+
+    @property
+    def substeps(self) -> int:
+        """Physics steps per control step."""
+        return int(round(self.control_period / self.physics_step))
+
+    @classmethod
+    def from_dict(cls, options: dict[str, Any]) -> EnvConfig:
+        """Build from flat keyword options; nested sections may be dicts or spec objects.
+
+        Flat shortcuts: ``duration``, ``end_on_goal`` go to ``rules``. Unknown keys raise.
+        """
+        options = dict(options)
+        rules_over = {k: options.pop(k) for k in ("duration", "end_on_goal") if k in options}
+        names = {f.name for f in dataclasses.fields(cls)}
+        unknown = sorted(set(options) - names)
+        if unknown:
+            raise TypeError(f"unknown option(s) {unknown}; valid options: {sorted(names | set(rules_over) | {'duration', 'end_on_goal'})}")
+        sections = {"field": FieldSpec, "robot": RobotSpec, "ball": BallSpec, "rules": RulesSpec, "reward": RewardSpec}
+        for key, spec_cls in sections.items():
+            if isinstance(options.get(key), dict):
+                options[key] = _strict(spec_cls, options[key])
+        if isinstance(options.get("field"), str):
+            if options["field"] != "legacy":
+                raise ValueError(f"field must be a FieldSpec, a dict or 'legacy', got {options['field']!r}")
+            options["field"] = FieldSpec.legacy()
+        if isinstance(options.get("team_size"), list):
+            options["team_size"] = tuple(options["team_size"])
+        if rules_over:
+            options["rules"] = dataclasses.replace(options.get("rules", RulesSpec()), **rules_over)
+        return cls(**options)
+
+
+def _strict(spec_cls: type, values: dict[str, Any]) -> Any:
+    names = {f.name for f in dataclasses.fields(spec_cls)}
+    unknown = sorted(set(values) - names)
+    if unknown:
+        raise TypeError(f"{spec_cls.__name__}: unknown key(s) {unknown}; valid: {sorted(names)}")
+    return spec_cls(**values)

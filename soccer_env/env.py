@@ -1,0 +1,160 @@
+"""SoccerParallelEnv: the PettingZoo parallel API over a `SoccerVectorEnv` of one field."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import gymnasium
+import numpy as np
+from pettingzoo import ParallelEnv
+
+from soccer_env.actions import ACT_DIM
+from soccer_env.config import TEAMS, EnvConfig
+from soccer_env.referee import EVENTS, PHASES
+from soccer_env.vector import SoccerVectorEnv
+
+
+class SoccerParallelEnv(ParallelEnv):
+    """RoboCup Middle Size League soccer on a MuJoCo field (PettingZoo parallel API).
+
+    ## Description
+    Holonomic robots (``blue_0 .. blue_{n-1}``, ``yellow_0 ..``) and a ball on an MSL
+    field (22 x 14 m by default) with the MSL restarts applied by a referee. The caller
+    controls one team (or both, for self-play); the other is a built-in TeamPolicy.
+
+    ## Action Space
+    ``motion`` level: Box(-1, 1, (6,)) per robot: vx, vy, omega (robot frame, fractions
+    of the speed limits), kick power (> 0 kicks), lob (> 0), dribbler (> 0). See
+    `soccer_env.actions`. Out-of-range values are clipped; NaN/inf raise ValueError.
+
+    ## Observation Space
+    Box float32 per robot, in the team's attacking frame; every feature is listed in the
+    README table (generated from `soccer_env.observation.observation_features`).
+    ``state()`` gives the global state (world frame, `state_features`).
+
+    ## Rewards
+    Sum of weighted named terms (`RewardSpec`): by default +1 per goal scored and -1 per
+    goal conceded, for every robot of the team. Terms are in ``infos[a]["reward_terms"]``.
+
+    ## Starting State
+    A kickoff: robots in their own half with ``start_noise`` uniform noise (seeded),
+    ball on the centre spot; the kicking team is drawn from the seed unless set.
+
+    ## Episode End
+    Truncated when the match clock reaches ``duration``; terminated at the first goal with
+    ``end_on_goal=True``. Stepping an ended episode raises RuntimeError.
+
+    ## Arguments
+    See `soccer_env.parallel_env` and the README option table (`EnvConfig`).
+    """
+
+    metadata = {"render_modes": ["rgb_array", "rgb_array_3d"], "name": "soccer_msl_v0", "render_fps": 25,
+                "is_parallelizable": True}
+
+    def __init__(self, render_mode: str | None = None, config: EnvConfig | None = None, **options: Any) -> None:
+        if render_mode not in (None, *self.metadata["render_modes"]):
+            raise ValueError(f"render_mode must be one of {self.metadata['render_modes']} or None, got {render_mode!r}")
+        self.render_mode = render_mode
+        self.vec = SoccerVectorEnv(num_fields=1, autoreset=False, config=config, **options)
+        self.config = self.vec.config
+        self.possible_agents = list(self.vec.agents)
+        self.agents: list[str] = []
+        self._index = {a: i for i, a in enumerate(self.possible_agents)}
+        self._dims = dict(zip(self.possible_agents, self.vec.obs_dims))
+        obs = self.vec.observer
+        self._obs_spaces = {}
+        for a in self.possible_agents:
+            t = TEAMS.index(a.split("_")[0])
+            self._obs_spaces[a] = gymnasium.spaces.Box(obs.lows[t], obs.highs[t], dtype=np.float32)
+        self._act_space = gymnasium.spaces.Box(-1.0, 1.0, (ACT_DIM,), dtype=np.float32)
+        self.state_space = self.vec.state_space
+        self.metadata = dict(self.metadata, render_fps=int(round(1.0 / self.config.control_period)))
+        self._actions = np.zeros((1, len(self.possible_agents), ACT_DIM))
+        self._viewer3d = None
+
+    def observation_space(self, agent: str) -> gymnasium.spaces.Box:
+        """Box of ``agent``'s observation (the same object every call)."""
+        return self._obs_spaces[self._known(agent)]
+
+    def action_space(self, agent: str) -> gymnasium.spaces.Box:
+        """Box(-1, 1, (6,)) motion action (the same object every call)."""
+        self._known(agent)
+        return self._act_space
+
+    def reset(self, seed: int | None = None, options: dict | None = None) -> tuple[dict, dict]:
+        obs, info = self.vec.reset(seed=seed)
+        self.agents = list(self.possible_agents)
+        return self._split(obs[0]), self._infos(info, {})
+
+    def step(self, actions: dict[str, Any]) -> tuple[dict, dict, dict, dict, dict]:
+        if not self.agents:
+            raise RuntimeError("the episode has ended (or reset() was not called): call reset() before step()")
+        buf = self._actions
+        for agent, act in actions.items():
+            i = self._index.get(agent)
+            if i is None or agent not in self.agents:
+                raise KeyError(f"unknown agent {agent!r}; live agents: {self.agents}")
+            a = np.asarray(act, dtype=np.float64)
+            if a.shape != (ACT_DIM,):
+                raise ValueError(f"action of agent {agent!r} must have shape ({ACT_DIM},), got {a.shape}")
+            if not np.isfinite(a).all():
+                raise ValueError(f"action of agent {agent!r} is not finite: {a.tolist()}")
+            buf[0, i] = a
+        if len(actions) != len(self.agents):
+            missing = [a for a in self.agents if a not in actions]
+            raise KeyError(f"missing actions for agents {missing}")
+        obs, rew, term, trunc, info = self.vec.step(buf)
+        observations = self._split(obs[0])
+        rewards = {a: float(rew[0, i]) for i, a in enumerate(self.possible_agents)}
+        terminations = {a: bool(term[0]) for a in self.possible_agents}
+        truncations = {a: bool(trunc[0]) for a in self.possible_agents}
+        infos = self._infos(info, info["reward_terms"])
+        if term[0] or trunc[0]:
+            self.agents = []
+        return observations, rewards, terminations, truncations, infos
+
+    def state(self) -> np.ndarray:
+        """Global state (world frame), shape ``state_space.shape``."""
+        return self.vec.state()[0]
+
+    def render(self) -> np.ndarray | None:
+        if self.render_mode is None:
+            gymnasium.logger.warn("render() called without render_mode; pass render_mode='rgb_array'")
+            return None
+        if self.render_mode == "rgb_array_3d":
+            from soccer_env.render.camera import render_3d
+
+            frame = render_3d(self)
+            if frame is not None:
+                return frame
+        return self.vec.render(0)
+
+    def close(self) -> None:
+        self.vec.close()
+        if self._viewer3d is not None:
+            self._viewer3d.close()
+            self._viewer3d = None
+
+    # ------------------------------------------------------------------ helpers
+    def _known(self, agent: str) -> str:
+        if agent not in self._index:
+            raise KeyError(f"unknown agent {agent!r}; agents: {self.possible_agents}")
+        return agent
+
+    def _split(self, obs: np.ndarray) -> dict[str, np.ndarray]:
+        return {a: obs[i, : self._dims[a]] for i, a in enumerate(self.possible_agents)}
+
+    def _infos(self, info: dict, terms: dict) -> dict[str, dict]:
+        events = [{"event": name, "team": TEAMS[t], "count": int(c[0, t])}
+                  for name, c in info["events"].items() if c[0].any() for t in (0, 1) if c[0, t]]
+        common = {"events": events, "score": info["score"][0].tolist(), "phase": PHASES[int(info["phase"][0])],
+                  "clock": float(info["clock"][0])}
+        out = {}
+        for i, a in enumerate(self.possible_agents):
+            d = dict(common)
+            d["reward_terms"] = {k: float(v[0, i]) for k, v in terms.items()}
+            out[a] = d
+        return out
+
+
+__all__ = ["SoccerParallelEnv", "EVENTS"]

@@ -1,0 +1,254 @@
+"""B MSL fields stepped together, with the robots' drive, kicker and dribbler.
+
+Arrays have a leading field dimension B. Robots are indexed globally: blue robots
+``0 .. n_blue-1``, then yellow ``n_blue .. N-1``. All quantities here are in the world
+frame (see `soccer_env.field`), SI units.
+
+Per control step (`Physics.control`, then `Physics.step`):
+
+* **Drive.** A robot command is a velocity (vx, vy, omega) in the robot frame
+  (x forward, towards the kicker; y to the left). Its speed is clipped to the limits
+  (lower while the robot holds the ball), it is turned into the world frame at the
+  heading expected half-way through the control period, and the velocity target of the
+  wheel actuators moves towards it by at most ``max_accel * dt`` (norm) and
+  ``max_turn_accel * dt``. MuJoCo velocity actuators track the target during the
+  substeps, their force capped by the wheels' traction.
+* **Kicker.** At a control boundary, a robot whose kick power is > 0, whose kicker has
+  recharged and whose ball lies in its kick zone (in front within ``grab_angle`` and
+  ``grab_distance``, below ``grab_height``) sets the ball velocity: flat at
+  ``min_kick_speed + power * (flat_kick_speed - min_kick_speed)`` along its heading,
+  or lobbed at ``lob_angle`` with the lob speed. The robot's own velocity is added.
+* **Dribbler.** A robot with the dribbler on and the ball in its zone engages a MuJoCo
+  ``connect`` equality that holds the ball centre ``mouth_distance`` in front of it
+  (one holder per field; the closest wins). The hold is released when the dribbler is
+  turned off, the robot kicks, or the ball is torn away (further than twice the grab
+  distance).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import mujoco
+import numpy as np
+
+from soccer_env.config import BallSpec, RobotSpec
+from soccer_env.field import BALL_BODY, FieldSpec, build_model
+
+
+@dataclasses.dataclass
+class ControlResult:
+    """What happened at one control boundary, per field and robot."""
+
+    kicked: np.ndarray
+    """(B, N) bool: the robot kicked the ball this step."""
+    holding: np.ndarray
+    """(B, N) bool: the robot holds the ball with its dribbler after this step."""
+
+
+class Physics:
+    """B copies of one field model: `mujoco.batch.Batch` for B > 1, one MjData for B == 1.
+
+    Attributes ``qpos``, ``qvel``, ``ctrl``, ``eq_active`` are live ``(B, ...)`` views of
+    the simulation state; writing them changes the simulation.
+    """
+
+    def __init__(
+        self,
+        field: FieldSpec,
+        n_blue: int,
+        n_yellow: int,
+        robot: RobotSpec,
+        ball: BallSpec,
+        physics_step: float,
+        substeps: int,
+        num_fields: int = 1,
+        nthread: int = 0,
+    ) -> None:
+        self.field, self.robot, self.ball = field, robot, ball
+        self.n_blue, self.n_yellow = n_blue, n_yellow
+        self.num_robots = n_blue + n_yellow
+        self.num_fields = num_fields
+        self.substeps = substeps
+        self.control_period = physics_step * substeps
+        self.model = build_model(field, n_blue, n_yellow, robot, ball, physics_step)
+        m = self.model
+        if num_fields == 1:
+            self._data = mujoco.MjData(m)
+            self._batch = None
+            self.qpos = self._data.qpos[None]
+            self.qvel = self._data.qvel[None]
+            self.ctrl = self._data.ctrl[None]
+            self.eq_active = self._data.eq_active[None]
+        else:
+            from mujoco import batch as mjbatch
+
+            self._data = None
+            self._batch = mjbatch.Batch(m, num_fields, nthread)
+            self.qpos = self._batch.bind("qpos")
+            self.qvel = self._batch.bind("qvel")
+            self.ctrl = self._batch.bind("ctrl")
+            self.eq_active = self._batch.bind("eq_active")
+        n = self.num_robots
+        ball_jnt = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, BALL_BODY)
+        self.ball_qpos = int(m.jnt_qposadr[ball_jnt])
+        self.ball_dof = int(m.jnt_dofadr[ball_jnt])
+        if self.ball_qpos != 3 * n or self.ball_dof != 3 * n:
+            raise RuntimeError("unexpected joint layout: robots must precede the ball")
+        self._bq = slice(self.ball_qpos, self.ball_qpos + 3)
+        self._bv = slice(self.ball_dof, self.ball_dof + 3)
+        self._bw = slice(self.ball_dof + 3, self.ball_dof + 6)
+        # Memory of the drive: velocity target (world frame) and kicker recharge.
+        self.target = np.zeros((num_fields, n, 3))
+        self.kick_timer = np.zeros((num_fields, n))
+        self.holding = np.zeros((num_fields, n), dtype=bool)
+        self._fields = np.arange(num_fields)
+
+    # ------------------------------------------------------------------ state views
+    def robot_pose(self) -> np.ndarray:
+        """(B, N, 3) view: x, y, yaw of every robot (writable)."""
+        return self.qpos[:, : 3 * self.num_robots].reshape(self.num_fields, self.num_robots, 3)
+
+    def robot_vel(self) -> np.ndarray:
+        """(B, N, 3) view: vx, vy, omega (world frame, writable)."""
+        return self.qvel[:, : 3 * self.num_robots].reshape(self.num_fields, self.num_robots, 3)
+
+    def ball_pos(self) -> np.ndarray:
+        """(B, 3) view of the ball centre (writable)."""
+        return self.qpos[:, self._bq]
+
+    def ball_vel(self) -> np.ndarray:
+        """(B, 3) view of the ball's linear velocity (writable)."""
+        return self.qvel[:, self._bv]
+
+    # ------------------------------------------------------------------ control
+    def control(self, command: np.ndarray, kick: np.ndarray, lob: np.ndarray, dribble: np.ndarray) -> ControlResult:
+        """Apply one control step's commands (see module doc); call `step` afterwards.
+
+        Args:
+            command: (B, N, 3) velocity (vx, vy, omega) in the robot frame, m/s and rad/s.
+            kick: (B, N) kick power in [0, 1]; 0 means no kick.
+            lob: (B, N) bool, lob instead of a flat kick.
+            dribble: (B, N) bool, dribbler on.
+        """
+        r, dt = self.robot, self.control_period
+        pose = self.robot_pose()
+        yaw = pose[..., 2]
+        held = self.holding
+        vmax = np.where(held, r.ball_max_speed, r.max_speed)
+        wmax = np.where(held, r.ball_max_turn_rate, r.max_turn_rate)
+        amax = np.where(held, r.ball_max_turn_accel, r.max_turn_accel) * dt
+        lin = command[..., :2]
+        speed = np.sqrt(lin[..., 0] ** 2 + lin[..., 1] ** 2)
+        scale = np.minimum(1.0, vmax / np.maximum(speed, 1e-9))
+        omega = np.clip(command[..., 2], -wmax, wmax)
+        target = self.target
+        omega = target[..., 2] + np.clip(omega - target[..., 2], -amax, amax)
+        mid = yaw + 0.5 * omega * dt
+        c, s = np.cos(mid), np.sin(mid)
+        vx = (c * lin[..., 0] - s * lin[..., 1]) * scale
+        vy = (s * lin[..., 0] + c * lin[..., 1]) * scale
+        dvx, dvy = vx - target[..., 0], vy - target[..., 1]
+        dv = np.sqrt(dvx**2 + dvy**2)
+        ramp = np.minimum(1.0, r.max_accel * dt / np.maximum(dv, 1e-9))
+        target[..., 0] += dvx * ramp
+        target[..., 1] += dvy * ramp
+        target[..., 2] = omega
+        self.ctrl[:] = target.reshape(self.num_fields, -1)
+
+        # Ball relative to each robot, in the robot frame.
+        ball = self.ball_pos()
+        rel_x = ball[:, None, 0] - pose[..., 0]
+        rel_y = ball[:, None, 1] - pose[..., 1]
+        cy, sy = np.cos(yaw), np.sin(yaw)
+        fwd = cy * rel_x + sy * rel_y
+        side = -sy * rel_x + cy * rel_y
+        dist = np.sqrt(rel_x**2 + rel_y**2)
+        in_zone = (
+            (fwd > 0)
+            & (dist <= r.grab_distance)
+            & (np.abs(side) <= fwd * np.tan(r.grab_angle))
+            & (ball[:, None, 2] <= r.grab_height)
+        )
+        self.kick_timer -= dt
+        kicked = (kick > 0) & (self.kick_timer <= 0) & in_zone
+        if kicked.any():
+            kicked = self._kick(kicked, kick, lob, pose, dist)
+        # Dribbler: keep holds that are still valid; at most one new holder per field.
+        keep = held & dribble & ~kicked & (dist <= 2 * r.grab_distance)
+        want = dribble & in_zone & ~kicked & ~keep.any(axis=1, keepdims=True)
+        if want.any():
+            first = np.argmin(np.where(want, dist, np.inf), axis=1)
+            new = np.zeros_like(want)
+            rows = want.any(axis=1)
+            new[self._fields[rows], first[rows]] = True
+            keep |= new
+        if not np.array_equal(keep, held):
+            self.holding = keep
+            self.eq_active[:] = keep
+        return ControlResult(kicked=kicked, holding=self.holding)
+
+    def _kick(self, kicked: np.ndarray, power: np.ndarray, lob: np.ndarray, pose: np.ndarray,
+              dist: np.ndarray) -> np.ndarray:
+        """Fire the kicks (one per field: the closest kicker) and return who kicked."""
+        r = self.robot
+        rows = np.flatnonzero(kicked.any(axis=1))
+        who = np.argmin(np.where(kicked[rows], dist[rows], np.inf), axis=1)
+        out = np.zeros_like(kicked)
+        out[rows, who] = True
+        p = np.clip(power[rows, who], 0.0, 1.0)
+        is_lob = lob[rows, who]
+        top = np.where(is_lob, r.lob_kick_speed, r.flat_kick_speed)
+        speed = r.min_kick_speed + p * (top - r.min_kick_speed)
+        yaw = pose[rows, who, 2]
+        elev = np.where(is_lob, r.lob_angle, 0.0)
+        horiz = speed * np.cos(elev)
+        robot_v = self.robot_vel()[rows, who, :2]
+        v = np.stack([horiz * np.cos(yaw) + robot_v[:, 0], horiz * np.sin(yaw) + robot_v[:, 1],
+                      speed * np.sin(elev)], axis=-1)
+        self.qvel[rows, self._bv] = v
+        # A flat kick leaves the ball rolling (no slip); a lob leaves it without spin.
+        # The free joint's angular velocity is in the ball frame: reset the (irrelevant)
+        # orientation of the uniform sphere so that ball frame = world frame.
+        quat = slice(self.ball_qpos + 3, self.ball_qpos + 7)
+        self.qpos[rows, quat] = (1.0, 0.0, 0.0, 0.0)
+        rad = self.ball.radius
+        spin = np.stack([-v[:, 1] / rad, v[:, 0] / rad, np.zeros(len(rows))], axis=-1)
+        self.qvel[rows, self._bw] = np.where(is_lob[:, None], 0.0, spin)
+        self.kick_timer[rows, who] = r.kick_cooldown
+        return out
+
+    def step(self) -> None:
+        """Advance every field by one control period (``substeps`` MuJoCo steps)."""
+        if self._batch is None:
+            mujoco.mj_step(self.model, self._data, nstep=self.substeps)
+        else:
+            self._batch.step(nstep=self.substeps)
+
+    # ------------------------------------------------------------------ placement
+    def release(self, fields: np.ndarray) -> None:
+        """Release the dribbler holds in ``fields`` (index array or bool mask)."""
+        self.holding[fields] = False
+        self.eq_active[:] = self.holding
+
+    def clear_motion(self, fields: np.ndarray) -> None:
+        """Zero all velocities, targets and commands in ``fields``."""
+        self.qvel[fields] = 0.0
+        self.target[fields] = 0.0
+        self.ctrl[fields] = 0.0
+        self.kick_timer[fields] = 0.0
+        self.release(fields)
+
+    def clear_ball(self, fields: np.ndarray, spot: np.ndarray) -> None:
+        """Put the ball at rest on the floor at ``spot`` (len(fields), 2) and release holds."""
+        self.release(fields)
+        b = self.ball_qpos
+        self.qpos[fields, b:b + 2] = spot
+        self.qpos[fields, b + 2] = self.ball.radius
+        self.qpos[fields, b + 3:b + 7] = (1.0, 0.0, 0.0, 0.0)
+        self.qvel[fields, self.ball_dof:self.ball_dof + 6] = 0.0
+
+    def stop_robots(self, rows: np.ndarray, robots: np.ndarray) -> None:
+        """Zero velocity and velocity target of the given (field, robot) pairs."""
+        self.robot_vel()[rows, robots] = 0.0
+        self.target[rows, robots] = 0.0

@@ -1,0 +1,415 @@
+"""The MSL rules as a batched state machine over B fields.
+
+Phases (``Referee.phase``, one per field, indices into `PHASES`): ``play`` or the set
+piece in progress. A set piece begins the moment the referee decides it: the ball is
+placed on its spot at rest, robots are placed as the rules require, and the ball is
+live for the taking team. It is *in play* once it has moved ``in_play_distance`` from
+its spot; until then:
+
+* the defending team is kept at ``setpiece_distance`` from the ball. Robots are placed
+  outside that circle at the restart; a robot that later enters it is stopped on the
+  circle (placed back on it with zero velocity) and each entry counts one
+  ``setpiece_violation`` event for its team. This is how a learning team that ignores
+  the rules is kept legal without ending the episode.
+* the taking team has ``setpiece_time`` seconds; then the ball is dropped where it is.
+
+Decisions (each one an event, see `EVENTS`):
+
+* goal: the whole ball behind the goal line, between the posts, under the bar;
+  the score changes and the team that conceded kicks off (or the episode ends with
+  ``end_on_goal``).
+* ball over a side line: throw-in for the team that did not touch it last, from
+  where it left, 0.25 m inside the line.
+* ball over a goal line: corner kick for the attackers if the defenders touched it
+  last (spot 0.25 m inside the corner on that side), otherwise goal kick for the
+  defenders (on the front line of the goal area, at the y where the ball left,
+  clamped to the area's width).
+* free kick: when the robot that put a set piece in play is the next to touch the ball
+  ("double touch", ``double_touch_free_kick``) or when scripted via
+  `Referee.award`; spot = where the ball is, moved out to ``free_kick_goal_line_margin``
+  from the goal line.
+* dropped ball: when the ball moves less than ``stuck_radius`` for ``stuck_time`` or a
+  set piece is not taken in time; every robot is placed ``dropped_ball_distance`` from
+  the ball, and either team may play it.
+* kickoff: at reset and after a goal; robots placed in their own half, the defending
+  team outside the set-piece distance.
+
+Touches are seen at control boundaries: a robot touches the ball when the centres are
+closer than ``touch_distance`` in the plane (or it kicked). The last toucher decides
+restarts; a pass is a non-shot kick whose next touch is by a teammate
+(``pass_completed``) or an opponent (``pass_intercepted``). A kick is a ``shot`` when its
+initial direction crosses the opponent goal line between the posts (+0.1 m).
+
+Neutral events (dropped ball) are counted for both teams. Penalties need fouls, which the
+simulation does not detect: they are not implemented.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from soccer_env.config import RobotSpec, RulesSpec
+from soccer_env.field import FieldSpec
+from soccer_env.physics import Physics
+
+PHASES: tuple[str, ...] = ("play", "kickoff", "free_kick", "goal_kick", "throw_in", "corner", "dropped_ball")
+PLAY, KICKOFF, FREE_KICK, GOAL_KICK, THROW_IN, CORNER, DROPPED_BALL = range(len(PHASES))
+
+EVENTS: tuple[str, ...] = (
+    "goal", "kick", "shot", "pass_completed", "pass_intercepted", "possession_change",
+    "kickoff", "free_kick", "goal_kick", "throw_in", "corner", "dropped_ball",
+    "setpiece_violation", "double_touch", "ball_out",
+)
+EV = {name: i for i, name in enumerate(EVENTS)}
+#: Event index of each restart phase.
+_PHASE_EVENT = {KICKOFF: EV["kickoff"], FREE_KICK: EV["free_kick"], GOAL_KICK: EV["goal_kick"],
+                THROW_IN: EV["throw_in"], CORNER: EV["corner"], DROPPED_BALL: EV["dropped_ball"]}
+
+
+class Referee:
+    """Rules, score and clock of B fields. Reads and writes the `Physics` state."""
+
+    def __init__(self, physics: Physics, field: FieldSpec, rules: RulesSpec, robot: RobotSpec,
+                 ball_radius: float) -> None:
+        self.phys, self.field, self.rules, self.robot = physics, field, rules, robot
+        self.ball_radius = ball_radius
+        B, N = physics.num_fields, physics.num_robots
+        self.B, self.N = B, N
+        self.dt = physics.control_period
+        self.team_of = np.array([0] * physics.n_blue + [1] * physics.n_yellow)
+        self.sizes = (physics.n_blue, physics.n_yellow)
+        self.phase = np.zeros(B, dtype=np.int64)
+        self.restart_team = np.full(B, -1)
+        self.restart_spot = np.zeros((B, 2))
+        self.restart_clock = np.zeros(B)
+        self.score = np.zeros((B, 2), dtype=np.int64)
+        self.clock = np.zeros(B)
+        self.last_touch = np.full(B, -1)
+        self.touching = np.zeros((B, N), dtype=bool)
+        self.inside = np.zeros((B, N), dtype=bool)
+        self.pending_kicker = np.full(B, -1)
+        self.taker = np.full(B, -1)
+        self.stuck_anchor = np.zeros((B, 2))
+        self.stuck_clock = np.zeros(B)
+        self.events = np.zeros((len(EVENTS), B, 2), dtype=np.int64)
+        self.restarted = np.zeros(B, dtype=bool)
+        self.violators = np.zeros((B, N), dtype=bool)
+
+    # ------------------------------------------------------------------ queries
+    @property
+    def last_touch_team(self) -> np.ndarray:
+        """(B,) team (0 blue, 1 yellow) of the last robot to touch the ball, -1 if none."""
+        return np.where(self.last_touch >= 0, self.team_of[np.maximum(self.last_touch, 0)], -1)
+
+    def setpiece_time_left(self) -> np.ndarray:
+        """(B,) seconds the taking team has left (0 in play and at dropped balls)."""
+        live = (self.phase != PLAY) & (self.phase != DROPPED_BALL)
+        return np.where(live, np.maximum(self.rules.setpiece_time - self.restart_clock, 0.0), 0.0)
+
+    # ------------------------------------------------------------------ reset
+    def reset(self, fields: np.ndarray, kickoff_team: np.ndarray, rng: np.random.Generator) -> None:
+        """Start new matches in ``fields`` (index array): score 0, clock 0, kickoff."""
+        self.score[fields] = 0
+        self.clock[fields] = 0.0
+        self.events[:, fields] = 0
+        self._restart(fields, np.full(len(fields), KICKOFF), kickoff_team, np.zeros((len(fields), 2)), rng)
+
+    # ------------------------------------------------------------------ per step
+    def begin_step(self) -> None:
+        """Clear the per-step records (events, restarts, violators)."""
+        self.events[:] = 0
+        self.restarted[:] = False
+        self.violators[:] = False
+
+    def on_kick(self, kicked: np.ndarray) -> None:
+        """Record kicks (call right after `Physics.control`, before stepping)."""
+        rows = np.flatnonzero(kicked.any(axis=1))
+        if len(rows) == 0:
+            return
+        who = np.argmax(kicked[rows], axis=1)
+        team = self.team_of[who]
+        self.events[EV["kick"], rows, team] += 1
+        ball = self.phys.ball_pos()[rows]
+        vel = self.phys.ball_vel()[rows]
+        direction = np.where(team == 0, 1.0, -1.0)
+        vx = vel[:, 0] * direction
+        t_line = (self.field.half_length - ball[:, 0] * direction) / np.maximum(vx, 1e-9)
+        y_line = ball[:, 1] + vel[:, 1] * t_line
+        shot = (vx > 0) & (np.abs(y_line) < self.field.goal_width / 2 + 0.1)
+        self.events[EV["shot"], rows[shot], team[shot]] += 1
+        self.pending_kicker[rows] = np.where(shot, -1, who)
+        self.last_touch[rows] = who
+        self.touching[rows, who] = True
+
+    def update(self, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Apply the rules after a physics step.
+
+        Returns:
+            goals: (B, 2) goals scored this step by blue, yellow.
+            terminated: (B,) bool, a goal ended the episode (``end_on_goal``).
+            truncated: (B,) bool, the match clock ran out.
+        """
+        dt = self.dt
+        self.clock += dt
+        self.restart_clock += dt
+        ball = self.phys.ball_pos()
+        pose = self.phys.robot_pose()
+        self._touches(ball, pose)
+        self._setpiece_progress(ball, rng)
+        goals = self._ball_out(ball, rng)
+        self._stuck(ball, rng)
+        self._enforce(pose, ball)
+        terminated = (goals.sum(axis=1) > 0) & self.rules.end_on_goal
+        truncated = self.clock >= self.rules.duration - 1e-9
+        return goals, terminated, truncated
+
+    def award(self, fields: np.ndarray, phase: int, team: np.ndarray, spot: np.ndarray,
+              rng: np.random.Generator) -> None:
+        """Start a restart of type ``phase`` for ``team`` at ``spot`` in ``fields`` (scripting hook)."""
+        fields = np.asarray(fields)
+        self._restart(fields, np.full(len(fields), phase), np.asarray(team), np.asarray(spot, dtype=float), rng)
+
+    # ------------------------------------------------------------------ rules
+    def _touches(self, ball: np.ndarray, pose: np.ndarray) -> None:
+        dx = pose[..., 0] - ball[:, None, 0]
+        dy = pose[..., 1] - ball[:, None, 1]
+        dist = np.sqrt(dx * dx + dy * dy)
+        touching = (dist < self.rules.touch_distance) & (ball[:, None, 2] < self.robot.height)
+        new = touching & ~self.touching
+        self.touching = touching
+        if not new.any():
+            return
+        rows = np.flatnonzero(new.any(axis=1))
+        who = np.argmin(np.where(new[rows], dist[rows], np.inf), axis=1)
+        team = self.team_of[who]
+        old = self.last_touch[rows]
+        old_team = np.where(old >= 0, self.team_of[np.maximum(old, 0)], -1)
+        changed = (old_team >= 0) & (old_team != team)
+        self.events[EV["possession_change"], rows[changed], team[changed]] += 1
+        kicker = self.pending_kicker[rows]
+        resolved = (kicker >= 0) & (kicker != who)
+        k_team = self.team_of[np.maximum(kicker, 0)]
+        done = resolved & (k_team == team)
+        lost = resolved & (k_team != team)
+        self.events[EV["pass_completed"], rows[done], k_team[done]] += 1
+        self.events[EV["pass_intercepted"], rows[lost], k_team[lost]] += 1
+        self.pending_kicker[rows[resolved | (kicker == who)]] = -1
+        self.last_touch[rows] = who
+        if self.rules.double_touch_free_kick:
+            taker = self.taker[rows]
+            double = (taker >= 0) & (taker == who) & (self.phase[rows] == PLAY)
+            self.taker[rows] = -1
+            if double.any():
+                f = rows[double]
+                self.events[EV["double_touch"], f, team[double]] += 1
+                self._restart(f, np.full(len(f), FREE_KICK), 1 - team[double], ball[f, :2], None)
+
+    def _setpiece_progress(self, ball: np.ndarray, rng: np.random.Generator) -> None:
+        live = self.phase != PLAY
+        if not live.any():
+            return
+        moved = np.hypot(ball[:, 0] - self.restart_spot[:, 0], ball[:, 1] - self.restart_spot[:, 1])
+        in_play = live & (moved > self.rules.in_play_distance)
+        if in_play.any():
+            f = np.flatnonzero(in_play)
+            lt = self.last_touch[f]
+            own = (lt >= 0) & (self.team_of[np.maximum(lt, 0)] == self.restart_team[f])
+            self.taker[f] = np.where(own & (self.phase[f] != DROPPED_BALL), lt, -1)
+            self.phase[f] = PLAY
+            self.inside[f] = False
+        late = live & ~in_play & (self.phase != DROPPED_BALL) & (self.restart_clock > self.rules.setpiece_time)
+        if late.any():
+            f = np.flatnonzero(late)
+            self._restart(f, np.full(len(f), DROPPED_BALL), np.full(len(f), -1), ball[f, :2], rng)
+
+    def _ball_out(self, ball: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+        fs, r = self.field, self.ball_radius
+        goals = np.zeros((self.B, 2), dtype=np.int64)
+        over_goal_line = np.abs(ball[:, 0]) > fs.half_length + r
+        over_side_line = np.abs(ball[:, 1]) > fs.half_width + r
+        out = over_goal_line | over_side_line
+        if not out.any():
+            return goals
+        in_mouth = (np.abs(ball[:, 1]) < fs.goal_width / 2) & (ball[:, 2] < fs.goal_height)
+        goal = over_goal_line & in_mouth
+        # The goal at +x is yellow's: blue (0) scores there.
+        scorer = np.where(ball[:, 0] > 0, 0, 1)
+        f = np.flatnonzero(goal)
+        if len(f):
+            goals[f, scorer[f]] = 1
+            self.score[f, scorer[f]] += 1
+            self.events[EV["goal"], f, scorer[f]] += 1
+            self._restart(f, np.full(len(f), KICKOFF), 1 - scorer[f], np.zeros((len(f), 2)), rng)
+        toucher = self.last_touch_team
+        other = np.where(toucher >= 0, 1 - toucher, -1)
+        side = out & ~goal & over_side_line & ~over_goal_line
+        f = np.flatnonzero(side)
+        if len(f):
+            x = np.clip(ball[f, 0], -fs.half_length + 0.25, fs.half_length - 0.25)
+            y = np.sign(ball[f, 1]) * (fs.half_width - 0.25)
+            self._count_out(f)
+            self._restart(f, np.where(other[f] >= 0, THROW_IN, DROPPED_BALL), other[f], np.stack([x, y], -1), rng)
+        end = out & ~goal & over_goal_line
+        f = np.flatnonzero(end)
+        if len(f):
+            sx = np.sign(ball[f, 0])
+            defender = np.where(sx > 0, 1, 0)
+            corner = toucher[f] == defender
+            cx = sx * (fs.half_length - 0.25)
+            cy = np.where(ball[f, 1] >= 0, 1.0, -1.0) * (fs.half_width - 0.25)
+            gx = sx * (fs.half_length - fs.goal_area_depth)
+            gy = np.clip(ball[f, 1], -fs.goal_area_width / 2, fs.goal_area_width / 2)
+            spot = np.where(corner[:, None], np.stack([cx, cy], -1), np.stack([gx, gy], -1))
+            phase = np.where(corner, CORNER, GOAL_KICK)
+            team = np.where(corner, 1 - defender, defender)
+            self._count_out(f)
+            self._restart(f, phase, team, spot, rng)
+        return goals
+
+    def _count_out(self, f: np.ndarray) -> None:
+        team = self.last_touch_team[f]
+        known = team >= 0
+        self.events[EV["ball_out"], f[known], team[known]] += 1
+
+    def _stuck(self, ball: np.ndarray, rng: np.random.Generator) -> None:
+        moved = np.hypot(ball[:, 0] - self.stuck_anchor[:, 0], ball[:, 1] - self.stuck_anchor[:, 1])
+        far = moved > self.rules.stuck_radius
+        self.stuck_anchor[far] = ball[far, :2]
+        self.stuck_clock = np.where(far, 0.0, self.stuck_clock + self.dt)
+        stuck = (self.stuck_clock > self.rules.stuck_time) & ((self.phase == PLAY) | (self.phase == DROPPED_BALL))
+        if stuck.any():
+            f = np.flatnonzero(stuck)
+            self._restart(f, np.full(len(f), DROPPED_BALL), np.full(len(f), -1), ball[f, :2], rng)
+
+    def _enforce(self, pose: np.ndarray, ball: np.ndarray) -> None:
+        """Keep the defending team out of the set-piece circle; count entries as violations."""
+        guarded = (self.phase != PLAY) & (self.phase != DROPPED_BALL)
+        if not guarded.any():
+            self.inside[:] = False
+            return
+        defending = guarded[:, None] & (self.team_of[None, :] != self.restart_team[:, None])
+        inside = self._push_out(defending, ball[:, :2], self.rules.setpiece_distance)
+        entered = inside & ~self.inside
+        self.inside = inside
+        self.violators = entered
+        if entered.any():
+            rows, robots = np.nonzero(entered)
+            np.add.at(self.events[EV["setpiece_violation"]], (rows, self.team_of[robots]), 1)
+
+    # ------------------------------------------------------------------ placement
+    def _restart(self, fields: np.ndarray, phase: np.ndarray, team: np.ndarray, spot: np.ndarray,
+                 rng: np.random.Generator | None) -> None:
+        """Begin restarts: ball on the spot at rest, robots placed, state and events."""
+        fs, rules = self.field, self.rules
+        spot = spot.copy()
+        moved = (phase == FREE_KICK) | (phase == DROPPED_BALL)
+        lim = fs.half_length - rules.free_kick_goal_line_margin
+        spot[:, 0] = np.where(moved, np.clip(spot[:, 0], -lim, lim), spot[:, 0])
+        spot[:, 1] = np.where(moved, np.clip(spot[:, 1], -fs.half_width + 0.25, fs.half_width - 0.25), spot[:, 1])
+        phys = self.phys
+        phys.clear_ball(fields, spot)
+        self.restarted[fields] = True
+        self.phase[fields] = phase
+        self.restart_team[fields] = team
+        self.restart_spot[fields] = spot
+        self.restart_clock[fields] = 0.0
+        self.stuck_anchor[fields] = spot
+        self.stuck_clock[fields] = 0.0
+        self.pending_kicker[fields] = -1
+        self.taker[fields] = -1
+        self.inside[fields] = False
+        for p in np.unique(phase):
+            sel = phase == p
+            f, t = fields[sel], team[sel]
+            ev = self.events[_PHASE_EVENT[int(p)]]
+            if p == DROPPED_BALL:
+                ev[f] += 1
+            else:
+                ev[f, t] += 1
+        kick = phase == KICKOFF
+        if kick.any():
+            self._place_kickoff(fields[kick], team[kick], rng)
+        mask = np.zeros(self.B, dtype=bool)
+        mask[fields] = True
+        ball = phys.ball_pos()[:, :2]
+        # Nobody stands on the spot; the defenders (everyone at a dropped ball) stand back.
+        clear = self.robot.radius + self.ball_radius + 0.05
+        self._push_out(mask[:, None] & np.ones((1, self.N), dtype=bool), ball, clear)
+        dropped = np.zeros(self.B, dtype=bool)
+        dropped[fields[phase == DROPPED_BALL]] = True
+        other = np.zeros(self.B, dtype=bool)
+        other[fields[phase != DROPPED_BALL]] = True
+        if dropped.any():
+            self._push_out(dropped[:, None] & np.ones((1, self.N), dtype=bool), ball,
+                           rules.dropped_ball_distance + 0.1)
+        if other.any():
+            defending = other[:, None] & (self.team_of[None, :] != self.restart_team[:, None])
+            self._push_out(defending, ball, rules.setpiece_distance + 0.1)
+        self.touching[fields] = False
+
+    def _push_out(self, who: np.ndarray, centre: np.ndarray, radius: float) -> np.ndarray:
+        """Move robots ``who`` (B, N) that are closer than ``radius`` to ``centre`` (B, 2)
+        onto the circle (inside the fence), stopping them. Returns who was inside."""
+        pose = self.phys.robot_pose()
+        d = pose[..., :2] - centre[:, None, :]
+        dist = np.sqrt((d**2).sum(-1))
+        inside = who & (dist < radius)
+        if not inside.any():
+            return inside
+        rows, robots = np.nonzero(inside)
+        vec = d[rows, robots]
+        norm = dist[rows, robots]
+        # Robots on the centre go towards their own goal.
+        home = np.where(self.team_of[robots] == 0, -1.0, 1.0)
+        fallback = np.stack([home, np.zeros_like(home)], -1)
+        unit = np.where(norm[:, None] > 1e-6, vec / np.maximum(norm, 1e-6)[:, None], fallback)
+        target = centre[rows] + unit * radius
+        target = self._clamp_to_fence(target)
+        still = np.hypot(*(target - centre[rows]).T) < radius - 1e-6
+        if still.any():
+            # Blocked by the fence: go the way to the field centre instead.
+            towards = -centre[rows][still]
+            n = np.linalg.norm(towards, axis=1, keepdims=True)
+            towards = np.where(n > 1e-6, towards / np.maximum(n, 1e-6), fallback[still])
+            target[still] = self._clamp_to_fence(centre[rows][still] + towards * radius)
+        pose[rows, robots, :2] = target
+        self.phys.stop_robots(rows, robots)
+        return inside
+
+    def _clamp_to_fence(self, xy: np.ndarray) -> np.ndarray:
+        margin = self.robot.radius + 0.05
+        xl, yl = self.field.x_limit - margin, self.field.y_limit - margin
+        return np.stack([np.clip(xy[:, 0], -xl, xl), np.clip(xy[:, 1], -yl, yl)], -1)
+
+    def _place_kickoff(self, fields: np.ndarray, team: np.ndarray, rng: np.random.Generator | None) -> None:
+        """Kickoff formation in each team's own half (see `kickoff_positions`)."""
+        pose = self.phys.robot_pose()
+        offset = 0
+        for t, n in enumerate(self.sizes):
+            for taking in (True, False):
+                sel = fields[(team == t) == taking]
+                if len(sel) == 0:
+                    continue
+                xy = kickoff_positions(self.field, n, taking, self.rules.setpiece_distance)
+                sign = 1.0 if t == 0 else -1.0
+                block = np.broadcast_to(sign * xy, (len(sel), n, 2)).copy()
+                if rng is not None and self.rules.start_noise > 0:
+                    block += rng.uniform(-self.rules.start_noise, self.rules.start_noise, block.shape)
+                pose[sel[:, None], np.arange(offset, offset + n)[None, :], :2] = block
+                pose[sel, offset:offset + n, 2] = 0.0 if t == 0 else np.pi
+            offset += n
+        self.phys.clear_motion(fields)
+
+
+def kickoff_positions(field: FieldSpec, n: int, taking: bool, distance: float) -> np.ndarray:
+    """(n, 2) kickoff spots of one team in the blue frame (own half is x < 0).
+
+    Robot 0 is the goalkeeper when n >= 2; the taking team's next robot stands behind
+    the ball, the defending team's outside the set-piece circle.
+    """
+    hl, hw = field.half_length, field.half_width
+    centre = (-0.6, 0.0) if taking else (-(distance + 0.4), 0.0)
+    spots = [(-hl + 0.5, 0.0), centre, (-0.3 * hl, 0.5 * hw), (-0.3 * hl, -0.5 * hw), (-0.6 * hl, 0.0)]
+    if n == 1:
+        return np.array([centre])
+    return np.array(spots[:n])

@@ -1,0 +1,238 @@
+"""SoccerVectorEnv: B fields with the same options, arrays in and out.
+
+This is the one implementation of the game: `SoccerParallelEnv`, `play_match`, training
+and benchmarks all run on it.
+
+    env = SoccerVectorEnv(num_fields=256, nthread=2, team_size=5, controlled="blue")
+    obs, info = env.reset(seed=0)                 # (B, A, obs_dim) float32
+    obs, rew, term, trunc, info = env.step(act)   # act: (B, A, 6); rew: (B, A); term/trunc: (B,)
+
+``A`` is the number of controlled robots (`agents`, blue before yellow). With
+``autoreset=True`` a field whose episode ended is reset in the same call: the returned
+observation is the new episode's first one, and ``info["final_observation"]`` holds the
+last observation of the ended episode for the fields flagged in
+``info["_final_observation"]`` (B,). Events of that final step are in ``info["events"]``;
+the kickoff that starts the new episode is not counted.
+
+``info`` per step: ``events`` (dict event name -> (B, 2) int counts for blue, yellow this
+step), ``score`` (B, 2), ``phase`` (B,) index into `PHASES`, ``clock`` (B,) s,
+``reward_terms`` (dict name -> (B, A)).
+
+When both teams are controlled and their sizes differ, observations of the smaller team
+are zero-padded to the larger dimension (`obs_dims` gives each agent's true length).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import gymnasium
+import numpy as np
+
+from agents.base import TeamPolicy, TeamView, make_team
+from soccer_env.actions import ACT_DIM, decode
+from soccer_env.config import TEAMS, EnvConfig
+from soccer_env.observation import ObservationBuilder
+from soccer_env.physics import Physics
+from soccer_env.referee import EVENTS, PHASES, Referee
+from soccer_env.reward import Reward
+
+
+class SoccerVectorEnv:
+    """B MSL fields stepped together (see module docstring)."""
+
+    def __init__(self, num_fields: int = 1, nthread: int = 0, autoreset: bool = True,
+                 config: EnvConfig | None = None, **options: Any) -> None:
+        if config is not None and options:
+            raise TypeError("give either config or keyword options, not both")
+        cfg = config if config is not None else EnvConfig.from_dict(options)
+        if not isinstance(num_fields, (int, np.integer)) or num_fields < 1:
+            raise ValueError(f"num_fields must be a positive int, got {num_fields!r}")
+        self.config = cfg
+        self.num_fields = int(num_fields)
+        self.autoreset = autoreset
+        nb, ny = cfg.sizes
+        self.sizes = (nb, ny)
+        self.physics = Physics(cfg.field, nb, ny, cfg.robot, cfg.ball, cfg.physics_step, cfg.substeps,
+                               num_fields=self.num_fields, nthread=nthread)
+        self.referee = Referee(self.physics, cfg.field, cfg.rules, cfg.robot, cfg.ball.radius)
+        self.observer = ObservationBuilder(self.physics, self.referee, cfg.field, cfg.robot, cfg.rules)
+        self.rewarder = Reward(cfg.reward, self.physics, self.referee)
+        self.controlled_teams = (0, 1) if cfg.controlled == "both" else (TEAMS.index(cfg.controlled),)
+        self.opponent_team = None if cfg.controlled == "both" else 1 - self.controlled_teams[0]
+        self.opponent: TeamPolicy | None = None if self.opponent_team is None else make_team(cfg.opponent)
+        members = self.observer.members
+        self.agents: list[str] = [f"{TEAMS[t]}_{i}" for t in self.controlled_teams for i in range(self.sizes[t])]
+        self.agent_robot = np.concatenate([members[t] for t in self.controlled_teams])
+        self.obs_dims = [self.observer.dims[t] for t in self.controlled_teams for _ in range(self.sizes[t])]
+        self.obs_dim = max(self.obs_dims)
+        low = np.zeros(self.obs_dim, np.float32)
+        high = np.zeros(self.obs_dim, np.float32)
+        t0 = self.controlled_teams[0]
+        low[: self.observer.dims[t0]] = self.observer.lows[t0]
+        high[: self.observer.dims[t0]] = self.observer.highs[t0]
+        self.single_observation_space = gymnasium.spaces.Box(low, high, dtype=np.float32)
+        self.single_action_space = gymnasium.spaces.Box(-1.0, 1.0, (ACT_DIM,), dtype=np.float32)
+        self.state_space = gymnasium.spaces.Box(self.observer.state_low, self.observer.state_high, dtype=np.float32)
+        self._rng = np.random.default_rng()
+        self._episode_start = np.ones(self.num_fields, dtype=bool)
+        self._done = np.zeros(self.num_fields, dtype=bool)
+        self._has_reset = False
+        self._full = np.zeros((self.num_fields, self.physics.num_robots, ACT_DIM))
+
+    # ------------------------------------------------------------------ API
+    def reset(self, seed: int | None = None) -> tuple[np.ndarray, dict]:
+        """Start a match on every field. Returns observations (B, A, obs_dim) and info."""
+        if seed is not None or not self._has_reset:
+            self._rng = np.random.default_rng(seed)
+        self._has_reset = True
+        fields = np.arange(self.num_fields)
+        self.referee.begin_step()
+        self._reset_fields(fields)
+        if self.opponent is not None:
+            self.opponent.reset(int(self._rng.integers(2**31)), TEAMS[self.opponent_team],
+                                (self.sizes[self.opponent_team], self.sizes[1 - self.opponent_team]),
+                                self.num_fields)
+        self._episode_start[:] = True
+        self._done[:] = False
+        return self._observe(), self._info(self.referee.events.copy(), {})
+
+    def step(self, actions: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict]:
+        """Advance every field one control period (see module docstring for the outputs)."""
+        if not self._has_reset:
+            raise RuntimeError("call reset() before step()")
+        if self._done.any():
+            raise RuntimeError(f"fields {np.flatnonzero(self._done).tolist()} have ended (autoreset=False); "
+                               "call reset()")
+        acts = self._check_actions(actions)
+        full = self._full
+        full[:, self.agent_robot] = acts
+        if self.opponent is not None:
+            t = self.opponent_team
+            opp = np.asarray(self.opponent.act(self.team_view(t)), dtype=np.float64)
+            want = (self.num_fields, self.sizes[t], ACT_DIM)
+            if opp.shape != want:
+                raise ValueError(f"opponent {type(self.opponent).__name__}.act returned shape {opp.shape}, "
+                                 f"expected {want}")
+            full[:, self.observer.members[t]] = opp
+        command, kick, lob, dribble = decode(full, self.config.robot)
+        ref = self.referee
+        ref.begin_step()
+        result = self.physics.control(command, kick, lob, dribble)
+        ref.on_kick(result.kicked)
+        self.physics.step()
+        goals, terminated, truncated = ref.update(self._rng)
+        self.observer.invalidate()
+        reward, terms = self.rewarder.compute(goals, ref.restarted, ref.violators)
+        reward = reward[:, self.agent_robot].astype(np.float32)
+        terms = {k: v[:, self.agent_robot] for k, v in terms.items()}
+        events = ref.events.copy()
+        obs = self._observe()
+        done = terminated | truncated
+        info = self._info(events, terms)
+        self._episode_start[:] = False
+        if done.any():
+            if self.autoreset:
+                info["final_observation"] = obs.copy()
+                info["_final_observation"] = done.copy()
+                info["final_score"] = ref.score.copy()
+                self._reset_fields(np.flatnonzero(done))
+                self._episode_start[done] = True
+                obs = self._observe()
+            else:
+                self._done |= done
+        return obs, reward, terminated, truncated, info
+
+    def state(self) -> np.ndarray:
+        """(B, state_dim) global state, world frame (see `state_features`)."""
+        return self.observer.state()
+
+    def team_view(self, t: int | str) -> TeamView:
+        """What team ``t`` ("blue"/"yellow" or 0/1) knows, in its own frame (full information)."""
+        t = TEAMS.index(t) if isinstance(t, str) else t
+        phys, ref = self.physics, self.referee
+        sign = 1.0 if t == 0 else -1.0
+        pose, vel = phys.robot_pose(), phys.robot_vel()
+        mem, opp = self.observer.members[t], self.observer.members[1 - t]
+        yaw = pose[..., 2] if t == 0 else pose[..., 2] + np.pi
+        ball_sign = np.array([sign, sign, 1.0])
+        live = (ref.phase != 0) & (ref.restart_team >= 0)
+        return TeamView(
+            team=TEAMS[t],
+            obs=lambda: self.observer.team(t),
+            pos=sign * pose[:, mem, :2],
+            yaw=yaw[:, mem],
+            vel=vel[:, mem] * np.array([sign, sign, 1.0]),
+            holding=phys.holding[:, mem].copy(),
+            opp_pos=sign * pose[:, opp, :2],
+            opp_yaw=yaw[:, opp],
+            ball_pos=phys.ball_pos() * ball_sign,
+            ball_vel=phys.ball_vel() * ball_sign,
+            phase=ref.phase.copy(),
+            restart_ours=np.where(live, np.where(ref.restart_team == t, 1, -1), 0),
+            episode_start=self._episode_start.copy(),
+            field=self.config.field,
+            dt=self.config.control_period,
+        )
+
+    def render(self, field: int = 0) -> np.ndarray:
+        """Top-down RGB image (H, W, 3) uint8 of one field; no OpenGL needed."""
+        from soccer_env.render.topdown import TopDownRenderer
+
+        if not hasattr(self, "_renderer"):
+            self._renderer = TopDownRenderer(self.config.field, self.config.robot, self.config.ball.radius,
+                                             self.sizes)
+        return self._renderer.draw(self, field)
+
+    def close(self) -> None:
+        """Release the renderer (the simulation needs no explicit cleanup)."""
+        self.__dict__.pop("_renderer", None)
+
+    # ------------------------------------------------------------------ helpers
+    def _reset_fields(self, fields: np.ndarray) -> None:
+        rules = self.config.rules
+        if rules.kickoff_team == "random":
+            kick = self._rng.integers(0, 2, len(fields))
+        else:
+            kick = np.full(len(fields), TEAMS.index(rules.kickoff_team))
+        self.physics.clear_motion(fields)
+        self.referee.reset(fields, kick, self._rng)
+        self.observer.invalidate()
+        self.rewarder.remember()
+        self._done[fields] = False
+
+    def _observe(self) -> np.ndarray:
+        teams = self.controlled_teams
+        if len(teams) == 1:
+            return self.observer.team(teams[0])
+        blue, yellow = self.observer.team(0), self.observer.team(1)
+        if blue.shape[-1] == yellow.shape[-1]:
+            return np.concatenate([blue, yellow], axis=1)
+        out = np.zeros((self.num_fields, len(self.agents), self.obs_dim), dtype=np.float32)
+        out[:, : self.sizes[0], : blue.shape[-1]] = blue
+        out[:, self.sizes[0]:, : yellow.shape[-1]] = yellow
+        return out
+
+    def _info(self, events: np.ndarray, terms: dict) -> dict:
+        ref = self.referee
+        return {
+            "events": {name: events[i] for i, name in enumerate(EVENTS)},
+            "score": ref.score.copy(),
+            "phase": ref.phase.copy(),
+            "clock": ref.clock.copy(),
+            "reward_terms": terms,
+        }
+
+    def _check_actions(self, actions: Any) -> np.ndarray:
+        a = np.asarray(actions, dtype=np.float64)
+        want = (self.num_fields, len(self.agents), ACT_DIM)
+        if a.shape != want:
+            raise ValueError(f"actions must have shape (fields, agents, {ACT_DIM}) = {want}, got {a.shape}")
+        bad = ~np.isfinite(a)
+        if bad.any():
+            f, k, _ = np.argwhere(bad)[0]
+            raise ValueError(f"action of agent {self.agents[k]!r} on field {f} is not finite: {a[f, k].tolist()}")
+        return a
+
+
+__all__ = ["SoccerVectorEnv", "EVENTS", "PHASES"]
