@@ -1,0 +1,35 @@
+import numpy as np
+import pytest
+
+from soccer_env.vector import SoccerVectorEnv
+
+
+@pytest.fixture
+def scripted():
+    """A 2v2 field, both teams controlled, for scripted rule situations."""
+
+    def make(**options):
+        opts = dict(team_size=2, controlled="both", kickoff_team="blue") | options
+        kickoff = opts.pop("kickoff_team")
+        rules = opts.pop("rules", {}) | {"kickoff_team": kickoff, "start_noise": 0.0}
+        env = SoccerVectorEnv(num_fields=1, autoreset=False, rules=rules, **opts)
+        env.reset(seed=0)
+        return env
+
+    return make
+
+
+def idle(env):
+    """Zero actions for every controlled robot."""
+    return np.zeros((env.num_fields, len(env.agents), 6))
+
+
+def run(env, steps, actions=None):
+    """Step ``steps`` times; returns the summed events (name -> (B, 2))."""
+    total = {}
+    for _ in range(steps):
+        a = idle(env) if actions is None else actions(env)
+        _, _, _, _, info = env.step(a)
+        for k, v in info["events"].items():
+            total[k] = total.get(k, 0) + v
+    return total
