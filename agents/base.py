@@ -12,51 +12,47 @@ the env's motion action space (see `soccer_env.actions`): robot-frame velocity
 
 from __future__ import annotations
 
-import dataclasses
 from typing import Any, Callable, Protocol, runtime_checkable
 
 import numpy as np
 
 
-@dataclasses.dataclass
 class TeamView:
     """What a team may know on every field, in its own attacking frame (x towards the
     goal it attacks). Arrays have a leading field dimension B; n own robots, m opponents.
 
-    The structured arrays are the same information as the observation vectors (full
-    state of the field); perception wrappers give less.
+    Attributes are computed on first access (a team that ignores the state costs nothing):
+
+    * ``obs`` (B, n, obs_dim) float32: the observation vectors;
+    * ``pos`` (B, n, 2) m, ``yaw`` (B, n) rad, ``vel`` (B, n, 3) (m/s, m/s, rad/s),
+      ``holding`` (B, n) bool: own robots;
+    * ``opp_pos`` (B, m, 2) m, ``opp_yaw`` (B, m) rad: opponents;
+    * ``ball_pos`` (B, 3) m, ``ball_vel`` (B, 3) m/s;
+    * ``phase`` (B,) int index into `soccer_env.referee.PHASES`; ``restart_ours`` (B,)
+      +1 our set piece, -1 theirs, 0 none;
+    * ``episode_start`` (B,) bool: the field's episode has just (re)started, clear
+      per-field memory.
+
+    Plain attributes: ``team`` ("blue"/"yellow"), ``num_fields`` (B), ``n``, ``m``,
+    ``field`` (`FieldSpec`), ``dt`` (control period, s).
+    The structured arrays carry the same (full) information as the observation vectors;
+    perception wrappers give less.
     """
 
-    team: str
-    """"blue" or "yellow"."""
-    obs: Callable[[], np.ndarray]
-    """Call for the (B, n, obs_dim) float32 observation vectors (built on demand)."""
-    pos: np.ndarray
-    """(B, n, 2) own robots' positions, m."""
-    yaw: np.ndarray
-    """(B, n) own robots' headings, rad."""
-    vel: np.ndarray
-    """(B, n, 3) own robots' velocities (vx, vy in m/s, omega in rad/s)."""
-    holding: np.ndarray
-    """(B, n) bool, robot holds the ball."""
-    opp_pos: np.ndarray
-    """(B, m, 2) opponents' positions, m."""
-    opp_yaw: np.ndarray
-    """(B, m) opponents' headings, rad."""
-    ball_pos: np.ndarray
-    """(B, 3) ball position, m."""
-    ball_vel: np.ndarray
-    """(B, 3) ball velocity, m/s."""
-    phase: np.ndarray
-    """(B,) int, index into `soccer_env.referee.PHASES`."""
-    restart_ours: np.ndarray
-    """(B,) +1 our set piece, -1 theirs, 0 none."""
-    episode_start: np.ndarray
-    """(B,) bool, the field's episode has just (re)started: clear per-field memory."""
-    field: Any
-    """The `FieldSpec`."""
-    dt: float
-    """Control period, s."""
+    _LAZY = ("obs", "pos", "yaw", "vel", "holding", "opp_pos", "opp_yaw", "ball_pos", "ball_vel", "phase",
+             "restart_ours", "episode_start")
+
+    def __init__(self, team: str, num_fields: int, n: int, m: int, field: Any, dt: float,
+                 source: Callable[[str], np.ndarray]) -> None:
+        self.team, self.num_fields, self.n, self.m, self.field, self.dt = team, num_fields, n, m, field, dt
+        self._source = source
+
+    def __getattr__(self, name: str) -> np.ndarray:
+        if name in TeamView._LAZY:
+            value = self._source(name)
+            setattr(self, name, value)
+            return value
+        raise AttributeError(name)
 
 
 @runtime_checkable

@@ -24,8 +24,7 @@ class RandomTeam:
         self._n = sizes[0]
 
     def act(self, view: TeamView) -> np.ndarray:
-        B, n = view.yaw.shape
-        return self._rng.uniform(-1.0, 1.0, (B, n, ACT_DIM))
+        return self._rng.uniform(-1.0, 1.0, (view.num_fields, view.n, ACT_DIM))
 
 
 class StaticTeam:
@@ -35,8 +34,7 @@ class StaticTeam:
         pass
 
     def act(self, view: TeamView) -> np.ndarray:
-        B, n = view.yaw.shape
-        return np.zeros((B, n, ACT_DIM))
+        return np.zeros((view.num_fields, view.n, ACT_DIM))
 
 
 class ChaseTeam:

@@ -29,6 +29,6 @@ def decode(actions: np.ndarray, robot: RobotSpec) -> tuple[np.ndarray, np.ndarra
     Returns command (B, N, 3) in m/s, m/s, rad/s; kick power (B, N) in [0, 1];
     lob (B, N) bool; dribble (B, N) bool.
     """
-    a = np.clip(actions, -1.0, 1.0)
+    a = np.minimum(np.maximum(actions, -1.0), 1.0)
     command = a[..., :3] * (robot.max_speed, robot.max_speed, robot.max_turn_rate)
     return command, np.maximum(a[..., 3], 0.0), a[..., 4] > 0, a[..., 5] > 0

@@ -70,6 +70,7 @@ class SoccerParallelEnv(ParallelEnv):
         self.state_space = self.vec.state_space
         self.metadata = dict(self.metadata, render_fps=int(round(1.0 / self.config.control_period)))
         self._actions = np.zeros((1, len(self.possible_agents), ACT_DIM))
+        self._live_set = set(self.possible_agents)
         self._viewer3d = None
 
     def observation_space(self, agent: str) -> gymnasium.spaces.Box:
@@ -89,25 +90,19 @@ class SoccerParallelEnv(ParallelEnv):
     def step(self, actions: dict[str, Any]) -> tuple[dict, dict, dict, dict, dict]:
         if not self.agents:
             raise RuntimeError("the episode has ended (or reset() was not called): call reset() before step()")
-        buf = self._actions
-        for agent, act in actions.items():
-            i = self._index.get(agent)
-            if i is None or agent not in self.agents:
-                raise KeyError(f"unknown agent {agent!r}; live agents: {self.agents}")
-            a = np.asarray(act, dtype=np.float64)
-            if a.shape != (ACT_DIM,):
-                raise ValueError(f"action of agent {agent!r} must have shape ({ACT_DIM},), got {a.shape}")
-            if not np.isfinite(a).all():
-                raise ValueError(f"action of agent {agent!r} is not finite: {a.tolist()}")
-            buf[0, i] = a
-        if len(actions) != len(self.agents):
-            missing = [a for a in self.agents if a not in actions]
-            raise KeyError(f"missing actions for agents {missing}")
-        obs, rew, term, trunc, info = self.vec.step(buf)
+        if actions.keys() != self._live_set:
+            self._explain_keys(actions)
+        try:
+            buf = np.array([actions[a] for a in self.possible_agents], dtype=np.float64)[None]
+        except (ValueError, TypeError):
+            buf = None
+        if buf is None or buf.shape != self._actions.shape or not np.isfinite(buf).all():
+            self._explain_values(actions)
+        obs, rew, term, trunc, info = self.vec._advance(buf)
         observations = self._split(obs[0])
-        rewards = {a: float(rew[0, i]) for i, a in enumerate(self.possible_agents)}
-        terminations = {a: bool(term[0]) for a in self.possible_agents}
-        truncations = {a: bool(trunc[0]) for a in self.possible_agents}
+        rewards = dict(zip(self.possible_agents, rew[0].tolist()))
+        terminations = dict.fromkeys(self.possible_agents, bool(term[0]))
+        truncations = dict.fromkeys(self.possible_agents, bool(trunc[0]))
         infos = self._infos(info, info["reward_terms"])
         if term[0] or trunc[0]:
             self.agents = []
@@ -144,17 +139,30 @@ class SoccerParallelEnv(ParallelEnv):
     def _split(self, obs: np.ndarray) -> dict[str, np.ndarray]:
         return {a: obs[i, : self._dims[a]] for i, a in enumerate(self.possible_agents)}
 
+    def _explain_keys(self, actions: dict[str, Any]) -> None:
+        unknown = [a for a in actions if a not in self._index]
+        if unknown:
+            raise KeyError(f"unknown agent(s) {unknown}; live agents: {self.agents}")
+        missing = [a for a in self.agents if a not in actions]
+        raise KeyError(f"missing actions for agents {missing}")
+
+    def _explain_values(self, actions: dict[str, Any]) -> None:
+        for agent, act in actions.items():
+            a = np.asarray(act, dtype=np.float64)
+            if a.shape != (ACT_DIM,):
+                raise ValueError(f"action of agent {agent!r} must have shape ({ACT_DIM},), got {a.shape}")
+            if not np.isfinite(a).all():
+                raise ValueError(f"action of agent {agent!r} is not finite: {a.tolist()}")
+        raise ValueError("malformed actions")  # pragma: no cover
+
     def _infos(self, info: dict, terms: dict) -> dict[str, dict]:
-        events = [{"event": name, "team": TEAMS[t], "count": int(c[0, t])}
-                  for name, c in info["events"].items() if c[0].any() for t in (0, 1) if c[0, t]]
+        ev = self.vec.last_events[:, 0]
+        events = [{"event": EVENTS[e], "team": TEAMS[t], "count": int(ev[e, t])} for e, t in zip(*np.nonzero(ev))]
         common = {"events": events, "score": info["score"][0].tolist(), "phase": PHASES[int(info["phase"][0])],
                   "clock": float(info["clock"][0])}
-        out = {}
-        for i, a in enumerate(self.possible_agents):
-            d = dict(common)
-            d["reward_terms"] = {k: float(v[0, i]) for k, v in terms.items()}
-            out[a] = d
-        return out
+        values = {k: v[0].tolist() for k, v in terms.items()}
+        return {a: dict(common, reward_terms={k: v[i] for k, v in values.items()})
+                for i, a in enumerate(self.possible_agents)}
 
 
 __all__ = ["SoccerParallelEnv", "EVENTS"]

@@ -167,80 +167,82 @@ class ObservationBuilder:
         )
         self._frame_sign = (np.array([1, 1, 1, 1, 1, 1, 1, 1, 1.0]), np.array([-1, -1, -1, -1, -1, -1, 1, 1, 1.0]))
         self._ball_sign = (np.array([1, 1, 1, 1, 1, 1.0]), np.array([-1, -1, 1, -1, -1, 1.0]))
-        self._cache_key = -1
         self._cache: dict[str, np.ndarray] = {}
+        self._slices = (slice(0, nb), slice(nb, nb + ny))
+        self._tan_grab = math.tan(robot.grab_angle)
+        self._eye = np.eye(len(PHASES))
+        self._live = np.array([p not in (PLAY, DROPPED_BALL) for p in range(len(PHASES))], dtype=float)
+        # Indexed by a team number -1, 0, 1 (index -1 is the last entry): 0, +1 own, -1 other.
+        self._team_sign = (np.array([1.0, -1.0, 0.0]), np.array([-1.0, 1.0, 0.0]))
+        self._score_order = ([0, 1], [1, 0])
 
     def invalidate(self) -> None:
         """Forget the per-step shared quantities (call after the state changed)."""
-        self._cache_key += 1
         self._cache = {}
 
     def _shared(self) -> dict[str, np.ndarray]:
+        """Quantities both teams' observations and the state use, computed once per step."""
         if self._cache:
             return self._cache
         phys, ref = self.phys, self.ref
         pose, vel = phys.robot_pose(), phys.robot_vel()
-        B, N = pose.shape[:2]
         yaw = pose[..., 2]
         c, s = np.cos(yaw), np.sin(yaw)
-        robots = np.empty((B, N, 9))
-        robots[..., 0:2] = pose[..., :2]
-        robots[..., 2] = c
-        robots[..., 3] = s
-        robots[..., 4:6] = vel[..., :2]
-        robots[..., 6] = phys.holding
-        robots[..., 7] = vel[..., 2]
-        robots[..., 8] = phys.kick_timer <= 0
-        ball = np.concatenate([phys.ball_pos(), phys.ball_vel()], axis=1)
-        rx = ball[:, None, 0] - pose[..., 0]
-        ry = ball[:, None, 1] - pose[..., 1]
-        rel = np.empty((B, N, 4))
-        rel[..., 0] = fwd = c * rx + s * ry
-        rel[..., 1] = side = c * ry - s * rx
-        rel[..., 2] = dist = np.sqrt(rx * rx + ry * ry)
+        robots = np.concatenate((pose[..., :2], c[..., None], s[..., None], vel[..., :2],
+                                 phys.holding[..., None], vel[..., 2:3], (phys.kick_timer <= 0)[..., None]), axis=-1)
+        bp = phys.ball_pos()
+        ball = np.concatenate((bp, phys.ball_vel()), axis=1)
+        rx = bp[:, None, 0] - pose[..., 0]
+        ry = bp[:, None, 1] - pose[..., 1]
+        fwd = c * rx + s * ry
+        side = c * ry - s * rx
+        dist = np.hypot(rx, ry)
         r = self.robot
-        rel[..., 3] = (fwd > 0) & (dist <= r.grab_distance) & (np.abs(side) <= fwd * math.tan(r.grab_angle)) & (
-            ball[:, None, 2] <= r.grab_height)
-        phase = np.zeros((B, len(PHASES)))
-        phase[np.arange(B), ref.phase] = 1.0
-        self._cache = {"robots": robots, "ball": ball, "rel": rel, "phase": phase,
-                       "setpiece_left": ref.setpiece_time_left(), "last_team": ref.last_touch_team,
-                       "time_left": np.maximum(self.rules.duration - ref.clock, 0.0)}
+        zone = dist <= r.grab_distance
+        if np.count_nonzero(zone):
+            zone &= (fwd > 0) & (np.abs(side) <= fwd * self._tan_grab) & (bp[:, None, 2] <= r.grab_height)
+        live = self._live[ref.phase]
+        self._cache = {
+            "robots": robots, "ball": ball, "rel": np.stack((fwd, side, dist, zone), axis=-1), "dist": dist,
+            "phase": self._eye[ref.phase], "live": live,
+            "setpiece_left": live * np.maximum(self.rules.setpiece_time - ref.restart_clock, 0.0),
+            "last_team": ref.last_touch_team,
+            "time_left": np.maximum(self.rules.duration - ref.clock, 0.0),
+        }
         return self._cache
+
+    def distances(self) -> np.ndarray:
+        """(B, N) planar robot-centre to ball-centre distances, m."""
+        return self._shared()["dist"]
 
     def team(self, t: int) -> np.ndarray:
         """(B, n_t, D_t) float32 observations of team ``t`` (0 blue, 1 yellow)."""
         sh = self._shared()
         ref = self.ref
-        mem = self.members[t]
+        own, other = self._slices[t], self._slices[1 - t]
         n, m = self.sizes[t], self.sizes[1 - t]
-        B = sh["ball"].shape[0]
+        B = ref.phase.shape[0]
         out = np.empty((B, n, self.dims[t]), dtype=np.float32)
         F = sh["robots"] * self._frame_sign[t]
-        out[..., 0:9] = F[:, mem]
+        out[..., 0:9] = F[:, own]
         out[..., 9:15] = (sh["ball"] * self._ball_sign[t])[:, None, :]
-        out[..., 15:19] = sh["rel"][:, mem]
+        out[..., 15:19] = sh["rel"][:, own]
         k = 19
         if n > 1:
             out[..., k:k + 7 * (n - 1)] = F[:, self.mates[t], :7].reshape(B, n, 7 * (n - 1))
             k += 7 * (n - 1)
-        out[..., k:k + 7 * m] = F[:, self.members[1 - t], :7].reshape(B, 1, 7 * m)
+        out[..., k:k + 7 * m] = F[:, other, :7].reshape(B, 1, 7 * m)
         k += 7 * m
         out[..., k:k + len(PHASES)] = sh["phase"][:, None, :]
         k += len(PHASES)
-        rt = ref.restart_team
-        live = (ref.phase != PLAY) & (ref.phase != DROPPED_BALL)
-        lt = sh["last_team"]
-        game = np.stack([
-            np.where(live, np.where(rt == t, 1.0, -1.0), 0.0),
-            sh["setpiece_left"],
-            np.where(lt < 0, 0.0, np.where(lt == t, 1.0, -1.0)),
-            ref.score[:, t],
-            ref.score[:, 1 - t],
-            sh["time_left"],
-        ], axis=-1)
-        out[..., k:] = game[:, None, :]
-        np.clip(out, self.lows[t], self.highs[t], out=out)
+        sign = self._team_sign[t]  # lookup: team index (-1, 0, 1) -> 0, +1 own, -1 other
+        out[..., k] = (sh["live"] * sign[ref.restart_team])[:, None]
+        out[..., k + 1] = sh["setpiece_left"][:, None]
+        out[..., k + 2] = sign[sh["last_team"]][:, None]
+        out[..., k + 3:k + 5] = ref.score[:, None, self._score_order[t]]
+        out[..., k + 5] = sh["time_left"][:, None]
+        np.minimum(out, self.highs[t], out=out)
+        np.maximum(out, self.lows[t], out=out)
         return out
 
     def state(self) -> np.ndarray:
@@ -251,7 +253,7 @@ class ObservationBuilder:
         B, N = r.shape[:2]
         per_robot = np.concatenate([r[..., 0:6], r[..., 7:8], r[..., 6:7]], axis=-1).reshape(B, N * 8)
         rt, lt = ref.restart_team, sh["last_team"]
-        live = (ref.phase != PLAY) & (ref.phase != DROPPED_BALL)
+        live = sh["live"] > 0
         game = np.stack([live & (rt == 0), live & (rt == 1), sh["setpiece_left"], lt == 0, lt == 1,
                          ref.score[:, 0], ref.score[:, 1], sh["time_left"]], axis=-1)
         out = np.concatenate([per_robot, sh["ball"], sh["phase"], game], axis=-1).astype(np.float32)

@@ -135,49 +135,57 @@ class Physics:
         pose = self.robot_pose()
         yaw = pose[..., 2]
         held = self.holding
-        vmax = np.where(held, r.ball_max_speed, r.max_speed)
-        wmax = np.where(held, r.ball_max_turn_rate, r.max_turn_rate)
-        amax = np.where(held, r.ball_max_turn_accel, r.max_turn_accel) * dt
-        lin = command[..., :2]
-        speed = np.sqrt(lin[..., 0] ** 2 + lin[..., 1] ** 2)
-        scale = np.minimum(1.0, vmax / np.maximum(speed, 1e-9))
-        omega = np.clip(command[..., 2], -wmax, wmax)
+        if np.count_nonzero(held):
+            vmax = np.where(held, r.ball_max_speed, r.max_speed)
+            wmax = np.where(held, r.ball_max_turn_rate, r.max_turn_rate)
+            amax = np.where(held, r.ball_max_turn_accel, r.max_turn_accel) * dt
+        else:
+            vmax, wmax, amax = r.max_speed, r.max_turn_rate, r.max_turn_accel * dt
         target = self.target
-        omega = target[..., 2] + np.clip(omega - target[..., 2], -amax, amax)
-        mid = yaw + 0.5 * omega * dt
+        cx, cy = command[..., 0], command[..., 1]
+        scale = np.minimum(1.0, vmax / np.maximum(np.hypot(cx, cy), 1e-9))
+        w_old = target[..., 2]
+        omega = np.minimum(np.maximum(command[..., 2], -wmax), wmax) - w_old
+        omega = w_old + np.minimum(np.maximum(omega, -amax), amax)
+        mid = yaw + (0.5 * dt) * omega
         c, s = np.cos(mid), np.sin(mid)
-        vx = (c * lin[..., 0] - s * lin[..., 1]) * scale
-        vy = (s * lin[..., 0] + c * lin[..., 1]) * scale
-        dvx, dvy = vx - target[..., 0], vy - target[..., 1]
-        dv = np.sqrt(dvx**2 + dvy**2)
-        ramp = np.minimum(1.0, r.max_accel * dt / np.maximum(dv, 1e-9))
+        lx, ly = cx * scale, cy * scale
+        dvx = c * lx - s * ly - target[..., 0]
+        dvy = s * lx + c * ly - target[..., 1]
+        ramp = np.minimum(1.0, (r.max_accel * dt) / np.maximum(np.hypot(dvx, dvy), 1e-9))
         target[..., 0] += dvx * ramp
         target[..., 1] += dvy * ramp
         target[..., 2] = omega
         self.ctrl[:] = target.reshape(self.num_fields, -1)
+        self.kick_timer -= dt
 
-        # Ball relative to each robot, in the robot frame.
+        # Kicker and dribbler act only on a ball near a robot (rare: skip the rest).
         ball = self.ball_pos()
         rel_x = ball[:, None, 0] - pose[..., 0]
         rel_y = ball[:, None, 1] - pose[..., 1]
-        cy, sy = np.cos(yaw), np.sin(yaw)
-        fwd = cy * rel_x + sy * rel_y
-        side = -sy * rel_x + cy * rel_y
-        dist = np.sqrt(rel_x**2 + rel_y**2)
+        dist = np.hypot(rel_x, rel_y)
+        near = dist <= 2 * r.grab_distance
+        if not np.count_nonzero(near):
+            if np.count_nonzero(held):
+                self.holding = np.zeros_like(held)
+                self.eq_active[:] = 0
+            return ControlResult(kicked=np.zeros_like(held), holding=self.holding)
+        cyaw, syaw = np.cos(yaw), np.sin(yaw)
+        fwd = cyaw * rel_x + syaw * rel_y
+        side = cyaw * rel_y - syaw * rel_x
         in_zone = (
             (fwd > 0)
             & (dist <= r.grab_distance)
             & (np.abs(side) <= fwd * np.tan(r.grab_angle))
             & (ball[:, None, 2] <= r.grab_height)
         )
-        self.kick_timer -= dt
         kicked = (kick > 0) & (self.kick_timer <= 0) & in_zone
-        if kicked.any():
+        if np.count_nonzero(kicked):
             kicked = self._kick(kicked, kick, lob, pose, dist)
         # Dribbler: keep holds that are still valid; at most one new holder per field.
-        keep = held & dribble & ~kicked & (dist <= 2 * r.grab_distance)
+        keep = held & dribble & ~kicked & near
         want = dribble & in_zone & ~kicked & ~keep.any(axis=1, keepdims=True)
-        if want.any():
+        if np.count_nonzero(want):
             first = np.argmin(np.where(want, dist, np.inf), axis=1)
             new = np.zeros_like(want)
             rows = want.any(axis=1)

@@ -77,6 +77,7 @@ class Referee:
         self.B, self.N = B, N
         self.dt = physics.control_period
         self.team_of = np.array([0] * physics.n_blue + [1] * physics.n_yellow)
+        self._touch_team = np.append(self.team_of, -1)  # indexed by last_touch, -1 -> -1
         self.sizes = (physics.n_blue, physics.n_yellow)
         self.phase = np.zeros(B, dtype=np.int64)
         self.restart_team = np.full(B, -1)
@@ -93,13 +94,15 @@ class Referee:
         self.stuck_clock = np.zeros(B)
         self.events = np.zeros((len(EVENTS), B, 2), dtype=np.int64)
         self.restarted = np.zeros(B, dtype=bool)
+        self.dirty = False
+        """The referee moved the ball or robots during the last update."""
         self.violators = np.zeros((B, N), dtype=bool)
 
     # ------------------------------------------------------------------ queries
     @property
     def last_touch_team(self) -> np.ndarray:
         """(B,) team (0 blue, 1 yellow) of the last robot to touch the ball, -1 if none."""
-        return np.where(self.last_touch >= 0, self.team_of[np.maximum(self.last_touch, 0)], -1)
+        return self._touch_team[self.last_touch]
 
     def setpiece_time_left(self) -> np.ndarray:
         """(B,) seconds the taking team has left (0 in play and at dropped balls)."""
@@ -116,7 +119,8 @@ class Referee:
 
     # ------------------------------------------------------------------ per step
     def begin_step(self) -> None:
-        """Clear the per-step records (events, restarts, violators)."""
+        """Clear the per-step records (events, restarts, violators, dirty)."""
+        self.dirty = False
         self.events[:] = 0
         self.restarted[:] = False
         self.violators[:] = False
@@ -141,8 +145,10 @@ class Referee:
         self.last_touch[rows] = who
         self.touching[rows, who] = True
 
-    def update(self, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Apply the rules after a physics step.
+    def update(self, rng: np.random.Generator, dist: np.ndarray | None = None
+               ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Apply the rules after a physics step. ``dist`` (B, N): planar robot-ball
+        distances at the current state, if the caller has them already.
 
         Returns:
             goals: (B, 2) goals scored this step by blue, yellow.
@@ -154,7 +160,7 @@ class Referee:
         self.restart_clock += dt
         ball = self.phys.ball_pos()
         pose = self.phys.robot_pose()
-        self._touches(ball, pose)
+        self._touches(ball, pose, dist)
         self._setpiece_progress(ball, rng)
         goals = self._ball_out(ball, rng)
         self._stuck(ball, rng)
@@ -170,14 +176,13 @@ class Referee:
         self._restart(fields, np.full(len(fields), phase), np.asarray(team), np.asarray(spot, dtype=float), rng)
 
     # ------------------------------------------------------------------ rules
-    def _touches(self, ball: np.ndarray, pose: np.ndarray) -> None:
-        dx = pose[..., 0] - ball[:, None, 0]
-        dy = pose[..., 1] - ball[:, None, 1]
-        dist = np.sqrt(dx * dx + dy * dy)
+    def _touches(self, ball: np.ndarray, pose: np.ndarray, dist: np.ndarray | None) -> None:
+        if dist is None:
+            dist = np.hypot(pose[..., 0] - ball[:, None, 0], pose[..., 1] - ball[:, None, 1])
         touching = (dist < self.rules.touch_distance) & (ball[:, None, 2] < self.robot.height)
         new = touching & ~self.touching
         self.touching = touching
-        if not new.any():
+        if not np.count_nonzero(new):
             return
         rows = np.flatnonzero(new.any(axis=1))
         who = np.argmin(np.where(new[rows], dist[rows], np.inf), axis=1)
@@ -199,18 +204,18 @@ class Referee:
             taker = self.taker[rows]
             double = (taker >= 0) & (taker == who) & (self.phase[rows] == PLAY)
             self.taker[rows] = -1
-            if double.any():
+            if np.count_nonzero(double):
                 f = rows[double]
                 self.events[EV["double_touch"], f, team[double]] += 1
                 self._restart(f, np.full(len(f), FREE_KICK), 1 - team[double], ball[f, :2], None)
 
     def _setpiece_progress(self, ball: np.ndarray, rng: np.random.Generator) -> None:
         live = self.phase != PLAY
-        if not live.any():
+        if not np.count_nonzero(live):
             return
         moved = np.hypot(ball[:, 0] - self.restart_spot[:, 0], ball[:, 1] - self.restart_spot[:, 1])
         in_play = live & (moved > self.rules.in_play_distance)
-        if in_play.any():
+        if np.count_nonzero(in_play):
             f = np.flatnonzero(in_play)
             lt = self.last_touch[f]
             own = (lt >= 0) & (self.team_of[np.maximum(lt, 0)] == self.restart_team[f])
@@ -218,7 +223,7 @@ class Referee:
             self.phase[f] = PLAY
             self.inside[f] = False
         late = live & ~in_play & (self.phase != DROPPED_BALL) & (self.restart_clock > self.rules.setpiece_time)
-        if late.any():
+        if np.count_nonzero(late):
             f = np.flatnonzero(late)
             self._restart(f, np.full(len(f), DROPPED_BALL), np.full(len(f), -1), ball[f, :2], rng)
 
@@ -228,7 +233,7 @@ class Referee:
         over_goal_line = np.abs(ball[:, 0]) > fs.half_length + r
         over_side_line = np.abs(ball[:, 1]) > fs.half_width + r
         out = over_goal_line | over_side_line
-        if not out.any():
+        if not np.count_nonzero(out):
             return goals
         in_mouth = (np.abs(ball[:, 1]) < fs.goal_width / 2) & (ball[:, 2] < fs.goal_height)
         goal = over_goal_line & in_mouth
@@ -272,19 +277,23 @@ class Referee:
         self.events[EV["ball_out"], f[known], team[known]] += 1
 
     def _stuck(self, ball: np.ndarray, rng: np.random.Generator) -> None:
-        moved = np.hypot(ball[:, 0] - self.stuck_anchor[:, 0], ball[:, 1] - self.stuck_anchor[:, 1])
-        far = moved > self.rules.stuck_radius
-        self.stuck_anchor[far] = ball[far, :2]
-        self.stuck_clock = np.where(far, 0.0, self.stuck_clock + self.dt)
-        stuck = (self.stuck_clock > self.rules.stuck_time) & ((self.phase == PLAY) | (self.phase == DROPPED_BALL))
-        if stuck.any():
+        dx = ball[:, 0] - self.stuck_anchor[:, 0]
+        dy = ball[:, 1] - self.stuck_anchor[:, 1]
+        far = dx * dx + dy * dy > self.rules.stuck_radius**2
+        self.stuck_clock += self.dt
+        if np.count_nonzero(far):
+            self.stuck_anchor[far] = ball[far, :2]
+            self.stuck_clock[far] = 0.0
+        stuck = self.stuck_clock > self.rules.stuck_time
+        if np.count_nonzero(stuck):
+            stuck &= (self.phase == PLAY) | (self.phase == DROPPED_BALL)
             f = np.flatnonzero(stuck)
             self._restart(f, np.full(len(f), DROPPED_BALL), np.full(len(f), -1), ball[f, :2], rng)
 
     def _enforce(self, pose: np.ndarray, ball: np.ndarray) -> None:
         """Keep the defending team out of the set-piece circle; count entries as violations."""
         guarded = (self.phase != PLAY) & (self.phase != DROPPED_BALL)
-        if not guarded.any():
+        if not np.count_nonzero(guarded):
             self.inside[:] = False
             return
         defending = guarded[:, None] & (self.team_of[None, :] != self.restart_team[:, None])
@@ -292,7 +301,7 @@ class Referee:
         entered = inside & ~self.inside
         self.inside = inside
         self.violators = entered
-        if entered.any():
+        if np.count_nonzero(entered):
             rows, robots = np.nonzero(entered)
             np.add.at(self.events[EV["setpiece_violation"]], (rows, self.team_of[robots]), 1)
 
@@ -309,6 +318,7 @@ class Referee:
         phys = self.phys
         phys.clear_ball(fields, spot)
         self.restarted[fields] = True
+        self.dirty = True
         self.phase[fields] = phase
         self.restart_team[fields] = team
         self.restart_spot[fields] = spot
@@ -327,7 +337,7 @@ class Referee:
             else:
                 ev[f, t] += 1
         kick = phase == KICKOFF
-        if kick.any():
+        if np.count_nonzero(kick):
             self._place_kickoff(fields[kick], team[kick], rng)
         mask = np.zeros(self.B, dtype=bool)
         mask[fields] = True
@@ -339,10 +349,10 @@ class Referee:
         dropped[fields[phase == DROPPED_BALL]] = True
         other = np.zeros(self.B, dtype=bool)
         other[fields[phase != DROPPED_BALL]] = True
-        if dropped.any():
+        if np.count_nonzero(dropped):
             self._push_out(dropped[:, None] & np.ones((1, self.N), dtype=bool), ball,
                            rules.dropped_ball_distance + 0.1)
-        if other.any():
+        if np.count_nonzero(other):
             defending = other[:, None] & (self.team_of[None, :] != self.restart_team[:, None])
             self._push_out(defending, ball, rules.setpiece_distance + 0.1)
         self.touching[fields] = False
@@ -354,7 +364,7 @@ class Referee:
         d = pose[..., :2] - centre[:, None, :]
         dist = np.sqrt((d**2).sum(-1))
         inside = who & (dist < radius)
-        if not inside.any():
+        if not np.count_nonzero(inside):
             return inside
         rows, robots = np.nonzero(inside)
         vec = d[rows, robots]
@@ -366,7 +376,7 @@ class Referee:
         target = centre[rows] + unit * radius
         target = self._clamp_to_fence(target)
         still = np.hypot(*(target - centre[rows]).T) < radius - 1e-6
-        if still.any():
+        if np.count_nonzero(still):
             # Blocked by the fence: go the way to the field centre instead.
             towards = -centre[rows][still]
             n = np.linalg.norm(towards, axis=1, keepdims=True)
@@ -374,6 +384,7 @@ class Referee:
             target[still] = self._clamp_to_fence(centre[rows][still] + towards * radius)
         pose[rows, robots, :2] = target
         self.phys.stop_robots(rows, robots)
+        self.dirty = True
         return inside
 
     def _clamp_to_fence(self, xy: np.ndarray) -> np.ndarray:

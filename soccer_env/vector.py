@@ -64,6 +64,8 @@ class SoccerVectorEnv:
         members = self.observer.members
         self.agents: list[str] = [f"{TEAMS[t]}_{i}" for t in self.controlled_teams for i in range(self.sizes[t])]
         self.agent_robot = np.concatenate([members[t] for t in self.controlled_teams])
+        # Controlled robots are blue, yellow or all: always one contiguous block.
+        self._agent_slice = slice(int(self.agent_robot[0]), int(self.agent_robot[-1]) + 1)
         self.obs_dims = [self.observer.dims[t] for t in self.controlled_teams for _ in range(self.sizes[t])]
         self.obs_dim = max(self.obs_dims)
         low = np.zeros(self.obs_dim, np.float32)
@@ -95,18 +97,22 @@ class SoccerVectorEnv:
                                 self.num_fields)
         self._episode_start[:] = True
         self._done[:] = False
-        return self._observe(), self._info(self.referee.events.copy(), {})
+        self.last_events = self.referee.events.copy()
+        return self._observe(), self._info(self.last_events, {})
 
     def step(self, actions: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict]:
         """Advance every field one control period (see module docstring for the outputs)."""
         if not self._has_reset:
             raise RuntimeError("call reset() before step()")
-        if self._done.any():
+        if np.count_nonzero(self._done):
             raise RuntimeError(f"fields {np.flatnonzero(self._done).tolist()} have ended (autoreset=False); "
                                "call reset()")
-        acts = self._check_actions(actions)
+        return self._advance(self._check_actions(actions))
+
+    def _advance(self, acts: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict]:
+        """`step` on validated actions (B, A, 6)."""
         full = self._full
-        full[:, self.agent_robot] = acts
+        full[:, self._agent_slice] = acts
         if self.opponent is not None:
             t = self.opponent_team
             opp = np.asarray(self.opponent.act(self.team_view(t)), dtype=np.float64)
@@ -114,24 +120,26 @@ class SoccerVectorEnv:
             if opp.shape != want:
                 raise ValueError(f"opponent {type(self.opponent).__name__}.act returned shape {opp.shape}, "
                                  f"expected {want}")
-            full[:, self.observer.members[t]] = opp
+            full[:, self.observer._slices[t]] = opp
         command, kick, lob, dribble = decode(full, self.config.robot)
         ref = self.referee
         ref.begin_step()
         result = self.physics.control(command, kick, lob, dribble)
         ref.on_kick(result.kicked)
         self.physics.step()
-        goals, terminated, truncated = ref.update(self._rng)
         self.observer.invalidate()
+        goals, terminated, truncated = ref.update(self._rng, self.observer.distances())
+        if ref.dirty:
+            self.observer.invalidate()
         reward, terms = self.rewarder.compute(goals, ref.restarted, ref.violators)
-        reward = reward[:, self.agent_robot].astype(np.float32)
-        terms = {k: v[:, self.agent_robot] for k, v in terms.items()}
-        events = ref.events.copy()
+        reward = reward[:, self._agent_slice].astype(np.float32)
+        terms = {k: v[:, self._agent_slice] for k, v in terms.items()}
+        self.last_events = events = ref.events.copy()
         obs = self._observe()
         done = terminated | truncated
         info = self._info(events, terms)
         self._episode_start[:] = False
-        if done.any():
+        if np.count_nonzero(done):
             if self.autoreset:
                 info["final_observation"] = obs.copy()
                 info["_final_observation"] = done.copy()
@@ -150,30 +158,36 @@ class SoccerVectorEnv:
     def team_view(self, t: int | str) -> TeamView:
         """What team ``t`` ("blue"/"yellow" or 0/1) knows, in its own frame (full information)."""
         t = TEAMS.index(t) if isinstance(t, str) else t
+        return TeamView(TEAMS[t], self.num_fields, self.sizes[t], self.sizes[1 - t], self.config.field,
+                        self.config.control_period, lambda name: self._view_item(t, name))
+
+    def _view_item(self, t: int, name: str) -> np.ndarray:
+        """One TeamView attribute of team ``t`` (team frame), computed from the current state."""
         phys, ref = self.physics, self.referee
         sign = 1.0 if t == 0 else -1.0
-        pose, vel = phys.robot_pose(), phys.robot_vel()
-        mem, opp = self.observer.members[t], self.observer.members[1 - t]
-        yaw = pose[..., 2] if t == 0 else pose[..., 2] + np.pi
-        ball_sign = np.array([sign, sign, 1.0])
-        live = (ref.phase != 0) & (ref.restart_team >= 0)
-        return TeamView(
-            team=TEAMS[t],
-            obs=lambda: self.observer.team(t),
-            pos=sign * pose[:, mem, :2],
-            yaw=yaw[:, mem],
-            vel=vel[:, mem] * np.array([sign, sign, 1.0]),
-            holding=phys.holding[:, mem].copy(),
-            opp_pos=sign * pose[:, opp, :2],
-            opp_yaw=yaw[:, opp],
-            ball_pos=phys.ball_pos() * ball_sign,
-            ball_vel=phys.ball_vel() * ball_sign,
-            phase=ref.phase.copy(),
-            restart_ours=np.where(live, np.where(ref.restart_team == t, 1, -1), 0),
-            episode_start=self._episode_start.copy(),
-            field=self.config.field,
-            dt=self.config.control_period,
-        )
+        mem = self.observer.members[t] if not name.startswith("opp") else self.observer.members[1 - t]
+        if name == "obs":
+            return self.observer.team(t)
+        if name in ("pos", "opp_pos"):
+            return sign * phys.robot_pose()[:, mem, :2]
+        if name in ("yaw", "opp_yaw"):
+            yaw = phys.robot_pose()[:, mem, 2]
+            return yaw if t == 0 else yaw + np.pi
+        if name == "vel":
+            return phys.robot_vel()[:, mem] * np.array([sign, sign, 1.0])
+        if name == "holding":
+            return phys.holding[:, mem].copy()
+        if name in ("ball_pos", "ball_vel"):
+            src = phys.ball_pos() if name == "ball_pos" else phys.ball_vel()
+            return src * np.array([sign, sign, 1.0])
+        if name == "phase":
+            return ref.phase.copy()
+        if name == "restart_ours":
+            live = (ref.phase != 0) & (ref.restart_team >= 0)
+            return np.where(live, np.where(ref.restart_team == t, 1, -1), 0)
+        if name == "episode_start":
+            return self._episode_start.copy()
+        raise AttributeError(name)
 
     def render(self, field: int = 0) -> np.ndarray:
         """Top-down RGB image (H, W, 3) uint8 of one field; no OpenGL needed."""
@@ -228,9 +242,8 @@ class SoccerVectorEnv:
         want = (self.num_fields, len(self.agents), ACT_DIM)
         if a.shape != want:
             raise ValueError(f"actions must have shape (fields, agents, {ACT_DIM}) = {want}, got {a.shape}")
-        bad = ~np.isfinite(a)
-        if bad.any():
-            f, k, _ = np.argwhere(bad)[0]
+        if not np.isfinite(a).all():
+            f, k, _ = np.argwhere(~np.isfinite(a))[0]
             raise ValueError(f"action of agent {self.agents[k]!r} on field {f} is not finite: {a[f, k].tolist()}")
         return a
 
