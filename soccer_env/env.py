@@ -96,8 +96,11 @@ class SoccerParallelEnv(ParallelEnv):
             buf = np.array([actions[a] for a in self.possible_agents], dtype=np.float64)[None]
         except (ValueError, TypeError):
             buf = None
-        if buf is None or buf.shape != self._actions.shape or not np.isfinite(buf).all():
+        if buf is None or buf.shape != self._actions.shape:
             self._explain_values(actions)
+        if not np.isfinite(buf.sum()):  # one cheap check; a huge finite sum is checked in full
+            if not np.isfinite(buf).all():
+                self._explain_values(actions)
         obs, rew, term, trunc, info = self.vec._advance(buf)
         observations = self._split(obs[0])
         rewards = dict(zip(self.possible_agents, rew[0].tolist()))

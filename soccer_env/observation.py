@@ -147,68 +147,187 @@ def bounds(features: list[Feature]) -> tuple[np.ndarray, np.ndarray]:
     return low, high
 
 
+# Layout of the per-field source vector every observation and the state are gathered from.
+_ROBOT_SRC = ("x", "y", "cos_yaw", "sin_yaw", "vx", "vy", "holding", "omega", "kick_ready")
+_ROBOT_FLIP = (True, True, True, True, True, True, False, False, False)  # sign flips in yellow's frame
+_BALL_SRC = ("x", "y", "z", "vx", "vy", "vz")
+_BALL_FLIP = (True, True, False, True, True, False)
+_REL_SRC = ("fwd", "left", "dist", "in_zone")
+_GAME_SRC = ("restart_ours_blue", "restart_blue", "restart_yellow", "setpiece_time_left", "last_touch_ours_blue",
+             "last_touch_blue", "last_touch_yellow", "goals_blue", "goals_yellow", "time_left")
+
+
 class ObservationBuilder:
-    """Builds team observations and the state from `Physics` + `Referee` (batched)."""
+    """Builds team observations and the state from `Physics` + `Referee` (batched).
+
+    Once per step a *source* vector per field is assembled in the world frame (robots,
+    ball, ball relative to each robot, phase, game values) and clipped; every
+    observation entry is then ``sign * source[index]`` (yellow's frame flips the sign of
+    positions, velocities and headings), so a team's whole (B, n, D) observation is one
+    gather. The index tables are built from the same feature names as
+    `observation_features`, and checked against its bounds at construction.
+    """
 
     def __init__(self, physics: Physics, referee: Referee, field: FieldSpec, robot: RobotSpec,
                  rules: RulesSpec) -> None:
         self.phys, self.ref, self.robot, self.rules = physics, referee, robot, rules
         nb, ny = physics.n_blue, physics.n_yellow
+        N = nb + ny
         self.sizes = (nb, ny)
-        self.members = (np.arange(nb), np.arange(nb, nb + ny))
+        self.members = (np.arange(nb), np.arange(nb, N))
         self.features = (observation_features(field, rules, nb, ny), observation_features(field, rules, ny, nb))
         self.dims = tuple(len(f) for f in self.features)
         self.lows, self.highs = zip(*(bounds(f) for f in self.features))
         self.state_layout = state_features(field, rules, nb, ny)
         self.state_low, self.state_high = bounds(self.state_layout)
-        # Teammate slots: for each robot of a team, the other members in index order.
-        self.mates = tuple(
-            np.array([[m for m in mem if m != i] for i in mem]).reshape(len(mem), len(mem) - 1) for mem in self.members
-        )
-        self._frame_sign = (np.array([1, 1, 1, 1, 1, 1, 1, 1, 1.0]), np.array([-1, -1, -1, -1, -1, -1, 1, 1, 1.0]))
-        self._ball_sign = (np.array([1, 1, 1, 1, 1, 1.0]), np.array([-1, -1, 1, -1, -1, 1.0]))
-        self._cache: dict[str, np.ndarray] = {}
-        self._slices = (slice(0, nb), slice(nb, nb + ny))
+        self.mates = tuple(np.array([[m for m in mem if m != i] for i in mem]).reshape(len(mem), len(mem) - 1)
+                           for mem in self.members)
+        self._slices = (slice(0, nb), slice(nb, N))
         self._tan_grab = math.tan(robot.grab_angle)
         self._eye = np.eye(len(PHASES))
         self._live = np.array([p not in (PLAY, DROPPED_BALL) for p in range(len(PHASES))], dtype=float)
-        # Indexed by a team number -1, 0, 1 (index -1 is the last entry): 0, +1 own, -1 other.
-        self._team_sign = (np.array([1.0, -1.0, 0.0]), np.array([-1.0, 1.0, 0.0]))
-        self._score_order = ([0, 1], [1, 0])
+        # Source offsets.
+        self._o_ball = N * len(_ROBOT_SRC)
+        self._o_rel = self._o_ball + len(_BALL_SRC)
+        self._o_phase = self._o_rel + N * len(_REL_SRC)
+        self._o_game = self._o_phase + len(PHASES)
+        self.source_dim = self._o_game + len(_GAME_SRC)
+        self._index, self._sign = zip(*(self._gather_table(t) for t in (0, 1)))
+        self._state_index = self._state_table()
+        self._src_low, self._src_high = self._source_bounds(field, rules)
+        for t in (0, 1):  # the gather must reproduce the documented bounds
+            lo = np.minimum(self._src_low[self._index[t]] * self._sign[t], self._src_high[self._index[t]] * self._sign[t])
+            if not np.allclose(lo, self.lows[t][None, :]):
+                raise AssertionError("observation gather table disagrees with observation_features")
+        self._cache: dict[str, np.ndarray] = {}
+        B = physics.num_fields
+        self._src = np.zeros((B, self.source_dim))
+        src = self._src
+        self._views = (
+            src[:, : self._o_ball].reshape(B, N, len(_ROBOT_SRC)),
+            src[:, self._o_ball:self._o_rel],
+            src[:, self._o_rel:self._o_phase].reshape(B, N, len(_REL_SRC)),
+            src[:, self._o_phase:self._o_game],
+            src[:, self._o_game:],
+        )
+        if not all(np.shares_memory(v, src) for v in self._views):
+            raise RuntimeError("source views must share the buffer")
 
+    # ------------------------------------------------------------------ tables
+    def _robot(self, g: int, name: str) -> int:
+        return g * len(_ROBOT_SRC) + _ROBOT_SRC.index(name)
+
+    def _gather_table(self, t: int) -> tuple[np.ndarray, np.ndarray]:
+        """(n, D) source indices and signs of team ``t``'s observations."""
+        flip = -1.0 if t == 1 else 1.0
+        rows_i, rows_s = [], []
+        for k, g in enumerate(self.members[t]):
+            idx: list[int] = []
+            sgn: list[float] = []
+
+            def robot(r: int, names: tuple[str, ...]) -> None:
+                for name in names:
+                    idx.append(self._robot(r, name))
+                    sgn.append(flip if _ROBOT_FLIP[_ROBOT_SRC.index(name)] else 1.0)
+
+            robot(g, _ROBOT_SRC)
+            for j, name in enumerate(_BALL_SRC):
+                idx.append(self._o_ball + j)
+                sgn.append(flip if _BALL_FLIP[j] else 1.0)
+            for j in range(len(_REL_SRC)):
+                idx.append(self._o_rel + g * len(_REL_SRC) + j)
+                sgn.append(1.0)
+            for r in list(self.mates[t][k]) + list(self.members[1 - t]):
+                robot(r, _ROBOT_SRC[:7])
+            for j in range(len(PHASES)):
+                idx.append(self._o_phase + j)
+                sgn.append(1.0)
+            game = self._o_game
+            own, other = ("goals_blue", "goals_yellow") if t == 0 else ("goals_yellow", "goals_blue")
+            for name, sign in (("restart_ours_blue", flip), ("setpiece_time_left", 1.0),
+                               ("last_touch_ours_blue", flip), (own, 1.0), (other, 1.0), ("time_left", 1.0)):
+                idx.append(game + _GAME_SRC.index(name))
+                sgn.append(sign)
+            rows_i.append(idx)
+            rows_s.append(sgn)
+        return np.array(rows_i), np.array(rows_s)
+
+    def _state_table(self) -> np.ndarray:
+        idx: list[int] = []
+        for g in range(sum(self.sizes)):
+            idx += [self._robot(g, n) for n in ("x", "y", "cos_yaw", "sin_yaw", "vx", "vy", "omega", "holding")]
+        idx += [self._o_ball + j for j in range(len(_BALL_SRC))]
+        idx += [self._o_phase + j for j in range(len(PHASES))]
+        idx += [self._o_game + _GAME_SRC.index(n) for n in ("restart_blue", "restart_yellow", "setpiece_time_left",
+                                                            "last_touch_blue", "last_touch_yellow", "goals_blue",
+                                                            "goals_yellow", "time_left")]
+        return np.array(idx)
+
+    def _source_bounds(self, field: FieldSpec, rules: RulesSpec) -> tuple[np.ndarray, np.ndarray]:
+        xl, yl = field.x_limit, field.y_limit
+        reach = math.hypot(2 * xl, 2 * yl)
+        rb = [(-xl, xl), (-yl, yl), (-1, 1), (-1, 1), (-ROBOT_SPEED_BOUND, ROBOT_SPEED_BOUND),
+              (-ROBOT_SPEED_BOUND, ROBOT_SPEED_BOUND), (0, 1), (-ROBOT_TURN_BOUND, ROBOT_TURN_BOUND), (0, 1)]
+        bb = [(-xl, xl), (-yl, yl), (0, BALL_HEIGHT_BOUND)] + [(-BALL_SPEED_BOUND, BALL_SPEED_BOUND)] * 3
+        relb = [(-reach, reach), (-reach, reach), (0, reach), (0, 1)]
+        gb = [(-1, 1), (0, 1), (0, 1), (0, rules.setpiece_time), (-1, 1), (0, 1), (0, 1), (0, SCORE_BOUND),
+              (0, SCORE_BOUND), (0, rules.duration)]
+        b = rb * sum(self.sizes) + bb + relb * sum(self.sizes) + [(0, 1)] * len(PHASES) + gb
+        arr = np.array(b, dtype=float)
+        return arr[:, 0], arr[:, 1]
+
+    # ------------------------------------------------------------------ per step
     def invalidate(self) -> None:
-        """Forget the per-step shared quantities (call after the state changed)."""
+        """Forget the per-step source (call after the state changed)."""
         self._cache = {}
 
     def _shared(self) -> dict[str, np.ndarray]:
-        """Quantities both teams' observations and the state use, computed once per step."""
+        """The clipped source vector (B, S) and the robot-ball distances, once per step.
+
+        Written into views of one preallocated buffer (no concatenation): the buffer is
+        reused every step, which is safe because observations are gathered copies.
+        """
         if self._cache:
             return self._cache
         phys, ref = self.phys, self.ref
         pose, vel = phys.robot_pose(), phys.robot_vel()
+        R, ball, rel, phase, game = self._views
         yaw = pose[..., 2]
-        c, s = np.cos(yaw), np.sin(yaw)
-        robots = np.concatenate((pose[..., :2], c[..., None], s[..., None], vel[..., :2],
-                                 phys.holding[..., None], vel[..., 2:3], (phys.kick_timer <= 0)[..., None]), axis=-1)
+        c = np.cos(yaw, out=R[..., 2])
+        s = np.sin(yaw, out=R[..., 3])
+        R[..., 0:2] = pose[..., :2]
+        R[..., 4:6] = vel[..., :2]
+        R[..., 6] = phys.holding
+        R[..., 7] = vel[..., 2]
+        np.less_equal(phys.kick_timer, 0.0, out=R[..., 8], casting="unsafe")
         bp = phys.ball_pos()
-        ball = np.concatenate((bp, phys.ball_vel()), axis=1)
+        ball[:, :3] = bp
+        ball[:, 3:] = phys.ball_vel()
         rx = bp[:, None, 0] - pose[..., 0]
         ry = bp[:, None, 1] - pose[..., 1]
-        fwd = c * rx + s * ry
-        side = c * ry - s * rx
-        dist = np.hypot(rx, ry)
-        r = self.robot
-        zone = dist <= r.grab_distance
+        fwd = np.add(c * rx, s * ry, out=rel[..., 0])
+        side = np.subtract(c * ry, s * rx, out=rel[..., 1])
+        dist = np.hypot(rx, ry, out=rel[..., 2])
+        zone = dist <= self.robot.grab_distance
         if np.count_nonzero(zone):
-            zone &= (fwd > 0) & (np.abs(side) <= fwd * self._tan_grab) & (bp[:, None, 2] <= r.grab_height)
+            zone &= (fwd > 0) & (np.abs(side) <= fwd * self._tan_grab) & (bp[:, None, 2] <= self.robot.grab_height)
+        rel[..., 3] = zone
+        phase[:] = self._eye[ref.phase]
         live = self._live[ref.phase]
-        self._cache = {
-            "robots": robots, "ball": ball, "rel": np.stack((fwd, side, dist, zone), axis=-1), "dist": dist,
-            "phase": self._eye[ref.phase], "live": live,
-            "setpiece_left": live * np.maximum(self.rules.setpiece_time - ref.restart_clock, 0.0),
-            "last_team": ref.last_touch_team,
-            "time_left": np.maximum(self.rules.duration - ref.clock, 0.0),
-        }
+        rt, lt = ref.restart_team, ref.last_touch_team
+        np.multiply(live, rt == 0, out=game[:, 1])
+        np.multiply(live, rt == 1, out=game[:, 2])
+        np.subtract(game[:, 1], game[:, 2], out=game[:, 0])
+        game[:, 3] = live * np.maximum(self.rules.setpiece_time - ref.restart_clock, 0.0)
+        np.equal(lt, 0, out=game[:, 5], casting="unsafe")
+        np.equal(lt, 1, out=game[:, 6], casting="unsafe")
+        np.subtract(game[:, 5], game[:, 6], out=game[:, 4])
+        game[:, 7:9] = ref.score
+        game[:, 9] = np.maximum(self.rules.duration - ref.clock, 0.0)
+        src = self._src
+        np.minimum(src, self._src_high, out=src)
+        np.maximum(src, self._src_low, out=src)
+        self._cache = {"src": src, "dist": dist.copy()}
         return self._cache
 
     def distances(self) -> np.ndarray:
@@ -217,45 +336,11 @@ class ObservationBuilder:
 
     def team(self, t: int) -> np.ndarray:
         """(B, n_t, D_t) float32 observations of team ``t`` (0 blue, 1 yellow)."""
-        sh = self._shared()
-        ref = self.ref
-        own, other = self._slices[t], self._slices[1 - t]
-        n, m = self.sizes[t], self.sizes[1 - t]
-        B = ref.phase.shape[0]
-        out = np.empty((B, n, self.dims[t]), dtype=np.float32)
-        F = sh["robots"] * self._frame_sign[t]
-        out[..., 0:9] = F[:, own]
-        out[..., 9:15] = (sh["ball"] * self._ball_sign[t])[:, None, :]
-        out[..., 15:19] = sh["rel"][:, own]
-        k = 19
-        if n > 1:
-            out[..., k:k + 7 * (n - 1)] = F[:, self.mates[t], :7].reshape(B, n, 7 * (n - 1))
-            k += 7 * (n - 1)
-        out[..., k:k + 7 * m] = F[:, other, :7].reshape(B, 1, 7 * m)
-        k += 7 * m
-        out[..., k:k + len(PHASES)] = sh["phase"][:, None, :]
-        k += len(PHASES)
-        sign = self._team_sign[t]  # lookup: team index (-1, 0, 1) -> 0, +1 own, -1 other
-        out[..., k] = (sh["live"] * sign[ref.restart_team])[:, None]
-        out[..., k + 1] = sh["setpiece_left"][:, None]
-        out[..., k + 2] = sign[sh["last_team"]][:, None]
-        out[..., k + 3:k + 5] = ref.score[:, None, self._score_order[t]]
-        out[..., k + 5] = sh["time_left"][:, None]
-        np.minimum(out, self.highs[t], out=out)
-        np.maximum(out, self.lows[t], out=out)
+        src = self._shared()["src"]
+        out = np.empty((src.shape[0],) + self._index[t].shape, dtype=np.float32)
+        np.multiply(src[:, self._index[t]], self._sign[t], out=out, casting="same_kind")
         return out
 
     def state(self) -> np.ndarray:
         """(B, state_dim) float32 global state in the world frame."""
-        sh = self._shared()
-        ref = self.ref
-        r = sh["robots"]
-        B, N = r.shape[:2]
-        per_robot = np.concatenate([r[..., 0:6], r[..., 7:8], r[..., 6:7]], axis=-1).reshape(B, N * 8)
-        rt, lt = ref.restart_team, sh["last_team"]
-        live = sh["live"] > 0
-        game = np.stack([live & (rt == 0), live & (rt == 1), sh["setpiece_left"], lt == 0, lt == 1,
-                         ref.score[:, 0], ref.score[:, 1], sh["time_left"]], axis=-1)
-        out = np.concatenate([per_robot, sh["ball"], sh["phase"], game], axis=-1).astype(np.float32)
-        np.clip(out, self.state_low, self.state_high, out=out)
-        return out
+        return self._shared()["src"][:, self._state_index].astype(np.float32)

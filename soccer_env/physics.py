@@ -36,7 +36,7 @@ from soccer_env.config import BallSpec, RobotSpec
 from soccer_env.field import BALL_BODY, FieldSpec, build_model
 
 
-@dataclasses.dataclass
+@dataclasses.dataclass(slots=True)
 class ControlResult:
     """What happened at one control boundary, per field and robot."""
 
@@ -103,23 +103,32 @@ class Physics:
         self.kick_timer = np.zeros((num_fields, n))
         self.holding = np.zeros((num_fields, n), dtype=bool)
         self._fields = np.arange(num_fields)
+        # Live views of the state, made once (the buffers never move).
+        self._pose = self.qpos[:, : 3 * n].reshape(num_fields, n, 3)
+        self._vel = self.qvel[:, : 3 * n].reshape(num_fields, n, 3)
+        self._ball_pos = self.qpos[:, self._bq]
+        self._ball_vel = self.qvel[:, self._bv]
+        if not (np.shares_memory(self._pose, self.qpos) and np.shares_memory(self._vel, self.qvel)):
+            raise RuntimeError("state views are not live")
+        self._no_kick = np.zeros((num_fields, n), dtype=bool)
+        self._no_kick.flags.writeable = False
 
     # ------------------------------------------------------------------ state views
     def robot_pose(self) -> np.ndarray:
         """(B, N, 3) view: x, y, yaw of every robot (writable)."""
-        return self.qpos[:, : 3 * self.num_robots].reshape(self.num_fields, self.num_robots, 3)
+        return self._pose
 
     def robot_vel(self) -> np.ndarray:
         """(B, N, 3) view: vx, vy, omega (world frame, writable)."""
-        return self.qvel[:, : 3 * self.num_robots].reshape(self.num_fields, self.num_robots, 3)
+        return self._vel
 
     def ball_pos(self) -> np.ndarray:
         """(B, 3) view of the ball centre (writable)."""
-        return self.qpos[:, self._bq]
+        return self._ball_pos
 
     def ball_vel(self) -> np.ndarray:
         """(B, 3) view of the ball's linear velocity (writable)."""
-        return self.qvel[:, self._bv]
+        return self._ball_vel
 
     # ------------------------------------------------------------------ control
     def control(self, command: np.ndarray, kick: np.ndarray, lob: np.ndarray, dribble: np.ndarray) -> ControlResult:
@@ -169,7 +178,7 @@ class Physics:
             if np.count_nonzero(held):
                 self.holding = np.zeros_like(held)
                 self.eq_active[:] = 0
-            return ControlResult(kicked=np.zeros_like(held), holding=self.holding)
+            return ControlResult(kicked=self._no_kick, holding=self.holding)
         cyaw, syaw = np.cos(yaw), np.sin(yaw)
         fwd = cyaw * rel_x + syaw * rel_y
         side = cyaw * rel_y - syaw * rel_x

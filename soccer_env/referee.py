@@ -94,6 +94,8 @@ class Referee:
         self.stuck_clock = np.zeros(B)
         self.events = np.zeros((len(EVENTS), B, 2), dtype=np.int64)
         self.restarted = np.zeros(B, dtype=bool)
+        self._never = np.zeros(B, dtype=bool)
+        self._never.flags.writeable = False
         self.dirty = False
         """The referee moved the ball or robots during the last update."""
         self.violators = np.zeros((B, N), dtype=bool)
@@ -127,6 +129,8 @@ class Referee:
 
     def on_kick(self, kicked: np.ndarray) -> None:
         """Record kicks (call right after `Physics.control`, before stepping)."""
+        if not np.count_nonzero(kicked):
+            return
         rows = np.flatnonzero(kicked.any(axis=1))
         if len(rows) == 0:
             return
@@ -165,7 +169,7 @@ class Referee:
         goals = self._ball_out(ball, rng)
         self._stuck(ball, rng)
         self._enforce(pose, ball)
-        terminated = (goals.sum(axis=1) > 0) & self.rules.end_on_goal
+        terminated = (goals.sum(axis=1) > 0) if self.rules.end_on_goal else self._never
         truncated = self.clock >= self.rules.duration - 1e-9
         return goals, terminated, truncated
 
@@ -213,8 +217,9 @@ class Referee:
         live = self.phase != PLAY
         if not np.count_nonzero(live):
             return
-        moved = np.hypot(ball[:, 0] - self.restart_spot[:, 0], ball[:, 1] - self.restart_spot[:, 1])
-        in_play = live & (moved > self.rules.in_play_distance)
+        dx = ball[:, 0] - self.restart_spot[:, 0]
+        dy = ball[:, 1] - self.restart_spot[:, 1]
+        in_play = live & (dx * dx + dy * dy > self.rules.in_play_distance**2)
         if np.count_nonzero(in_play):
             f = np.flatnonzero(in_play)
             lt = self.last_touch[f]

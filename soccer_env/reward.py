@@ -59,7 +59,10 @@ class Reward:
             terms["possession"] = own * self.ref.dt
         if "violation" in self.weights:
             terms["violation"] = -violators.astype(float)
-        total = sum(self.weights[n] * t for n, t in terms.items())
+        if len(terms) == 1:
+            total = terms["goal"] * self.weights["goal"]
+        else:
+            total = sum(self.weights[n] * t for n, t in terms.items())
         self.remember()
         return total, terms
 
