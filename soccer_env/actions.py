@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from soccer_env import kernels
 from soccer_env.config import RobotSpec
 
 ACTION_NAMES: tuple[str, ...] = ("vx", "vy", "omega", "kick", "lob", "dribble")
@@ -29,6 +30,10 @@ def decode(actions: np.ndarray, robot: RobotSpec) -> tuple[np.ndarray, np.ndarra
     Returns command (B, N, 3) in m/s, m/s, rad/s; kick power (B, N) in [0, 1];
     lob (B, N) bool; dribble (B, N) bool.
     """
-    a = np.minimum(np.maximum(actions, -1.0), 1.0)
-    command = a[..., :3] * (robot.max_speed, robot.max_speed, robot.max_turn_rate)
-    return command, np.maximum(a[..., 3], 0.0), a[..., 4] > 0, a[..., 5] > 0
+    shape = actions.shape[:-1]
+    command = np.empty(shape + (3,))
+    kick = np.empty(shape)
+    lob = np.empty(shape, dtype=bool)
+    dribble = np.empty(shape, dtype=bool)
+    kernels.decode(actions, robot.max_speed, robot.max_turn_rate, command, kick, lob, dribble)
+    return command, kick, lob, dribble

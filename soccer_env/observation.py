@@ -17,9 +17,10 @@ import math
 
 import numpy as np
 
+from soccer_env import kernels
 from soccer_env.config import RobotSpec, RulesSpec
 from soccer_env.field import FieldSpec
-from soccer_env.physics import Physics
+from soccer_env.physics import BallGeometry, Physics
 from soccer_env.referee import DROPPED_BALL, PHASES, PLAY, Referee
 
 
@@ -148,8 +149,9 @@ def bounds(features: list[Feature]) -> tuple[np.ndarray, np.ndarray]:
 
 
 # Layout of the per-field source vector every observation and the state are gathered from.
-_ROBOT_SRC = ("x", "y", "cos_yaw", "sin_yaw", "vx", "vy", "holding", "omega", "kick_ready")
-_ROBOT_FLIP = (True, True, True, True, True, True, False, False, False)  # sign flips in yellow's frame
+# x, y, yaw, vx, vy, omega first: one copy each from qpos and qvel.
+_ROBOT_SRC = ("x", "y", "yaw", "vx", "vy", "omega", "cos_yaw", "sin_yaw", "holding", "kick_ready")
+_ROBOT_FLIP = (True, True, False, True, True, False, True, True, False, False)  # sign flips in yellow's frame
 _BALL_SRC = ("x", "y", "z", "vx", "vy", "vz")
 _BALL_FLIP = (True, True, False, True, True, False)
 _REL_SRC = ("fwd", "left", "dist", "in_zone")
@@ -202,6 +204,7 @@ class ObservationBuilder:
         self._cache: dict[str, np.ndarray] = {}
         B = physics.num_fields
         self._src = np.zeros((B, self.source_dim))
+        self._game_version = -1
         src = self._src
         self._views = (
             src[:, : self._o_ball].reshape(B, N, len(_ROBOT_SRC)),
@@ -230,7 +233,7 @@ class ObservationBuilder:
                     idx.append(self._robot(r, name))
                     sgn.append(flip if _ROBOT_FLIP[_ROBOT_SRC.index(name)] else 1.0)
 
-            robot(g, _ROBOT_SRC)
+            robot(g, ("x", "y", "cos_yaw", "sin_yaw", "vx", "vy", "holding", "omega", "kick_ready"))
             for j, name in enumerate(_BALL_SRC):
                 idx.append(self._o_ball + j)
                 sgn.append(flip if _BALL_FLIP[j] else 1.0)
@@ -238,7 +241,7 @@ class ObservationBuilder:
                 idx.append(self._o_rel + g * len(_REL_SRC) + j)
                 sgn.append(1.0)
             for r in list(self.mates[t][k]) + list(self.members[1 - t]):
-                robot(r, _ROBOT_SRC[:7])
+                robot(r, ("x", "y", "cos_yaw", "sin_yaw", "vx", "vy", "holding"))
             for j in range(len(PHASES)):
                 idx.append(self._o_phase + j)
                 sgn.append(1.0)
@@ -266,8 +269,8 @@ class ObservationBuilder:
     def _source_bounds(self, field: FieldSpec, rules: RulesSpec) -> tuple[np.ndarray, np.ndarray]:
         xl, yl = field.x_limit, field.y_limit
         reach = math.hypot(2 * xl, 2 * yl)
-        rb = [(-xl, xl), (-yl, yl), (-1, 1), (-1, 1), (-ROBOT_SPEED_BOUND, ROBOT_SPEED_BOUND),
-              (-ROBOT_SPEED_BOUND, ROBOT_SPEED_BOUND), (0, 1), (-ROBOT_TURN_BOUND, ROBOT_TURN_BOUND), (0, 1)]
+        v, w = ROBOT_SPEED_BOUND, ROBOT_TURN_BOUND
+        rb = [(-xl, xl), (-yl, yl), (-np.inf, np.inf), (-v, v), (-v, v), (-w, w), (-1, 1), (-1, 1), (0, 1), (0, 1)]
         bb = [(-xl, xl), (-yl, yl), (0, BALL_HEIGHT_BOUND)] + [(-BALL_SPEED_BOUND, BALL_SPEED_BOUND)] * 3
         relb = [(-reach, reach), (-reach, reach), (0, reach), (0, 1)]
         gb = [(-1, 1), (0, 1), (0, 1), (0, rules.setpiece_time), (-1, 1), (0, 1), (0, 1), (0, SCORE_BOUND),
@@ -290,45 +293,34 @@ class ObservationBuilder:
         if self._cache:
             return self._cache
         phys, ref = self.phys, self.ref
-        pose, vel = phys.robot_pose(), phys.robot_vel()
         R, ball, rel, phase, game = self._views
-        yaw = pose[..., 2]
-        c = np.cos(yaw, out=R[..., 2])
-        s = np.sin(yaw, out=R[..., 3])
-        R[..., 0:2] = pose[..., :2]
-        R[..., 4:6] = vel[..., :2]
-        R[..., 6] = phys.holding
-        R[..., 7] = vel[..., 2]
-        np.less_equal(phys.kick_timer, 0.0, out=R[..., 8], casting="unsafe")
-        bp = phys.ball_pos()
-        ball[:, :3] = bp
-        ball[:, 3:] = phys.ball_vel()
-        rx = bp[:, None, 0] - pose[..., 0]
-        ry = bp[:, None, 1] - pose[..., 1]
-        fwd = np.add(c * rx, s * ry, out=rel[..., 0])
-        side = np.subtract(c * ry, s * rx, out=rel[..., 1])
-        dist = np.hypot(rx, ry, out=rel[..., 2])
-        zone = dist <= self.robot.grab_distance
-        if np.count_nonzero(zone):
-            zone &= (fwd > 0) & (np.abs(side) <= fwd * self._tan_grab) & (bp[:, None, 2] <= self.robot.grab_height)
-        rel[..., 3] = zone
-        phase[:] = self._eye[ref.phase]
+        geo = phys.update_geometry()
+        kernels.fill_source(phys.robot_pose(), phys.robot_vel(), phys.holding, phys.kick_timer, phys.ball_pos(),
+                            phys.ball_vel(), phys.cos_yaw, phys.sin_yaw, geo.fwd, geo.side, geo.dist, geo.in_zone,
+                            R, ball, rel)
         live = self._live[ref.phase]
-        rt, lt = ref.restart_team, ref.last_touch_team
-        np.multiply(live, rt == 0, out=game[:, 1])
-        np.multiply(live, rt == 1, out=game[:, 2])
-        np.subtract(game[:, 1], game[:, 2], out=game[:, 0])
+        if ref.version != self._game_version:  # phase, restart team, last touch or score changed
+            self._game_version = ref.version
+            phase[:] = self._eye[ref.phase]
+            rt, lt = ref.restart_team, ref.last_touch_team
+            np.multiply(live, rt == 0, out=game[:, 1])
+            np.multiply(live, rt == 1, out=game[:, 2])
+            np.subtract(game[:, 1], game[:, 2], out=game[:, 0])
+            np.equal(lt, 0, out=game[:, 5], casting="unsafe")
+            np.equal(lt, 1, out=game[:, 6], casting="unsafe")
+            np.subtract(game[:, 5], game[:, 6], out=game[:, 4])
+            game[:, 7:9] = ref.score
         game[:, 3] = live * np.maximum(self.rules.setpiece_time - ref.restart_clock, 0.0)
-        np.equal(lt, 0, out=game[:, 5], casting="unsafe")
-        np.equal(lt, 1, out=game[:, 6], casting="unsafe")
-        np.subtract(game[:, 5], game[:, 6], out=game[:, 4])
-        game[:, 7:9] = ref.score
         game[:, 9] = np.maximum(self.rules.duration - ref.clock, 0.0)
         src = self._src
-        np.minimum(src, self._src_high, out=src)
-        np.maximum(src, self._src_low, out=src)
-        self._cache = {"src": src, "dist": dist.copy()}
+        kernels.clip_rows(src, self._src_low, self._src_high)
+        self._cache = {"src": src, "dist": geo.dist}
         return self._cache
+
+    def geometry(self) -> BallGeometry:
+        """The ball relative to every robot at the current state (for `Physics.control`)."""
+        self._shared()
+        return self.phys.geometry
 
     def distances(self) -> np.ndarray:
         """(B, N) planar robot-centre to ball-centre distances, m."""

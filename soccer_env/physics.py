@@ -32,8 +32,25 @@ import dataclasses
 import mujoco
 import numpy as np
 
+from soccer_env import kernels
 from soccer_env.config import BallSpec, RobotSpec
 from soccer_env.field import BALL_BODY, FieldSpec, build_model
+
+
+@dataclasses.dataclass(slots=True)
+class BallGeometry:
+    """The ball relative to each robot, (B, N) arrays, robot frame, m."""
+
+    dist: np.ndarray
+    """Planar distance robot centre to ball centre."""
+    fwd: np.ndarray
+    """Ball ahead of the robot (robot-frame x)."""
+    side: np.ndarray
+    """Ball to the robot's left (robot-frame y)."""
+    in_zone: np.ndarray
+    """Ball in the kicker/dribbler zone (bool)."""
+    near: int = 0
+    """Number of (field, robot) pairs with the ball within twice the grab distance."""
 
 
 @dataclasses.dataclass(slots=True)
@@ -110,6 +127,11 @@ class Physics:
         self._ball_vel = self.qvel[:, self._bv]
         if not (np.shares_memory(self._pose, self.qpos) and np.shares_memory(self._vel, self.qvel)):
             raise RuntimeError("state views are not live")
+        self._tan_grab = float(np.tan(robot.grab_angle))
+        shape = (num_fields, n)
+        self.cos_yaw, self.sin_yaw = np.zeros(shape), np.zeros(shape)
+        self.geometry = BallGeometry(np.zeros(shape), np.zeros(shape), np.zeros(shape), np.zeros(shape, dtype=bool))
+        """Ball relative to each robot, as of the last `update_geometry` call."""
         self._no_kick = np.zeros((num_fields, n), dtype=bool)
         self._no_kick.flags.writeable = False
 
@@ -131,7 +153,16 @@ class Physics:
         return self._ball_vel
 
     # ------------------------------------------------------------------ control
-    def control(self, command: np.ndarray, kick: np.ndarray, lob: np.ndarray, dribble: np.ndarray) -> ControlResult:
+    def update_geometry(self) -> BallGeometry:
+        """Compute the ball relative to every robot at the current state into `geometry`
+        (buffers reused every call) and return it."""
+        g, r = self.geometry, self.robot
+        g.near = kernels.ball_geometry(self._pose, self._ball_pos, r.grab_distance, self._tan_grab, r.grab_height,
+                                       self.cos_yaw, self.sin_yaw, g.fwd, g.side, g.dist, g.in_zone)
+        return g
+
+    def control(self, command: np.ndarray, kick: np.ndarray, lob: np.ndarray, dribble: np.ndarray,
+                geometry: BallGeometry | None = None) -> ControlResult:
         """Apply one control step's commands (see module doc); call `step` afterwards.
 
         Args:
@@ -139,55 +170,25 @@ class Physics:
             kick: (B, N) kick power in [0, 1]; 0 means no kick.
             lob: (B, N) bool, lob instead of a flat kick.
             dribble: (B, N) bool, dribbler on.
+            geometry: `ball_geometry()` of the current state, if the caller has it.
         """
         r, dt = self.robot, self.control_period
-        pose = self.robot_pose()
-        yaw = pose[..., 2]
+        pose = self._pose
         held = self.holding
-        if np.count_nonzero(held):
-            vmax = np.where(held, r.ball_max_speed, r.max_speed)
-            wmax = np.where(held, r.ball_max_turn_rate, r.max_turn_rate)
-            amax = np.where(held, r.ball_max_turn_accel, r.max_turn_accel) * dt
-        else:
-            vmax, wmax, amax = r.max_speed, r.max_turn_rate, r.max_turn_accel * dt
-        target = self.target
-        cx, cy = command[..., 0], command[..., 1]
-        scale = np.minimum(1.0, vmax / np.maximum(np.hypot(cx, cy), 1e-9))
-        w_old = target[..., 2]
-        omega = np.minimum(np.maximum(command[..., 2], -wmax), wmax) - w_old
-        omega = w_old + np.minimum(np.maximum(omega, -amax), amax)
-        mid = yaw + (0.5 * dt) * omega
-        c, s = np.cos(mid), np.sin(mid)
-        lx, ly = cx * scale, cy * scale
-        dvx = c * lx - s * ly - target[..., 0]
-        dvy = s * lx + c * ly - target[..., 1]
-        ramp = np.minimum(1.0, (r.max_accel * dt) / np.maximum(np.hypot(dvx, dvy), 1e-9))
-        target[..., 0] += dvx * ramp
-        target[..., 1] += dvy * ramp
-        target[..., 2] = omega
-        self.ctrl[:] = target.reshape(self.num_fields, -1)
+        kernels.drive(command, pose[..., 2], held, self.target, self.ctrl, r.max_speed, r.max_turn_rate,
+                      r.max_turn_accel, r.ball_max_speed, r.ball_max_turn_rate, r.ball_max_turn_accel, r.max_accel, dt)
         self.kick_timer -= dt
 
         # Kicker and dribbler act only on a ball near a robot (rare: skip the rest).
-        ball = self.ball_pos()
-        rel_x = ball[:, None, 0] - pose[..., 0]
-        rel_y = ball[:, None, 1] - pose[..., 1]
-        dist = np.hypot(rel_x, rel_y)
-        near = dist <= 2 * r.grab_distance
-        if not np.count_nonzero(near):
+        geo = self.update_geometry() if geometry is None else geometry
+        dist = geo.dist
+        if not geo.near:
             if np.count_nonzero(held):
                 self.holding = np.zeros_like(held)
                 self.eq_active[:] = 0
             return ControlResult(kicked=self._no_kick, holding=self.holding)
-        cyaw, syaw = np.cos(yaw), np.sin(yaw)
-        fwd = cyaw * rel_x + syaw * rel_y
-        side = cyaw * rel_y - syaw * rel_x
-        in_zone = (
-            (fwd > 0)
-            & (dist <= r.grab_distance)
-            & (np.abs(side) <= fwd * np.tan(r.grab_angle))
-            & (ball[:, None, 2] <= r.grab_height)
-        )
+        in_zone = geo.in_zone
+        near = dist <= 2 * r.grab_distance
         kicked = (kick > 0) & (self.kick_timer <= 0) & in_zone
         if np.count_nonzero(kicked):
             kicked = self._kick(kicked, kick, lob, pose, dist)

@@ -48,6 +48,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from soccer_env import kernels
 from soccer_env.config import RobotSpec, RulesSpec
 from soccer_env.field import FieldSpec
 from soccer_env.physics import Physics
@@ -88,16 +89,22 @@ class Referee:
         self.last_touch = np.full(B, -1)
         self.touching = np.zeros((B, N), dtype=bool)
         self.inside = np.zeros((B, N), dtype=bool)
+        self._new = np.zeros((B, N), dtype=bool)
         self.pending_kicker = np.full(B, -1)
         self.taker = np.full(B, -1)
         self.stuck_anchor = np.zeros((B, 2))
         self.stuck_clock = np.zeros(B)
         self.events = np.zeros((len(EVENTS), B, 2), dtype=np.int64)
         self.restarted = np.zeros(B, dtype=bool)
+        self._no_goals = np.zeros((B, 2), dtype=np.int64)
+        self._no_goals.flags.writeable = False
+        self._guarded = np.array([p not in (PLAY, DROPPED_BALL) for p in range(len(PHASES))])
         self._never = np.zeros(B, dtype=bool)
         self._never.flags.writeable = False
         self.dirty = False
         """The referee moved the ball or robots during the last update."""
+        self.version = 0
+        """Bumped whenever phase, restart_team, last_touch or score change (caches key on it)."""
         self.violators = np.zeros((B, N), dtype=bool)
 
     # ------------------------------------------------------------------ queries
@@ -115,6 +122,7 @@ class Referee:
     def reset(self, fields: np.ndarray, kickoff_team: np.ndarray, rng: np.random.Generator) -> None:
         """Start new matches in ``fields`` (index array): score 0, clock 0, kickoff."""
         self.score[fields] = 0
+        self.version += 1
         self.clock[fields] = 0.0
         self.events[:, fields] = 0
         self._restart(fields, np.full(len(fields), KICKOFF), kickoff_team, np.zeros((len(fields), 2)), rng)
@@ -147,6 +155,7 @@ class Referee:
         self.events[EV["shot"], rows[shot], team[shot]] += 1
         self.pending_kicker[rows] = np.where(shot, -1, who)
         self.last_touch[rows] = who
+        self.version += 1
         self.touching[rows, who] = True
 
     def update(self, rng: np.random.Generator, dist: np.ndarray | None = None
@@ -159,16 +168,29 @@ class Referee:
             terminated: (B,) bool, a goal ended the episode (``end_on_goal``).
             truncated: (B,) bool, the match clock ran out.
         """
-        dt = self.dt
-        self.clock += dt
-        self.restart_clock += dt
         ball = self.phys.ball_pos()
         pose = self.phys.robot_pose()
-        self._touches(ball, pose, dist)
-        self._setpiece_progress(ball, rng)
-        goals = self._ball_out(ball, rng)
-        self._stuck(ball, rng)
-        self._enforce(pose, ball)
+        if dist is None:
+            dist = np.hypot(pose[..., 0] - ball[:, None, 0], pose[..., 1] - ball[:, None, 1])
+        fs, rules = self.field, self.rules
+        new_touch, in_play, late, out, stuck, guarded = kernels.referee_scan(
+            dist, ball, self.touching, self._new, self.clock, self.restart_clock, self.phase, self.restart_spot,
+            self.stuck_anchor, self.stuck_clock, self._guarded, self.dt, rules.touch_distance, self.robot.height,
+            rules.in_play_distance, rules.setpiece_time, fs.half_length, fs.half_width, self.ball_radius,
+            rules.stuck_radius, rules.stuck_time, PLAY, DROPPED_BALL)
+        # Each rule below runs only when the scan found work for it (or an earlier rule
+        # changed the game); each re-reads the state it needs.
+        if new_touch:
+            self._touch_events(ball, dist, self._new)
+        if in_play or late or self.dirty:
+            self._setpiece_progress(ball, rng)
+        goals = self._ball_out(ball, rng) if out or self.dirty else self._no_goals
+        if stuck:
+            self._stuck_restart(ball, rng)
+        if guarded or self.dirty:
+            self._enforce(pose, ball)
+        elif np.count_nonzero(self.inside):
+            self.inside[:] = False
         terminated = (goals.sum(axis=1) > 0) if self.rules.end_on_goal else self._never
         truncated = self.clock >= self.rules.duration - 1e-9
         return goals, terminated, truncated
@@ -180,14 +202,8 @@ class Referee:
         self._restart(fields, np.full(len(fields), phase), np.asarray(team), np.asarray(spot, dtype=float), rng)
 
     # ------------------------------------------------------------------ rules
-    def _touches(self, ball: np.ndarray, pose: np.ndarray, dist: np.ndarray | None) -> None:
-        if dist is None:
-            dist = np.hypot(pose[..., 0] - ball[:, None, 0], pose[..., 1] - ball[:, None, 1])
-        touching = (dist < self.rules.touch_distance) & (ball[:, None, 2] < self.robot.height)
-        new = touching & ~self.touching
-        self.touching = touching
-        if not np.count_nonzero(new):
-            return
+    def _touch_events(self, ball: np.ndarray, dist: np.ndarray, new: np.ndarray) -> None:
+        """Possession, passes and double touches for the touches that began this step."""
         rows = np.flatnonzero(new.any(axis=1))
         who = np.argmin(np.where(new[rows], dist[rows], np.inf), axis=1)
         team = self.team_of[who]
@@ -204,6 +220,7 @@ class Referee:
         self.events[EV["pass_intercepted"], rows[lost], k_team[lost]] += 1
         self.pending_kicker[rows[resolved | (kicker == who)]] = -1
         self.last_touch[rows] = who
+        self.version += 1
         if self.rules.double_touch_free_kick:
             taker = self.taker[rows]
             double = (taker >= 0) & (taker == who) & (self.phase[rows] == PLAY)
@@ -219,27 +236,30 @@ class Referee:
             return
         dx = ball[:, 0] - self.restart_spot[:, 0]
         dy = ball[:, 1] - self.restart_spot[:, 1]
-        in_play = live & (dx * dx + dy * dy > self.rules.in_play_distance**2)
+        in_play = (dx * dx + dy * dy > self.rules.in_play_distance**2) & live
         if np.count_nonzero(in_play):
             f = np.flatnonzero(in_play)
             lt = self.last_touch[f]
-            own = (lt >= 0) & (self.team_of[np.maximum(lt, 0)] == self.restart_team[f])
+            own = (lt >= 0) & (self._touch_team[lt] == self.restart_team[f])
             self.taker[f] = np.where(own & (self.phase[f] != DROPPED_BALL), lt, -1)
             self.phase[f] = PLAY
             self.inside[f] = False
-        late = live & ~in_play & (self.phase != DROPPED_BALL) & (self.restart_clock > self.rules.setpiece_time)
+            self.version += 1
+        late = self.restart_clock > self.rules.setpiece_time
         if np.count_nonzero(late):
+            late &= (self.phase != PLAY) & (self.phase != DROPPED_BALL)
             f = np.flatnonzero(late)
-            self._restart(f, np.full(len(f), DROPPED_BALL), np.full(len(f), -1), ball[f, :2], rng)
+            if len(f):
+                self._restart(f, np.full(len(f), DROPPED_BALL), np.full(len(f), -1), ball[f, :2], rng)
 
     def _ball_out(self, ball: np.ndarray, rng: np.random.Generator) -> np.ndarray:
         fs, r = self.field, self.ball_radius
-        goals = np.zeros((self.B, 2), dtype=np.int64)
         over_goal_line = np.abs(ball[:, 0]) > fs.half_length + r
         over_side_line = np.abs(ball[:, 1]) > fs.half_width + r
         out = over_goal_line | over_side_line
         if not np.count_nonzero(out):
-            return goals
+            return self._no_goals
+        goals = np.zeros((self.B, 2), dtype=np.int64)
         in_mouth = (np.abs(ball[:, 1]) < fs.goal_width / 2) & (ball[:, 2] < fs.goal_height)
         goal = over_goal_line & in_mouth
         # The goal at +x is yellow's: blue (0) scores there.
@@ -281,25 +301,19 @@ class Referee:
         known = team >= 0
         self.events[EV["ball_out"], f[known], team[known]] += 1
 
-    def _stuck(self, ball: np.ndarray, rng: np.random.Generator) -> None:
-        dx = ball[:, 0] - self.stuck_anchor[:, 0]
-        dy = ball[:, 1] - self.stuck_anchor[:, 1]
-        far = dx * dx + dy * dy > self.rules.stuck_radius**2
-        self.stuck_clock += self.dt
-        if np.count_nonzero(far):
-            self.stuck_anchor[far] = ball[far, :2]
-            self.stuck_clock[far] = 0.0
-        stuck = self.stuck_clock > self.rules.stuck_time
-        if np.count_nonzero(stuck):
-            stuck &= (self.phase == PLAY) | (self.phase == DROPPED_BALL)
-            f = np.flatnonzero(stuck)
+    def _stuck_restart(self, ball: np.ndarray, rng: np.random.Generator) -> None:
+        """Drop the ball where play has been stuck for ``stuck_time``."""
+        stuck = (self.stuck_clock > self.rules.stuck_time) & ((self.phase == PLAY) | (self.phase == DROPPED_BALL))
+        f = np.flatnonzero(stuck)
+        if len(f):
             self._restart(f, np.full(len(f), DROPPED_BALL), np.full(len(f), -1), ball[f, :2], rng)
 
     def _enforce(self, pose: np.ndarray, ball: np.ndarray) -> None:
         """Keep the defending team out of the set-piece circle; count entries as violations."""
-        guarded = (self.phase != PLAY) & (self.phase != DROPPED_BALL)
+        guarded = self._guarded[self.phase]
         if not np.count_nonzero(guarded):
-            self.inside[:] = False
+            if np.count_nonzero(self.inside):
+                self.inside[:] = False
             return
         defending = guarded[:, None] & (self.team_of[None, :] != self.restart_team[:, None])
         inside = self._push_out(defending, ball[:, :2], self.rules.setpiece_distance)
@@ -322,6 +336,7 @@ class Referee:
         spot[:, 1] = np.where(moved, np.clip(spot[:, 1], -fs.half_width + 0.25, fs.half_width - 0.25), spot[:, 1])
         phys = self.phys
         phys.clear_ball(fields, spot)
+        self.version += 1
         self.restarted[fields] = True
         self.dirty = True
         self.phase[fields] = phase

@@ -24,6 +24,8 @@ class Reward:
         self.active = [n for n in spec.names if n == "goal" or getattr(spec, n) != 0.0]
         self.weights = {n: getattr(spec, n) for n in self.active}
         self._prev_ball_x = np.zeros(physics.num_fields)
+        self._zeros = np.zeros((physics.num_fields, physics.num_robots))
+        self._zeros.flags.writeable = False
         self._prev_dist = np.zeros((physics.num_fields, physics.num_robots))
 
     def _dist(self) -> np.ndarray:
@@ -32,7 +34,8 @@ class Reward:
 
     def remember(self) -> None:
         """Store the positions the next step's terms are measured from."""
-        self._prev_ball_x = self.phys.ball_pos()[:, 0].copy()
+        if "ball_progress" in self.weights:
+            self._prev_ball_x = self.phys.ball_pos()[:, 0].copy()
         if "approach" in self.weights:
             self._prev_dist = self._dist()
 
@@ -45,8 +48,11 @@ class Reward:
             violators: (B, N) bool, robot entered a set-piece circle this step.
         """
         terms: dict[str, np.ndarray] = {}
-        diff = (goals[:, 0] - goals[:, 1]).astype(float)
-        terms["goal"] = diff[:, None] * self.sign[None, :]
+        if np.count_nonzero(goals):
+            diff = (goals[:, 0] - goals[:, 1]).astype(float)
+            terms["goal"] = diff[:, None] * self.sign[None, :]
+        else:
+            terms["goal"] = self._zeros
         if "ball_progress" in self.weights:
             dx = np.where(moved, 0.0, self.phys.ball_pos()[:, 0] - self._prev_ball_x)
             terms["ball_progress"] = dx[:, None] * self.sign[None, :]

@@ -40,8 +40,7 @@ def place(env: Any, field: int = 0, ball: tuple | None = None, ball_vel: tuple |
         for name, p in robots.items():
             k = robot_index(env, name)
             pose[field, k, : len(p)] = p
-            phys.robot_vel()[field, k] = 0.0
-            phys.target[field, k] = 0.0
+            phys.stop_robots(np.array([field]), np.array([k]))
     if ball is not None:
         b = np.array(ball, dtype=float)
         z = b[2] if len(b) > 2 else env.config.ball.radius
@@ -64,6 +63,7 @@ def place(env: Any, field: int = 0, ball: tuple | None = None, ball_vel: tuple |
     ref.inside[field] = False
     ref.taker[field] = -1
     ref.pending_kicker[field] = -1
+    ref.version += 1
     env.observer.invalidate()
     env.rewarder.remember()
 

@@ -124,7 +124,7 @@ class SoccerVectorEnv:
         command, kick, lob, dribble = decode(full, self.config.robot)
         ref = self.referee
         ref.begin_step()
-        result = self.physics.control(command, kick, lob, dribble)
+        result = self.physics.control(command, kick, lob, dribble, self.observer.geometry())
         ref.on_kick(result.kicked)
         self.physics.step()
         self.observer.invalidate()

@@ -1,0 +1,187 @@
+"""Compiled (numba) loops for the per-step hot path, over fields and robots.
+
+Every step of every field runs these, so they are written once as explicit loops and
+compiled: numpy's per-call overhead (about 1 us per operation) would otherwise dominate a
+single field. Everything that runs only on events (kicks, restarts, placements) stays
+numpy code in the modules that own it. Units and frames as in `soccer_env.physics`.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+
+_jit = numba.njit(cache=True, nogil=True, fastmath=False)
+
+
+@_jit
+def drive(command, yaw, held, target, ctrl, vmax, wmax, amax, ball_vmax, ball_wmax, ball_amax, accel, dt):
+    """Turn robot-frame velocity commands into the wheel actuators' velocity targets.
+
+    Args:
+        command: (B, N, 3) vx, vy (robot frame, m/s), omega (rad/s).
+        yaw: (B, N) headings, rad.
+        held: (B, N) bool, robot holds the ball (the ``ball_*`` limits apply).
+        target: (B, N, 3) velocity target (world frame), updated in place.
+        ctrl: (B, 3N) actuator controls, written.
+        vmax, wmax, amax: speed (m/s), turn-rate (rad/s) and turn-acceleration (rad/s^2) limits.
+        accel: linear acceleration limit, m/s^2 (norm).
+        dt: control period, s.
+    """
+    B, N = yaw.shape
+    dv_max = accel * dt
+    for b in range(B):
+        for k in range(N):
+            if held[b, k]:
+                v_lim, w_lim, a_lim = ball_vmax, ball_wmax, ball_amax * dt
+            else:
+                v_lim, w_lim, a_lim = vmax, wmax, amax * dt
+            cx, cy, w = command[b, k, 0], command[b, k, 1], command[b, k, 2]
+            speed = math.sqrt(cx * cx + cy * cy)
+            if speed > v_lim:
+                cx *= v_lim / speed
+                cy *= v_lim / speed
+            w = min(max(w, -w_lim), w_lim)
+            w_old = target[b, k, 2]
+            w = w_old + min(max(w - w_old, -a_lim), a_lim)
+            mid = yaw[b, k] + 0.5 * w * dt  # heading half-way through the period
+            c, s = math.cos(mid), math.sin(mid)
+            dvx = c * cx - s * cy - target[b, k, 0]
+            dvy = s * cx + c * cy - target[b, k, 1]
+            dv = math.sqrt(dvx * dvx + dvy * dvy)
+            if dv > dv_max:
+                dvx *= dv_max / dv
+                dvy *= dv_max / dv
+            target[b, k, 0] += dvx
+            target[b, k, 1] += dvy
+            target[b, k, 2] = w
+            ctrl[b, 3 * k] = target[b, k, 0]
+            ctrl[b, 3 * k + 1] = target[b, k, 1]
+            ctrl[b, 3 * k + 2] = w
+
+
+@_jit
+def ball_geometry(pose, ball, grab_distance, tan_grab, grab_height, cos_out, sin_out, fwd, side, dist, zone):
+    """The ball relative to every robot; writes the (B, N) outputs in place.
+
+    Returns the number of (field, robot) pairs with the ball within ``2 * grab_distance``
+    (0: kicker and dribbler have nothing to do this step).
+    """
+    B, N = dist.shape
+    near = 0
+    for b in range(B):
+        bx, by, bz = ball[b, 0], ball[b, 1], ball[b, 2]
+        for k in range(N):
+            c, s = math.cos(pose[b, k, 2]), math.sin(pose[b, k, 2])
+            rx, ry = bx - pose[b, k, 0], by - pose[b, k, 1]
+            f, l_ = c * rx + s * ry, c * ry - s * rx
+            d = math.sqrt(rx * rx + ry * ry)
+            cos_out[b, k], sin_out[b, k], fwd[b, k], side[b, k], dist[b, k] = c, s, f, l_, d
+            zone[b, k] = f > 0 and d <= grab_distance and abs(l_) <= f * tan_grab and bz <= grab_height
+            if d <= 2 * grab_distance:
+                near += 1
+    return near
+
+
+@_jit
+def fill_source(pose, vel, holding, kick_timer, ball, ball_vel, cos_, sin_, fwd, side, dist, zone, robots, ball_out,
+                rel):
+    """Copy the per-robot and ball quantities into the observation source views.
+
+    robots: (B, N, 10) x, y, yaw, vx, vy, omega, cos, sin, holding, kick_ready;
+    ball_out: (B, 6) ball position and velocity; rel: (B, N, 4) fwd, left, dist, in_zone.
+    """
+    B, N = dist.shape
+    for b in range(B):
+        for j in range(3):
+            ball_out[b, j] = ball[b, j]
+            ball_out[b, 3 + j] = ball_vel[b, j]
+        for k in range(N):
+            for j in range(3):
+                robots[b, k, j] = pose[b, k, j]
+                robots[b, k, 3 + j] = vel[b, k, j]
+            robots[b, k, 6] = cos_[b, k]
+            robots[b, k, 7] = sin_[b, k]
+            robots[b, k, 8] = 1.0 if holding[b, k] else 0.0
+            robots[b, k, 9] = 1.0 if kick_timer[b, k] <= 0 else 0.0
+            rel[b, k, 0] = fwd[b, k]
+            rel[b, k, 1] = side[b, k]
+            rel[b, k, 2] = dist[b, k]
+            rel[b, k, 3] = 1.0 if zone[b, k] else 0.0
+
+
+@_jit
+def clip_rows(src, low, high):
+    """Clip every row of ``src`` (B, S) to [low, high] (S,) in place."""
+    B, S = src.shape
+    for b in range(B):
+        for j in range(S):
+            v = src[b, j]
+            if v < low[j]:
+                src[b, j] = low[j]
+            elif v > high[j]:
+                src[b, j] = high[j]
+
+
+@_jit
+def decode(actions, max_speed, max_turn_rate, command, kick, lob, dribble):
+    """Clip normalised motion actions (B, N, 6) to [-1, 1] and write the physical commands:
+    command (B, N, 3) m/s, m/s, rad/s; kick power (B, N) in [0, 1]; lob, dribble (B, N) bool."""
+    B, N = kick.shape
+    for b in range(B):
+        for k in range(N):
+            a0 = min(max(actions[b, k, 0], -1.0), 1.0)
+            a1 = min(max(actions[b, k, 1], -1.0), 1.0)
+            a2 = min(max(actions[b, k, 2], -1.0), 1.0)
+            command[b, k, 0] = a0 * max_speed
+            command[b, k, 1] = a1 * max_speed
+            command[b, k, 2] = a2 * max_turn_rate
+            kick[b, k] = min(max(actions[b, k, 3], 0.0), 1.0)
+            lob[b, k] = actions[b, k, 4] > 0
+            dribble[b, k] = actions[b, k, 5] > 0
+
+
+@_jit
+def referee_scan(dist, ball, touching, new, clock, restart_clock, phase, restart_spot, stuck_anchor, stuck_clock,
+                 guarded, dt, touch_distance, touch_height, in_play_distance, setpiece_time, half_length, half_width,
+                 ball_radius, stuck_radius, stuck_time, play_phase, dropped_phase):
+    """Advance the clocks and find which rules need work this step (no decision is taken).
+
+    Updates ``touching`` (B, N) and writes ``new`` (touch began this step); moves the stuck
+    anchor and clock. Returns counts over fields: [new touches, set pieces now in play,
+    set pieces over time, balls out, stuck balls, guarded set pieces].
+    """
+    B, N = dist.shape
+    counts = np.zeros(6, dtype=np.int64)
+    for b in range(B):
+        clock[b] += dt
+        restart_clock[b] += dt
+        bx, by, bz = ball[b, 0], ball[b, 1], ball[b, 2]
+        for k in range(N):
+            t = dist[b, k] < touch_distance and bz < touch_height
+            new[b, k] = t and not touching[b, k]
+            touching[b, k] = t
+            if new[b, k]:
+                counts[0] += 1
+        ph = phase[b]
+        if ph != play_phase:
+            dx, dy = bx - restart_spot[b, 0], by - restart_spot[b, 1]
+            if dx * dx + dy * dy > in_play_distance * in_play_distance:
+                counts[1] += 1
+            if restart_clock[b] > setpiece_time and ph != dropped_phase:
+                counts[2] += 1
+        if abs(bx) > half_length + ball_radius or abs(by) > half_width + ball_radius:
+            counts[3] += 1
+        dx, dy = bx - stuck_anchor[b, 0], by - stuck_anchor[b, 1]
+        if dx * dx + dy * dy > stuck_radius * stuck_radius:
+            stuck_anchor[b, 0], stuck_anchor[b, 1] = bx, by
+            stuck_clock[b] = 0.0
+        else:
+            stuck_clock[b] += dt
+        if stuck_clock[b] > stuck_time and (ph == play_phase or ph == dropped_phase):
+            counts[4] += 1
+        if guarded[ph]:
+            counts[5] += 1
+    return counts
