@@ -41,42 +41,49 @@ class ChaseTeam:
     """Kiddie soccer: every robot runs at the ball, gets behind it and kicks at the goal.
 
     A robot heads for a point ``behind`` metres behind the ball on the goal-ball line
-    when it is not yet behind the ball, else straight for the ball; it turns to face the
-    goal near the ball, keeps the dribbler on, and kicks at full power when the ball is in
-    its zone and the goal lies within ``aim`` radians of its heading.
+    when it is not yet behind the ball, else straight for the ball, turning to face the
+    goal near the ball, dribbler on. Once it holds the ball it dribbles towards the goal
+    and shoots at full power when the goal mouth lies within its heading's tolerance
+    (at most ``aim`` rad, tighter with distance) and it is closer than ``shot_range``.
     """
 
-    def __init__(self, behind: float = 0.45, aim: float = 0.25, turn_gain: float = 4.0) -> None:
-        self.behind, self.aim, self.turn_gain = behind, aim, turn_gain
+    def __init__(self, behind: float = 0.45, aim: float = 0.25, turn_gain: float = 4.0,
+                 shot_range: float = 8.0) -> None:
+        self.behind, self.aim, self.turn_gain, self.shot_range = behind, aim, turn_gain, shot_range
 
     def reset(self, seed: int | None, team: str, sizes: tuple[int, int], num_fields: int) -> None:
         pass
 
     def act(self, view: TeamView) -> np.ndarray:
         goal = np.array([view.field.half_length, 0.0])
+        pos, yaw = view.pos, view.yaw
         ball = view.ball_pos[:, None, :2]
         to_goal = goal - ball
         to_goal /= np.maximum(np.linalg.norm(to_goal, axis=-1, keepdims=True), 1e-6)
-        rel = ball - view.pos
+        rel = ball - pos
         dist = np.linalg.norm(rel, axis=-1)
+        holding = view.holding
         # Behind the ball when the robot lies on the far side of the ball from the goal.
         behind = (rel * to_goal).sum(-1) > 0.5 * dist
         approach = ball - self.behind * to_goal
         target = np.where((behind | (dist < 0.5))[..., None], ball, approach)
-        move = target - view.pos
+        target = np.where(holding[..., None], goal, target)
+        move = target - pos
         mdist = np.linalg.norm(move, axis=-1, keepdims=True)
         v_world = move / np.maximum(mdist, 1e-6) * np.minimum(1.0, mdist / 0.6 + 0.3)
-        c, s = np.cos(view.yaw), np.sin(view.yaw)
+        c, s = np.cos(yaw), np.sin(yaw)
         vx = c * v_world[..., 0] + s * v_world[..., 1]
         vy = -s * v_world[..., 0] + c * v_world[..., 1]
-        face = np.where((dist < 1.0)[..., None], goal - view.pos, rel)
+        gdir = goal - pos
+        goal_dist = np.linalg.norm(gdir, axis=-1)
+        face = np.where((dist < 1.0)[..., None], gdir, rel)
         want = np.arctan2(face[..., 1], face[..., 0])
-        err = (want - view.yaw + np.pi) % (2 * np.pi) - np.pi
+        err = (want - yaw + np.pi) % (2 * np.pi) - np.pi
         omega = np.clip(self.turn_gain * err / 9.4, -1.0, 1.0)
-        gdir = goal - view.pos
-        goal_err = (np.arctan2(gdir[..., 1], gdir[..., 0]) - view.yaw + np.pi) % (2 * np.pi) - np.pi
-        kick = (dist < 0.42) & (np.abs(goal_err) < self.aim)
-        out = np.empty(view.yaw.shape + (ACT_DIM,))
+        goal_err = (np.arctan2(gdir[..., 1], gdir[..., 0]) - yaw + np.pi) % (2 * np.pi) - np.pi
+        tolerance = np.minimum(self.aim, np.arctan2(0.6 * view.field.goal_width / 2, goal_dist))
+        kick = (dist < 0.42) & (np.abs(goal_err) < tolerance) & (goal_dist < self.shot_range)
+        out = np.empty(yaw.shape + (ACT_DIM,))
         out[..., 0] = vx
         out[..., 1] = vy
         out[..., 2] = omega

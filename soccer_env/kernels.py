@@ -144,10 +144,10 @@ def decode(actions, max_speed, max_turn_rate, command, kick, lob, dribble):
 
 
 @_jit
-def referee_scan(dist, ball, touching, new, clock, restart_clock, phase, restart_spot, stuck_anchor, stuck_clock,
+def referee_scan(dist, ball, touching, new, restart_clock, phase, restart_spot, stuck_anchor, stuck_clock,
                  guarded, dt, touch_distance, touch_height, in_play_distance, setpiece_time, half_length, half_width,
                  ball_radius, stuck_radius, stuck_time, play_phase, dropped_phase):
-    """Advance the clocks and find which rules need work this step (no decision is taken).
+    """Find which rules need work this step (no decision is taken).
 
     Updates ``touching`` (B, N) and writes ``new`` (touch began this step); moves the stuck
     anchor and clock. Returns counts over fields: [new touches, set pieces now in play,
@@ -156,8 +156,6 @@ def referee_scan(dist, ball, touching, new, clock, restart_clock, phase, restart
     B, N = dist.shape
     counts = np.zeros(6, dtype=np.int64)
     for b in range(B):
-        clock[b] += dt
-        restart_clock[b] += dt
         bx, by, bz = ball[b, 0], ball[b, 1], ball[b, 2]
         for k in range(N):
             t = dist[b, k] < touch_distance and bz < touch_height

@@ -158,9 +158,14 @@ class Referee:
         self.version += 1
         self.touching[rows, who] = True
 
+    def tick(self) -> None:
+        """Advance the match and set-piece clocks by one control period (right after stepping)."""
+        self.clock += self.dt
+        self.restart_clock += self.dt
+
     def update(self, rng: np.random.Generator, dist: np.ndarray | None = None
                ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Apply the rules after a physics step. ``dist`` (B, N): planar robot-ball
+        """Apply the rules after a physics step and `tick`. ``dist`` (B, N): planar robot-ball
         distances at the current state, if the caller has them already.
 
         Returns:
@@ -174,7 +179,7 @@ class Referee:
             dist = np.hypot(pose[..., 0] - ball[:, None, 0], pose[..., 1] - ball[:, None, 1])
         fs, rules = self.field, self.rules
         new_touch, in_play, late, out, stuck, guarded = kernels.referee_scan(
-            dist, ball, self.touching, self._new, self.clock, self.restart_clock, self.phase, self.restart_spot,
+            dist, ball, self.touching, self._new, self.restart_clock, self.phase, self.restart_spot,
             self.stuck_anchor, self.stuck_clock, self._guarded, self.dt, rules.touch_distance, self.robot.height,
             rules.in_play_distance, rules.setpiece_time, fs.half_length, fs.half_width, self.ball_radius,
             rules.stuck_radius, rules.stuck_time, PLAY, DROPPED_BALL)

@@ -18,8 +18,8 @@ the kickoff that starts the new episode is not counted.
 step), ``score`` (B, 2), ``phase`` (B,) index into `PHASES`, ``clock`` (B,) s,
 ``reward_terms`` (dict name -> (B, A)).
 
-When both teams are controlled and their sizes differ, observations of the smaller team
-are zero-padded to the larger dimension (`obs_dims` gives each agent's true length).
+Both teams' observations have the same length (25 + 7 * total robots), also when the
+team sizes differ.
 """
 
 from __future__ import annotations
@@ -127,6 +127,7 @@ class SoccerVectorEnv:
         result = self.physics.control(command, kick, lob, dribble, self.observer.geometry())
         ref.on_kick(result.kicked)
         self.physics.step()
+        ref.tick()
         self.observer.invalidate()
         goals, terminated, truncated = ref.update(self._rng, self.observer.distances())
         if ref.dirty:
@@ -219,13 +220,8 @@ class SoccerVectorEnv:
         teams = self.controlled_teams
         if len(teams) == 1:
             return self.observer.team(teams[0])
-        blue, yellow = self.observer.team(0), self.observer.team(1)
-        if blue.shape[-1] == yellow.shape[-1]:
-            return np.concatenate([blue, yellow], axis=1)
-        out = np.zeros((self.num_fields, len(self.agents), self.obs_dim), dtype=np.float32)
-        out[:, : self.sizes[0], : blue.shape[-1]] = blue
-        out[:, self.sizes[0]:, : yellow.shape[-1]] = yellow
-        return out
+        # Both teams' vectors have 25 + 7 (n_blue + n_yellow) entries: always the same length.
+        return np.concatenate([self.observer.team(0), self.observer.team(1)], axis=1)
 
     def _info(self, events: np.ndarray, terms: dict) -> dict:
         ref = self.referee
