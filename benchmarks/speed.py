@@ -111,12 +111,14 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--seconds", type=float, default=3.0, help="measuring time per row and side")
     parser.add_argument("--team-size", type=int, default=5)
     parser.add_argument("--json", action="store_true", help="print JSON instead of a table")
+    parser.add_argument("--check", action="store_true", help="exit with status 1 if a ratio misses its target")
     args = parser.parse_args(argv)
     rows = [bench_parallel(args.seconds, args.team_size),
             bench_vector(args.seconds, args.fields, args.threads, args.team_size)]
+    failed = args.check and any(r["ratio"] < r["target"] for r in rows)
     if args.json:
         print(json.dumps({"team_size": args.team_size, "rows": rows}, indent=2))
-        return 0
+        return int(failed)
     from rich.console import Console
     from rich.table import Table
 
@@ -128,7 +130,7 @@ def main(argv: list[str] | None = None) -> int:
         table.add_row(r["name"], f"{r['env_steps_per_s']:,.0f}", f"{r['raw_steps_per_s']:,.0f}",
                       f"{ok}{r['ratio']:.2f}", f">= {r['target']}")
     Console().print(table)
-    return 0
+    return int(failed)
 
 
 if __name__ == "__main__":

@@ -95,3 +95,12 @@ def test_legacy_and_custom_fields():
                                                       "goal_area_width": 2.5})
     obs, _ = env.reset(seed=0)
     assert env.observation_space("blue_0").contains(obs["blue_0"])
+
+
+def test_readme_tables_are_current():
+    import pathlib
+
+    from soccer_env.docs import render_readme
+
+    readme = (pathlib.Path(__file__).parent.parent / "README.md").read_text()
+    assert render_readme(readme) == readme, "README tables are stale: run python -m soccer_env.docs --write"

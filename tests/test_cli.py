@@ -1,0 +1,22 @@
+"""The command line: demo writes its outputs; the speed benchmark reports both rows."""
+
+import json
+
+from benchmarks import speed
+from soccer_env.cli import main
+
+
+def test_demo_writes_video_and_result(tmp_path, capsys):
+    assert main(["demo", "--duration", "2", "--team-size", "2", "--out", str(tmp_path)]) == 0
+    assert (tmp_path / "demo.mp4").stat().st_size > 1000
+    result = json.loads((tmp_path / "result.json").read_text())
+    assert result["fields"] == 1 and "goal" in result["events"]
+    assert "score: blue" in capsys.readouterr().out
+
+
+def test_speed_benchmark_structure(capsys):
+    # Structure only: the ratios are judged by running the benchmark itself, not in tests.
+    assert speed.main(["--seconds", "0.05", "--fields", "4", "--threads", "1", "--team-size", "2", "--json"]) == 0
+    rows = json.loads(capsys.readouterr().out)["rows"]
+    assert [r["target"] for r in rows] == [0.5, 0.7]
+    assert all(r["env_steps_per_s"] > 0 and r["raw_steps_per_s"] > 0 for r in rows)
