@@ -220,6 +220,11 @@ class ObservationBuilder:
     def _robot(self, g: int, name: str) -> int:
         return g * len(_ROBOT_SRC) + _ROBOT_SRC.index(name)
 
+    def _add_robot(self, idx: list[int], sgn: list[float], r: int, names: tuple[str, ...], flip: float) -> None:
+        for name in names:
+            idx.append(self._robot(r, name))
+            sgn.append(flip if _ROBOT_FLIP[_ROBOT_SRC.index(name)] else 1.0)
+
     def _gather_table(self, t: int) -> tuple[np.ndarray, np.ndarray]:
         """(n, D) source indices and signs of team ``t``'s observations."""
         flip = -1.0 if t == 1 else 1.0
@@ -227,21 +232,16 @@ class ObservationBuilder:
         for k, g in enumerate(self.members[t]):
             idx: list[int] = []
             sgn: list[float] = []
-
-            def robot(r: int, names: tuple[str, ...]) -> None:
-                for name in names:
-                    idx.append(self._robot(r, name))
-                    sgn.append(flip if _ROBOT_FLIP[_ROBOT_SRC.index(name)] else 1.0)
-
-            robot(g, ("x", "y", "cos_yaw", "sin_yaw", "vx", "vy", "holding", "omega", "kick_ready"))
-            for j, name in enumerate(_BALL_SRC):
+            self._add_robot(idx, sgn, g, ("x", "y", "cos_yaw", "sin_yaw", "vx", "vy", "holding", "omega",
+                                          "kick_ready"), flip)
+            for j in range(len(_BALL_SRC)):
                 idx.append(self._o_ball + j)
                 sgn.append(flip if _BALL_FLIP[j] else 1.0)
             for j in range(len(_REL_SRC)):
                 idx.append(self._o_rel + g * len(_REL_SRC) + j)
                 sgn.append(1.0)
             for r in list(self.mates[t][k]) + list(self.members[1 - t]):
-                robot(r, ("x", "y", "cos_yaw", "sin_yaw", "vx", "vy", "holding"))
+                self._add_robot(idx, sgn, r, ("x", "y", "cos_yaw", "sin_yaw", "vx", "vy", "holding"), flip)
             for j in range(len(PHASES)):
                 idx.append(self._o_phase + j)
                 sgn.append(1.0)

@@ -186,7 +186,7 @@ def test_end_on_goal_terminates(scripted):
 
 def test_clock_truncates(scripted):
     env = scripted(duration=1.0)
-    for i in range(25):
+    for _ in range(25):
         _, _, term, trunc, info = env.step(idle(env))
     assert trunc[0] and not term[0]
     np.testing.assert_allclose(info["clock"][0], 1.0)

@@ -20,7 +20,7 @@ def test_autoreset_keeps_final_observation():
     env = soccer_env.vector_env(num_fields=2, team_size=2, duration=0.4)
     env.reset(seed=0)
     rng = np.random.default_rng(0)
-    for i in range(10):
+    for _ in range(10):
         obs, _, term, trunc, info = env.step(rng.uniform(-1, 1, (2, 2, 6)))
     assert trunc.all() and not term.any()
     assert info["_final_observation"].all()
