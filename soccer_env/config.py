@@ -211,7 +211,8 @@ class EnvConfig:
         names = {f.name for f in dataclasses.fields(cls)}
         unknown = sorted(set(options) - names)
         if unknown:
-            raise TypeError(f"unknown option(s) {unknown}; valid options: {sorted(names | set(rules_over) | {'duration', 'end_on_goal'})}")
+            valid = sorted(names | {"duration", "end_on_goal"})
+            raise TypeError(f"unknown option(s) {unknown}; valid options: {valid}")
         sections = {"field": FieldSpec, "robot": RobotSpec, "ball": BallSpec, "rules": RulesSpec, "reward": RewardSpec}
         for key, spec_cls in sections.items():
             if isinstance(options.get(key), dict):

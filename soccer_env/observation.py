@@ -198,7 +198,8 @@ class ObservationBuilder:
         self._state_index = self._state_table()
         self._src_low, self._src_high = self._source_bounds(field, rules)
         for t in (0, 1):  # the gather must reproduce the documented bounds
-            lo = np.minimum(self._src_low[self._index[t]] * self._sign[t], self._src_high[self._index[t]] * self._sign[t])
+            ix, sg = self._index[t], self._sign[t]
+            lo = np.minimum(self._src_low[ix] * sg, self._src_high[ix] * sg)
             if not np.allclose(lo, self.lows[t][None, :]):
                 raise AssertionError("observation gather table disagrees with observation_features")
         self._cache: dict[str, np.ndarray] = {}
