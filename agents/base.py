@@ -77,7 +77,8 @@ def register_team(name: str, factory: Callable[[], TeamPolicy]) -> None:
 def make_team(spec: str | TeamPolicy) -> TeamPolicy:
     """A TeamPolicy from a registered name ("random", "chase", "static", ...) or as given."""
     if isinstance(spec, str):
-        import agents.simple  # noqa: F401  (registers the built-in teams)
+        import agents.cambada  # noqa: F401  (registers the built-in teams)
+        import agents.simple  # noqa: F401
 
         if spec not in _REGISTRY:
             raise ValueError(f"unknown team {spec!r}; known: {sorted(_REGISTRY)}")

@@ -1,0 +1,16 @@
+"""The CAMBADA team (University of Aveiro): implicit coordination as the baseline.
+
+Modules mirror the seed's layers: `worldmodel` (beliefs, ball integration), `formation`
+(strategic positioning, data files in ``formations/``), `positioning` (coach's greedy
+assignment), `prediction` (time to the ball), `roles` (implicit coordination),
+`behaviours`, `passing` (pass protocol), `setplays` (Toucher-Replacer, Barrier) and
+`team` (the TeamPolicy).
+"""
+
+from agents.base import register_team
+from agents.cambada.roles import ROLES
+from agents.cambada.team import CambadaTeam
+
+register_team("cambada", CambadaTeam)
+
+__all__ = ["CambadaTeam", "ROLES"]

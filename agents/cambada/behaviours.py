@@ -1,0 +1,254 @@
+"""CAMBADA behaviours as batched motion primitives (DOMAIN.md section 3).
+
+Every function works on (B, n) arrays in the team frame (x towards the goal attacked) and
+returns motion commands in the env's normalised units: a `Command` of velocity
+(vx, vy, omega in [-1, 1], robot frame), kick power (<= 0: none), lob, dribbler.
+
+* ``move`` (bMove / bMoveToAbs): go to an absolute target facing a point, avoiding
+  obstacles (robots, radius 0.30 m) and optionally the ball.
+* ``passive_intercept`` (bPassiveInter): go to the closest point of the ball's path, wait.
+* ``approach_and_catch`` (bCatchBall / approach): reach the ball from behind with respect to
+  an aim point, dribbler on.
+* ``dribble`` (bDribble): carry the held ball towards a point, turning within the
+  held-ball limits.
+* ``kick_at`` (bKick): fire only when the heading error is below ``KICK_TOLERANCE`` and no
+  obstacle blocks the first metre.
+* ``goalie_defend`` (bGoalieDefend): stand between ball and goal centre on an arc.
+
+`arbitrate` is the priority/commitment rule: the running behaviour keeps going while its
+commitment condition holds, unless a higher-priority behaviour's invocation turns true.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from soccer_env.config import RobotSpec
+
+KICK_TOLERANCE = np.radians(4.0)
+"""Largest heading error for a kick, rad."""
+OBSTACLE_RADIUS = 0.30
+"""Obstacle radius used for avoidance, m."""
+
+
+@dataclasses.dataclass
+class Command:
+    """(B, n) motion commands; `to_actions` packs them into (B, n, 6)."""
+
+    vel: np.ndarray        # (B, n, 3) vx, vy, omega normalised, robot frame
+    kick: np.ndarray       # (B, n) power, <= 0 none
+    lob: np.ndarray        # (B, n) bool
+    dribble: np.ndarray    # (B, n) bool
+
+    @classmethod
+    def zeros(cls, B: int, n: int) -> Command:
+        return cls(np.zeros((B, n, 3)), np.full((B, n), -1.0), np.zeros((B, n), bool), np.zeros((B, n), bool))
+
+    def where(self, mask: np.ndarray, other: Command) -> Command:
+        """``other`` where ``mask`` (B, n), else self."""
+        return Command(np.where(mask[..., None], other.vel, self.vel), np.where(mask, other.kick, self.kick),
+                       np.where(mask, other.lob, self.lob), np.where(mask, other.dribble, self.dribble))
+
+    def to_actions(self) -> np.ndarray:
+        out = np.empty(self.kick.shape + (6,))
+        out[..., :3] = self.vel
+        out[..., 3] = self.kick
+        out[..., 4] = np.where(self.lob, 1.0, -1.0)
+        out[..., 5] = np.where(self.dribble, 1.0, -1.0)
+        return out
+
+
+def wrap(a: np.ndarray) -> np.ndarray:
+    """Angle to (-pi, pi]."""
+    return (a + np.pi) % (2 * np.pi) - np.pi
+
+
+def heading_to(pos: np.ndarray, point: np.ndarray) -> np.ndarray:
+    d = point - pos
+    return np.arctan2(d[..., 1], d[..., 0])
+
+
+def move(pos: np.ndarray, yaw: np.ndarray, target: np.ndarray, face: np.ndarray, obstacles: np.ndarray,
+         obstacle_ok: np.ndarray, robot: RobotSpec, ball: np.ndarray | None = None,
+         ball_radius: float | np.ndarray = 0.6,
+         max_speed: float = 1.0, brake: float = 2.5, keep_out: np.ndarray | None = None,
+         keep_out_radius: float = 3.2, velocity: np.ndarray | None = None) -> np.ndarray:
+    """bMove: (B, n, 3) normalised velocity towards ``target`` (B, n, 2), turning to ``face`` (B, n) rad.
+
+    ``obstacles`` (B, n, K, 2) with ``obstacle_ok`` (B, n, K) repel within 0.9 m and deflect
+    sideways; ``ball`` (B, n, 2) adds the ball as an obstacle of ``ball_radius`` (ball avoidance).
+    Speed falls off as sqrt(2 * brake * distance) near the target (m/s^2). ``keep_out``
+    (B, n, 2) is a hard constraint: near that circle of ``keep_out_radius`` the inward part
+    of the velocity is removed (the robot slides along it), the robot brakes outwards when
+    its actual ``velocity`` (B, n, 2) m/s would carry it in, and a robot inside is pushed out.
+    """
+    to = target - pos
+    dist = np.linalg.norm(to, axis=-1)
+    unit = to / np.maximum(dist, 1e-9)[..., None]
+    speed = np.minimum(max_speed * robot.max_speed, np.sqrt(2 * brake * dist)) / robot.max_speed
+    v = unit * speed[..., None]
+    obs = obstacles
+    ok = obstacle_ok
+    radius = np.full(ok.shape, OBSTACLE_RADIUS + robot.radius + 0.35)
+    if ball is not None:
+        obs = np.concatenate([obs, ball[..., None, :]], axis=-2)
+        ok = np.concatenate([ok, np.ones(ok.shape[:-1] + (1,), bool)], axis=-1)
+        radius = np.concatenate([radius, np.broadcast_to(np.asarray(ball_radius, float), ok.shape[:-1] + (1,))],
+                                axis=-1)
+    away = pos[..., None, :] - obs
+    d = np.linalg.norm(away, axis=-1)
+    strength = np.where(ok & (d > 1e-6), np.clip((radius - d) / radius, 0.0, 1.0), 0.0)
+    # Only obstacles that are not behind us relative to the target push.
+    ahead = (-(away * unit[..., None, :]).sum(-1)) > -0.2
+    strength *= ahead & (dist[..., None] > 0.2)
+    au = away / np.maximum(d, 1e-9)[..., None]
+    side = np.stack([-au[..., 1], au[..., 0]], -1)
+    side *= np.sign((side * unit[..., None, :]).sum(-1, keepdims=True) + 1e-9)
+    push = ((au + side) * strength[..., None]).sum(-2)
+    v = v + push * 1.2
+    norm = np.linalg.norm(v, axis=-1, keepdims=True)
+    v = np.where(norm > max_speed, v / np.maximum(norm, 1e-9) * max_speed, v)
+    if keep_out is not None:
+        v = _respect_circle(pos, v, keep_out, keep_out_radius, robot, velocity)
+    return _robot_frame(v, yaw, face, robot)
+
+
+def _respect_circle(pos: np.ndarray, v: np.ndarray, centre: np.ndarray, radius: float, robot: RobotSpec,
+                    actual: np.ndarray | None) -> np.ndarray:
+    """Normalised velocity that does not enter the circle: the inward command is removed
+    near it, and the robot brakes outwards when its actual inward speed (m/s) would carry
+    it in before it can stop (at the acceleration limit); a robot inside is pushed out."""
+    out = pos - centre
+    d = np.linalg.norm(out, axis=-1, keepdims=True)
+    u = out / np.maximum(d, 1e-9)
+    margin = d - radius
+    inward = np.minimum((v * u).sum(-1, keepdims=True), 0.0)
+    v = np.where(margin < 0.6, v - inward * u, v)
+    v_in = 0.0 if actual is None else np.maximum(-(actual * u).sum(-1, keepdims=True), 0.0)
+    stop = v_in**2 / (2 * robot.max_accel) + 0.1
+    return np.where((margin < stop) | (margin < 0), v + u * 0.35, v)
+
+
+def _robot_frame(v_world: np.ndarray, yaw: np.ndarray, face: np.ndarray, robot: RobotSpec,
+                 turn_gain: float = 5.0) -> np.ndarray:
+    c, s = np.cos(yaw), np.sin(yaw)
+    out = np.empty(yaw.shape + (3,))
+    out[..., 0] = c * v_world[..., 0] + s * v_world[..., 1]
+    out[..., 1] = -s * v_world[..., 0] + c * v_world[..., 1]
+    out[..., 2] = np.clip(turn_gain * wrap(face - yaw) / robot.max_turn_rate, -1.0, 1.0)
+    return out
+
+
+def passive_intercept(pos: np.ndarray, yaw: np.ndarray, ball: np.ndarray, ball_vel: np.ndarray,
+                      obstacles: np.ndarray, obstacle_ok: np.ndarray, robot: RobotSpec) -> np.ndarray:
+    """bPassiveInter: to the closest point of the ball's path (straight line), facing the ball."""
+    speed = np.linalg.norm(ball_vel, axis=-1)
+    u = ball_vel / np.maximum(speed, 1e-9)[..., None]
+    along = np.maximum(((pos - ball) * u).sum(-1), 0.0)
+    point = np.where((speed > 0.3)[..., None], ball + u * along[..., None], ball)
+    return move(pos, yaw, point, heading_to(pos, ball), obstacles, obstacle_ok, robot)
+
+
+def approach_and_catch(pos: np.ndarray, yaw: np.ndarray, ball: np.ndarray, ball_vel: np.ndarray,
+                       aim: np.ndarray, obstacles: np.ndarray, obstacle_ok: np.ndarray, robot: RobotSpec,
+                       behind: float = 0.5) -> Command:
+    """Reach the ball from behind with respect to ``aim`` (B, n, 2), facing it, dribbler on."""
+    lead = ball + ball_vel * np.clip(np.linalg.norm(ball - pos, axis=-1) / robot.max_speed, 0, 1.0)[..., None]
+    to_aim = aim - lead
+    to_aim /= np.maximum(np.linalg.norm(to_aim, axis=-1, keepdims=True), 1e-9)
+    rel = lead - pos
+    dist = np.linalg.norm(rel, axis=-1)
+    behind_ok = (rel * to_aim).sum(-1) > 0.7 * dist
+    spot = np.where((behind_ok | (dist < 0.45))[..., None], lead, lead - behind * to_aim)
+    face = np.where(dist < 1.0, heading_to(pos, aim), heading_to(pos, lead))
+    # Go around the ball (as an obstacle) until behind it.
+    avoid = np.where((behind_ok | (dist < 0.6))[..., None], np.full_like(ball, 1e6), ball)
+    vel = move(pos, yaw, spot, face, obstacles, obstacle_ok, robot, ball=avoid, ball_radius=0.45, brake=6.0)
+    B, n = yaw.shape
+    return Command(vel, np.full((B, n), -1.0), np.zeros((B, n), bool), dist < 1.2)
+
+
+def dribble(pos: np.ndarray, yaw: np.ndarray, point: np.ndarray, face: np.ndarray, obstacles: np.ndarray,
+            obstacle_ok: np.ndarray, robot: RobotSpec, speed: float = 0.5) -> Command:
+    """bDribble: carry the held ball towards ``point`` at ``speed`` (fraction of max speed)."""
+    vel = move(pos, yaw, point, face, obstacles, obstacle_ok, robot, max_speed=speed)
+    # Turning with the ball is limited to pi rad/s (the env clips too); keep it gentle.
+    vel[..., 2] = np.clip(vel[..., 2], -robot.ball_max_turn_rate / robot.max_turn_rate,
+                          robot.ball_max_turn_rate / robot.max_turn_rate)
+    B, n = yaw.shape
+    return Command(vel, np.full((B, n), -1.0), np.zeros((B, n), bool), np.ones((B, n), bool))
+
+
+def line_clear(pos: np.ndarray, yaw: np.ndarray, obstacles: np.ndarray, obstacle_ok: np.ndarray,
+               length: float = 1.0, half_width: float = 0.35) -> np.ndarray:
+    """(B, n) bool: no obstacle in the corridor of ``length`` ahead of the robot."""
+    c, s = np.cos(yaw)[..., None], np.sin(yaw)[..., None]
+    rel = obstacles - pos[..., None, :]
+    fwd = c * rel[..., 0] + s * rel[..., 1]
+    lat = -s * rel[..., 0] + c * rel[..., 1]
+    block = obstacle_ok & (fwd > 0.1) & (fwd < length + 0.3) & (np.abs(lat) < half_width + 0.25)
+    return ~block.any(-1)
+
+
+def path_clear(a: np.ndarray, b: np.ndarray, obstacles: np.ndarray, obstacle_ok: np.ndarray,
+               clearance: float = 1.0) -> np.ndarray:
+    """(B, n) bool: the segment a -> b (B, n, 2) passes obstacles at >= ``clearance`` m."""
+    ab = b - a
+    L = np.maximum(np.linalg.norm(ab, axis=-1), 1e-9)
+    u = ab / L[..., None]
+    rel = obstacles - a[..., None, :]
+    t = np.clip((rel * u[..., None, :]).sum(-1), 0.0, L[..., None])
+    closest = a[..., None, :] + u[..., None, :] * t[..., None]
+    d = np.linalg.norm(obstacles - closest, axis=-1)
+    return ~(obstacle_ok & (d < clearance) & (t > 0.3)).any(-1)
+
+
+def kick_at(pos: np.ndarray, yaw: np.ndarray, target: np.ndarray, holding: np.ndarray, power: np.ndarray,
+            obstacles: np.ndarray, obstacle_ok: np.ndarray, robot: RobotSpec, tolerance: float = KICK_TOLERANCE
+            ) -> Command:
+    """bKick: turn to ``target`` while holding; fire ``power`` when aligned and the first metre is clear."""
+    face = heading_to(pos, target)
+    vel = _robot_frame(np.zeros(pos.shape), yaw, face, robot)
+    vel[..., 2] = np.clip(vel[..., 2], -robot.ball_max_turn_rate / robot.max_turn_rate,
+                          robot.ball_max_turn_rate / robot.max_turn_rate)
+    aligned = np.abs(wrap(face - yaw)) < tolerance
+    fire = holding & aligned & line_clear(pos, yaw, obstacles, obstacle_ok)
+    B, n = yaw.shape
+    return Command(vel, np.where(fire, power, -1.0), np.zeros((B, n), bool), ~fire)
+
+
+def goalie_defend(pos: np.ndarray, yaw: np.ndarray, ball: np.ndarray, ball_vel: np.ndarray, half_length: float,
+                  goal_width: float, robot: RobotSpec) -> np.ndarray:
+    """bGoalieDefend: on an arc 0.5 m in front of the own goal, between ball and goal centre;
+    moves to where a ball rolling at the goal would cross the arc."""
+    goal = np.array([-half_length, 0.0])
+    aim_y = ball[..., 1]
+    towards = ball_vel[..., 0] < -0.5
+    t = np.where(towards, (goal[0] + 0.5 - ball[..., 0]) / np.minimum(ball_vel[..., 0], -1e-3), 0.0)
+    aim_y = np.where(towards & (t > 0), ball[..., 1] + ball_vel[..., 1] * t, aim_y * 0.6)
+    y = np.clip(aim_y, -goal_width / 2 + 0.2, goal_width / 2 - 0.2)
+    target = np.stack([np.full(y.shape, goal[0] + 0.5), y], -1)
+    v = target - pos
+    d = np.linalg.norm(v, axis=-1, keepdims=True)
+    v = v / np.maximum(d, 1e-9) * np.minimum(1.0, np.sqrt(2 * 6.0 * d) / robot.max_speed)
+    return _robot_frame(v, yaw, heading_to(pos, ball), robot)
+
+
+def arbitrate(running: np.ndarray, commitment: np.ndarray, invocation: np.ndarray) -> np.ndarray:
+    """Choose a behaviour index per robot by priority with commitment.
+
+    Args:
+        running: (B, n) index of the behaviour running last cycle (-1 none).
+        commitment: (B, n, K) bool, behaviour k may keep running.
+        invocation: (B, n, K) bool, behaviour k may start; lower k = higher priority.
+
+    Returns:
+        (B, n) chosen index (-1 if none applies).
+    """
+    K = invocation.shape[-1]
+    first_inv = np.where(invocation.any(-1), np.argmax(invocation, -1), K)
+    keep = (running >= 0) & np.take_along_axis(commitment, np.maximum(running, 0)[..., None], -1)[..., 0]
+    keep &= first_inv >= running  # no higher-priority invocation
+    return np.where(keep, running, np.where(first_inv < K, first_inv, -1))

@@ -1,0 +1,53 @@
+"""Role assignment, every cycle, by every robot from its own world model.
+
+Roles (`ROLES`): Goalie (robot 0 when the team has two or more robots, fixed), Striker,
+Supporter, Passer, Receiver, Toucher, Replacer, Barrier.
+
+* **Striker by implicit coordination**: robot i predicts every teammate's time to the ball
+  from its own belief (``times[b, i, j]``) and takes the Striker role only if it predicts
+  itself fastest. Hysteresis: a teammate known to have been Striker last cycle gets
+  ``hysteresis`` seconds of credit, so roles do not flicker when two times are close.
+* **Our set pieces**: the eligible robot predicted fastest is the Toucher, the one closest
+  to the Replacer spot (of the others) the Replacer; the rest support.
+* **Their set pieces**: field players take the Barrier spots in priority order, greedily
+  by distance.
+* Passer and Receiver come from the pass protocol (`passing`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+ROLES: tuple[str, ...] = ("goalie", "striker", "supporter", "passer", "receiver", "toucher", "replacer", "barrier")
+R = {name: i for i, name in enumerate(ROLES)}
+
+
+def implicit_striker(times: np.ndarray, eligible: np.ndarray, last_striker: np.ndarray,
+                     hysteresis: float) -> np.ndarray:
+    """(B, n) bool: robot i decides to be the Striker.
+
+    Args:
+        times: (B, n, n) time to the ball of teammate j as predicted by robot i, s.
+        eligible: (B, n, n) bool, teammate j may be Striker in robot i's belief.
+        last_striker: (B, n, n) bool, robot i believes teammate j was Striker last cycle.
+        hysteresis: credit for the last Striker, s.
+    """
+    eff = np.where(eligible, times - hysteresis * last_striker, np.inf)
+    best = np.argmin(eff, axis=-1)
+    n = times.shape[-1]
+    me = np.arange(n)[None, :]
+    return (best == me) & np.isfinite(np.take_along_axis(eff, best[..., None], -1)[..., 0])
+
+
+def fastest_two(times: np.ndarray, eligible: np.ndarray, dist_to_spot: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(B, n) indices, per observer, of the Toucher (fastest) and Replacer (closest to its
+    spot among the others); -1 when there is nobody."""
+    eff = np.where(eligible, times, np.inf)
+    toucher = np.argmin(eff, axis=-1)
+    has_t = np.isfinite(np.take_along_axis(eff, toucher[..., None], -1)[..., 0])
+    n = times.shape[-1]
+    others = eligible & (np.arange(n)[None, None, :] != toucher[..., None])
+    d = np.where(others, dist_to_spot, np.inf)
+    replacer = np.argmin(d, axis=-1)
+    has_r = np.isfinite(np.take_along_axis(d, replacer[..., None], -1)[..., 0])
+    return np.where(has_t, toucher, -1), np.where(has_r, replacer, -1)

@@ -1,0 +1,88 @@
+"""Set plays: Toucher-Replacer spots for our restarts, Barrier spots for theirs.
+
+All positions in the team frame (x towards the goal attacked), metres.
+
+* **Toucher-Replacer** (throw-in, goal kick, free kick, kickoff): the Replacer waits at
+  `replacer_spot`, ``REPLACER_DISTANCE`` from the ball towards the attacked side; the
+  Toucher pushes the ball to it and withdraws; the Replacer engages the ball and shoots.
+  At a corner kick the Replacer waits at the near post's side of the penalty area.
+* **Barrier** (opponent set pieces), the four placement rules of DOMAIN.md: (1) on the
+  line from the ball to our goal, as close to the ball as allowed; (3) near the ball at
+  45 degrees from that line; (2) two near our penalty area on either side of that line;
+  (4) blocking the ball's progression along the nearest side line. Every spot keeps
+  ``BARRIER_DISTANCE`` (3.2 m, CAMBADA's margin over the 3 m rule) from the ball and lies
+  inside the field.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from soccer_env.field import FieldSpec
+
+REPLACER_DISTANCE = 2.0
+BARRIER_DISTANCE = 3.2
+
+
+def _inside(p: np.ndarray, field: FieldSpec, margin: float = 0.4) -> np.ndarray:
+    return np.stack([np.clip(p[..., 0], -field.half_length + margin, field.half_length - margin),
+                     np.clip(p[..., 1], -field.half_width + margin, field.half_width - margin)], -1)
+
+
+def replacer_spot(ball: np.ndarray, corner: np.ndarray, field: FieldSpec) -> np.ndarray:
+    """(B, 2) where the Replacer waits, for ``ball`` (B, 2); ``corner`` (B,) bool for corner kicks."""
+    goal = np.array([field.half_length, 0.0])
+    towards = goal - ball
+    towards[:, 1] *= 0.5
+    towards /= np.maximum(np.linalg.norm(towards, axis=-1, keepdims=True), 1e-9)
+    spot = ball + REPLACER_DISTANCE * towards
+    at_kickoff = np.linalg.norm(ball, axis=-1) < 0.3
+    spot = np.where(at_kickoff[:, None], np.array([-0.3, 1.6]), spot)  # kickoff: back and aside, own half
+    corner_spot = np.stack([np.full(len(ball), field.half_length - field.penalty_area_depth - 1.0),
+                            np.sign(ball[:, 1]) * 1.2], -1)
+    return _inside(np.where(corner[:, None], corner_spot, spot), field)
+
+
+def toucher_spot(ball: np.ndarray, replacer: np.ndarray) -> np.ndarray:
+    """(B, 2) where the Toucher stands to push the ball towards the Replacer."""
+    d = replacer - ball
+    d /= np.maximum(np.linalg.norm(d, axis=-1, keepdims=True), 1e-9)
+    return ball - 0.45 * d
+
+
+def barrier_spots(ball: np.ndarray, field: FieldSpec, distance: float = BARRIER_DISTANCE) -> np.ndarray:
+    """(B, 5, 2) barrier spots in priority order: rule 1, rule 3, rule 2 (two), rule 4."""
+    goal = np.array([-field.half_length, 0.0])
+    line = goal - ball
+    L = np.maximum(np.linalg.norm(line, axis=-1, keepdims=True), 1e-9)
+    u = line / L
+    s1 = ball + distance * u
+    # 45 degrees from the line, turned towards the field centre line (y = 0).
+    sign = np.where(ball[:, 1] >= 0, -1.0, 1.0)[:, None]
+    c, s = np.cos(np.pi / 4), np.sin(np.pi / 4)
+    rot = np.stack([c * u[:, 0] - sign[:, 0] * s * u[:, 1], sign[:, 0] * s * u[:, 0] + c * u[:, 1]], -1)
+    s3 = ball + distance * rot
+    edge = -field.half_length + field.penalty_area_depth + 0.6
+    s2a = np.stack([np.full(len(ball), edge), np.clip(ball[:, 1] * 0.3 + 1.0, -2.5, 2.5)], -1)
+    s2b = np.stack([np.full(len(ball), edge), np.clip(ball[:, 1] * 0.3 - 1.0, -2.5, 2.5)], -1)
+    near_side = np.where(ball[:, 1] >= 0, 1.0, -1.0)
+    side_dir = np.stack([-np.ones(len(ball)), 0.4 * near_side], -1)
+    side_dir /= np.linalg.norm(side_dir, axis=-1, keepdims=True)
+    s4 = ball + distance * side_dir
+    spots = np.stack([s1, s3, s2a, s2b, s4], axis=1)
+    return keep_away(_inside(spots, field), ball, distance, field)
+
+
+def keep_away(p: np.ndarray, ball: np.ndarray, distance: float, field: FieldSpec) -> np.ndarray:
+    """Push points (B, K, 2) out to ``distance`` from ``ball`` (B, 2), staying in the field."""
+    d = p - ball[:, None, :]
+    n = np.linalg.norm(d, axis=-1, keepdims=True)
+    fallback = np.array([-1.0, 0.0])
+    u = np.where(n > 1e-6, d / np.maximum(n, 1e-6), fallback)
+    out = np.where(n < distance, ball[:, None, :] + u * distance, p)
+    out = _inside(out, field, margin=0.3)
+    # Clamping into the field can bring a point back inside the circle: go along the circle.
+    n2 = np.linalg.norm(out - ball[:, None, :], axis=-1, keepdims=True)
+    inward = np.stack([-np.sign(ball[:, 0]) + 1e-9, -np.sign(ball[:, 1]) + 1e-9], -1)[:, None, :]
+    inward = inward / np.linalg.norm(inward, axis=-1, keepdims=True)
+    return np.where(n2 < distance - 1e-6, _inside(ball[:, None, :] + inward * (distance + 0.1), field, 0.3), out)

@@ -1,0 +1,418 @@
+"""The CAMBADA team as a TeamPolicy over any number of fields.
+
+Layers per control cycle (DOMAIN.md section 3), all numpy over fields (loops only over
+the <= 5 robots where it reads better):
+
+1. perception -> world model (`worldmodel`): each robot's own belief, fused with the
+   teammates' radio reports (`soccer_env.comms.TeamRadio`, lossless by default);
+2. coach (`positioning`), every ``coach_period`` s: positionings of the formation
+   (`formation`) assigned to the field players;
+3. roles (`roles`), every cycle, locally: Striker by implicit coordination on predicted
+   times to the ball (`prediction`), Passer/Receiver from the pass protocol (`passing`),
+   Toucher/Replacer at our set pieces and Barrier at theirs (`setplays`);
+4. behaviours (`behaviours`) -> motion actions.
+
+``act(view, roles=...)`` accepts a (B, n) array of role indices (`ROLES`; -1 keeps
+CAMBADA's own choice): this is the hook through which a learned policy replaces exactly
+the coordination layer while perception, world model and behaviours stay CAMBADA's.
+
+``stats`` counts decision cycles for the coordination-success figure: cycles in play with
+the ball free (nobody holding it), and those with exactly one robot in the Striker role.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from agents.base import TeamView
+from agents.cambada import behaviours as bh
+from agents.cambada.formation import Formation
+from agents.cambada.passing import NONE, PASSED, READY, TRYING, PassProtocol
+from agents.cambada.positioning import assign, priority_order
+from agents.cambada.prediction import AnalyticTimeToBall, TimeToBall
+from agents.cambada.roles import R, ROLES, fastest_two, implicit_striker
+from agents.cambada.setplays import BARRIER_DISTANCE, barrier_spots, keep_away, replacer_spot, toucher_spot
+from agents.cambada.worldmodel import MSG, MSG_SIZE, WorldModel, full_perception
+from soccer_env.comms import TeamRadio
+from soccer_env.config import RobotSpec
+from soccer_env.referee import CORNER, DROPPED_BALL, KICKOFF, PLAY
+
+
+class CambadaTeam:
+    """CAMBADA's coordination as a batched TeamPolicy (see module doc).
+
+    Args:
+        formation: name of a formation file ("balanced", "defensive", "attacking").
+        hysteresis: Striker hysteresis, s.
+        coach_period: seconds between positioning assignments.
+        radio_quality, radio_latency, radio_period: team radio (packet arrival probability,
+            delay in s, broadcast period in s).
+        predictor: a `TimeToBall` model (default: analytic).
+        robot: the robots' `RobotSpec` (limits used by behaviours and prediction).
+        shot_range: largest distance to the goal for a shot, m.
+    """
+
+    def __init__(self, formation: str = "balanced", hysteresis: float = 0.3, coach_period: float = 1.0,
+                 radio_quality: float = 1.0, radio_latency: float = 0.0, radio_period: float = 0.1,
+                 predictor: TimeToBall | None = None, robot: RobotSpec | None = None, shot_range: float = 8.0) -> None:
+        self.formation_name, self.hysteresis, self.coach_period = formation, hysteresis, coach_period
+        self.radio_args = dict(period=radio_period, quality=radio_quality, latency=radio_latency)
+        self.robot = robot or RobotSpec()
+        self.predictor = predictor or AnalyticTimeToBall(self.robot)
+        self.shot_range = shot_range
+        self._ready = False
+
+    # ------------------------------------------------------------------ TeamPolicy
+    def reset(self, seed: int | None, team: str, sizes: tuple[int, int], num_fields: int) -> None:
+        n, m = sizes
+        B = num_fields
+        self.n, self.m, self.B = n, m, B
+        self.goalie = 0 if n >= 2 else -1
+        self.field_player = np.arange(n) != self.goalie
+        self.radio = TeamRadio(B, n, MSG_SIZE, seed=seed, **self.radio_args)
+        self.wm = WorldModel(B, n, m, goalie=self.goalie if self.goalie >= 0 else None)
+        self.passes = PassProtocol(B, n)
+        self.role = np.full((B, n), R["supporter"])
+        self.behaviour = np.full((B, n), -1)
+        self.positioning = np.full((B, n), -1)
+        self.coach_clock = np.full(B, np.inf)
+        self.blocked = np.full(B, -1)        # toucher barred from touching again (double touch)
+        self.block_clock = np.zeros(B)
+        self.prev_phase = np.full(B, KICKOFF)
+        self.now = 0.0
+        self.stats = {"cycles": 0, "free_ball_cycles": 0, "one_striker_cycles": 0, "passes_tried": 0}
+        self._formation: Formation | None = None
+
+    def act(self, view: TeamView, roles: np.ndarray | None = None) -> np.ndarray:
+        if self._formation is None:
+            self._formation = Formation(self.formation_name, view.field)
+        start = np.flatnonzero(view.episode_start)
+        if len(start):
+            self._reset_fields(start)
+        wm = self.wm
+        inbox, age = self.radio.receive(self.now)
+        wm.update(full_perception(view), inbox, age)
+        times = self.predictor.predict(wm.mates, wm.mate_yaw, wm.mate_vel, wm.ball[:, :, None, :],
+                                       wm.ball_vel[:, :, None, :])  # (B, observer, teammate)
+        self._coach(view)
+        role = self._assign_roles(view, times, inbox, age)
+        if roles is not None:
+            role = np.where(roles >= 0, roles, role)
+        cmd = self._behave(view, role, inbox, age)
+        self._record(view, role)
+        self.role = role
+        own_time = times[:, np.arange(self.n), np.arange(self.n)]
+        self.radio.send(self.now, wm.message(role, self.passes.flag, self.passes.target, own_time,
+                                             np.ones((self.B, self.n))))
+        self.now += view.dt
+        self.prev_phase = view.phase.copy()
+        return cmd.to_actions()
+
+    # ------------------------------------------------------------------ layers
+    def _reset_fields(self, fields: np.ndarray) -> None:
+        self.radio.reset(fields)
+        self.passes.reset(fields)
+        self.role[fields] = R["supporter"]
+        self.behaviour[fields] = -1
+        self.positioning[fields] = -1
+        self.coach_clock[fields] = np.inf
+        self.blocked[fields] = -1
+
+    def _coach(self, view: TeamView) -> None:
+        """Every coach period: positionings for the field players, greedy by priority."""
+        self.coach_clock += view.dt
+        due = self.coach_clock >= self.coach_period
+        if not due.any():
+            return
+        k = int(self.field_player.sum())
+        ball = view.ball_pos[:, :2]
+        targets = self._formation.targets(ball, k)
+        order = priority_order(targets, ball)
+        active = np.broadcast_to(self.field_player, (self.B, self.n))
+        new = assign(targets, view.pos, active, order)
+        self.positioning = np.where(due[:, None], new, self.positioning)
+        self.coach_clock[due] = 0.0
+
+    def _eligible(self) -> np.ndarray:
+        """(B, n, n) teammate j may take the ball in robot i's belief."""
+        ok = self.wm.mate_ok & self.field_player[None, None, :]
+        blocked = (self.blocked[:, None, None] == np.arange(self.n)[None, None, :])
+        return ok & ~blocked
+
+    def _assign_roles(self, view: TeamView, times: np.ndarray, inbox: np.ndarray, age: np.ndarray) -> np.ndarray:
+        B, n = self.B, self.n
+        phase, ours = view.phase, view.restart_ours
+        setpiece = (phase != PLAY) & (phase != DROPPED_BALL)
+        own_sp, opp_sp = setpiece & (ours > 0), setpiece & (ours < 0)
+        # Our set piece went into play: the toucher may not touch again first.
+        went_live = (self.prev_phase != PLAY) & (phase == PLAY)
+        toucher_prev = np.argmax(self.role == R["toucher"], axis=1)
+        had_toucher = (self.role == R["toucher"]).any(1)
+        self.blocked = np.where(went_live & had_toucher, toucher_prev, self.blocked)
+        self.block_clock = np.where(went_live & had_toucher, 0.0, self.block_clock + view.dt)
+        held_by_other = view.holding.any(1) & ~view.holding[np.arange(B), np.maximum(self.blocked, 0)]
+        self.blocked = np.where((self.block_clock > 4.0) | held_by_other, -1, self.blocked)
+
+        eligible = self._eligible()
+        fresh = age <= self.wm.staleness
+        last = np.where(fresh, np.round(inbox[..., MSG["role"]]) == R["striker"], False)
+        me = np.eye(n, dtype=bool)[None]
+        last = np.where(me, (self.role == R["striker"])[:, :, None], last)
+        striker = implicit_striker(times, eligible, last, self.hysteresis)
+
+        role = np.full((B, n), R["supporter"])
+        role[striker] = R["striker"]
+        # Pass protocol: my own flag makes me Passer; a teammate aiming at me makes me Receiver.
+        passer = (self.passes.flag == TRYING) | (self.passes.flag == PASSED)
+        incoming = self.passes.incoming(inbox[..., MSG["pass_flag"]], inbox[..., MSG["pass_target"]], fresh)
+        role = np.where(passer, R["passer"], role)
+        role = np.where((incoming >= 0) & ~passer, R["receiver"], role)
+        self._incoming = incoming
+
+        # Our set pieces: Toucher and Replacer.
+        if own_sp.any():
+            ball = view.ball_pos[:, :2]
+            spot = replacer_spot(ball, phase == CORNER, view.field)
+            d_spot = np.linalg.norm(self.wm.mates - spot[:, None, None, :], axis=-1)
+            toucher, replacer = fastest_two(times, eligible, d_spot)
+            mine = np.arange(n)[None, :]
+            sp_role = np.where(toucher == mine, R["toucher"], np.where(replacer == mine, R["replacer"],
+                                                                       R["supporter"]))
+            role = np.where(own_sp[:, None], sp_role, role)
+            self._replacer_spot = spot
+        # Their set pieces: Barrier spots for the field players, by each robot's belief.
+        if opp_sp.any():
+            spots = barrier_spots(view.ball_pos[:, :2], view.field)
+            k = int(self.field_player.sum())
+            spots_k = spots[:, :k]
+            flat = assign(np.repeat(spots_k, n, axis=0), self.wm.mates.reshape(B * n, n, 2),
+                          (self.wm.mate_ok & self.field_player[None, None]).reshape(B * n, n),
+                          np.tile(np.arange(k), (B * n, 1))).reshape(B, n, n)
+            own = flat[:, np.arange(n), np.arange(n)]
+            self._barrier_spot = np.take_along_axis(spots, np.maximum(own, 0)[..., None].repeat(2, -1), axis=1)
+            role = np.where(opp_sp[:, None] & (own >= 0), R["barrier"], np.where(opp_sp[:, None], R["supporter"],
+                                                                                   role))
+        if self.goalie >= 0:
+            role[:, self.goalie] = R["goalie"]
+        return role
+
+    # ------------------------------------------------------------------ behaviours
+    def _behave(self, view: TeamView, role: np.ndarray, inbox: np.ndarray, age: np.ndarray) -> bh.Command:
+        B, n, rb = self.B, self.n, self.robot
+        wm, fs = self.wm, view.field
+        pos, yaw, hold = view.pos, view.yaw, view.holding
+        ball, bvel = wm.ball, wm.ball_vel
+        # Obstacles: the other robots (teammates as believed, opponents as seen).
+        others = ~np.eye(n, dtype=bool)[None]
+        obstacles = np.concatenate([wm.mates, wm.opps], axis=2)
+        obstacle_ok = np.concatenate([wm.mate_ok & others, np.ones((B, n, self.m), bool)], axis=2)
+        goal = np.array([fs.half_length, 0.0])
+        aim = self._shot_aim(view)
+        cmd = bh.Command.zeros(B, n)
+        opp_sp = (view.phase != PLAY) & (view.phase != DROPPED_BALL) & (view.restart_ours < 0)
+        # In their set pieces the ball circle is an obstacle for everybody.
+        circle_ball = np.where(opp_sp[:, None, None], ball, np.full_like(ball, 1e6))
+
+        # Supporters: formation positioning (kept out of the set-piece circle).
+        k = int(self.field_player.sum())
+        if k:
+            targets = self._formation.targets(view.ball_pos[:, :2], k)
+            idx = np.maximum(self.positioning, 0)
+            tgt = np.take_along_axis(targets, idx[..., None].repeat(2, -1), axis=1)
+            tgt = np.where((self.positioning >= 0)[..., None], tgt, pos)
+        else:
+            tgt = pos.copy()
+        tgt = np.where(opp_sp[:, None, None], keep_away(tgt, view.ball_pos[:, :2], BARRIER_DISTANCE + 0.2, fs), tgt)
+        sup = bh.move(pos, yaw, tgt, bh.heading_to(pos, ball), obstacles, obstacle_ok, rb, ball=ball,
+                      ball_radius=0.8, keep_out=circle_ball, keep_out_radius=BARRIER_DISTANCE,
+                      velocity=view.vel[..., :2])
+        cmd = cmd.where(role == R["supporter"], bh.Command(sup, cmd.kick, cmd.lob, cmd.dribble))
+
+        if (role == R["barrier"]).any():
+            spot = self._barrier_spot
+            bar = bh.move(pos, yaw, spot, bh.heading_to(pos, ball), obstacles, obstacle_ok, rb,
+                          keep_out=circle_ball, keep_out_radius=BARRIER_DISTANCE, velocity=view.vel[..., :2])
+            cmd = cmd.where(role == R["barrier"], bh.Command(bar, cmd.kick, cmd.lob, cmd.dribble))
+
+        if self.goalie >= 0:
+            cmd = cmd.where(role == R["goalie"], self._goalie(view, obstacles, obstacle_ok, circle_ball))
+
+        striker = role == R["striker"]
+        if striker.any():
+            cmd = cmd.where(striker, self._striker(view, aim, goal, obstacles, obstacle_ok))
+        if (role == R["passer"]).any() or (self.passes.flag != NONE).any():
+            cmd = self._passer(view, role, cmd, inbox, age, obstacles, obstacle_ok)
+        if (role == R["receiver"]).any():
+            cmd = cmd.where(role == R["receiver"], self._receiver(view, inbox, obstacles, obstacle_ok, aim))
+        if ((role == R["toucher"]) | (role == R["replacer"])).any():
+            cmd = self._set_play(view, role, cmd, obstacles, obstacle_ok)
+        # A passer/receiver pair that ended (ball caught, lost, aborted) frees the flags.
+        return cmd
+
+    def _shot_aim(self, view: TeamView) -> np.ndarray:
+        """(B, n, 2) shot target: the side of the goal away from the opponent closest to it."""
+        fs = view.field
+        gx = fs.half_length
+        opp = view.opp_pos
+        d = np.linalg.norm(opp - np.array([gx, 0.0]), axis=-1)
+        keeper_y = np.take_along_axis(opp[..., 1], np.argmin(d, axis=1)[:, None], 1)[:, 0]
+        y = np.where(keeper_y > 0, -0.6, 0.6) * fs.goal_width / 2
+        return np.broadcast_to(np.stack([np.full(self.B, gx + 0.3), y], -1)[:, None, :], (self.B, self.n, 2))
+
+    def _striker(self, view: TeamView, aim: np.ndarray, goal: np.ndarray, obstacles: np.ndarray,
+                 obstacle_ok: np.ndarray) -> bh.Command:
+        """Striker: behaviours shoot > pass > dribble > catch, by priority with commitment."""
+        rb, wm = self.robot, self.wm
+        pos, yaw, hold = view.pos, view.yaw, view.holding
+        opp = np.broadcast_to(view.opp_pos[:, None], (self.B, self.n, self.m, 2))
+        opp_ok = np.ones(opp.shape[:-1], bool)
+        goal_dist = np.linalg.norm(aim - pos, axis=-1)
+        shot_clear = bh.path_clear(pos, aim, opp, opp_ok, clearance=0.45)
+        receiver = self.passes.choose_receiver(pos, wm.mates, wm.mate_ok, wm.opps, np.ones((self.B, self.n, self.m),
+                                                                                            bool),
+                                               np.broadcast_to(self.field_player, (self.B, self.n)))
+        can_shoot = hold & (goal_dist < self.shot_range) & shot_clear
+        can_pass = hold & (receiver >= 0) & ~can_shoot & ((goal_dist > self.shot_range) | ~shot_clear)
+        inv = np.stack([can_shoot, can_pass, hold, ~hold], -1)
+        com = np.stack([hold & (goal_dist < self.shot_range + 1), can_pass, hold, ~hold], -1)
+        running = np.where(self.role == R["striker"], self.behaviour, -1)
+        choice = bh.arbitrate(running, com, inv)
+        self.behaviour = np.where(self.role == R["striker"], choice, self.behaviour)
+        shoot = bh.kick_at(pos, yaw, aim, hold, np.ones(yaw.shape), obstacles, obstacle_ok, rb)
+        carry = bh.dribble(pos, yaw, np.broadcast_to(goal, pos.shape), bh.heading_to(pos, aim), obstacles,
+                           obstacle_ok, rb, speed=0.6)
+        catch = bh.approach_and_catch(pos, yaw, wm.ball, wm.ball_vel, aim, obstacles, obstacle_ok, rb)
+        cmd = catch.where(choice == 2, carry).where(choice == 0, shoot)
+        # Start a pass: the protocol takes over from the next cycle (role Passer).
+        start = (choice == 1) & (self.passes.flag == NONE)
+        if start.any():
+            self.passes.flag = np.where(start, TRYING, self.passes.flag)
+            self.passes.target = np.where(start, receiver, self.passes.target)
+            self.passes.clock = np.where(start, 0.0, self.passes.clock)
+            self.stats["passes_tried"] += int(start.sum())
+            cmd = cmd.where(start, carry)
+        return cmd
+
+    def _passer(self, view: TeamView, role: np.ndarray, cmd: bh.Command, inbox: np.ndarray, age: np.ndarray,
+                obstacles: np.ndarray, obstacle_ok: np.ndarray) -> bh.Command:
+        rb, p, wm = self.robot, self.passes, self.wm
+        pos, yaw, hold = view.pos, view.yaw, view.holding
+        p.clock += view.dt
+        tgt = np.maximum(p.target, 0)
+        rpos = np.take_along_axis(wm.mates, tgt[..., None, None].repeat(2, -1), axis=2)[:, :, 0]
+        # The receiver's READY flag as heard over the radio.
+        rflag = np.take_along_axis(inbox[..., MSG["pass_flag"]], tgt[..., None], axis=2)[..., 0]
+        rfresh = np.take_along_axis(age, tgt[..., None], axis=2)[..., 0] <= wm.staleness
+        ready = rfresh & (np.round(rflag) == READY)
+        trying = p.flag == TRYING
+        dist = np.linalg.norm(rpos - pos, axis=-1)
+        power = p.kick_power(dist, rb.min_kick_speed, rb.flat_kick_speed)
+        k = bh.kick_at(pos, yaw, rpos, hold & ready, power, obstacles, obstacle_ok, rb, tolerance=np.radians(6))
+        fire = trying & (k.kick > 0)
+        p.origin = np.where(fire[..., None], pos, p.origin)
+        # Abort: lost the ball while aligning, took too long, or the pass left its corridor.
+        lost = trying & ~hold
+        slow = trying & (p.clock > p.align_time)
+        passed = p.flag == PASSED
+        off = passed & p.off_corridor(wm.ball, rpos)
+        # The receiver caught it (it holds the ball) or the flight took too long.
+        caught = passed & np.take_along_axis(view.holding, tgt, axis=1)
+        late = passed & (p.clock > p.flight_time)
+        done = lost | slow | off | caught | late
+        p.flag = np.where(fire, PASSED, np.where(done, NONE, p.flag))
+        p.clock = np.where(fire, 0.0, p.clock)
+        p.target = np.where(p.flag == NONE, -1, p.target)
+        is_passer = role == R["passer"]
+        cmd = cmd.where(is_passer & trying, k)
+        # After the kick the passer moves on towards the attack (free play resumes next cycle).
+        return cmd
+
+    def _receiver(self, view: TeamView, inbox: np.ndarray, obstacles: np.ndarray, obstacle_ok: np.ndarray,
+                  aim: np.ndarray) -> bh.Command:
+        rb, wm = self.robot, self.wm
+        pos, yaw = view.pos, view.yaw
+        src = np.maximum(self._incoming, 0)
+        ppos = np.take_along_axis(wm.mates, src[..., None, None].repeat(2, -1), axis=2)[:, :, 0]
+        pflag = np.take_along_axis(inbox[..., MSG["pass_flag"]], src[..., None], axis=2)[..., 0]
+        passed = np.round(pflag) == PASSED
+        wait = bh.move(pos, yaw, pos, bh.heading_to(pos, ppos), obstacles, obstacle_ok, rb)
+        B, n = self.B, self.n
+        waiting = bh.Command(wait, np.full((B, n), -1.0), np.zeros((B, n), bool), np.ones((B, n), bool))
+        catch = bh.approach_and_catch(pos, yaw, wm.ball, wm.ball_vel, aim, obstacles, obstacle_ok, rb, behind=0.0)
+        catch.dribble[:] = True
+        aligned = np.abs(bh.wrap(bh.heading_to(pos, ppos) - yaw)) < np.radians(15)
+        # READY once aligned to the passer; cleared when not receiving.
+        self.passes.flag = np.where((self._incoming >= 0) & ~passed & aligned & (self.passes.flag == NONE), READY,
+                                    np.where((self._incoming < 0) & (self.passes.flag == READY), NONE,
+                                             self.passes.flag))
+        return waiting.where(passed, catch)
+
+    def _goalie(self, view: TeamView, obstacles: np.ndarray, obstacle_ok: np.ndarray,
+                circle_ball: np.ndarray) -> bh.Command:
+        rb, wm, fs = self.robot, self.wm, view.field
+        pos, yaw, hold = view.pos, view.yaw, view.holding
+        ball = wm.ball
+        defend = bh.goalie_defend(pos, yaw, ball, wm.ball_vel, fs.half_length, fs.goal_width, rb)
+        B, n = self.B, self.n
+        cmd = bh.Command(defend, np.full((B, n), -1.0), np.zeros((B, n), bool), np.zeros((B, n), bool))
+        # Clear a slow ball in our penalty area when it is closest to it.
+        in_area = (ball[..., 0] < -fs.half_length + fs.penalty_area_depth) & (
+            np.abs(ball[..., 1]) < fs.penalty_area_width / 2)
+        slow = np.linalg.norm(wm.ball_vel, axis=-1) < 1.0
+        live = (view.phase == PLAY) | (view.phase == DROPPED_BALL) | (view.restart_ours > 0)
+        clear = in_area & slow & live[:, None]
+        if clear.any():
+            away = np.broadcast_to(np.array([0.0, 0.0]), pos.shape).copy()
+            away[..., 1] = np.where(ball[..., 1] > 0, fs.half_width * 0.6, -fs.half_width * 0.6)
+            catch = bh.approach_and_catch(pos, yaw, ball, wm.ball_vel, away, obstacles, obstacle_ok, rb)
+            kick = bh.kick_at(pos, yaw, away, hold, np.ones(yaw.shape), obstacles, obstacle_ok, rb,
+                              tolerance=np.radians(20))
+            cmd = cmd.where(clear, catch.where(hold, kick))
+        return cmd
+
+    def _set_play(self, view: TeamView, role: np.ndarray, cmd: bh.Command, obstacles: np.ndarray,
+                  obstacle_ok: np.ndarray) -> bh.Command:
+        """Toucher pushes the ball to the Replacer and withdraws; the Replacer waits, then plays."""
+        rb, wm = self.robot, self.wm
+        pos, yaw, hold = view.pos, view.yaw, view.holding
+        ball = view.ball_pos[:, :2]
+        spot = self._replacer_spot
+        tspot = toucher_spot(ball, spot)
+        B, n = self.B, self.n
+        # Toucher: to its spot behind the ball, face the replacer, push when aligned.
+        rel = ball[:, None, :] - pos
+        dist = np.linalg.norm(rel, axis=-1)
+        at_ball = dist < 0.45
+        go = bh.move(pos, yaw, np.where(at_ball[..., None], ball[:, None, :], tspot[:, None, :]),
+                     bh.heading_to(pos, spot[:, None, :]), obstacles, obstacle_ok, rb,
+                     ball=np.where(at_ball[..., None] | (np.linalg.norm(tspot[:, None] - pos, axis=-1) < 0.25)[..., None],
+                                   np.full_like(pos, 1e6), np.broadcast_to(ball[:, None], pos.shape)),
+                     ball_radius=0.4, brake=4.0)
+        push_d = np.linalg.norm(spot - ball, axis=-1)[:, None]
+        power = self.passes.kick_power(np.broadcast_to(push_d, dist.shape), rb.min_kick_speed, rb.flat_kick_speed,
+                                       arrive=1.0)
+        aligned = np.abs(bh.wrap(bh.heading_to(pos, spot[:, None, :]) - yaw)) < np.radians(8)
+        in_zone = at_ball & aligned
+        toucher = bh.Command(go, np.where(in_zone, power, -1.0), np.zeros((B, n), bool), np.zeros((B, n), bool))
+        cmd = cmd.where(role == R["toucher"], toucher)
+        # Replacer: wait at the spot facing the ball, dribbler ready.
+        wait = bh.move(pos, yaw, np.broadcast_to(spot[:, None, :], pos.shape), bh.heading_to(pos, ball[:, None, :]),
+                       obstacles, obstacle_ok, rb, ball=np.broadcast_to(ball[:, None], pos.shape), ball_radius=0.8)
+        replacer = bh.Command(wait, np.full((B, n), -1.0), np.zeros((B, n), bool), np.ones((B, n), bool))
+        return cmd.where(role == R["replacer"], replacer)
+
+    def _record(self, view: TeamView, role: np.ndarray) -> None:
+        free = (view.phase == PLAY) & ~view.holding.any(1)
+        strikers = (role == R["striker"]).sum(1)
+        self.stats["cycles"] += self.B
+        self.stats["free_ball_cycles"] += int(free.sum())
+        self.stats["one_striker_cycles"] += int((free & (strikers == 1)).sum())
+
+    @property
+    def coordination_success(self) -> float:
+        """Fraction of free-ball cycles with exactly one Striker (nan before any)."""
+        f = self.stats["free_ball_cycles"]
+        return self.stats["one_striker_cycles"] / f if f else float("nan")
+
+
+__all__ = ["CambadaTeam", "ROLES"]

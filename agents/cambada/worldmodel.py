@@ -1,0 +1,143 @@
+"""Each robot's own belief of itself, the ball, its teammates and the opponents.
+
+Arrays carry a field dimension B and an *observer* dimension (the robot whose belief it
+is): ``ball`` (B, n, 2), ``mates`` (B, n, n, 2) (observer, teammate), and so on. A belief is
+built from the robot's own perception and from its teammates' radio reports
+(`soccer_env.comms.TeamRadio`):
+
+* **Ball integration** (DOMAIN.md section 3): a robot that does not see the ball takes its
+  teammates' reports no older than ``staleness`` s, computes their mean and standard
+  deviation, discards outliers (farther than max(2 std, 0.5 m) from the mean) and uses the
+  report of the remaining teammate closest to the ball; the goalie's report is used only
+  when no field player reports. The same check validates a robot's own ball: when at
+  least two consistent teammates disagree with it by more than ``fake_ball_distance``, it
+  is rejected as a fake ball.
+* **Teammates**: seen teammates from perception; otherwise the last report no older than
+  ``staleness`` s, extrapolated with its velocity; teammates with no recent report count
+  as not playing (``mate_ok`` False).
+
+With full perception and a lossless radio every robot's belief is the true state.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+# Radio message layout (float vector) sent by every robot each radio period.
+MSG = {name: i for i, name in enumerate(
+    ("x", "y", "yaw", "vx", "vy", "ball_x", "ball_y", "ball_vx", "ball_vy", "sees_ball", "role", "pass_flag",
+     "pass_target", "time_to_ball"))}
+MSG_SIZE = len(MSG)
+
+
+@dataclasses.dataclass
+class Perception:
+    """What each robot perceives itself this cycle (team frame). Full information by default."""
+
+    pos: np.ndarray       # (B, n, 2) own position
+    yaw: np.ndarray       # (B, n)
+    vel: np.ndarray       # (B, n, 2)
+    ball: np.ndarray      # (B, n, 2) seen ball position (per observer)
+    ball_vel: np.ndarray  # (B, n, 2)
+    sees_ball: np.ndarray  # (B, n) bool
+    mates: np.ndarray     # (B, n, n, 2) seen teammate positions (observer, teammate)
+    mate_yaw: np.ndarray  # (B, n, n)
+    mate_vel: np.ndarray  # (B, n, n, 2)
+    sees_mate: np.ndarray  # (B, n, n) bool
+    opps: np.ndarray      # (B, n, m, 2) seen opponents
+    sees_opp: np.ndarray  # (B, n, m) bool
+
+
+def full_perception(view) -> Perception:
+    """Perception with everything visible (the env's full-information TeamView)."""
+    B, n, m = view.num_fields, view.n, view.m
+    pos, yaw, vel = view.pos, view.yaw, view.vel[..., :2]
+    ball = np.broadcast_to(view.ball_pos[:, None, :2], (B, n, 2))
+    bvel = np.broadcast_to(view.ball_vel[:, None, :2], (B, n, 2))
+    return Perception(
+        pos=pos, yaw=yaw, vel=vel, ball=ball, ball_vel=bvel, sees_ball=np.ones((B, n), bool),
+        mates=np.broadcast_to(pos[:, None], (B, n, n, 2)), mate_yaw=np.broadcast_to(yaw[:, None], (B, n, n)),
+        mate_vel=np.broadcast_to(vel[:, None], (B, n, n, 2)), sees_mate=np.ones((B, n, n), bool),
+        opps=np.broadcast_to(view.opp_pos[:, None], (B, n, m, 2)), sees_opp=np.ones((B, n, m), bool))
+
+
+class WorldModel:
+    """Beliefs of the n robots of a team on B fields (see module doc)."""
+
+    def __init__(self, num_fields: int, n: int, m: int, staleness: float = 2.0, fake_ball_distance: float = 1.0,
+                 goalie: int | None = 0) -> None:
+        self.B, self.n, self.m = num_fields, n, m
+        self.staleness, self.fake_ball_distance, self.goalie = staleness, fake_ball_distance, goalie
+        self.ball = np.zeros((num_fields, n, 2))
+        self.ball_vel = np.zeros((num_fields, n, 2))
+        self.ball_known = np.zeros((num_fields, n), bool)
+        self.mates = np.zeros((num_fields, n, n, 2))
+        self.mate_yaw = np.zeros((num_fields, n, n))
+        self.mate_vel = np.zeros((num_fields, n, n, 2))
+        self.mate_ok = np.zeros((num_fields, n, n), bool)
+        self.opps = np.zeros((num_fields, n, m, 2))
+        self.pos = np.zeros((num_fields, n, 2))
+        self.yaw = np.zeros((num_fields, n))
+        self.vel = np.zeros((num_fields, n, 2))
+
+    def update(self, seen: Perception, inbox: np.ndarray, age: np.ndarray) -> None:
+        """Fuse this cycle's perception with the radio ``inbox`` (B, recv, send, K), ``age`` (B, recv, send) s."""
+        self.pos, self.yaw, self.vel = seen.pos, seen.yaw, seen.vel
+        fresh = age <= self.staleness  # (B, recv, send)
+        # Teammates: seen, else extrapolated report, else not playing. Self is always known.
+        rep_pos = inbox[..., [MSG["x"], MSG["y"]]] + inbox[..., [MSG["vx"], MSG["vy"]]] * np.minimum(
+            age, self.staleness)[..., None]
+        eye = np.eye(self.n, dtype=bool)[None]
+        seen_m = seen.sees_mate | eye
+        self.mates = np.where(seen_m[..., None], seen.mates, rep_pos)
+        self.mate_yaw = np.where(seen_m, seen.mate_yaw, inbox[..., MSG["yaw"]])
+        self.mate_vel = np.where(seen_m[..., None], seen.mate_vel, inbox[..., [MSG["vx"], MSG["vy"]]])
+        self.mate_ok = seen_m | fresh
+        self.opps = np.where(seen.sees_opp[..., None], seen.opps, self.opps)
+        self._integrate_ball(seen, inbox, fresh)
+
+    def _integrate_ball(self, seen: Perception, inbox: np.ndarray, fresh: np.ndarray) -> None:
+        reports = inbox[..., [MSG["ball_x"], MSG["ball_y"]]]  # (B, recv, send, 2)
+        rvel = inbox[..., [MSG["ball_vx"], MSG["ball_vy"]]]
+        ok = fresh & (inbox[..., MSG["sees_ball"]] > 0.5)
+        if self.goalie is not None and self.n > 1:  # the goalie's report is the least trusted
+            field_ok = ok.copy()
+            field_ok[..., self.goalie] = False
+            ok = np.where(field_ok.any(-1, keepdims=True), field_ok, ok)
+        cnt = ok.sum(-1)
+        mean = (reports * ok[..., None]).sum(-2) / np.maximum(cnt, 1)[..., None]
+        var = (((reports - mean[..., None, :]) ** 2).sum(-1) * ok).sum(-1) / np.maximum(cnt, 1)
+        tol = np.maximum(2 * np.sqrt(var), 0.5)
+        inlier = ok & (np.linalg.norm(reports - mean[..., None, :], axis=-1) <= tol[..., None])
+        # The inlier reporter closest to the ball it reports (its own estimate is the best).
+        sender_pos = inbox[..., [MSG["x"], MSG["y"]]]
+        d = np.where(inlier, np.linalg.norm(sender_pos - reports, axis=-1), np.inf)
+        best = np.argmin(d, axis=-1)
+        have = np.isfinite(np.take_along_axis(d, best[..., None], -1)[..., 0])
+        team_ball = np.take_along_axis(reports, best[..., None, None], -2)[..., 0, :]
+        team_vel = np.take_along_axis(rvel, best[..., None, None], -2)[..., 0, :]
+        # Fake-ball check of the robot's own ball against at least two consistent teammates.
+        fake = seen.sees_ball & (inlier.sum(-1) >= 2) & (
+            np.linalg.norm(seen.ball - mean, axis=-1) > self.fake_ball_distance)
+        own = seen.sees_ball & ~fake
+        self.ball = np.where(own[..., None], seen.ball, np.where(have[..., None], team_ball, self.ball))
+        self.ball_vel = np.where(own[..., None], seen.ball_vel, np.where(have[..., None], team_vel, self.ball_vel))
+        self.ball_known = own | have
+
+    def message(self, role: np.ndarray, pass_flag: np.ndarray, pass_target: np.ndarray,
+                time_to_ball: np.ndarray, sees_ball: np.ndarray) -> np.ndarray:
+        """(B, n, MSG_SIZE) radio messages of every robot from its own belief."""
+        out = np.zeros((self.B, self.n, MSG_SIZE))
+        out[..., MSG["x"]], out[..., MSG["y"]] = self.pos[..., 0], self.pos[..., 1]
+        out[..., MSG["yaw"]] = self.yaw
+        out[..., MSG["vx"]], out[..., MSG["vy"]] = self.vel[..., 0], self.vel[..., 1]
+        out[..., MSG["ball_x"]], out[..., MSG["ball_y"]] = self.ball[..., 0], self.ball[..., 1]
+        out[..., MSG["ball_vx"]], out[..., MSG["ball_vy"]] = self.ball_vel[..., 0], self.ball_vel[..., 1]
+        out[..., MSG["sees_ball"]] = sees_ball
+        out[..., MSG["role"]] = role
+        out[..., MSG["pass_flag"]] = pass_flag
+        out[..., MSG["pass_target"]] = pass_target
+        out[..., MSG["time_to_ball"]] = time_to_ball
+        return out

@@ -1,0 +1,73 @@
+"""A team radio between the robots of one team, batched over fields.
+
+Every ``period`` seconds each robot broadcasts a message (a float vector of length K).
+Each packet to each teammate arrives with probability ``quality`` after ``latency``
+seconds, independently per link, from a seeded generator. A robot never receives its own
+packets. Receivers keep the last message that arrived from each sender and its send time.
+
+    radio = TeamRadio(num_fields=B, robots=n, size=K, period=0.1, quality=1.0, latency=0.0, seed=0)
+    radio.send(now, messages)          # (B, n, K); sent only when the period has elapsed
+    inbox, age = radio.receive(now)    # (B, n_recv, n_send, K), (B, n_recv, n_send) s (inf: never)
+
+``quality=1, latency=0`` is lossless and immediate (CAMBADA's shared database as the
+baseline assumes it).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+class TeamRadio:
+    """Per-link lossy, delayed broadcast radio (see module doc). Times in seconds."""
+
+    def __init__(self, num_fields: int, robots: int, size: int, period: float = 0.1, quality: float = 1.0,
+                 latency: float = 0.0, seed: int | None = None) -> None:
+        if not 0.0 <= quality <= 1.0:
+            raise ValueError(f"quality must be in [0, 1], got {quality}")
+        if latency < 0 or period < 0:
+            raise ValueError("latency and period must be >= 0")
+        self.B, self.n, self.size = num_fields, robots, size
+        self.period, self.quality, self.latency = period, quality, latency
+        self._rng = np.random.default_rng(seed)
+        self._others = ~np.eye(robots, dtype=bool)
+        self.reset()
+
+    def reset(self, fields: np.ndarray | None = None) -> None:
+        """Forget everything (all fields, or the given ones)."""
+        if fields is None:
+            self.inbox = np.zeros((self.B, self.n, self.n, self.size))
+            self.sent_at = np.full((self.B, self.n, self.n), -np.inf)
+            self._next_send = -np.inf
+            self._pending: list[tuple[float, float, np.ndarray, np.ndarray]] = []
+        else:
+            self.inbox[fields] = 0.0
+            self.sent_at[fields] = -np.inf
+            for _, _, _, arrive in self._pending:
+                arrive[fields] = False
+
+    def send(self, now: float, messages: np.ndarray) -> bool:
+        """Broadcast ``messages`` (B, n, K) if a period has elapsed since the last send."""
+        if now + 1e-9 < self._next_send:
+            return False
+        self._next_send = now + self.period
+        arrive = np.broadcast_to(self._others, (self.B, self.n, self.n)).copy()  # [sender, receiver]
+        if self.quality < 1.0:
+            arrive &= self._rng.random((self.B, self.n, self.n)) < self.quality
+        self._pending.append((now + self.latency, now, np.array(messages, dtype=float), arrive))
+        return True
+
+    def receive(self, now: float) -> tuple[np.ndarray, np.ndarray]:
+        """Deliver due packets; return ``inbox`` (B, recv, send, K) and ``age`` (B, recv, send)."""
+        keep = []
+        for item in self._pending:
+            due, sent, msg, arrive = item
+            if due <= now + 1e-9:
+                got = arrive.transpose(0, 2, 1)  # [receiver, sender]
+                newer = got & (sent >= self.sent_at)
+                self.inbox = np.where(newer[..., None], msg[:, None, :, :], self.inbox)
+                self.sent_at = np.where(newer, sent, self.sent_at)
+            else:
+                keep.append(item)
+        self._pending = keep
+        return self.inbox, now - self.sent_at
