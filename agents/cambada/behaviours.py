@@ -132,12 +132,18 @@ def _respect_circle(pos: np.ndarray, v: np.ndarray, centre: np.ndarray, radius: 
 
 
 def _robot_frame(v_world: np.ndarray, yaw: np.ndarray, face: np.ndarray, robot: RobotSpec,
-                 turn_gain: float = 5.0) -> np.ndarray:
+                 turn_gain: float = 6.0, holding: bool = False) -> np.ndarray:
+    """World velocity -> robot frame, plus a turn rate that can stop on ``face``: the rate
+    is limited to sqrt(2 * alpha * error) with the (held-ball) angular acceleration alpha."""
     c, s = np.cos(yaw), np.sin(yaw)
     out = np.empty(yaw.shape + (3,))
     out[..., 0] = c * v_world[..., 0] + s * v_world[..., 1]
     out[..., 1] = -s * v_world[..., 0] + c * v_world[..., 1]
-    out[..., 2] = np.clip(turn_gain * wrap(face - yaw) / robot.max_turn_rate, -1.0, 1.0)
+    err = wrap(face - yaw)
+    alpha = robot.ball_max_turn_accel if holding else robot.max_turn_accel
+    w_max = robot.ball_max_turn_rate if holding else robot.max_turn_rate
+    rate = np.minimum(np.minimum(turn_gain * np.abs(err), 0.8 * np.sqrt(2 * alpha * np.abs(err))), w_max)
+    out[..., 2] = np.sign(err) * rate / robot.max_turn_rate
     return out
 
 
@@ -153,19 +159,22 @@ def passive_intercept(pos: np.ndarray, yaw: np.ndarray, ball: np.ndarray, ball_v
 
 def approach_and_catch(pos: np.ndarray, yaw: np.ndarray, ball: np.ndarray, ball_vel: np.ndarray,
                        aim: np.ndarray, obstacles: np.ndarray, obstacle_ok: np.ndarray, robot: RobotSpec,
-                       behind: float = 0.5) -> Command:
+                       behind: float | np.ndarray = 0.5) -> Command:
     """Reach the ball from behind with respect to ``aim`` (B, n, 2), facing it, dribbler on."""
     lead = ball + ball_vel * np.clip(np.linalg.norm(ball - pos, axis=-1) / robot.max_speed, 0, 1.0)[..., None]
     to_aim = aim - lead
     to_aim /= np.maximum(np.linalg.norm(to_aim, axis=-1, keepdims=True), 1e-9)
     rel = lead - pos
     dist = np.linalg.norm(rel, axis=-1)
-    behind_ok = (rel * to_aim).sum(-1) > 0.7 * dist
+    behind = np.broadcast_to(np.asarray(behind, float), dist.shape + (1,))
+    behind_ok = ((rel * to_aim).sum(-1) > 0.7 * dist) | (behind[..., 0] <= 0)
     spot = np.where((behind_ok | (dist < 0.45))[..., None], lead, lead - behind * to_aim)
     face = np.where(dist < 1.0, heading_to(pos, aim), heading_to(pos, lead))
-    # Go around the ball (as an obstacle) until behind it.
+    # Go around the ball (as an obstacle) until behind it; robots at the ball do not repel.
     avoid = np.where((behind_ok | (dist < 0.6))[..., None], np.full_like(ball, 1e6), ball)
-    vel = move(pos, yaw, spot, face, obstacles, obstacle_ok, robot, ball=avoid, ball_radius=0.45, brake=6.0)
+    contesting = np.linalg.norm(obstacles - ball[..., None, :], axis=-1) < 0.9
+    vel = move(pos, yaw, spot, face, obstacles, obstacle_ok & ~contesting, robot, ball=avoid, ball_radius=0.45,
+               brake=6.0)
     B, n = yaw.shape
     return Command(vel, np.full((B, n), -1.0), np.zeros((B, n), bool), dist < 1.2)
 
@@ -174,9 +183,7 @@ def dribble(pos: np.ndarray, yaw: np.ndarray, point: np.ndarray, face: np.ndarra
             obstacle_ok: np.ndarray, robot: RobotSpec, speed: float = 0.5) -> Command:
     """bDribble: carry the held ball towards ``point`` at ``speed`` (fraction of max speed)."""
     vel = move(pos, yaw, point, face, obstacles, obstacle_ok, robot, max_speed=speed)
-    # Turning with the ball is limited to pi rad/s (the env clips too); keep it gentle.
-    vel[..., 2] = np.clip(vel[..., 2], -robot.ball_max_turn_rate / robot.max_turn_rate,
-                          robot.ball_max_turn_rate / robot.max_turn_rate)
+    vel[..., 2] = _robot_frame(np.zeros(pos.shape), yaw, face, robot, holding=True)[..., 2]
     B, n = yaw.shape
     return Command(vel, np.full((B, n), -1.0), np.zeros((B, n), bool), np.ones((B, n), bool))
 
@@ -206,13 +213,19 @@ def path_clear(a: np.ndarray, b: np.ndarray, obstacles: np.ndarray, obstacle_ok:
 
 
 def kick_at(pos: np.ndarray, yaw: np.ndarray, target: np.ndarray, holding: np.ndarray, power: np.ndarray,
-            obstacles: np.ndarray, obstacle_ok: np.ndarray, robot: RobotSpec, tolerance: float = KICK_TOLERANCE
-            ) -> Command:
-    """bKick: turn to ``target`` while holding; fire ``power`` when aligned and the first metre is clear."""
+            obstacles: np.ndarray, obstacle_ok: np.ndarray, robot: RobotSpec, tolerance: float = KICK_TOLERANCE,
+            vel: np.ndarray | None = None) -> Command:
+    """bKick: turn to ``target`` while holding; fire ``power`` when aligned and the first metre is clear.
+
+    The kicker adds the robot's own velocity ``vel`` (B, n, 2) m/s to the ball, so the robot
+    faces the direction that, with its motion, sends the ball at the target.
+    """
     face = heading_to(pos, target)
-    vel = _robot_frame(np.zeros(pos.shape), yaw, face, robot)
-    vel[..., 2] = np.clip(vel[..., 2], -robot.ball_max_turn_rate / robot.max_turn_rate,
-                          robot.ball_max_turn_rate / robot.max_turn_rate)
+    if vel is not None:
+        speed = robot.min_kick_speed + np.clip(power, 0, 1) * (robot.flat_kick_speed - robot.min_kick_speed)
+        want = np.stack([np.cos(face), np.sin(face)], -1) * speed[..., None] - vel
+        face = np.arctan2(want[..., 1], want[..., 0])
+    vel = _robot_frame(np.zeros(pos.shape), yaw, face, robot, holding=True)
     aligned = np.abs(wrap(face - yaw)) < tolerance
     fire = holding & aligned & line_clear(pos, yaw, obstacles, obstacle_ok)
     B, n = yaw.shape
@@ -221,14 +234,18 @@ def kick_at(pos: np.ndarray, yaw: np.ndarray, target: np.ndarray, holding: np.nd
 
 def goalie_defend(pos: np.ndarray, yaw: np.ndarray, ball: np.ndarray, ball_vel: np.ndarray, half_length: float,
                   goal_width: float, robot: RobotSpec) -> np.ndarray:
-    """bGoalieDefend: on an arc 0.5 m in front of the own goal, between ball and goal centre;
-    moves to where a ball rolling at the goal would cross the arc."""
+    """bGoalieDefend: on the line 0.5 m in front of the own goal where the ball-goal-centre
+    line crosses it; moves to where a ball rolling at the goal would cross it."""
     goal = np.array([-half_length, 0.0])
-    aim_y = ball[..., 1]
+    # On the line from the goal centre to the ball, 0.5 m out ...
+    to_ball = ball - goal
+    u = to_ball / np.maximum(np.linalg.norm(to_ball, axis=-1, keepdims=True), 1e-9)
+    y = (goal + u * (0.5 / np.maximum(u[..., 0], 0.25))[..., None])[..., 1]
+    # ... or where a ball rolling at the goal will cross the goalie's line.
     towards = ball_vel[..., 0] < -0.5
-    t = np.where(towards, (goal[0] + 0.5 - ball[..., 0]) / np.minimum(ball_vel[..., 0], -1e-3), 0.0)
-    aim_y = np.where(towards & (t > 0), ball[..., 1] + ball_vel[..., 1] * t, aim_y * 0.6)
-    y = np.clip(aim_y, -goal_width / 2 + 0.2, goal_width / 2 - 0.2)
+    t = (goal[0] + 0.5 - ball[..., 0]) / np.minimum(ball_vel[..., 0], -1e-3)
+    y = np.where(towards & (t > 0), ball[..., 1] + ball_vel[..., 1] * t, y)
+    y = np.clip(y, -goal_width / 2 + 0.15, goal_width / 2 - 0.15)
     target = np.stack([np.full(y.shape, goal[0] + 0.5), y], -1)
     v = target - pos
     d = np.linalg.norm(v, axis=-1, keepdims=True)
@@ -252,3 +269,23 @@ def arbitrate(running: np.ndarray, commitment: np.ndarray, invocation: np.ndarra
     keep = (running >= 0) & np.take_along_axis(commitment, np.maximum(running, 0)[..., None], -1)[..., 0]
     keep &= first_inv >= running  # no higher-priority invocation
     return np.where(keep, running, np.where(first_inv < K, first_inv, -1))
+
+
+def open_direction(pos: np.ndarray, base: np.ndarray, obstacles: np.ndarray, obstacle_ok: np.ndarray,
+                   prefer: np.ndarray | None = None, spread: float = np.radians(100), candidates: int = 11,
+                   reach: float = 4.0) -> np.ndarray:
+    """(B, n) heading within ``spread`` of ``base`` (B, n) rad whose ray of ``reach`` m passes
+    the obstacles widest, favouring small turns from ``base`` and headings towards ``prefer``
+    (rad): where to clear a ball under pressure."""
+    offsets = np.linspace(-spread, spread, candidates)
+    ang = base[..., None] + offsets  # (B, n, C)
+    u = np.stack([np.cos(ang), np.sin(ang)], -1)  # (B, n, C, 2)
+    rel = obstacles[..., None, :, :] - pos[..., None, None, :]  # (B, n, 1, K, 2)
+    t = np.clip((rel * u[..., None, :]).sum(-1), 0.0, reach)  # (B, n, C, K)
+    closest = u[..., None, :] * t[..., None]
+    gap = np.where(obstacle_ok[..., None, :], np.linalg.norm(rel - closest, axis=-1), np.inf).min(-1)
+    score = np.minimum(gap, 2.0) - 0.15 * np.abs(offsets)
+    if prefer is not None:
+        score = score + 0.4 * np.cos(ang - prefer[..., None])
+    best = np.argmax(score, axis=-1)
+    return np.take_along_axis(ang, best[..., None], -1)[..., 0]

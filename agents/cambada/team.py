@@ -54,7 +54,7 @@ class CambadaTeam:
 
     def __init__(self, formation: str = "balanced", hysteresis: float = 0.3, coach_period: float = 1.0,
                  radio_quality: float = 1.0, radio_latency: float = 0.0, radio_period: float = 0.1,
-                 predictor: TimeToBall | None = None, robot: RobotSpec | None = None, shot_range: float = 8.0) -> None:
+                 predictor: TimeToBall | None = None, robot: RobotSpec | None = None, shot_range: float = 14.0) -> None:
         self.formation_name, self.hysteresis, self.coach_period = formation, hysteresis, coach_period
         self.radio_args = dict(period=radio_period, quality=radio_quality, latency=radio_latency)
         self.robot = robot or RobotSpec()
@@ -102,8 +102,7 @@ class CambadaTeam:
         self._record(view, role)
         self.role = role
         own_time = times[:, np.arange(self.n), np.arange(self.n)]
-        self.radio.send(self.now, wm.message(role, self.passes.flag, self.passes.target, own_time,
-                                             np.ones((self.B, self.n))))
+        self.radio.send(self.now, wm.message(role, self.passes.flag, self.passes.target, own_time))
         self.now += view.dt
         self.prev_phase = view.phase.copy()
         return cmd.to_actions()
@@ -174,7 +173,9 @@ class CambadaTeam:
             ball = view.ball_pos[:, :2]
             spot = replacer_spot(ball, phase == CORNER, view.field)
             d_spot = np.linalg.norm(self.wm.mates - spot[:, None, None, :], axis=-1)
-            toucher, replacer = fastest_two(times, eligible, d_spot)
+            was_toucher = np.where(me, (self.role == R["toucher"])[:, :, None],
+                                   np.where(fresh, np.round(inbox[..., MSG["role"]]) == R["toucher"], False))
+            toucher, replacer = fastest_two(times - 1.0 * was_toucher, eligible, d_spot)
             mine = np.arange(n)[None, :]
             sp_role = np.where(toucher == mine, R["toucher"], np.where(replacer == mine, R["replacer"],
                                                                        R["supporter"]))
@@ -272,17 +273,28 @@ class CambadaTeam:
                                                                                             bool),
                                                np.broadcast_to(self.field_player, (self.B, self.n)))
         can_shoot = hold & (goal_dist < self.shot_range) & shot_clear
-        can_pass = hold & (receiver >= 0) & ~can_shoot & ((goal_dist > self.shot_range) | ~shot_clear)
-        inv = np.stack([can_shoot, can_pass, hold, ~hold], -1)
-        com = np.stack([hold & (goal_dist < self.shot_range + 1), can_pass, hold, ~hold], -1)
+        can_pass = hold & (receiver >= 0) & ~can_shoot
+        near_opp = np.linalg.norm(opp - pos[..., None, :], axis=-1).min(-1) < 1.0
+        pressured = hold & near_opp & ~can_shoot & ~can_pass
+        # Behaviours by priority: shoot, pass, clear (under pressure), dribble, catch.
+        inv = np.stack([can_shoot, can_pass, pressured, hold, ~hold], -1)
+        com = np.stack([hold & (goal_dist < self.shot_range + 1), can_pass, hold & near_opp, hold, ~hold], -1)
         running = np.where(self.role == R["striker"], self.behaviour, -1)
         choice = bh.arbitrate(running, com, inv)
         self.behaviour = np.where(self.role == R["striker"], choice, self.behaviour)
-        shoot = bh.kick_at(pos, yaw, aim, hold, np.ones(yaw.shape), obstacles, obstacle_ok, rb)
+        shoot = bh.kick_at(pos, yaw, aim, hold, np.ones(yaw.shape), obstacles, obstacle_ok, rb,
+                           vel=view.vel[..., :2])
+        escape = bh.open_direction(pos, yaw, opp, opp_ok, prefer=bh.heading_to(pos, aim))
+        out_point = pos + 5.0 * np.stack([np.cos(escape), np.sin(escape)], -1)
+        clear = bh.kick_at(pos, yaw, out_point, hold, np.full(yaw.shape, 0.8), obstacles, obstacle_ok, rb,
+                           tolerance=np.radians(10), vel=view.vel[..., :2])
         carry = bh.dribble(pos, yaw, np.broadcast_to(goal, pos.shape), bh.heading_to(pos, aim), obstacles,
                            obstacle_ok, rb, speed=0.6)
-        catch = bh.approach_and_catch(pos, yaw, wm.ball, wm.ball_vel, aim, obstacles, obstacle_ok, rb)
-        cmd = catch.where(choice == 2, carry).where(choice == 0, shoot)
+        # Go straight for a contested ball; come from behind it only when there is time.
+        contested = np.linalg.norm(wm.opps - wm.ball[..., None, :], axis=-1).min(-1) < 1.5
+        catch = bh.approach_and_catch(pos, yaw, wm.ball, wm.ball_vel, aim, obstacles, obstacle_ok, rb,
+                                      behind=np.where(contested, 0.0, 0.5)[..., None])
+        cmd = catch.where(choice == 3, carry).where(choice == 2, clear).where(choice == 0, shoot)
         # Start a pass: the protocol takes over from the next cycle (role Passer).
         start = (choice == 1) & (self.passes.flag == NONE)
         if start.any():
@@ -307,7 +319,8 @@ class CambadaTeam:
         trying = p.flag == TRYING
         dist = np.linalg.norm(rpos - pos, axis=-1)
         power = p.kick_power(dist, rb.min_kick_speed, rb.flat_kick_speed)
-        k = bh.kick_at(pos, yaw, rpos, hold & ready, power, obstacles, obstacle_ok, rb, tolerance=np.radians(6))
+        k = bh.kick_at(pos, yaw, rpos, hold & ready, power, obstacles, obstacle_ok, rb, tolerance=np.radians(6),
+                       vel=view.vel[..., :2])
         fire = trying & (k.kick > 0)
         p.origin = np.where(fire[..., None], pos, p.origin)
         # Abort: lost the ball while aligning, took too long, or the pass left its corridor.

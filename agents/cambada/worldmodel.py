@@ -85,6 +85,8 @@ class WorldModel:
     def update(self, seen: Perception, inbox: np.ndarray, age: np.ndarray) -> None:
         """Fuse this cycle's perception with the radio ``inbox`` (B, recv, send, K), ``age`` (B, recv, send) s."""
         self.pos, self.yaw, self.vel = seen.pos, seen.yaw, seen.vel
+        self.seen = seen
+        self._age = age
         fresh = age <= self.staleness  # (B, recv, send)
         # Teammates: seen, else extrapolated report, else not playing. Self is always known.
         rep_pos = inbox[..., [MSG["x"], MSG["y"]]] + inbox[..., [MSG["vx"], MSG["vy"]]] * np.minimum(
@@ -119,23 +121,28 @@ class WorldModel:
         team_ball = np.take_along_axis(reports, best[..., None, None], -2)[..., 0, :]
         team_vel = np.take_along_axis(rvel, best[..., None, None], -2)[..., 0, :]
         # Fake-ball check of the robot's own ball against at least two consistent teammates.
-        fake = seen.sees_ball & (inlier.sum(-1) >= 2) & (
-            np.linalg.norm(seen.ball - mean, axis=-1) > self.fake_ball_distance)
+        recent = inlier & (self._age <= 0.25)  # a ball teleported by the referee outdates older reports
+        cnt_r = recent.sum(-1)
+        mean_r = (reports * recent[..., None]).sum(-2) / np.maximum(cnt_r, 1)[..., None]
+        fake = seen.sees_ball & (cnt_r >= 2) & (np.linalg.norm(seen.ball - mean_r, axis=-1) > self.fake_ball_distance)
         own = seen.sees_ball & ~fake
         self.ball = np.where(own[..., None], seen.ball, np.where(have[..., None], team_ball, self.ball))
         self.ball_vel = np.where(own[..., None], seen.ball_vel, np.where(have[..., None], team_vel, self.ball_vel))
         self.ball_known = own | have
 
     def message(self, role: np.ndarray, pass_flag: np.ndarray, pass_target: np.ndarray,
-                time_to_ball: np.ndarray, sees_ball: np.ndarray) -> np.ndarray:
-        """(B, n, MSG_SIZE) radio messages of every robot from its own belief."""
+                time_to_ball: np.ndarray) -> np.ndarray:
+        """(B, n, MSG_SIZE) radio messages of every robot: its own pose, the ball as it
+        perceives it itself (not its fused belief, so that beliefs cannot echo each other),
+        its role, pass flag and target and its predicted time to the ball."""
         out = np.zeros((self.B, self.n, MSG_SIZE))
         out[..., MSG["x"]], out[..., MSG["y"]] = self.pos[..., 0], self.pos[..., 1]
         out[..., MSG["yaw"]] = self.yaw
         out[..., MSG["vx"]], out[..., MSG["vy"]] = self.vel[..., 0], self.vel[..., 1]
-        out[..., MSG["ball_x"]], out[..., MSG["ball_y"]] = self.ball[..., 0], self.ball[..., 1]
-        out[..., MSG["ball_vx"]], out[..., MSG["ball_vy"]] = self.ball_vel[..., 0], self.ball_vel[..., 1]
-        out[..., MSG["sees_ball"]] = sees_ball
+        seen = self.seen
+        out[..., MSG["ball_x"]], out[..., MSG["ball_y"]] = seen.ball[..., 0], seen.ball[..., 1]
+        out[..., MSG["ball_vx"]], out[..., MSG["ball_vy"]] = seen.ball_vel[..., 0], seen.ball_vel[..., 1]
+        out[..., MSG["sees_ball"]] = seen.sees_ball
         out[..., MSG["role"]] = role
         out[..., MSG["pass_flag"]] = pass_flag
         out[..., MSG["pass_target"]] = pass_target
