@@ -54,6 +54,8 @@ class RobotSpec:
     """Largest ball-centre distance from the robot centre for dribbler and kicker, m."""
     grab_height: float = 0.15 + 0.11
     """Largest ball-centre height for dribbler and flat kick, m."""
+    hold_break_distance: float = 0.12
+    """A held ball is lost when contact pushes it this far from the mouth point, m."""
     flat_kick_speed: float = 8.0
     """Ball speed of a full-power flat kick, m/s (power scales it linearly)."""
     lob_kick_speed: float = 10.5

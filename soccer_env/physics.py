@@ -21,8 +21,9 @@ Per control step (`Physics.control`, then `Physics.step`):
 * **Dribbler.** A robot with the dribbler on and the ball in its zone engages a MuJoCo
   ``connect`` equality that holds the ball centre ``mouth_distance`` in front of it
   (one holder per field; the closest wins). The hold is released when the dribbler is
-  turned off, the robot kicks, or the ball is torn away (further than twice the grab
-  distance).
+  turned off, the robot kicks, contact pushes the ball ``hold_break_distance`` from the
+  mouth point, or another robot with its dribbler on gets the ball into its own zone (a
+  ball fight: while two robots contest it, neither holds it).
 """
 
 from __future__ import annotations
@@ -193,8 +194,11 @@ class Physics:
         if np.count_nonzero(kicked):
             kicked = self._kick(kicked, kick, lob, pose, dist)
         # Dribbler: keep holds that are still valid; at most one new holder per field.
-        keep = held & dribble & ~kicked & near
-        want = dribble & in_zone & ~kicked & ~keep.any(axis=1, keepdims=True)
+        mouth_err = np.hypot(geo.fwd - r.mouth_distance, geo.side)
+        # A ball fight: the ball in the zones of two robots with dribblers on is held by neither.
+        fight = ((in_zone & dribble & ~kicked).sum(axis=1) >= 2)[:, None]
+        keep = held & dribble & ~kicked & (mouth_err < r.hold_break_distance) & ~fight
+        want = dribble & in_zone & ~kicked & ~keep.any(axis=1, keepdims=True) & ~fight
         if np.count_nonzero(want):
             first = np.argmin(np.where(want, dist, np.inf), axis=1)
             new = np.zeros_like(want)
