@@ -175,6 +175,12 @@ def approach_and_catch(pos: np.ndarray, yaw: np.ndarray, ball: np.ndarray, ball_
     contesting = np.linalg.norm(obstacles - ball[..., None, :], axis=-1) < 0.9
     vel = move(pos, yaw, spot, face, obstacles, obstacle_ok & ~contesting, robot, ball=avoid, ball_radius=0.45,
                brake=6.0)
+    # A contested ball is fought for at full push: keep driving through it.
+    fight = (contesting & obstacle_ok).any(-1) & (dist < 1.0)
+    v_lin = vel[..., :2]
+    norm = np.linalg.norm(v_lin, axis=-1, keepdims=True)
+    boost = np.where(fight[..., None], v_lin / np.maximum(norm, 1e-9), v_lin)
+    vel[..., :2] = np.where((norm > 1e-6), boost, v_lin)
     B, n = yaw.shape
     return Command(vel, np.full((B, n), -1.0), np.zeros((B, n), bool), dist < 1.2)
 
@@ -214,7 +220,7 @@ def path_clear(a: np.ndarray, b: np.ndarray, obstacles: np.ndarray, obstacle_ok:
 
 def kick_at(pos: np.ndarray, yaw: np.ndarray, target: np.ndarray, holding: np.ndarray, power: np.ndarray,
             obstacles: np.ndarray, obstacle_ok: np.ndarray, robot: RobotSpec, tolerance: float = KICK_TOLERANCE,
-            vel: np.ndarray | None = None) -> Command:
+            vel: np.ndarray | None = None, lob: bool = False, clear_length: float = 1.0) -> Command:
     """bKick: turn to ``target`` while holding; fire ``power`` when aligned and the first metre is clear.
 
     The kicker adds the robot's own velocity ``vel`` (B, n, 2) m/s to the ball, so the robot
@@ -222,14 +228,23 @@ def kick_at(pos: np.ndarray, yaw: np.ndarray, target: np.ndarray, holding: np.nd
     """
     face = heading_to(pos, target)
     if vel is not None:
-        speed = robot.min_kick_speed + np.clip(power, 0, 1) * (robot.flat_kick_speed - robot.min_kick_speed)
+        top = robot.lob_kick_speed if lob else robot.flat_kick_speed
+        speed = robot.min_kick_speed + np.clip(power, 0, 1) * (top - robot.min_kick_speed)
+        if lob:
+            speed = speed * np.cos(robot.lob_angle)
         want = np.stack([np.cos(face), np.sin(face)], -1) * speed[..., None] - vel
         face = np.arctan2(want[..., 1], want[..., 0])
     vel = _robot_frame(np.zeros(pos.shape), yaw, face, robot, holding=True)
     aligned = np.abs(wrap(face - yaw)) < tolerance
-    fire = holding & aligned & line_clear(pos, yaw, obstacles, obstacle_ok)
+    fire = holding & aligned & line_clear(pos, yaw, obstacles, obstacle_ok, length=clear_length)
     B, n = yaw.shape
-    return Command(vel, np.where(fire, power, -1.0), np.zeros((B, n), bool), ~fire)
+    return Command(vel, np.where(fire, power, -1.0), np.full((B, n), lob), ~fire)
+
+
+def lob_power(distance: np.ndarray, robot: RobotSpec, g: float = 9.81) -> np.ndarray:
+    """Kick power of a lob that lands ``distance`` m away (no drag), clipped to [0, 1]."""
+    v = np.sqrt(np.maximum(distance, 0.0) * g / np.sin(2 * robot.lob_angle))
+    return np.clip((v - robot.min_kick_speed) / (robot.lob_kick_speed - robot.min_kick_speed), 0.0, 1.0)
 
 
 def goalie_defend(pos: np.ndarray, yaw: np.ndarray, ball: np.ndarray, ball_vel: np.ndarray, half_length: float,
@@ -273,7 +288,7 @@ def arbitrate(running: np.ndarray, commitment: np.ndarray, invocation: np.ndarra
 
 def open_direction(pos: np.ndarray, base: np.ndarray, obstacles: np.ndarray, obstacle_ok: np.ndarray,
                    prefer: np.ndarray | None = None, spread: float = np.radians(100), candidates: int = 11,
-                   reach: float = 4.0) -> np.ndarray:
+                   reach: float = 4.0, turn_cost: float = 0.15) -> np.ndarray:
     """(B, n) heading within ``spread`` of ``base`` (B, n) rad whose ray of ``reach`` m passes
     the obstacles widest, favouring small turns from ``base`` and headings towards ``prefer``
     (rad): where to clear a ball under pressure."""
@@ -284,8 +299,9 @@ def open_direction(pos: np.ndarray, base: np.ndarray, obstacles: np.ndarray, obs
     t = np.clip((rel * u[..., None, :]).sum(-1), 0.0, reach)  # (B, n, C, K)
     closest = u[..., None, :] * t[..., None]
     gap = np.where(obstacle_ok[..., None, :], np.linalg.norm(rel - closest, axis=-1), np.inf).min(-1)
-    score = np.minimum(gap, 2.0) - 0.15 * np.abs(offsets)
+    score = np.minimum(gap, 2.0) - turn_cost * np.abs(offsets)
     if prefer is not None:
-        score = score + 0.4 * np.cos(ang - prefer[..., None])
+        towards = np.cos(ang - prefer[..., None])
+        score = score + 0.4 * towards - 5.0 * (towards < -0.2)  # never back towards our own goal
     best = np.argmax(score, axis=-1)
     return np.take_along_axis(ang, best[..., None], -1)[..., 0]

@@ -149,8 +149,12 @@ class CambadaTeam:
         had_toucher = (self.role == R["toucher"]).any(1)
         self.blocked = np.where(went_live & had_toucher, toucher_prev, self.blocked)
         self.block_clock = np.where(went_live & had_toucher, 0.0, self.block_clock + view.dt)
-        held_by_other = view.holding.any(1) & ~view.holding[np.arange(B), np.maximum(self.blocked, 0)]
-        self.blocked = np.where((self.block_clock > 4.0) | held_by_other, -1, self.blocked)
+        # Anyone else touching the ball lifts the restriction.
+        ball = view.ball_pos[:, None, :2]
+        mate_touch = np.linalg.norm(view.pos - ball, axis=-1) < 0.45
+        mate_touch[np.arange(B), np.maximum(self.blocked, 0)] = False
+        other_touch = mate_touch.any(1) | (np.linalg.norm(view.opp_pos - ball, axis=-1) < 0.45).any(1)
+        self.blocked = np.where((self.block_clock > 4.0) | other_touch, -1, self.blocked)
 
         eligible = self._eligible()
         fresh = age <= self.wm.staleness
@@ -176,6 +180,7 @@ class CambadaTeam:
             was_toucher = np.where(me, (self.role == R["toucher"])[:, :, None],
                                    np.where(fresh, np.round(inbox[..., MSG["role"]]) == R["toucher"], False))
             toucher, replacer = fastest_two(times - 1.0 * was_toucher, eligible, d_spot)
+            self._alone = replacer < 0  # (B, n) per observer: nobody to pass to
             mine = np.arange(n)[None, :]
             sp_role = np.where(toucher == mine, R["toucher"], np.where(replacer == mine, R["replacer"],
                                                                        R["supporter"]))
@@ -273,28 +278,43 @@ class CambadaTeam:
                                                                                             bool),
                                                np.broadcast_to(self.field_player, (self.B, self.n)))
         can_shoot = hold & (goal_dist < self.shot_range) & shot_clear
-        can_pass = hold & (receiver >= 0) & ~can_shoot
+        # A lob over the robots in the way lands about a metre before the goal line.
+        can_lob = hold & ~can_shoot & (goal_dist > 4.8) & (goal_dist < 12.5)
+        can_pass = hold & (receiver >= 0) & ~can_shoot & ~can_lob
         near_opp = np.linalg.norm(opp - pos[..., None, :], axis=-1).min(-1) < 1.0
         pressured = hold & near_opp & ~can_shoot & ~can_pass
-        # Behaviours by priority: shoot, pass, clear (under pressure), dribble, catch.
-        inv = np.stack([can_shoot, can_pass, pressured, hold, ~hold], -1)
-        com = np.stack([hold & (goal_dist < self.shot_range + 1), can_pass, hold & near_opp, hold, ~hold], -1)
+        # Behaviours by priority: shoot, pass, clear (under pressure), dribble, catch, lob.
+        inv = np.stack([can_shoot, can_pass, pressured, hold, ~hold, can_lob], -1)
+        inv[..., 2:5] &= ~can_lob[..., None]
+        com = np.stack([hold & (goal_dist < self.shot_range + 1), can_pass, hold & near_opp, hold, ~hold,
+                        hold & (goal_dist > 4.0) & (goal_dist < 13.0)], -1)
         running = np.where(self.role == R["striker"], self.behaviour, -1)
         choice = bh.arbitrate(running, com, inv)
         self.behaviour = np.where(self.role == R["striker"], choice, self.behaviour)
         shoot = bh.kick_at(pos, yaw, aim, hold, np.ones(yaw.shape), obstacles, obstacle_ok, rb,
                            vel=view.vel[..., :2])
-        escape = bh.open_direction(pos, yaw, opp, opp_ok, prefer=bh.heading_to(pos, aim))
+        escape = bh.open_direction(pos, yaw, opp, opp_ok, prefer=bh.heading_to(pos, aim), turn_cost=0.6)
         out_point = pos + 5.0 * np.stack([np.cos(escape), np.sin(escape)], -1)
         clear = bh.kick_at(pos, yaw, out_point, hold, np.full(yaw.shape, 0.8), obstacles, obstacle_ok, rb,
-                           tolerance=np.radians(10), vel=view.vel[..., :2])
+                           tolerance=np.radians(15), vel=view.vel[..., :2], clear_length=0.6)
         carry = bh.dribble(pos, yaw, np.broadcast_to(goal, pos.shape), bh.heading_to(pos, aim), obstacles,
                            obstacle_ok, rb, speed=0.6)
         # Go straight for a contested ball; come from behind it only when there is time.
         contested = np.linalg.norm(wm.opps - wm.ball[..., None, :], axis=-1).min(-1) < 1.5
         catch = bh.approach_and_catch(pos, yaw, wm.ball, wm.ball_vel, aim, obstacles, obstacle_ok, rb,
                                       behind=np.where(contested, 0.0, 0.5)[..., None])
+        lob = bh.kick_at(pos, yaw, aim, hold, bh.lob_power(goal_dist - 1.0, rb), obstacles, obstacle_ok, rb,
+                         vel=view.vel[..., :2], lob=True, clear_length=0.4)
         cmd = catch.where(choice == 3, carry).where(choice == 2, clear).where(choice == 0, shoot)
+        cmd = cmd.where(choice == 5, lob)
+        # A loose ball in the kick zone, roughly towards the goal: kick it at once (no time to hold it).
+        rel = wm.ball - pos
+        fwd = np.cos(yaw) * rel[..., 0] + np.sin(yaw) * rel[..., 1]
+        side = -np.sin(yaw) * rel[..., 0] + np.cos(yaw) * rel[..., 1]
+        in_zone = (fwd > 0) & (np.hypot(fwd, side) < rb.grab_distance) & (np.abs(side) < fwd * np.tan(rb.grab_angle))
+        toward = np.abs(bh.wrap(bh.heading_to(pos, aim) - yaw)) < np.radians(20)
+        poke = ~hold & in_zone & toward & (goal_dist < self.shot_range + 4)
+        cmd.kick = np.where(poke, 1.0, cmd.kick)
         # Start a pass: the protocol takes over from the next cycle (role Passer).
         start = (choice == 1) & (self.passes.flag == NONE)
         if start.any():
@@ -389,7 +409,9 @@ class CambadaTeam:
         rb, wm = self.robot, self.wm
         pos, yaw, hold = view.pos, view.yaw, view.holding
         ball = view.ball_pos[:, :2]
-        spot = self._replacer_spot
+        # Without a Replacer the Toucher plays the ball at the goal itself.
+        alone = self._alone[:, 0] if self._alone.ndim == 2 else self._alone
+        spot = np.where(alone[:, None], np.array([view.field.half_length, 0.0]), self._replacer_spot)
         tspot = toucher_spot(ball, spot)
         B, n = self.B, self.n
         # Toucher: to its spot behind the ball, face the replacer, push when aligned.
@@ -404,6 +426,7 @@ class CambadaTeam:
         push_d = np.linalg.norm(spot - ball, axis=-1)[:, None]
         power = self.passes.kick_power(np.broadcast_to(push_d, dist.shape), rb.min_kick_speed, rb.flat_kick_speed,
                                        arrive=1.0)
+        power = np.where(alone[:, None], 1.0, power)
         aligned = np.abs(bh.wrap(bh.heading_to(pos, spot[:, None, :]) - yaw)) < np.radians(8)
         in_zone = at_ball & aligned
         toucher = bh.Command(go, np.where(in_zone, power, -1.0), np.zeros((B, n), bool), np.zeros((B, n), bool))
