@@ -73,7 +73,7 @@ def heading_to(pos: np.ndarray, point: np.ndarray) -> np.ndarray:
 def move(pos: np.ndarray, yaw: np.ndarray, target: np.ndarray, face: np.ndarray, obstacles: np.ndarray,
          obstacle_ok: np.ndarray, robot: RobotSpec, ball: np.ndarray | None = None,
          ball_radius: float | np.ndarray = 0.6,
-         max_speed: float = 1.0, brake: float = 2.5, keep_out: np.ndarray | None = None,
+         max_speed: float | np.ndarray = 1.0, brake: float = 2.5, keep_out: np.ndarray | None = None,
          keep_out_radius: float = 3.2, velocity: np.ndarray | None = None) -> np.ndarray:
     """bMove: (B, n, 3) normalised velocity towards ``target`` (B, n, 2), turning to ``face`` (B, n) rad.
 
@@ -87,6 +87,7 @@ def move(pos: np.ndarray, yaw: np.ndarray, target: np.ndarray, face: np.ndarray,
     to = target - pos
     dist = np.linalg.norm(to, axis=-1)
     unit = to / np.maximum(dist, 1e-9)[..., None]
+    max_speed = np.asarray(max_speed, dtype=float)  # scalar or (B, n)
     speed = np.minimum(max_speed * robot.max_speed, np.sqrt(2 * brake * dist)) / robot.max_speed
     v = unit * speed[..., None]
     obs = obstacles
@@ -109,7 +110,8 @@ def move(pos: np.ndarray, yaw: np.ndarray, target: np.ndarray, face: np.ndarray,
     push = ((au + side) * strength[..., None]).sum(-2)
     v = v + push * 1.2
     norm = np.linalg.norm(v, axis=-1, keepdims=True)
-    v = np.where(norm > max_speed, v / np.maximum(norm, 1e-9) * max_speed, v)
+    cap = max_speed[..., None] if max_speed.ndim else max_speed
+    v = np.where(norm > cap, v / np.maximum(norm, 1e-9) * cap, v)
     if keep_out is not None:
         v = _respect_circle(pos, v, keep_out, keep_out_radius, robot, velocity)
     return _robot_frame(v, yaw, face, robot)

@@ -24,12 +24,14 @@ class TimeToBall(Protocol):
 
 class AnalyticTimeToBall:
     """Distance, heading and speed limits (see module doc). ``reach`` is the distance at
-    which the robot has the ball (its mouth), m."""
+    which the robot has the ball (its mouth), m; turning to face the ball overlaps the run
+    in part, so ``turn_weight`` of the turning time is added."""
 
     def __init__(self, robot: RobotSpec | None = None, reach: float = 0.3, iterations: int = 3,
-                 ball_decel: float = 0.4) -> None:
+                 ball_decel: float = 0.4, turn_weight: float = 0.5) -> None:
         self.robot = robot or RobotSpec()
         self.reach, self.iterations, self.ball_decel = reach, iterations, ball_decel
+        self.turn_weight = turn_weight
 
     def predict(self, pos: np.ndarray, yaw: np.ndarray, vel: np.ndarray, ball: np.ndarray,
                 ball_vel: np.ndarray) -> np.ndarray:
@@ -54,5 +56,5 @@ class AnalyticTimeToBall:
                              (-v0 + np.sqrt(np.maximum(v0**2 + 2 * r.max_accel * d, 0.0))) / r.max_accel)
             heading = np.arctan2(rel[..., 1], rel[..., 0])
             turn = np.abs((heading - yaw + np.pi) % (2 * np.pi) - np.pi) / r.max_turn_rate
-            t = np.maximum(t_run, turn)
+            t = t_run + self.turn_weight * turn
         return t

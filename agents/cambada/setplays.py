@@ -43,11 +43,14 @@ def replacer_spot(ball: np.ndarray, corner: np.ndarray, field: FieldSpec) -> np.
     return _inside(np.where(corner[:, None], corner_spot, spot), field)
 
 
-def toucher_spot(ball: np.ndarray, replacer: np.ndarray) -> np.ndarray:
-    """(B, 2) where the Toucher stands to push the ball towards the Replacer."""
+def toucher_spot(ball: np.ndarray, replacer: np.ndarray, field: FieldSpec) -> np.ndarray:
+    """(B, 2) where the Toucher stands to push the ball towards the Replacer (0.6 m behind
+    the ball; within the fence)."""
     d = replacer - ball
     d /= np.maximum(np.linalg.norm(d, axis=-1, keepdims=True), 1e-9)
-    return ball - 0.45 * d
+    p = ball - 0.6 * d
+    lim = np.array([field.half_length + field.border - 0.3, field.half_width + field.border - 0.3])
+    return np.clip(p, -lim, lim)
 
 
 def barrier_spots(ball: np.ndarray, field: FieldSpec, distance: float = BARRIER_DISTANCE) -> np.ndarray:

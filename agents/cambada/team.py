@@ -412,17 +412,20 @@ class CambadaTeam:
         # Without a Replacer the Toucher plays the ball at the goal itself.
         alone = self._alone[:, 0] if self._alone.ndim == 2 else self._alone
         spot = np.where(alone[:, None], np.array([view.field.half_length, 0.0]), self._replacer_spot)
-        tspot = toucher_spot(ball, spot)
+        tspot = toucher_spot(ball, spot, view.field)
         B, n = self.B, self.n
-        # Toucher: to its spot behind the ball, face the replacer, push when aligned.
+        # Toucher: to its spot behind the ball (going round it), face the replacer, then
+        # step in and push when aligned.
         rel = ball[:, None, :] - pos
         dist = np.linalg.norm(rel, axis=-1)
-        at_ball = dist < 0.45
+        to_rep = spot - ball
+        to_rep = to_rep / np.maximum(np.linalg.norm(to_rep, axis=-1, keepdims=True), 1e-9)
+        behind = ((rel * to_rep[:, None, :]).sum(-1) > 0.93 * dist) & (dist < 0.9)
+        at_ball = behind | (dist < 0.4)
         go = bh.move(pos, yaw, np.where(at_ball[..., None], ball[:, None, :], tspot[:, None, :]),
                      bh.heading_to(pos, spot[:, None, :]), obstacles, obstacle_ok, rb,
-                     ball=np.where(at_ball[..., None] | (np.linalg.norm(tspot[:, None] - pos, axis=-1) < 0.25)[..., None],
-                                   np.full_like(pos, 1e6), np.broadcast_to(ball[:, None], pos.shape)),
-                     ball_radius=0.4, brake=4.0)
+                     ball=np.where(at_ball[..., None], np.full_like(pos, 1e6), np.broadcast_to(ball[:, None], pos.shape)),
+                     ball_radius=0.75, brake=3.0, max_speed=np.where(at_ball, 0.35, 1.0))
         push_d = np.linalg.norm(spot - ball, axis=-1)[:, None]
         power = self.passes.kick_power(np.broadcast_to(push_d, dist.shape), rb.min_kick_speed, rb.flat_kick_speed,
                                        arrive=1.0)

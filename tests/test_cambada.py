@@ -1,0 +1,240 @@
+"""CAMBADA pieces on hand-made cases, and the team in scripted situations."""
+
+import numpy as np
+import pytest
+
+import soccer_env
+from agents.cambada import CambadaTeam
+from agents.cambada.formation import Formation, available, push_out_of_areas
+from agents.cambada.passing import PASSED, TRYING, PassProtocol
+from agents.cambada.positioning import assign, priority_order
+from agents.cambada.prediction import AnalyticTimeToBall
+from agents.cambada.roles import R, implicit_striker
+from agents.cambada.setplays import BARRIER_DISTANCE, barrier_spots
+from agents.cambada.worldmodel import MSG, MSG_SIZE, Perception, WorldModel
+from soccer_env.comms import TeamRadio
+from soccer_env.field import FieldSpec
+from soccer_env.referee import CORNER
+from soccer_env.scenario import place
+from soccer_env.vector import SoccerVectorEnv
+
+F = FieldSpec()
+
+
+def test_positioning_assignment_hand_made_case():
+    # Three positionings, three field players; the one closest to the ball goes first.
+    targets = np.array([[[0.0, 0.0], [-5.0, 0.0], [-2.0, 4.0]]])
+    ball = np.array([[-1.5, 3.5]])
+    order = priority_order(targets, ball)
+    assert order.tolist() == [[2, 0, 1]]
+    robots = np.array([[[-1.0, 0.5], [-2.5, 3.0], [-4.0, -1.0], [-9.0, 0.0]]])
+    active = np.array([[True, True, True, False]])  # the last one is the goalie
+    got = assign(targets, robots, active, order)
+    # positioning 2 -> robot 1 (closest), then 0 -> robot 0, then 1 -> robot 2; goalie none
+    assert got.tolist() == [[0, 2, 1, -1]]
+
+
+def test_assignment_stops_when_no_robot_is_free():
+    targets = np.zeros((1, 3, 2))
+    got = assign(targets, np.zeros((1, 2, 2)), np.ones((1, 2), bool), np.array([[0, 1, 2]]))
+    assert sorted(got[0].tolist()) == [0, 1]
+
+
+@pytest.mark.parametrize("name", available())
+def test_formations_scale_clamp_and_avoid_penalty_areas(name):
+    form = Formation(name, F)
+    rng = np.random.default_rng(0)
+    balls = rng.uniform([-11, -7], [11, 7], (200, 2))
+    for k in (1, 2, 3, 4):
+        t = form.targets(balls, k)
+        assert t.shape == (200, k, 2)
+        inside = (np.abs(t[..., 0]) > F.half_length - F.penalty_area_depth - 0.5 + 1e-9) & (
+            np.abs(t[..., 1]) < F.penalty_area_width / 2 + 0.5)
+        assert not inside.any()
+    assert len(form.names(4)) == 4
+    assert {"defensive", "balanced", "attacking"} <= set(available())
+
+
+def test_push_out_of_areas():
+    p = np.array([[-10.5, 0.5], [0.0, 0.0], [10.0, -3.0]])
+    q = push_out_of_areas(p, F)
+    assert q[0, 0] == pytest.approx(-F.half_length + F.penalty_area_depth + 0.5)
+    assert q[1].tolist() == [0.0, 0.0]
+    assert q[2, 0] == pytest.approx(F.half_length - F.penalty_area_depth - 0.5)
+
+
+def test_barrier_satisfies_the_four_rules():
+    rng = np.random.default_rng(1)
+    balls = rng.uniform([-6, -6.5], [10.5, 6.5], (300, 2))
+    spots = barrier_spots(balls, F)
+    d = np.linalg.norm(spots - balls[:, None], axis=-1)
+    assert (d >= BARRIER_DISTANCE - 1e-6).all()  # all outside the set-piece distance
+    assert (np.abs(spots[..., 0]) <= F.half_length).all() and (np.abs(spots[..., 1]) <= F.half_width).all()
+    goal = np.array([-F.half_length, 0.0])
+    line = (goal - balls) / np.linalg.norm(goal - balls, axis=-1, keepdims=True)
+    free = np.linalg.norm(balls - goal, axis=-1) > BARRIER_DISTANCE + 3  # away from clamping corners
+    # (1) on the ball-goal line, as close as allowed
+    rel1 = spots[:, 0] - balls
+    cross = np.abs(rel1[:, 0] * line[:, 1] - rel1[:, 1] * line[:, 0])
+    assert (cross[free] < 1e-6).all() and np.allclose(d[free, 0], BARRIER_DISTANCE)
+    # (3) near the ball at 45 degrees from that line
+    rel3 = spots[:, 1] - balls
+    cosang = (rel3 * line).sum(-1) / np.linalg.norm(rel3, axis=-1)
+    ok = free & (np.abs(balls[:, 1]) < 3)
+    assert np.allclose(cosang[ok], np.cos(np.pi / 4), atol=1e-6)
+    # (2) two robots near our penalty area, on either side of the line
+    edge = -F.half_length + F.penalty_area_depth
+    near_area = np.abs(spots[:, 2:4, 0] - edge) < 1.5
+    assert near_area[free & (balls[:, 0] > edge + 5)].all()
+    assert (spots[:, 2, 1] > spots[:, 3, 1]).all()
+    # (4) towards our goal line on the near side of the field
+    rel4 = spots[:, 4] - balls
+    assert (rel4[free, 0] < 0).all() and (np.sign(rel4[free, 1]) == np.where(balls[free, 1] >= 0, 1, -1)).all()
+
+
+def _perception(B, n, ball, sees):
+    pos = np.zeros((B, n, 2))
+    pos[0, :, 0] = np.arange(n) * 2.0
+    return Perception(pos=pos, yaw=np.zeros((B, n)), vel=np.zeros((B, n, 2)), ball=ball,
+                      ball_vel=np.zeros((B, n, 2)), sees_ball=sees, mates=np.broadcast_to(pos[:, None], (B, n, n, 2)),
+                      mate_yaw=np.zeros((B, n, n)), mate_vel=np.zeros((B, n, n, 2)), sees_mate=np.ones((B, n, n), bool),
+                      opps=np.zeros((B, n, 1, 2)), sees_opp=np.zeros((B, n, 1), bool))
+
+
+def _inbox(reports, senders_pos, sees, n=4):
+    box = np.zeros((1, n, n, MSG_SIZE))
+    for j, (r, p, s) in enumerate(zip(reports, senders_pos, sees)):
+        box[0, :, j, MSG["ball_x"]], box[0, :, j, MSG["ball_y"]] = r
+        box[0, :, j, MSG["x"]], box[0, :, j, MSG["y"]] = p
+        box[0, :, j, MSG["sees_ball"]] = s
+    return box
+
+
+def test_ball_integration_discards_outliers_and_uses_closest_reporter():
+    n = 4
+    wm = WorldModel(1, n, 1, goalie=None)
+    ball = np.zeros((1, n, 2))
+    sees = np.array([[False, True, True, True]])
+    # Teammates 1-3 report; 3 is an outlier; 2 stands closest to the ball it reports.
+    reports = [(0, 0), (5.0, 1.0), (5.2, 1.1), (9.0, -4.0)]
+    senders = [(0, 0), (1.0, 1.0), (5.0, 1.5), (9.0, -3.5)]
+    inbox = _inbox(reports, senders, [0, 1, 1, 1])
+    age = np.full((1, n, n), 0.1)
+    wm.update(_perception(1, n, ball, sees), inbox, age)
+    # robot 0 does not see the ball: mean of (5,1),(5.2,1.1),(9,-4) -> 9,-4 is an outlier; closest is 2
+    assert wm.ball[0, 0].tolist() == [5.2, 1.1]
+    assert wm.ball_known[0, 0]
+
+
+def test_stale_reports_are_ignored_and_fake_ball_rejected():
+    n = 4
+    wm = WorldModel(1, n, 1, goalie=None)
+    reports = [(0, 0), (5.0, 1.0), (5.1, 1.0), (5.0, 1.1)]
+    inbox = _inbox(reports, [(0, 0), (4, 1), (5, 0), (6, 1)], [0, 1, 1, 1])
+    sees = np.array([[False, True, True, True]])
+    wm.update(_perception(1, n, np.zeros((1, n, 2)), sees), inbox, np.full((1, n, n), 2.5))  # older than 2 s
+    assert not wm.ball_known[0, 0]
+    # Robot 0 "sees" a ball 4 m away from what three fresh teammates agree on: a fake ball.
+    own = np.zeros((1, n, 2))
+    own[0, 0] = (1.0, -3.0)
+    wm.update(_perception(1, n, own, np.array([[True, True, True, True]])), inbox, np.full((1, n, n), 0.1))
+    assert np.linalg.norm(wm.ball[0, 0] - [5.0, 1.0]) < 0.2
+
+
+def test_radio_lossless_lossy_and_latency():
+    msgs = np.arange(2 * 3 * 2, dtype=float).reshape(2, 3, 2)
+    radio = TeamRadio(2, 3, 2, period=0.1)
+    radio.send(0.0, msgs)
+    inbox, age = radio.receive(0.0)
+    assert np.array_equal(inbox[:, 0, 1], msgs[:, 1]) and np.isinf(age[:, 0, 0]).all() and (age[:, 0, 1] == 0).all()
+    silent = TeamRadio(2, 3, 2, quality=0.0, seed=0)
+    silent.send(0.0, msgs)
+    assert np.isinf(silent.receive(0.0)[1]).all()
+    late = TeamRadio(1, 2, 2, latency=0.25)
+    late.send(0.0, msgs[:1, :2])
+    assert np.isinf(late.receive(0.2)[1][0, 0, 1])
+    assert late.receive(0.3)[1][0, 0, 1] == pytest.approx(0.3)
+    lossy = TeamRadio(200, 3, 1, quality=0.7, seed=1)
+    lossy.send(0.0, np.zeros((200, 3, 1)))
+    got = np.isfinite(lossy.receive(0.0)[1])[:, ~np.eye(3, dtype=bool)].mean()
+    assert abs(got - 0.7) < 0.05
+
+
+def test_implicit_striker_with_hysteresis():
+    times = np.array([[[2.0, 2.1, 5.0]] * 3])  # every robot predicts the same
+    eligible = np.ones((1, 3, 3), bool)
+    none = np.zeros((1, 3, 3), bool)
+    assert implicit_striker(times, eligible, none, 0.3)[0].tolist() == [True, False, False]
+    last = np.zeros((1, 3, 3), bool)
+    last[..., 1] = True  # robot 1 was striker: within the hysteresis it keeps the role
+    assert implicit_striker(times, eligible, last, 0.3)[0].tolist() == [False, True, False]
+    times2 = np.array([[[1.0, 2.1, 5.0]] * 3])
+    assert implicit_striker(times2, eligible, last, 0.3)[0].tolist() == [True, False, False]
+
+
+def test_time_to_ball_grows_with_distance_and_turning():
+    p = AnalyticTimeToBall()
+    pos = np.zeros((3, 2))
+    ball = np.array([[2.0, 0.0], [6.0, 0.0], [-2.0, 0.0]])
+    t = p.predict(pos, np.zeros(3), np.zeros((3, 2)), ball, np.zeros((3, 2)))
+    assert t[0] < t[1] and t[0] < t[2]
+
+
+def test_pass_receiver_choice():
+    pp = PassProtocol(1, 3)
+    pos = np.array([[[-6.0, 0.0], [-9.0, 0.0], [-2.0, 1.0]]])
+    mates = np.broadcast_to(pos[:, None], (1, 3, 3, 2))
+    ok = np.ones((1, 3, 3), bool)
+    opps = np.array([[[[5.0, 5.0]]] * 3])
+    r = pp.choose_receiver(pos, mates, ok, opps, np.ones((1, 3, 1), bool), np.array([[True, False, True]]))
+    assert r[0, 0] == 2  # ahead, 4 m away, clear
+    opps_block = np.array([[[[-4.0, 0.5]]] * 3])
+    r2 = pp.choose_receiver(pos, mates, ok, opps_block, np.ones((1, 3, 1), bool), np.array([[True, False, True]]))
+    assert r2[0, 0] == -1  # the line is not 1 m clear
+
+
+def _drive(env, team, steps, events=("kick", "shot", "pass_completed", "goal")):
+    total = {e: np.zeros(2, int) for e in events}
+    roles = []
+    for _ in range(steps):
+        a = team.act(env.team_view(0))
+        roles.append(team.role[0].copy())
+        _, _, _, _, info = env.step(a)
+        for e in events:
+            total[e] += info["events"][e][0]
+    return total, np.array(roles)
+
+
+def test_corner_kick_toucher_replacer_shot():
+    env = SoccerVectorEnv(num_fields=1, team_size=3, controlled="blue", opponent="static", autoreset=False)
+    env.reset(seed=0)
+    team = CambadaTeam()
+    team.reset(0, "blue", (3, 3), 1)
+    place(env, robots={"yellow_0": (-10.0, 0.0, 0.0), "yellow_1": (-5.0, -5.0, 0.0), "yellow_2": (-5.0, 5.0, 0.0)})
+    env.referee.award(np.array([0]), CORNER, np.array([0]), np.array([[10.75, 6.75]]), np.random.default_rng(0))
+    env.observer.invalidate()
+    total, roles = _drive(env, team, 300)
+    seen = set(roles[:, 1:].ravel().tolist())
+    assert R["toucher"] in seen and R["replacer"] in seen
+    assert total["pass_completed"][0] >= 1  # the Toucher's push reached the Replacer
+    assert total["shot"][0] >= 1
+
+
+def test_pass_drill_in_own_half():
+    env = SoccerVectorEnv(num_fields=1, team_size=3, controlled="blue", opponent="static", autoreset=False)
+    env.reset(seed=0)
+    team = CambadaTeam()
+    team.reset(0, "blue", (3, 3), 1)
+    far = {"yellow_0": (9.0, 6.0, 0.0), "yellow_1": (9.0, -6.0, 0.0), "yellow_2": (10.0, 0.0, 0.0)}
+    place(env, robots={"blue_0": (-10.5, 0.0, 0.0), "blue_1": (-9.0, 2.0, 0.0), "blue_2": (-4.0, 2.5, np.pi), **far},
+          ball=(-8.7, 2.0))
+    total, roles = _drive(env, team, 250)
+    assert R["passer"] in roles and R["receiver"] in roles
+    assert total["pass_completed"][0] >= 1
+
+
+def test_coordination_success_full_information():
+    team = CambadaTeam()
+    soccer_env.play_match(team, "chase", team_size=5, duration=30.0, seed=0, fields=4)
+    assert team.stats["free_ball_cycles"] > 500
+    assert team.coordination_success > 0.8
