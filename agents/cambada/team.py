@@ -313,7 +313,8 @@ class CambadaTeam:
         side = -np.sin(yaw) * rel[..., 0] + np.cos(yaw) * rel[..., 1]
         in_zone = (fwd > 0) & (np.hypot(fwd, side) < rb.grab_distance) & (np.abs(side) < fwd * np.tan(rb.grab_angle))
         toward = np.abs(bh.wrap(bh.heading_to(pos, aim) - yaw)) < np.radians(20)
-        poke = ~hold & in_zone & toward & (goal_dist < self.shot_range + 4)
+        poke = ~hold & in_zone & toward & (goal_dist < self.shot_range + 4) & bh.path_clear(
+            pos, aim, opp, opp_ok, clearance=0.3)
         cmd.kick = np.where(poke, 1.0, cmd.kick)
         # Start a pass: the protocol takes over from the next cycle (role Passer).
         start = (choice == 1) & (self.passes.flag == NONE)
