@@ -139,7 +139,7 @@ class RewardSpec:
         return tuple(f.name for f in dataclasses.fields(self))
 
 
-ActionLevel = Literal["motion"]
+ActionLevel = Literal["motion", "role"]
 Controlled = Literal["blue", "yellow", "both"]
 
 
@@ -151,10 +151,12 @@ class EnvConfig:
     """Robots per side (1-5); a pair (blue, yellow) for uneven sides."""
     controlled: Controlled = "blue"
     """Which team(s) the caller controls; the other is driven by `opponent`."""
-    opponent: Any = "chase"
-    """TeamPolicy (or its name: "random", "chase", "static") for the uncontrolled side."""
+    opponent: Any = "cambada"
+    """TeamPolicy (or its name: "cambada", "chase", "random", "static") for the uncontrolled side."""
     action_level: ActionLevel = "motion"
-    """"motion": per-robot Box (vx, vy, omega, kick, lob, dribble), see the README."""
+    """"motion": per-robot Box (vx, vy, omega, kick, lob, dribble); "role": per-robot Discrete over
+    the CAMBADA roles (goalie, striker, supporter, passer, receiver, toucher, replacer, barrier),
+    executed by the CAMBADA world model and behaviours for that robot. See the README."""
     control_period: float = 0.04
     """Time between two agent decisions, s (the seed's CAMBADA cycle)."""
     physics_step: float = 0.005
@@ -177,8 +179,8 @@ class EnvConfig:
                 raise ValueError(f"team_size must be an int 1-5 or a pair of them, got {self.team_size!r}")
         if self.controlled not in ("blue", "yellow", "both"):
             raise ValueError(f"controlled must be 'blue', 'yellow' or 'both', got {self.controlled!r}")
-        if self.action_level != "motion":
-            raise ValueError(f"action_level {self.action_level!r} is not available (only 'motion' for now)")
+        if self.action_level not in ("motion", "role"):
+            raise ValueError(f"action_level must be 'motion' or 'role', got {self.action_level!r}")
         if self.physics_step <= 0 or self.control_period <= 0:
             raise ValueError("control_period and physics_step must be > 0")
         ratio = self.control_period / self.physics_step

@@ -26,6 +26,8 @@ class SoccerParallelEnv(ParallelEnv):
     ``motion`` level: Box(-1, 1, (6,)) per robot: vx, vy, omega (robot frame, fractions
     of the speed limits), kick power (> 0 kicks), lob (> 0), dribbler (> 0). See
     `soccer_env.actions`. Out-of-range values are clipped; NaN/inf raise ValueError.
+    ``role`` level: Discrete(8) per robot, a CAMBADA role (`agents.cambada.ROLES`) that the
+    CAMBADA world model and behaviours execute for that robot; out of range raises.
 
     ## Observation Space
     Box float32 per robot, in the team's attacking frame; every feature is listed in the
@@ -66,10 +68,12 @@ class SoccerParallelEnv(ParallelEnv):
         for a in self.possible_agents:
             t = TEAMS.index(a.split("_")[0])
             self._obs_spaces[a] = gymnasium.spaces.Box(obs.lows[t], obs.highs[t], dtype=np.float32)
-        self._act_space = gymnasium.spaces.Box(-1.0, 1.0, (ACT_DIM,), dtype=np.float32)
+        self._act_space = self.vec.single_action_space
+        self._role_level = self.vec.role_level
         self.state_space = self.vec.state_space
         self.metadata = dict(self.metadata, render_fps=int(round(1.0 / self.config.control_period)))
-        self._actions = np.zeros((1, len(self.possible_agents), ACT_DIM))
+        shape = (1, len(self.possible_agents)) + (() if self.vec.role_level else (ACT_DIM,))
+        self._actions = np.zeros(shape)
         self._live_set = set(self.possible_agents)
         self._viewer3d = None
 
@@ -92,6 +96,11 @@ class SoccerParallelEnv(ParallelEnv):
             raise RuntimeError("the episode has ended (or reset() was not called): call reset() before step()")
         if actions.keys() != self._live_set:
             self._explain_keys(actions)
+        if self._role_level:
+            buf = np.array([actions[a] for a in self.possible_agents])[None]
+            if buf.shape != self._actions.shape:
+                raise ValueError(f"role actions must be one integer per agent, got shape {buf.shape[1:]}")
+            return self._finish(*self.vec._advance(self.vec._check_roles(buf)))
         try:
             buf = np.array([actions[a] for a in self.possible_agents], dtype=np.float64)[None]
         except (ValueError, TypeError):
@@ -101,7 +110,10 @@ class SoccerParallelEnv(ParallelEnv):
         if not np.isfinite(buf.sum()):  # one cheap check; a huge finite sum is checked in full
             if not np.isfinite(buf).all():
                 self._explain_values(actions)
-        obs, rew, term, trunc, info = self.vec._advance(buf)
+        return self._finish(*self.vec._advance(buf))
+
+    def _finish(self, obs: np.ndarray, rew: np.ndarray, term: np.ndarray, trunc: np.ndarray,
+                info: dict) -> tuple[dict, dict, dict, dict, dict]:
         observations = self._split(obs[0])
         rewards = dict(zip(self.possible_agents, rew[0].tolist()))
         terminations = dict.fromkeys(self.possible_agents, bool(term[0]))

@@ -74,7 +74,15 @@ class SoccerVectorEnv:
         low[: self.observer.dims[t0]] = self.observer.lows[t0]
         high[: self.observer.dims[t0]] = self.observer.highs[t0]
         self.single_observation_space = gymnasium.spaces.Box(low, high, dtype=np.float32)
-        self.single_action_space = gymnasium.spaces.Box(-1.0, 1.0, (ACT_DIM,), dtype=np.float32)
+        self.role_level = cfg.action_level == "role"
+        if self.role_level:
+            from agents.cambada import ROLES, CambadaTeam
+
+            self.roles = ROLES
+            self._role_teams = {t: CambadaTeam(robot=cfg.robot) for t in self.controlled_teams}
+            self.single_action_space = gymnasium.spaces.Discrete(len(ROLES))
+        else:
+            self.single_action_space = gymnasium.spaces.Box(-1.0, 1.0, (ACT_DIM,), dtype=np.float32)
         self.state_space = gymnasium.spaces.Box(self.observer.state_low, self.observer.state_high, dtype=np.float32)
         self._rng = np.random.default_rng()
         self._episode_start = np.ones(self.num_fields, dtype=bool)
@@ -91,6 +99,10 @@ class SoccerVectorEnv:
         fields = np.arange(self.num_fields)
         self.referee.begin_step()
         self._reset_fields(fields)
+        if self.role_level:
+            for t, team in self._role_teams.items():
+                team.reset(int(self._rng.integers(2**31)), TEAMS[t], (self.sizes[t], self.sizes[1 - t]),
+                           self.num_fields)
         if self.opponent is not None:
             self.opponent.reset(int(self._rng.integers(2**31)), TEAMS[self.opponent_team],
                                 (self.sizes[self.opponent_team], self.sizes[1 - self.opponent_team]),
@@ -110,9 +122,14 @@ class SoccerVectorEnv:
         return self._advance(self._check_actions(actions))
 
     def _advance(self, acts: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict]:
-        """`step` on validated actions (B, A, 6)."""
+        """`step` on validated actions: (B, A, 6) motion or (B, A) role indices."""
         full = self._full
-        full[:, self._agent_slice] = acts
+        if self.role_level:
+            for t, team in self._role_teams.items():
+                roles = acts[:, self.observer._slices[t].start - self._agent_slice.start:][:, : self.sizes[t]]
+                full[:, self.observer._slices[t]] = team.act(self.team_view(t), roles=roles)
+        else:
+            full[:, self._agent_slice] = acts
         if self.opponent is not None:
             t = self.opponent_team
             opp = np.asarray(self.opponent.act(self.team_view(t)), dtype=np.float64)
@@ -234,6 +251,8 @@ class SoccerVectorEnv:
         }
 
     def _check_actions(self, actions: Any) -> np.ndarray:
+        if self.role_level:
+            return self._check_roles(actions)
         a = np.asarray(actions, dtype=np.float64)
         want = (self.num_fields, len(self.agents), ACT_DIM)
         if a.shape != want:
@@ -241,6 +260,24 @@ class SoccerVectorEnv:
         if not np.isfinite(a).all():
             f, k, _ = np.argwhere(~np.isfinite(a))[0]
             raise ValueError(f"action of agent {self.agents[k]!r} on field {f} is not finite: {a[f, k].tolist()}")
+        return a
+
+
+    def _check_roles(self, actions: Any) -> np.ndarray:
+        a = np.asarray(actions)
+        want = (self.num_fields, len(self.agents))
+        if a.shape != want:
+            raise ValueError(f"role actions must have shape (fields, agents) = {want}, got {a.shape}")
+        if not np.issubdtype(a.dtype, np.integer):
+            if not (np.isfinite(a).all() and (a == np.round(a)).all()):
+                f, k = np.argwhere(~np.isfinite(a) | (a != np.round(a)))[0]
+                raise ValueError(f"role action of agent {self.agents[k]!r} on field {f} is not an integer: {a[f, k]}")
+            a = a.astype(np.int64)
+        bad = (a < 0) | (a >= len(self.roles))
+        if bad.any():
+            f, k = np.argwhere(bad)[0]
+            raise ValueError(f"role action of agent {self.agents[k]!r} on field {f} must be in [0, {len(self.roles)}), "
+                             f"got {a[f, k]}")
         return a
 
 

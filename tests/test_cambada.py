@@ -238,3 +238,33 @@ def test_coordination_success_full_information():
     soccer_env.play_match(team, "chase", team_size=5, duration=30.0, seed=0, fields=4)
     assert team.stats["free_ball_cycles"] > 500
     assert team.coordination_success > 0.8
+
+
+def test_role_action_level():
+    from pettingzoo.test import parallel_api_test
+
+    env = soccer_env.parallel_env(team_size=3, action_level="role", opponent="chase")
+    assert env.action_space("blue_0").n == 8
+    parallel_api_test(env, num_cycles=200)
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match="agent .blue_1. .*must be in"):
+        env.step({"blue_0": 1, "blue_1": 9, "blue_2": 2})
+    # Every role can be forced on every robot at any time without failing.
+    vec = soccer_env.vector_env(num_fields=2, team_size=3, action_level="role", controlled="both")
+    vec.reset(seed=0)
+    for r in range(8):
+        obs, *_ = vec.step(np.full((2, 6), r))
+        assert np.isfinite(obs).all()
+    # Role actions = CAMBADA's own choice: the forced Striker goes for the ball.
+    vec = soccer_env.vector_env(num_fields=1, team_size=2, action_level="role", opponent="static")
+    vec.reset(seed=0)
+    place(vec, ball=(3.0, 0.0), robots={"blue_1": (-3.0, 2.0, 0.0)})
+    d0 = np.linalg.norm(vec.physics.robot_pose()[0, 1, :2] - [3.0, 0.0])
+    for _ in range(50):
+        vec.step(np.array([[R["goalie"], R["striker"]]]))
+    assert np.linalg.norm(vec.physics.robot_pose()[0, 1, :2] - vec.physics.ball_pos()[0, :2]) < d0 - 3.0
+
+
+def test_cambada_is_the_default_opponent():
+    env = soccer_env.vector_env(num_fields=1, team_size=2)
+    assert isinstance(env.opponent, CambadaTeam)

@@ -172,21 +172,23 @@ class CambadaTeam:
         role = np.where((incoming >= 0) & ~passer, R["receiver"], role)
         self._incoming = incoming
 
-        # Our set pieces: Toucher and Replacer.
+        # Our set pieces: Toucher and Replacer (spots kept for role overrides at any time).
+        ball = view.ball_pos[:, :2]
+        spot = replacer_spot(ball, phase == CORNER, view.field)
+        self._replacer_spot = spot
+        self._alone = np.broadcast_to((int(self.field_player.sum()) < 2), (B, n))
         if own_sp.any():
-            ball = view.ball_pos[:, :2]
-            spot = replacer_spot(ball, phase == CORNER, view.field)
             d_spot = np.linalg.norm(self.wm.mates - spot[:, None, None, :], axis=-1)
             was_toucher = np.where(me, (self.role == R["toucher"])[:, :, None],
                                    np.where(fresh, np.round(inbox[..., MSG["role"]]) == R["toucher"], False))
             toucher, replacer = fastest_two(times - 1.0 * was_toucher, eligible, d_spot)
-            self._alone = replacer < 0  # (B, n) per observer: nobody to pass to
+            self._alone = np.where(own_sp[:, None], replacer < 0, self._alone)  # per observer: nobody to pass to
             mine = np.arange(n)[None, :]
             sp_role = np.where(toucher == mine, R["toucher"], np.where(replacer == mine, R["replacer"],
                                                                        R["supporter"]))
             role = np.where(own_sp[:, None], sp_role, role)
-            self._replacer_spot = spot
         # Their set pieces: Barrier spots for the field players, by each robot's belief.
+        self._barrier_spot = pos_now = view.pos
         if opp_sp.any():
             spots = barrier_spots(view.ball_pos[:, :2], view.field)
             k = int(self.field_player.sum())
@@ -195,7 +197,9 @@ class CambadaTeam:
                           (self.wm.mate_ok & self.field_player[None, None]).reshape(B * n, n),
                           np.tile(np.arange(k), (B * n, 1))).reshape(B, n, n)
             own = flat[:, np.arange(n), np.arange(n)]
-            self._barrier_spot = np.take_along_axis(spots, np.maximum(own, 0)[..., None].repeat(2, -1), axis=1)
+            self._barrier_spot = np.where((own >= 0)[..., None],
+                                          np.take_along_axis(spots, np.maximum(own, 0)[..., None].repeat(2, -1),
+                                                             axis=1), pos_now)
             role = np.where(opp_sp[:, None] & (own >= 0), R["barrier"], np.where(opp_sp[:, None], R["supporter"],
                                                                                    role))
         if self.goalie >= 0:
@@ -232,7 +236,8 @@ class CambadaTeam:
         sup = bh.move(pos, yaw, tgt, bh.heading_to(pos, ball), obstacles, obstacle_ok, rb, ball=ball,
                       ball_radius=0.8, keep_out=circle_ball, keep_out_radius=BARRIER_DISTANCE,
                       velocity=view.vel[..., :2])
-        cmd = cmd.where(role == R["supporter"], bh.Command(sup, cmd.kick, cmd.lob, cmd.dribble))
+        idle_receiver = (role == R["receiver"]) & (self._incoming < 0)
+        cmd = cmd.where((role == R["supporter"]) | idle_receiver, bh.Command(sup, cmd.kick, cmd.lob, cmd.dribble))
 
         if (role == R["barrier"]).any():
             spot = self._barrier_spot
@@ -243,13 +248,15 @@ class CambadaTeam:
         if self.goalie >= 0:
             cmd = cmd.where(role == R["goalie"], self._goalie(view, obstacles, obstacle_ok, circle_ball))
 
-        striker = role == R["striker"]
+        # A Passer with no pass under way plays as the Striker (it may start one).
+        striker = (role == R["striker"]) | ((role == R["passer"]) & (self.passes.flag == NONE))
         if striker.any():
             cmd = cmd.where(striker, self._striker(view, aim, goal, obstacles, obstacle_ok))
         if (role == R["passer"]).any() or (self.passes.flag != NONE).any():
             cmd = self._passer(view, role, cmd, inbox, age, obstacles, obstacle_ok)
-        if (role == R["receiver"]).any():
-            cmd = cmd.where(role == R["receiver"], self._receiver(view, inbox, obstacles, obstacle_ok, aim))
+        if ((role == R["receiver"]) & ~idle_receiver).any():
+            cmd = cmd.where((role == R["receiver"]) & ~idle_receiver,
+                            self._receiver(view, inbox, obstacles, obstacle_ok, aim))
         if ((role == R["toucher"]) | (role == R["replacer"])).any():
             cmd = self._set_play(view, role, cmd, obstacles, obstacle_ok)
         # A passer/receiver pair that ended (ball caught, lost, aborted) frees the flags.
@@ -411,7 +418,7 @@ class CambadaTeam:
         pos, yaw, hold = view.pos, view.yaw, view.holding
         ball = view.ball_pos[:, :2]
         # Without a Replacer the Toucher plays the ball at the goal itself.
-        alone = self._alone[:, 0] if self._alone.ndim == 2 else self._alone
+        alone = self._alone[:, 0]
         spot = np.where(alone[:, None], np.array([view.field.half_length, 0.0]), self._replacer_spot)
         tspot = toucher_spot(ball, spot, view.field)
         B, n = self.B, self.n
