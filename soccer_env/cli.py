@@ -51,6 +51,10 @@ def _bench(args: argparse.Namespace) -> int:
         from benchmarks import speed
 
         return speed.main(args.rest)
+    if args.which == "cambada":
+        from benchmarks import cambada
+
+        return cambada.main(args.rest)
     print(f"unknown benchmark {args.which!r}", file=sys.stderr)
     return 2
 
@@ -59,15 +63,15 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="soccer-env", description="RoboCup MSL soccer environment")
     sub = parser.add_subparsers(dest="command", required=True)
     demo = sub.add_parser("demo", help="play a match, write a video and a result table")
-    demo.add_argument("--blue", default="chase")
-    demo.add_argument("--yellow", default="random")
+    demo.add_argument("--blue", default="cambada")
+    demo.add_argument("--yellow", default="chase")
     demo.add_argument("--team-size", type=int, default=5)
     demo.add_argument("--duration", type=float, default=60.0, help="simulated seconds")
     demo.add_argument("--seed", type=int, default=0)
     demo.add_argument("--frame-every", type=int, default=2, help="record every k-th control step")
     demo.add_argument("--out", default="out")
     bench = sub.add_parser("bench", help="run a benchmark")
-    bench.add_argument("which", choices=["speed"])
+    bench.add_argument("which", choices=["speed", "cambada"])
     bench.add_argument("rest", nargs=argparse.REMAINDER)
     args = parser.parse_args(argv)
     return {"demo": _demo, "bench": _bench}[args.command](args)

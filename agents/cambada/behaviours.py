@@ -25,6 +25,8 @@ import dataclasses
 
 import numpy as np
 
+from agents.cambada.geometry import norm2
+
 from soccer_env.config import RobotSpec
 
 KICK_TOLERANCE = np.radians(4.0)
@@ -72,9 +74,39 @@ def heading_to(pos: np.ndarray, point: np.ndarray) -> np.ndarray:
 
 def move(pos: np.ndarray, yaw: np.ndarray, target: np.ndarray, face: np.ndarray, obstacles: np.ndarray,
          obstacle_ok: np.ndarray, robot: RobotSpec, ball: np.ndarray | None = None,
-         ball_radius: float | np.ndarray = 0.6,
-         max_speed: float | np.ndarray = 1.0, brake: float = 2.5, keep_out: np.ndarray | None = None,
-         keep_out_radius: float = 3.2, velocity: np.ndarray | None = None) -> np.ndarray:
+         ball_radius: float | np.ndarray = 0.6, max_speed: float | np.ndarray = 1.0, brake: float = 2.5,
+         keep_out: np.ndarray | None = None, keep_out_radius: float = 3.2, velocity: np.ndarray | None = None,
+         mask: np.ndarray | None = None) -> np.ndarray:
+    """`_move` (bMove), computed only for the robots in ``mask`` (B, n) when given (zeros elsewhere)."""
+    if mask is None:
+        return _move(pos, yaw, target, face, obstacles, obstacle_ok, robot, ball, ball_radius, max_speed, brake,
+                     keep_out, keep_out_radius, velocity)
+    out = np.zeros(yaw.shape + (3,))
+    if not mask.any():
+        return out
+
+    def sub(x):
+        if x is None:
+            return None
+        x = np.asarray(x)
+        if x.ndim == 0:
+            return x
+        return np.broadcast_to(x, mask.shape + x.shape[mask.ndim:])[mask] if x.shape[:mask.ndim] != mask.shape \
+            else x[mask]
+
+    br = np.asarray(ball_radius, float)
+    ms = np.asarray(max_speed, float)
+    out[mask] = _move(sub(pos), sub(yaw), sub(target), sub(face), sub(obstacles), sub(obstacle_ok), robot, sub(ball),
+                      br if br.ndim == 0 else sub(np.broadcast_to(br, mask.shape + br.shape[mask.ndim:])),
+                      ms if ms.ndim == 0 else sub(ms), brake, sub(keep_out), keep_out_radius, sub(velocity))
+    return out
+
+
+def _move(pos: np.ndarray, yaw: np.ndarray, target: np.ndarray, face: np.ndarray, obstacles: np.ndarray,
+          obstacle_ok: np.ndarray, robot: RobotSpec, ball: np.ndarray | None = None,
+          ball_radius: float | np.ndarray = 0.6,
+          max_speed: float | np.ndarray = 1.0, brake: float = 2.5, keep_out: np.ndarray | None = None,
+          keep_out_radius: float = 3.2, velocity: np.ndarray | None = None) -> np.ndarray:
     """bMove: (B, n, 3) normalised velocity towards ``target`` (B, n, 2), turning to ``face`` (B, n) rad.
 
     ``obstacles`` (B, n, K, 2) with ``obstacle_ok`` (B, n, K) repel within 0.9 m and deflect
@@ -85,7 +117,7 @@ def move(pos: np.ndarray, yaw: np.ndarray, target: np.ndarray, face: np.ndarray,
     its actual ``velocity`` (B, n, 2) m/s would carry it in, and a robot inside is pushed out.
     """
     to = target - pos
-    dist = np.linalg.norm(to, axis=-1)
+    dist = norm2(to)
     unit = to / np.maximum(dist, 1e-9)[..., None]
     max_speed = np.asarray(max_speed, dtype=float)  # scalar or (B, n)
     speed = np.minimum(max_speed * robot.max_speed, np.sqrt(2 * brake * dist)) / robot.max_speed
@@ -99,7 +131,7 @@ def move(pos: np.ndarray, yaw: np.ndarray, target: np.ndarray, face: np.ndarray,
         radius = np.concatenate([radius, np.broadcast_to(np.asarray(ball_radius, float), ok.shape[:-1] + (1,))],
                                 axis=-1)
     away = pos[..., None, :] - obs
-    d = np.linalg.norm(away, axis=-1)
+    d = norm2(away)
     strength = np.where(ok & (d > 1e-6), np.clip((radius - d) / radius, 0.0, 1.0), 0.0)
     # Only obstacles that are not behind us relative to the target push.
     ahead = (-(away * unit[..., None, :]).sum(-1)) > -0.2
@@ -109,7 +141,7 @@ def move(pos: np.ndarray, yaw: np.ndarray, target: np.ndarray, face: np.ndarray,
     side *= np.sign((side * unit[..., None, :]).sum(-1, keepdims=True) + 1e-9)
     push = ((au + side) * strength[..., None]).sum(-2)
     v = v + push * 1.2
-    norm = np.linalg.norm(v, axis=-1, keepdims=True)
+    norm = norm2(v)[..., None]
     cap = max_speed[..., None] if max_speed.ndim else max_speed
     v = np.where(norm > cap, v / np.maximum(norm, 1e-9) * cap, v)
     if keep_out is not None:
@@ -123,7 +155,7 @@ def _respect_circle(pos: np.ndarray, v: np.ndarray, centre: np.ndarray, radius: 
     near it, and the robot brakes outwards when its actual inward speed (m/s) would carry
     it in before it can stop (at the acceleration limit); a robot inside is pushed out."""
     out = pos - centre
-    d = np.linalg.norm(out, axis=-1, keepdims=True)
+    d = norm2(out)[..., None]
     u = out / np.maximum(d, 1e-9)
     margin = d - radius
     inward = np.minimum((v * u).sum(-1, keepdims=True), 0.0)
@@ -152,7 +184,7 @@ def _robot_frame(v_world: np.ndarray, yaw: np.ndarray, face: np.ndarray, robot: 
 def passive_intercept(pos: np.ndarray, yaw: np.ndarray, ball: np.ndarray, ball_vel: np.ndarray,
                       obstacles: np.ndarray, obstacle_ok: np.ndarray, robot: RobotSpec) -> np.ndarray:
     """bPassiveInter: to the closest point of the ball's path (straight line), facing the ball."""
-    speed = np.linalg.norm(ball_vel, axis=-1)
+    speed = norm2(ball_vel)
     u = ball_vel / np.maximum(speed, 1e-9)[..., None]
     along = np.maximum(((pos - ball) * u).sum(-1), 0.0)
     point = np.where((speed > 0.3)[..., None], ball + u * along[..., None], ball)
@@ -161,26 +193,26 @@ def passive_intercept(pos: np.ndarray, yaw: np.ndarray, ball: np.ndarray, ball_v
 
 def approach_and_catch(pos: np.ndarray, yaw: np.ndarray, ball: np.ndarray, ball_vel: np.ndarray,
                        aim: np.ndarray, obstacles: np.ndarray, obstacle_ok: np.ndarray, robot: RobotSpec,
-                       behind: float | np.ndarray = 0.5) -> Command:
+                       behind: float | np.ndarray = 0.5, mask: np.ndarray | None = None) -> Command:
     """Reach the ball from behind with respect to ``aim`` (B, n, 2), facing it, dribbler on."""
-    lead = ball + ball_vel * np.clip(np.linalg.norm(ball - pos, axis=-1) / robot.max_speed, 0, 1.0)[..., None]
+    lead = ball + ball_vel * np.clip(norm2(ball - pos) / robot.max_speed, 0, 1.0)[..., None]
     to_aim = aim - lead
-    to_aim /= np.maximum(np.linalg.norm(to_aim, axis=-1, keepdims=True), 1e-9)
+    to_aim /= np.maximum(norm2(to_aim)[..., None], 1e-9)
     rel = lead - pos
-    dist = np.linalg.norm(rel, axis=-1)
+    dist = norm2(rel)
     behind = np.broadcast_to(np.asarray(behind, float), dist.shape + (1,))
     behind_ok = ((rel * to_aim).sum(-1) > 0.7 * dist) | (behind[..., 0] <= 0)
     spot = np.where((behind_ok | (dist < 0.45))[..., None], lead, lead - behind * to_aim)
     face = np.where(dist < 1.0, heading_to(pos, aim), heading_to(pos, lead))
     # Go around the ball (as an obstacle) until behind it; robots at the ball do not repel.
     avoid = np.where((behind_ok | (dist < 0.6))[..., None], np.full_like(ball, 1e6), ball)
-    contesting = np.linalg.norm(obstacles - ball[..., None, :], axis=-1) < 0.9
+    contesting = norm2(obstacles - ball[..., None, :]) < 0.9
     vel = move(pos, yaw, spot, face, obstacles, obstacle_ok & ~contesting, robot, ball=avoid, ball_radius=0.45,
-               brake=6.0)
+               brake=6.0, mask=mask)
     # A contested ball is fought for at full push: keep driving through it.
     fight = (contesting & obstacle_ok).any(-1) & (dist < 1.0)
     v_lin = vel[..., :2]
-    norm = np.linalg.norm(v_lin, axis=-1, keepdims=True)
+    norm = norm2(v_lin)[..., None]
     boost = np.where(fight[..., None], v_lin / np.maximum(norm, 1e-9), v_lin)
     vel[..., :2] = np.where((norm > 1e-6), boost, v_lin)
     B, n = yaw.shape
@@ -188,9 +220,9 @@ def approach_and_catch(pos: np.ndarray, yaw: np.ndarray, ball: np.ndarray, ball_
 
 
 def dribble(pos: np.ndarray, yaw: np.ndarray, point: np.ndarray, face: np.ndarray, obstacles: np.ndarray,
-            obstacle_ok: np.ndarray, robot: RobotSpec, speed: float = 0.5) -> Command:
+            obstacle_ok: np.ndarray, robot: RobotSpec, speed: float = 0.5, mask: np.ndarray | None = None) -> Command:
     """bDribble: carry the held ball towards ``point`` at ``speed`` (fraction of max speed)."""
-    vel = move(pos, yaw, point, face, obstacles, obstacle_ok, robot, max_speed=speed)
+    vel = move(pos, yaw, point, face, obstacles, obstacle_ok, robot, max_speed=speed, mask=mask)
     vel[..., 2] = _robot_frame(np.zeros(pos.shape), yaw, face, robot, holding=True)[..., 2]
     B, n = yaw.shape
     return Command(vel, np.full((B, n), -1.0), np.zeros((B, n), bool), np.ones((B, n), bool))
@@ -211,12 +243,12 @@ def path_clear(a: np.ndarray, b: np.ndarray, obstacles: np.ndarray, obstacle_ok:
                clearance: float = 1.0) -> np.ndarray:
     """(B, n) bool: the segment a -> b (B, n, 2) passes obstacles at >= ``clearance`` m."""
     ab = b - a
-    L = np.maximum(np.linalg.norm(ab, axis=-1), 1e-9)
+    L = np.maximum(norm2(ab), 1e-9)
     u = ab / L[..., None]
     rel = obstacles - a[..., None, :]
     t = np.clip((rel * u[..., None, :]).sum(-1), 0.0, L[..., None])
     closest = a[..., None, :] + u[..., None, :] * t[..., None]
-    d = np.linalg.norm(obstacles - closest, axis=-1)
+    d = norm2(obstacles - closest)
     return ~(obstacle_ok & (d < clearance) & (t > 0.3)).any(-1)
 
 
@@ -256,7 +288,7 @@ def goalie_defend(pos: np.ndarray, yaw: np.ndarray, ball: np.ndarray, ball_vel: 
     goal = np.array([-half_length, 0.0])
     # On the line from the goal centre to the ball, 0.5 m out ...
     to_ball = ball - goal
-    u = to_ball / np.maximum(np.linalg.norm(to_ball, axis=-1, keepdims=True), 1e-9)
+    u = to_ball / np.maximum(norm2(to_ball)[..., None], 1e-9)
     y = (goal + u * (0.5 / np.maximum(u[..., 0], 0.25))[..., None])[..., 1]
     # ... or where a ball rolling at the goal will cross the goalie's line.
     towards = ball_vel[..., 0] < -0.5
@@ -265,7 +297,7 @@ def goalie_defend(pos: np.ndarray, yaw: np.ndarray, ball: np.ndarray, ball_vel: 
     y = np.clip(y, -goal_width / 2 + 0.15, goal_width / 2 - 0.15)
     target = np.stack([np.full(y.shape, goal[0] + 0.5), y], -1)
     v = target - pos
-    d = np.linalg.norm(v, axis=-1, keepdims=True)
+    d = norm2(v)[..., None]
     v = v / np.maximum(d, 1e-9) * np.minimum(1.0, np.sqrt(2 * 6.0 * d) / robot.max_speed)
     return _robot_frame(v, yaw, heading_to(pos, ball), robot)
 
@@ -300,7 +332,7 @@ def open_direction(pos: np.ndarray, base: np.ndarray, obstacles: np.ndarray, obs
     rel = obstacles[..., None, :, :] - pos[..., None, None, :]  # (B, n, 1, K, 2)
     t = np.clip((rel * u[..., None, :]).sum(-1), 0.0, reach)  # (B, n, C, K)
     closest = u[..., None, :] * t[..., None]
-    gap = np.where(obstacle_ok[..., None, :], np.linalg.norm(rel - closest, axis=-1), np.inf).min(-1)
+    gap = np.where(obstacle_ok[..., None, :], norm2(rel - closest), np.inf).min(-1)
     score = np.minimum(gap, 2.0) - turn_cost * np.abs(offsets)
     if prefer is not None:
         towards = np.cos(ang - prefer[..., None])

@@ -18,6 +18,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from agents.cambada.geometry import norm2
+
 from agents.cambada.behaviours import path_clear
 
 NONE, READY, TRYING, PASSED = 0, 1, 2, 3
@@ -51,7 +53,7 @@ class PassProtocol:
         """
         B, n = pos.shape[:2]
         a = np.broadcast_to(pos[:, :, None, :], mates.shape)
-        d = np.linalg.norm(mates - a, axis=-1)
+        d = norm2(mates - a)
         ahead = mates[..., 0] > a[..., 0] + 0.5
         ok = mate_ok & eligible[:, None, :] & ahead & (d >= self.min_distance) & (d <= self.max_distance)
         ok &= ~np.eye(n, dtype=bool)[None]
@@ -84,7 +86,7 @@ class PassProtocol:
         line from where it kicked (``origin``) to its receiver (B, n, 2)."""
         a, b = self.origin, receiver_pos
         ab = b - a
-        L = np.maximum(np.linalg.norm(ab, axis=-1), 1e-9)
+        L = np.maximum(norm2(ab), 1e-9)
         u = ab / L[..., None]
         rel = ball - a
         t = (rel * u).sum(-1)

@@ -10,11 +10,13 @@ from __future__ import annotations
 
 import numpy as np
 
+from agents.cambada.geometry import norm2
+
 
 def priority_order(targets: np.ndarray, ball: np.ndarray) -> np.ndarray:
     """(B, k) positioning indices: the one closest to the ball, then the rest in order."""
     B, k = targets.shape[:2]
-    first = np.argmin(np.linalg.norm(targets - ball[:, None, :], axis=-1), axis=1)
+    first = np.argmin(norm2(targets - ball[:, None, :]), axis=1)
     order = np.tile(np.arange(k), (B, 1))
     rest = order[order != first[:, None]].reshape(B, k - 1) if k > 1 else np.zeros((B, 0), dtype=int)
     return np.concatenate([first[:, None], rest], axis=1)
@@ -33,7 +35,7 @@ def assign(targets: np.ndarray, robots: np.ndarray, active: np.ndarray, order: n
         (B, n) positioning index of each robot, -1 for none.
     """
     B, n = robots.shape[:2]
-    dist = np.linalg.norm(robots[:, :, None, :] - targets[:, None, :, :], axis=-1)  # (B, n, k)
+    dist = norm2(robots[:, :, None, :] - targets[:, None, :, :])  # (B, n, k)
     out = np.full((B, n), -1)
     free = active.copy()
     rows = np.arange(B)

@@ -12,6 +12,8 @@ from typing import Protocol
 
 import numpy as np
 
+from agents.cambada.geometry import norm2
+
 from soccer_env.config import RobotSpec
 
 
@@ -37,7 +39,7 @@ class AnalyticTimeToBall:
                 ball_vel: np.ndarray) -> np.ndarray:
         r = self.robot
         t = np.zeros(pos.shape[:-1])
-        speed_b = np.linalg.norm(ball_vel, axis=-1)
+        speed_b = norm2(ball_vel)
         for _ in range(self.iterations):
             # Where the (decelerating) ball will be after t seconds.
             stop = speed_b / self.ball_decel
@@ -46,8 +48,8 @@ class AnalyticTimeToBall:
             direction = ball_vel / np.maximum(speed_b, 1e-9)[..., None]
             meet = ball + direction * travel[..., None]
             rel = meet - pos
-            d = np.maximum(np.linalg.norm(rel, axis=-1) - self.reach, 0.0)
-            unit = rel / np.maximum(np.linalg.norm(rel, axis=-1), 1e-9)[..., None]
+            d = np.maximum(norm2(rel) - self.reach, 0.0)
+            unit = rel / np.maximum(norm2(rel), 1e-9)[..., None]
             v0 = np.clip((vel * unit).sum(-1), -r.max_speed, r.max_speed)  # current speed towards it
             # Accelerate from v0 to max speed, then cruise.
             t_acc = (r.max_speed - v0) / r.max_accel

@@ -18,6 +18,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from agents.cambada.geometry import norm2
+
 from soccer_env.field import FieldSpec
 
 REPLACER_DISTANCE = 2.0
@@ -34,9 +36,9 @@ def replacer_spot(ball: np.ndarray, corner: np.ndarray, field: FieldSpec) -> np.
     goal = np.array([field.half_length, 0.0])
     towards = goal - ball
     towards[:, 1] *= 0.5
-    towards /= np.maximum(np.linalg.norm(towards, axis=-1, keepdims=True), 1e-9)
+    towards /= np.maximum(norm2(towards)[..., None], 1e-9)
     spot = ball + REPLACER_DISTANCE * towards
-    at_kickoff = np.linalg.norm(ball, axis=-1) < 0.3
+    at_kickoff = norm2(ball) < 0.3
     spot = np.where(at_kickoff[:, None], np.array([-0.3, 1.6]), spot)  # kickoff: back and aside, own half
     corner_spot = np.stack([np.full(len(ball), field.half_length - field.penalty_area_depth - 1.0),
                             np.sign(ball[:, 1]) * 1.2], -1)
@@ -47,7 +49,7 @@ def toucher_spot(ball: np.ndarray, replacer: np.ndarray, field: FieldSpec) -> np
     """(B, 2) where the Toucher stands to push the ball towards the Replacer (0.6 m behind
     the ball; within the fence)."""
     d = replacer - ball
-    d /= np.maximum(np.linalg.norm(d, axis=-1, keepdims=True), 1e-9)
+    d /= np.maximum(norm2(d)[..., None], 1e-9)
     p = ball - 0.6 * d
     lim = np.array([field.half_length + field.border - 0.3, field.half_width + field.border - 0.3])
     return np.clip(p, -lim, lim)
@@ -57,7 +59,7 @@ def barrier_spots(ball: np.ndarray, field: FieldSpec, distance: float = BARRIER_
     """(B, 5, 2) barrier spots in priority order: rule 1, rule 3, rule 2 (two), rule 4."""
     goal = np.array([-field.half_length, 0.0])
     line = goal - ball
-    L = np.maximum(np.linalg.norm(line, axis=-1, keepdims=True), 1e-9)
+    L = np.maximum(norm2(line)[..., None], 1e-9)
     u = line / L
     s1 = ball + distance * u
     # 45 degrees from the line, turned towards the field centre line (y = 0).
@@ -70,7 +72,7 @@ def barrier_spots(ball: np.ndarray, field: FieldSpec, distance: float = BARRIER_
     s2b = np.stack([np.full(len(ball), edge), np.clip(ball[:, 1] * 0.3 - 1.0, -2.5, 2.5)], -1)
     near_side = np.where(ball[:, 1] >= 0, 1.0, -1.0)
     side_dir = np.stack([-np.ones(len(ball)), 0.4 * near_side], -1)
-    side_dir /= np.linalg.norm(side_dir, axis=-1, keepdims=True)
+    side_dir /= norm2(side_dir)[..., None]
     s4 = ball + distance * side_dir
     spots = np.stack([s1, s3, s2a, s2b, s4], axis=1)
     return keep_away(_inside(spots, field), ball, distance, field)
@@ -79,13 +81,13 @@ def barrier_spots(ball: np.ndarray, field: FieldSpec, distance: float = BARRIER_
 def keep_away(p: np.ndarray, ball: np.ndarray, distance: float, field: FieldSpec) -> np.ndarray:
     """Push points (B, K, 2) out to ``distance`` from ``ball`` (B, 2), staying in the field."""
     d = p - ball[:, None, :]
-    n = np.linalg.norm(d, axis=-1, keepdims=True)
+    n = norm2(d)[..., None]
     fallback = np.array([-1.0, 0.0])
     u = np.where(n > 1e-6, d / np.maximum(n, 1e-6), fallback)
     out = np.where(n < distance, ball[:, None, :] + u * distance, p)
     out = _inside(out, field, margin=0.3)
     # Clamping into the field can bring a point back inside the circle: go along the circle.
-    n2 = np.linalg.norm(out - ball[:, None, :], axis=-1, keepdims=True)
+    n2 = norm2(out - ball[:, None, :])[..., None]
     inward = np.stack([-np.sign(ball[:, 0]) + 1e-9, -np.sign(ball[:, 1]) + 1e-9], -1)[:, None, :]
-    inward = inward / np.linalg.norm(inward, axis=-1, keepdims=True)
+    inward = inward / norm2(inward)[..., None]
     return np.where(n2 < distance - 1e-6, _inside(ball[:, None, :] + inward * (distance + 0.1), field, 0.3), out)

@@ -24,6 +24,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from agents.cambada.geometry import norm2
+
 from agents.base import TeamView
 from agents.cambada import behaviours as bh
 from agents.cambada.formation import Formation
@@ -151,9 +153,9 @@ class CambadaTeam:
         self.block_clock = np.where(went_live & had_toucher, 0.0, self.block_clock + view.dt)
         # Anyone else touching the ball lifts the restriction.
         ball = view.ball_pos[:, None, :2]
-        mate_touch = np.linalg.norm(view.pos - ball, axis=-1) < 0.45
+        mate_touch = norm2(view.pos - ball) < 0.45
         mate_touch[np.arange(B), np.maximum(self.blocked, 0)] = False
-        other_touch = mate_touch.any(1) | (np.linalg.norm(view.opp_pos - ball, axis=-1) < 0.45).any(1)
+        other_touch = mate_touch.any(1) | (norm2(view.opp_pos - ball) < 0.45).any(1)
         self.blocked = np.where((self.block_clock > 4.0) | other_touch, -1, self.blocked)
 
         eligible = self._eligible()
@@ -178,7 +180,7 @@ class CambadaTeam:
         self._replacer_spot = spot
         self._alone = np.broadcast_to((int(self.field_player.sum()) < 2), (B, n))
         if own_sp.any():
-            d_spot = np.linalg.norm(self.wm.mates - spot[:, None, None, :], axis=-1)
+            d_spot = norm2(self.wm.mates - spot[:, None, None, :])
             was_toucher = np.where(me, (self.role == R["toucher"])[:, :, None],
                                    np.where(fresh, np.round(inbox[..., MSG["role"]]) == R["toucher"], False))
             toucher, replacer = fastest_two(times - 1.0 * was_toucher, eligible, d_spot)
@@ -233,16 +235,17 @@ class CambadaTeam:
         else:
             tgt = pos.copy()
         tgt = np.where(opp_sp[:, None, None], keep_away(tgt, view.ball_pos[:, :2], BARRIER_DISTANCE + 0.2, fs), tgt)
+        idle_receiver = (role == R["receiver"]) & (self._incoming < 0)
         sup = bh.move(pos, yaw, tgt, bh.heading_to(pos, ball), obstacles, obstacle_ok, rb, ball=ball,
                       ball_radius=0.8, keep_out=circle_ball, keep_out_radius=BARRIER_DISTANCE,
-                      velocity=view.vel[..., :2])
-        idle_receiver = (role == R["receiver"]) & (self._incoming < 0)
+                      velocity=view.vel[..., :2], mask=(role == R["supporter"]) | idle_receiver)
         cmd = cmd.where((role == R["supporter"]) | idle_receiver, bh.Command(sup, cmd.kick, cmd.lob, cmd.dribble))
 
         if (role == R["barrier"]).any():
             spot = self._barrier_spot
             bar = bh.move(pos, yaw, spot, bh.heading_to(pos, ball), obstacles, obstacle_ok, rb,
-                          keep_out=circle_ball, keep_out_radius=BARRIER_DISTANCE, velocity=view.vel[..., :2])
+                          keep_out=circle_ball, keep_out_radius=BARRIER_DISTANCE, velocity=view.vel[..., :2],
+                          mask=role == R["barrier"])
             cmd = cmd.where(role == R["barrier"], bh.Command(bar, cmd.kick, cmd.lob, cmd.dribble))
 
         if self.goalie >= 0:
@@ -251,7 +254,7 @@ class CambadaTeam:
         # A Passer with no pass under way plays as the Striker (it may start one).
         striker = (role == R["striker"]) | ((role == R["passer"]) & (self.passes.flag == NONE))
         if striker.any():
-            cmd = cmd.where(striker, self._striker(view, aim, goal, obstacles, obstacle_ok))
+            cmd = cmd.where(striker, self._striker(view, aim, goal, obstacles, obstacle_ok, striker))
         if (role == R["passer"]).any() or (self.passes.flag != NONE).any():
             cmd = self._passer(view, role, cmd, inbox, age, obstacles, obstacle_ok)
         if ((role == R["receiver"]) & ~idle_receiver).any():
@@ -267,19 +270,19 @@ class CambadaTeam:
         fs = view.field
         gx = fs.half_length
         opp = view.opp_pos
-        d = np.linalg.norm(opp - np.array([gx, 0.0]), axis=-1)
+        d = norm2(opp - np.array([gx, 0.0]))
         keeper_y = np.take_along_axis(opp[..., 1], np.argmin(d, axis=1)[:, None], 1)[:, 0]
         y = np.where(keeper_y > 0, -0.6, 0.6) * fs.goal_width / 2
         return np.broadcast_to(np.stack([np.full(self.B, gx + 0.3), y], -1)[:, None, :], (self.B, self.n, 2))
 
     def _striker(self, view: TeamView, aim: np.ndarray, goal: np.ndarray, obstacles: np.ndarray,
-                 obstacle_ok: np.ndarray) -> bh.Command:
+                 obstacle_ok: np.ndarray, mask: np.ndarray) -> bh.Command:
         """Striker: behaviours shoot > pass > dribble > catch, by priority with commitment."""
         rb, wm = self.robot, self.wm
         pos, yaw, hold = view.pos, view.yaw, view.holding
         opp = np.broadcast_to(view.opp_pos[:, None], (self.B, self.n, self.m, 2))
         opp_ok = np.ones(opp.shape[:-1], bool)
-        goal_dist = np.linalg.norm(aim - pos, axis=-1)
+        goal_dist = norm2(aim - pos)
         shot_clear = bh.path_clear(pos, aim, opp, opp_ok, clearance=0.45)
         receiver = self.passes.choose_receiver(pos, wm.mates, wm.mate_ok, wm.opps, np.ones((self.B, self.n, self.m),
                                                                                             bool),
@@ -288,7 +291,7 @@ class CambadaTeam:
         # A lob over the robots in the way lands about a metre before the goal line.
         can_lob = hold & ~can_shoot & (goal_dist > 4.8) & (goal_dist < 12.5)
         can_pass = hold & (receiver >= 0) & ~can_shoot & ~can_lob
-        near_opp = np.linalg.norm(opp - pos[..., None, :], axis=-1).min(-1) < 1.0
+        near_opp = norm2(opp - pos[..., None, :]).min(-1) < 1.0
         pressured = hold & near_opp & ~can_shoot & ~can_pass
         # Behaviours by priority: shoot, pass, clear (under pressure), dribble, catch, lob.
         inv = np.stack([can_shoot, can_pass, pressured, hold, ~hold, can_lob], -1)
@@ -298,6 +301,13 @@ class CambadaTeam:
         running = np.where(self.role == R["striker"], self.behaviour, -1)
         choice = bh.arbitrate(running, com, inv)
         self.behaviour = np.where(self.role == R["striker"], choice, self.behaviour)
+        # Go straight for a contested ball; come from behind it only when there is time.
+        contested = norm2(wm.opps - wm.ball[..., None, :]).min(-1) < 1.5
+        catch = bh.approach_and_catch(pos, yaw, wm.ball, wm.ball_vel, aim, obstacles, obstacle_ok, rb,
+                                      behind=np.where(contested, 0.0, 0.5)[..., None], mask=mask & ~hold)
+        if not hold.any():  # nobody has the ball: only the approach matters
+            cmd = catch
+            return self._poke(cmd, view, aim, goal_dist, hold, opp, opp_ok)
         shoot = bh.kick_at(pos, yaw, aim, hold, np.ones(yaw.shape), obstacles, obstacle_ok, rb,
                            vel=view.vel[..., :2])
         escape = bh.open_direction(pos, yaw, opp, opp_ok, prefer=bh.heading_to(pos, aim), turn_cost=0.6)
@@ -305,24 +315,16 @@ class CambadaTeam:
         clear = bh.kick_at(pos, yaw, out_point, hold, np.full(yaw.shape, 0.8), obstacles, obstacle_ok, rb,
                            tolerance=np.radians(15), vel=view.vel[..., :2], clear_length=0.6)
         carry = bh.dribble(pos, yaw, np.broadcast_to(goal, pos.shape), bh.heading_to(pos, aim), obstacles,
-                           obstacle_ok, rb, speed=0.6)
+                           obstacle_ok, rb, speed=0.6, mask=mask & hold)
         # Go straight for a contested ball; come from behind it only when there is time.
-        contested = np.linalg.norm(wm.opps - wm.ball[..., None, :], axis=-1).min(-1) < 1.5
+        contested = norm2(wm.opps - wm.ball[..., None, :]).min(-1) < 1.5
         catch = bh.approach_and_catch(pos, yaw, wm.ball, wm.ball_vel, aim, obstacles, obstacle_ok, rb,
                                       behind=np.where(contested, 0.0, 0.5)[..., None])
         lob = bh.kick_at(pos, yaw, aim, hold, bh.lob_power(goal_dist - 1.0, rb), obstacles, obstacle_ok, rb,
                          vel=view.vel[..., :2], lob=True, clear_length=0.4)
         cmd = catch.where(choice == 3, carry).where(choice == 2, clear).where(choice == 0, shoot)
         cmd = cmd.where(choice == 5, lob)
-        # A loose ball in the kick zone, roughly towards the goal: kick it at once (no time to hold it).
-        rel = wm.ball - pos
-        fwd = np.cos(yaw) * rel[..., 0] + np.sin(yaw) * rel[..., 1]
-        side = -np.sin(yaw) * rel[..., 0] + np.cos(yaw) * rel[..., 1]
-        in_zone = (fwd > 0) & (np.hypot(fwd, side) < rb.grab_distance) & (np.abs(side) < fwd * np.tan(rb.grab_angle))
-        toward = np.abs(bh.wrap(bh.heading_to(pos, aim) - yaw)) < np.radians(20)
-        poke = ~hold & in_zone & toward & (goal_dist < self.shot_range + 4) & bh.path_clear(
-            pos, aim, opp, opp_ok, clearance=0.3)
-        cmd.kick = np.where(poke, 1.0, cmd.kick)
+        cmd = self._poke(cmd, view, aim, goal_dist, hold, opp, opp_ok)
         # Start a pass: the protocol takes over from the next cycle (role Passer).
         start = (choice == 1) & (self.passes.flag == NONE)
         if start.any():
@@ -331,6 +333,21 @@ class CambadaTeam:
             self.passes.clock = np.where(start, 0.0, self.passes.clock)
             self.stats["passes_tried"] += int(start.sum())
             cmd = cmd.where(start, carry)
+        return cmd
+
+    def _poke(self, cmd: bh.Command, view: TeamView, aim: np.ndarray, goal_dist: np.ndarray, hold: np.ndarray,
+              opp: np.ndarray, opp_ok: np.ndarray) -> bh.Command:
+        """A loose ball in the kick zone, towards the goal with a clear path: kick it at once."""
+        rb, wm, pos, yaw = self.robot, self.wm, view.pos, view.yaw
+        rel = wm.ball - pos
+        fwd = np.cos(yaw) * rel[..., 0] + np.sin(yaw) * rel[..., 1]
+        side = -np.sin(yaw) * rel[..., 0] + np.cos(yaw) * rel[..., 1]
+        in_zone = (fwd > 0) & (np.hypot(fwd, side) < rb.grab_distance) & (np.abs(side) < fwd * np.tan(rb.grab_angle))
+        toward = np.abs(bh.wrap(bh.heading_to(pos, aim) - yaw)) < np.radians(20)
+        poke = ~hold & in_zone & toward & (goal_dist < self.shot_range + 4)
+        if poke.any():
+            poke &= bh.path_clear(pos, aim, opp, opp_ok, clearance=0.3)
+            cmd.kick = np.where(poke, 1.0, cmd.kick)
         return cmd
 
     def _passer(self, view: TeamView, role: np.ndarray, cmd: bh.Command, inbox: np.ndarray, age: np.ndarray,
@@ -345,7 +362,7 @@ class CambadaTeam:
         rfresh = np.take_along_axis(age, tgt[..., None], axis=2)[..., 0] <= wm.staleness
         ready = rfresh & (np.round(rflag) == READY)
         trying = p.flag == TRYING
-        dist = np.linalg.norm(rpos - pos, axis=-1)
+        dist = norm2(rpos - pos)
         power = p.kick_power(dist, rb.min_kick_speed, rb.flat_kick_speed)
         k = bh.kick_at(pos, yaw, rpos, hold & ready, power, obstacles, obstacle_ok, rb, tolerance=np.radians(6),
                        vel=view.vel[..., :2])
@@ -399,7 +416,7 @@ class CambadaTeam:
         # Clear a slow ball in our penalty area when it is closest to it.
         in_area = (ball[..., 0] < -fs.half_length + fs.penalty_area_depth) & (
             np.abs(ball[..., 1]) < fs.penalty_area_width / 2)
-        slow = np.linalg.norm(wm.ball_vel, axis=-1) < 1.0
+        slow = norm2(wm.ball_vel) < 1.0
         live = (view.phase == PLAY) | (view.phase == DROPPED_BALL) | (view.restart_ours > 0)
         clear = in_area & slow & live[:, None]
         if clear.any():
@@ -425,16 +442,16 @@ class CambadaTeam:
         # Toucher: to its spot behind the ball (going round it), face the replacer, then
         # step in and push when aligned.
         rel = ball[:, None, :] - pos
-        dist = np.linalg.norm(rel, axis=-1)
+        dist = norm2(rel)
         to_rep = spot - ball
-        to_rep = to_rep / np.maximum(np.linalg.norm(to_rep, axis=-1, keepdims=True), 1e-9)
+        to_rep = to_rep / np.maximum(norm2(to_rep)[..., None], 1e-9)
         behind = ((rel * to_rep[:, None, :]).sum(-1) > 0.93 * dist) & (dist < 0.9)
         at_ball = behind | (dist < 0.4)
         go = bh.move(pos, yaw, np.where(at_ball[..., None], ball[:, None, :], tspot[:, None, :]),
                      bh.heading_to(pos, spot[:, None, :]), obstacles, obstacle_ok, rb,
                      ball=np.where(at_ball[..., None], np.full_like(pos, 1e6), np.broadcast_to(ball[:, None], pos.shape)),
                      ball_radius=0.75, brake=3.0, max_speed=np.where(at_ball, 0.35, 1.0))
-        push_d = np.linalg.norm(spot - ball, axis=-1)[:, None]
+        push_d = norm2(spot - ball)[:, None]
         power = self.passes.kick_power(np.broadcast_to(push_d, dist.shape), rb.min_kick_speed, rb.flat_kick_speed,
                                        arrive=1.0)
         power = np.where(alone[:, None], 1.0, power)
