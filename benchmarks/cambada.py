@@ -157,7 +157,8 @@ def main(argv: list[str] | None = None) -> int:
     console.print(sp)
     if "speed" in out:
         s = out["speed"]
-        console.print(f"speed, CAMBADA vs CAMBADA, B={s['fields']}, 5v5: {s['cambada_steps_per_s']:,.0f} field-steps/s; "
+        console.print(f"speed, CAMBADA vs CAMBADA, B={s['fields']}, 5v5: {s['cambada_steps_per_s']:,.0f} "
+                      "field-steps/s; "
                       f"raw vector env {s['raw_env_steps_per_s']:,.0f}; ratio {s['ratio']:.2f} (target {s['target']})")
     return 0
 

@@ -189,7 +189,6 @@ class Physics:
                 self.eq_active[:] = 0
             return ControlResult(kicked=self._no_kick, holding=self.holding)
         in_zone = geo.in_zone
-        near = dist <= 2 * r.grab_distance
         kicked = (kick > 0) & (self.kick_timer <= 0) & in_zone
         if np.count_nonzero(kicked):
             kicked = self._kick(kicked, kick, lob, pose, dist)

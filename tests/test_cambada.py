@@ -6,7 +6,7 @@ import pytest
 import soccer_env
 from agents.cambada import CambadaTeam
 from agents.cambada.formation import Formation, available, push_out_of_areas
-from agents.cambada.passing import PASSED, TRYING, PassProtocol
+from agents.cambada.passing import PassProtocol
 from agents.cambada.positioning import assign, priority_order
 from agents.cambada.prediction import AnalyticTimeToBall
 from agents.cambada.roles import R, implicit_striker
@@ -268,3 +268,26 @@ def test_role_action_level():
 def test_cambada_is_the_default_opponent():
     env = soccer_env.vector_env(num_fields=1, team_size=2)
     assert isinstance(env.opponent, CambadaTeam)
+
+
+def test_supporters_guard_the_shooting_line():
+    env = SoccerVectorEnv(num_fields=1, team_size=4, controlled="blue", opponent="static", autoreset=False)
+    env.reset(seed=0)
+    team = CambadaTeam()
+    team.reset(0, "blue", (4, 4), 1)
+    # A yellow robot has the ball at (-3, 2), facing our goal; our field players stand wide.
+    place(env, robots={"yellow_0": (-2.7, 2.0, np.pi), "yellow_1": (8, 5, 0), "yellow_2": (8, -5, 0),
+                       "yellow_3": (9, 0, 0), "blue_1": (-3.0, -4.0, 0.0), "blue_2": (0.0, 5.0, 0.0),
+                       "blue_3": (-6.0, -2.0, 0.0)}, ball=(-3.0, 2.0))
+    for _ in range(60):
+        env.step(team.act(env.team_view(0)))
+        env.physics.ball_pos()[0, :2] = (-3.0, 2.0)  # the opponent keeps the ball there
+        env.physics.ball_vel()[0] = 0
+        env.observer.invalidate()
+    ball, goal = np.array([-3.0, 2.0]), np.array([-11.0, 0.0])
+    u = (goal - ball) / np.linalg.norm(goal - ball)
+    pos = env.physics.robot_pose()[0, 1:4, :2]
+    lateral = np.abs((pos - ball)[:, 0] * u[1] - (pos - ball)[:, 1] * u[0])
+    along = ((pos - ball) * u).sum(-1)
+    on_line = (lateral < 0.5) & (along > 0.5) & (along < 3.5)
+    assert on_line.sum() >= 2

@@ -52,16 +52,22 @@ class CambadaTeam:
         predictor: a `TimeToBall` model (default: analytic).
         robot: the robots' `RobotSpec` (limits used by behaviours and prediction).
         shot_range: largest distance to the goal for a shot, m.
+        shot_clearance: a shot needs its path this far from every opponent, m.
+        poke_angle: a loose ball in the kick zone is kicked at once when the goal lies within
+            this angle of the heading (and the path is clear), degrees.
+        guards: supporters block the shooting line while an opponent has the ball.
     """
 
     def __init__(self, formation: str = "balanced", hysteresis: float = 0.3, coach_period: float = 1.0,
                  radio_quality: float = 1.0, radio_latency: float = 0.0, radio_period: float = 0.1,
-                 predictor: TimeToBall | None = None, robot: RobotSpec | None = None, shot_range: float = 14.0) -> None:
+                 predictor: TimeToBall | None = None, robot: RobotSpec | None = None, shot_range: float = 14.0,
+                 shot_clearance: float = 0.45, poke_angle: float = 20.0, guards: bool = True) -> None:
         self.formation_name, self.hysteresis, self.coach_period = formation, hysteresis, coach_period
         self.radio_args = dict(period=radio_period, quality=radio_quality, latency=radio_latency)
         self.robot = robot or RobotSpec()
         self.predictor = predictor or AnalyticTimeToBall(self.robot)
-        self.shot_range = shot_range
+        self.shot_range, self.shot_clearance, self.poke_angle = shot_range, shot_clearance, np.radians(poke_angle)
+        self.guards = guards
         self._ready = False
 
     # ------------------------------------------------------------------ TeamPolicy
@@ -212,8 +218,8 @@ class CambadaTeam:
     def _behave(self, view: TeamView, role: np.ndarray, inbox: np.ndarray, age: np.ndarray) -> bh.Command:
         B, n, rb = self.B, self.n, self.robot
         wm, fs = self.wm, view.field
-        pos, yaw, hold = view.pos, view.yaw, view.holding
-        ball, bvel = wm.ball, wm.ball_vel
+        pos, yaw = view.pos, view.yaw
+        ball = wm.ball
         # Obstacles: the other robots (teammates as believed, opponents as seen).
         others = ~np.eye(n, dtype=bool)[None]
         obstacles = np.concatenate([wm.mates, wm.opps], axis=2)
@@ -236,6 +242,8 @@ class CambadaTeam:
             tgt = pos.copy()
         tgt = np.where(opp_sp[:, None, None], keep_away(tgt, view.ball_pos[:, :2], BARRIER_DISTANCE + 0.2, fs), tgt)
         idle_receiver = (role == R["receiver"]) & (self._incoming < 0)
+        if self.guards:
+            tgt = self._guard_targets(view, role, tgt, opp_sp)
         sup = bh.move(pos, yaw, tgt, bh.heading_to(pos, ball), obstacles, obstacle_ok, rb, ball=ball,
                       ball_radius=0.8, keep_out=circle_ball, keep_out_radius=BARRIER_DISTANCE,
                       velocity=view.vel[..., :2], mask=(role == R["supporter"]) | idle_receiver)
@@ -265,6 +273,25 @@ class CambadaTeam:
         # A passer/receiver pair that ended (ball caught, lost, aborted) frees the flags.
         return cmd
 
+    def _guard_targets(self, view: TeamView, role: np.ndarray, tgt: np.ndarray, opp_sp: np.ndarray) -> np.ndarray:
+        """When an opponent has the ball in open play, the supporters closest to them step onto
+        the line from the ball to our goal (1.2 m and 2.6 m from the ball) to block the shot."""
+        fs = view.field
+        ball = view.ball_pos[:, :2]
+        opp_d = norm2(view.opp_pos - ball[:, None]).min(1)
+        our_d = norm2(view.pos - ball[:, None]).min(1)
+        theirs = (opp_d < 0.6) & (our_d > 0.6) & ~opp_sp & (view.phase == PLAY)
+        if not theirs.any():
+            return tgt
+        goal = np.array([-fs.half_length, 0.0])
+        u = goal - ball
+        u = u / np.maximum(norm2(u), 1e-9)[:, None]
+        spots = ball[:, None, :] + np.array([1.2, 2.6])[None, :, None] * u[:, None, :]
+        free = (role == R["supporter"]) & self.field_player[None]
+        got = assign(spots, view.pos, free, np.tile(np.arange(2), (self.B, 1)))
+        g = np.take_along_axis(spots, np.maximum(got, 0)[..., None].repeat(2, -1), axis=1)
+        return np.where((theirs[:, None] & (got >= 0))[..., None], g, tgt)
+
     def _shot_aim(self, view: TeamView) -> np.ndarray:
         """(B, n, 2) shot target: the side of the goal away from the opponent closest to it."""
         fs = view.field
@@ -283,7 +310,7 @@ class CambadaTeam:
         opp = np.broadcast_to(view.opp_pos[:, None], (self.B, self.n, self.m, 2))
         opp_ok = np.ones(opp.shape[:-1], bool)
         goal_dist = norm2(aim - pos)
-        shot_clear = bh.path_clear(pos, aim, opp, opp_ok, clearance=0.45)
+        shot_clear = bh.path_clear(pos, aim, opp, opp_ok, clearance=self.shot_clearance)
         receiver = self.passes.choose_receiver(pos, wm.mates, wm.mate_ok, wm.opps, np.ones((self.B, self.n, self.m),
                                                                                             bool),
                                                np.broadcast_to(self.field_player, (self.B, self.n)))
@@ -343,7 +370,7 @@ class CambadaTeam:
         fwd = np.cos(yaw) * rel[..., 0] + np.sin(yaw) * rel[..., 1]
         side = -np.sin(yaw) * rel[..., 0] + np.cos(yaw) * rel[..., 1]
         in_zone = (fwd > 0) & (np.hypot(fwd, side) < rb.grab_distance) & (np.abs(side) < fwd * np.tan(rb.grab_angle))
-        toward = np.abs(bh.wrap(bh.heading_to(pos, aim) - yaw)) < np.radians(20)
+        toward = np.abs(bh.wrap(bh.heading_to(pos, aim) - yaw)) < self.poke_angle
         poke = ~hold & in_zone & toward & (goal_dist < self.shot_range + 4)
         if poke.any():
             poke &= bh.path_clear(pos, aim, opp, opp_ok, clearance=0.3)
@@ -431,8 +458,8 @@ class CambadaTeam:
     def _set_play(self, view: TeamView, role: np.ndarray, cmd: bh.Command, obstacles: np.ndarray,
                   obstacle_ok: np.ndarray) -> bh.Command:
         """Toucher pushes the ball to the Replacer and withdraws; the Replacer waits, then plays."""
-        rb, wm = self.robot, self.wm
-        pos, yaw, hold = view.pos, view.yaw, view.holding
+        rb = self.robot
+        pos, yaw = view.pos, view.yaw
         ball = view.ball_pos[:, :2]
         # Without a Replacer the Toucher plays the ball at the goal itself.
         alone = self._alone[:, 0]
@@ -449,7 +476,8 @@ class CambadaTeam:
         at_ball = behind | (dist < 0.4)
         go = bh.move(pos, yaw, np.where(at_ball[..., None], ball[:, None, :], tspot[:, None, :]),
                      bh.heading_to(pos, spot[:, None, :]), obstacles, obstacle_ok, rb,
-                     ball=np.where(at_ball[..., None], np.full_like(pos, 1e6), np.broadcast_to(ball[:, None], pos.shape)),
+                     ball=np.where(at_ball[..., None], np.full_like(pos, 1e6),
+                                   np.broadcast_to(ball[:, None], pos.shape)),
                      ball_radius=0.75, brake=3.0, max_speed=np.where(at_ball, 0.35, 1.0))
         push_d = norm2(spot - ball)[:, None]
         power = self.passes.kick_power(np.broadcast_to(push_d, dist.shape), rb.min_kick_speed, rb.flat_kick_speed,
