@@ -55,19 +55,21 @@ class CambadaTeam:
         shot_clearance: a shot needs its path this far from every opponent, m.
         poke_angle: a loose ball in the kick zone is kicked at once when the goal lies within
             this angle of the heading (and the path is clear), degrees.
-        guards: supporters block the shooting line while an opponent has the ball.
+        guards: supporters block the shooting line while an opponent has the ball, at
+            ``guard_distances`` (m) from the ball.
     """
 
     def __init__(self, formation: str = "balanced", hysteresis: float = 0.3, coach_period: float = 1.0,
                  radio_quality: float = 1.0, radio_latency: float = 0.0, radio_period: float = 0.1,
-                 predictor: TimeToBall | None = None, robot: RobotSpec | None = None, shot_range: float = 14.0,
-                 shot_clearance: float = 0.45, poke_angle: float = 20.0, guards: bool = True) -> None:
+                 predictor: TimeToBall | None = None, robot: RobotSpec | None = None, shot_range: float = 20.0,
+                 shot_clearance: float = 0.45, poke_angle: float = 20.0, guards: bool = True,
+                 guard_distances: tuple[float, ...] = (1.2, 2.6)) -> None:
         self.formation_name, self.hysteresis, self.coach_period = formation, hysteresis, coach_period
         self.radio_args = dict(period=radio_period, quality=radio_quality, latency=radio_latency)
         self.robot = robot or RobotSpec()
         self.predictor = predictor or AnalyticTimeToBall(self.robot)
         self.shot_range, self.shot_clearance, self.poke_angle = shot_range, shot_clearance, np.radians(poke_angle)
-        self.guards = guards
+        self.guards, self.guard_distances = guards, guard_distances
         self._ready = False
 
     # ------------------------------------------------------------------ TeamPolicy
@@ -275,7 +277,7 @@ class CambadaTeam:
 
     def _guard_targets(self, view: TeamView, role: np.ndarray, tgt: np.ndarray, opp_sp: np.ndarray) -> np.ndarray:
         """When an opponent has the ball in open play, the supporters closest to them step onto
-        the line from the ball to our goal (1.2 m and 2.6 m from the ball) to block the shot."""
+        the line from the ball to our goal (at ``guard_distances`` from the ball) to block the shot."""
         fs = view.field
         ball = view.ball_pos[:, :2]
         opp_d = norm2(view.opp_pos - ball[:, None]).min(1)
@@ -286,9 +288,10 @@ class CambadaTeam:
         goal = np.array([-fs.half_length, 0.0])
         u = goal - ball
         u = u / np.maximum(norm2(u), 1e-9)[:, None]
-        spots = ball[:, None, :] + np.array([1.2, 2.6])[None, :, None] * u[:, None, :]
+        dists = np.array(self.guard_distances)
+        spots = ball[:, None, :] + dists[None, :, None] * u[:, None, :]
         free = (role == R["supporter"]) & self.field_player[None]
-        got = assign(spots, view.pos, free, np.tile(np.arange(2), (self.B, 1)))
+        got = assign(spots, view.pos, free, np.tile(np.arange(len(dists)), (self.B, 1)))
         g = np.take_along_axis(spots, np.maximum(got, 0)[..., None].repeat(2, -1), axis=1)
         return np.where((theirs[:, None] & (got >= 0))[..., None], g, tgt)
 
