@@ -10,7 +10,8 @@ its spot; until then:
   outside that circle at the restart; a robot that later enters it is stopped on the
   circle (placed back on it with zero velocity) and each entry counts one
   ``setpiece_violation`` event for its team. This is how a learning team that ignores
-  the rules is kept legal without ending the episode.
+  the rules is kept legal without ending the episode. A robot pushed in by an opponent
+  (in contact with one at that moment) is put back on the circle but not counted.
 * the taking team has ``setpiece_time`` seconds; then the ball is dropped where it is.
 
 Decisions (each one an event, see `EVENTS`):
@@ -321,13 +322,21 @@ class Referee:
                 self.inside[:] = False
             return
         defending = guarded[:, None] & (self.team_of[None, :] != self.restart_team[:, None])
+        before = pose[..., :2].copy()  # contacts are judged where the robots were
         inside = self._push_out(defending, ball[:, :2], self.rules.setpiece_distance)
         entered = inside & ~self.inside
         self.inside = inside
-        self.violators = entered
         if np.count_nonzero(entered):
+            # A robot pushed in by an opponent (in contact with one) is put back but not blamed.
             rows, robots = np.nonzero(entered)
+            p = before[rows] - before[rows, robots, None]
+            d = np.hypot(p[..., 0], p[..., 1])
+            rival = self.team_of[None, :] != self.team_of[robots][:, None]
+            pushed = (rival & (d < 2 * self.robot.radius + 0.03)).any(axis=1)
+            entered[rows[pushed], robots[pushed]] = False
+            rows, robots = rows[~pushed], robots[~pushed]
             np.add.at(self.events[EV["setpiece_violation"]], (rows, self.team_of[robots]), 1)
+        self.violators = entered
 
     # ------------------------------------------------------------------ placement
     def _restart(self, fields: np.ndarray, phase: np.ndarray, team: np.ndarray, spot: np.ndarray,
@@ -408,9 +417,33 @@ class Referee:
             towards = np.where(n > 1e-6, towards / np.maximum(n, 1e-6), fallback[still])
             target[still] = self._clamp_to_fence(centre[rows][still] + towards * radius)
         pose[rows, robots, :2] = target
+        self._separate(rows, robots, centre, radius)
         self.phys.stop_robots(rows, robots)
         self.dirty = True
         return inside
+
+    def _separate(self, rows: np.ndarray, robots: np.ndarray, centre: np.ndarray, radius: float) -> None:
+        """Slide placed robots along the circle until they do not overlap another robot.
+
+        Runs only on restarts, over the few robots just placed (a Python loop is fine here).
+        """
+        pose = self.phys.robot_pose()
+        gap = 2 * self.robot.radius + 0.05
+        for b, k in zip(rows.tolist(), robots.tolist()):
+            p = pose[b, k, :2].copy()
+            others = np.delete(pose[b, :, :2], k, axis=0)
+            if (np.hypot(*(others - p).T) >= gap).all():
+                continue
+            c = centre[b]
+            r = max(float(np.hypot(*(p - c))), radius)
+            base = np.arctan2(p[1] - c[1], p[0] - c[0])
+            step = gap / r
+            for i in range(1, 40):
+                ang = base + step * ((i + 1) // 2) * (1 if i % 2 else -1)
+                q = self._clamp_to_fence((c + r * np.array([np.cos(ang), np.sin(ang)]))[None])[0]
+                if np.hypot(*(q - c)) >= radius - 1e-6 and (np.hypot(*(others - q).T) >= gap).all():
+                    pose[b, k, :2] = q
+                    break
 
     def _clamp_to_fence(self, xy: np.ndarray) -> np.ndarray:
         margin = self.robot.radius + 0.05

@@ -2,6 +2,8 @@
 
 import json
 
+import numpy as np
+
 from benchmarks import speed
 from soccer_env.cli import main
 
@@ -20,3 +22,14 @@ def test_speed_benchmark_structure(capsys):
     rows = json.loads(capsys.readouterr().out)["rows"]
     assert [r["target"] for r in rows] == [0.5, 0.7]
     assert all(r["env_steps_per_s"] > 0 and r["raw_steps_per_s"] > 0 for r in rows)
+
+
+def test_cambada_benchmark_structure():
+    from benchmarks.cambada import SET_PIECES, evaluate, interval95
+
+    m, lo, hi = interval95(np.array([1.0, 2.0, 3.0, 4.0]))
+    assert m == 2.5 and lo < m < hi
+    r = evaluate("chase", 2, matches=2, duration=5.0)
+    assert r["matches"] == 2 and r["wins"] + r["draws"] + r["losses"] == 2
+    assert set(r["setpieces_per_match"]) == set(SET_PIECES)
+    assert 0.0 <= r["coordination_success"] <= 1.0

@@ -197,3 +197,22 @@ def test_kickoff_at_reset_keeps_defenders_out(scripted):
     assert env.referee.phase[0] == KICKOFF and env.referee.restart_team[0] == 1
     d = np.hypot(*env.physics.robot_pose()[0, :2, :2].T)
     assert np.all(d >= 3.0)
+
+
+def test_robot_pushed_in_by_an_opponent_is_not_blamed(scripted):
+    env = scripted()
+    _throw_in_for_yellow(env)
+    ball = env.physics.ball_pos()[0, :2].copy()
+    # blue_1 stands just outside the circle; yellow_1 drives through it towards the ball.
+    place(env, robots={"blue_1": (ball[0], ball[1] - 3.1, np.pi / 2), "yellow_1": (ball[0], ball[1] - 4.0, np.pi / 2)},
+          phase="throw_in", restart_team="yellow", ball=tuple(ball))
+    k = env.agents.index("yellow_1")
+    violations = np.zeros(2, int)
+    for _ in range(30):
+        a = idle(env)
+        a[0, k, 0] = 1.0
+        _, _, _, _, info = env.step(a)
+        violations += info["events"]["setpiece_violation"][0]
+    d = np.hypot(*(env.physics.robot_pose()[0, robot_index(env, "blue_1"), :2] - ball))
+    assert d >= 3.0 - 1e-9  # still kept out
+    assert violations[0] == 0

@@ -23,7 +23,7 @@ from agents.cambada.geometry import norm2
 from soccer_env.field import FieldSpec
 
 REPLACER_DISTANCE = 2.0
-BARRIER_DISTANCE = 3.2
+BARRIER_DISTANCE = 3.5
 
 
 def _inside(p: np.ndarray, field: FieldSpec, margin: float = 0.4) -> np.ndarray:

@@ -326,7 +326,7 @@ class CambadaTeam:
         # Behaviours by priority: shoot, pass, clear (under pressure), dribble, catch, lob.
         inv = np.stack([can_shoot, can_pass, pressured, hold, ~hold, can_lob], -1)
         inv[..., 2:5] &= ~can_lob[..., None]
-        com = np.stack([hold & (goal_dist < self.shot_range + 1), can_pass, hold & near_opp, hold, ~hold,
+        com = np.stack([hold & shot_clear & (goal_dist < self.shot_range + 1), can_pass, hold & near_opp, hold, ~hold,
                         hold & (goal_dist > 4.0) & (goal_dist < 13.0)], -1)
         running = np.where(self.role == R["striker"], self.behaviour, -1)
         choice = bh.arbitrate(running, com, inv)
