@@ -293,3 +293,27 @@ def test_supporters_guard_the_shooting_line():
     along = ((pos - ball) * u).sum(-1)
     on_line = (lateral < 0.5) & (along > 0.5) & (along < 3.5)
     assert on_line.sum() >= 2
+
+
+def test_compiled_move_matches_numpy_reference():
+    from agents.cambada import behaviours as bh
+    from soccer_env.config import RobotSpec
+
+    rng = np.random.default_rng(0)
+    B, n, K = 7, 5, 9
+    rb = RobotSpec()
+    args = dict(pos=rng.uniform(-5, 5, (B, n, 2)), yaw=rng.uniform(-3, 3, (B, n)),
+                target=rng.uniform(-5, 5, (B, n, 2)), face=rng.uniform(-3, 3, (B, n)),
+                obstacles=rng.uniform(-5, 5, (B, n, K, 2)), obstacle_ok=rng.random((B, n, K)) < 0.8)
+    args["obstacles"][:, :, 0] = args["pos"] + 0.5  # some obstacles close by
+    extra = dict(ball=rng.uniform(-5, 5, (B, n, 2)), ball_radius=0.7, max_speed=rng.uniform(0.2, 1, (B, n)),
+                 brake=3.0, keep_out=rng.uniform(-5, 5, (B, n, 2)), keep_out_radius=3.2,
+                 velocity=rng.uniform(-3, 3, (B, n, 2)))
+    for kw in ({}, extra):
+        want = bh._move(robot=rb, **args, **kw)
+        got = bh.move(robot=rb, **args, **kw)
+        np.testing.assert_allclose(got, want, atol=1e-9)
+    mask = rng.random((B, n)) < 0.5
+    got = bh.move(robot=rb, mask=mask, **args, **extra)
+    np.testing.assert_allclose(got[mask], bh._move(robot=rb, **args, **extra)[mask], atol=1e-9)
+    assert (got[~mask] == 0).all()

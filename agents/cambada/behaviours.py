@@ -26,6 +26,7 @@ import dataclasses
 import numpy as np
 
 from agents.cambada.geometry import norm2
+from agents.cambada.kernels import move_rows
 
 from soccer_env.config import RobotSpec
 
@@ -77,28 +78,37 @@ def move(pos: np.ndarray, yaw: np.ndarray, target: np.ndarray, face: np.ndarray,
          ball_radius: float | np.ndarray = 0.6, max_speed: float | np.ndarray = 1.0, brake: float = 2.5,
          keep_out: np.ndarray | None = None, keep_out_radius: float = 3.2, velocity: np.ndarray | None = None,
          mask: np.ndarray | None = None) -> np.ndarray:
-    """`_move` (bMove), computed only for the robots in ``mask`` (B, n) when given (zeros elsewhere)."""
+    """bMove (see `_move`), computed only for the robots in ``mask`` (B, n) when given (zeros
+    elsewhere), by the compiled `kernels.move_rows`."""
+    lead = yaw.shape
     if mask is None:
-        return _move(pos, yaw, target, face, obstacles, obstacle_ok, robot, ball, ball_radius, max_speed, brake,
-                     keep_out, keep_out_radius, velocity)
-    out = np.zeros(yaw.shape + (3,))
+        mask = np.ones(lead, bool)
+    out = np.zeros(lead + (3,))
     if not mask.any():
         return out
+    K = obstacles.shape[-2]
+    extra = ball is not None
+    M = int(mask.sum())
 
-    def sub(x):
-        if x is None:
-            return None
-        x = np.asarray(x)
-        if x.ndim == 0:
-            return x
-        return np.broadcast_to(x, mask.shape + x.shape[mask.ndim:])[mask] if x.shape[:mask.ndim] != mask.shape \
-            else x[mask]
+    def rows(x, tail):
+        return np.ascontiguousarray(np.broadcast_to(np.asarray(x, float), lead + tail)[mask])
 
-    br = np.asarray(ball_radius, float)
-    ms = np.asarray(max_speed, float)
-    out[mask] = _move(sub(pos), sub(yaw), sub(target), sub(face), sub(obstacles), sub(obstacle_ok), robot, sub(ball),
-                      br if br.ndim == 0 else sub(np.broadcast_to(br, mask.shape + br.shape[mask.ndim:])),
-                      ms if ms.ndim == 0 else sub(ms), brake, sub(keep_out), keep_out_radius, sub(velocity))
+    obs = np.empty((M, K + extra, 2))
+    obs[:, :K] = rows(obstacles, (K, 2))
+    ok = np.empty((M, K + extra), bool)
+    ok[:, :K] = np.broadcast_to(obstacle_ok, lead + (K,))[mask]
+    radius = np.full((M, K + extra), OBSTACLE_RADIUS + robot.radius + 0.35)
+    if extra:
+        obs[:, K] = rows(ball, (2,))
+        ok[:, K] = True
+        radius[:, K] = rows(ball_radius, ())
+    centre = rows(keep_out, (2,)) if keep_out is not None else np.full((M, 2), 1e9)
+    actual = rows(velocity, (2,)) if velocity is not None else np.zeros((M, 2))
+    res = np.empty((M, 3))
+    move_rows(rows(pos, (2,)), rows(yaw, ()), rows(target, (2,)), rows(face, ()), obs, ok, radius,
+              rows(max_speed, ()), float(brake), centre, float(keep_out_radius), actual, robot.max_speed,
+              robot.max_turn_rate, robot.max_turn_accel, robot.max_accel, res)
+    out[mask] = res
     return out
 
 
