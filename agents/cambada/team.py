@@ -313,10 +313,18 @@ class CambadaTeam:
         opp = np.broadcast_to(view.opp_pos[:, None], (self.B, self.n, self.m, 2))
         opp_ok = np.ones(opp.shape[:-1], bool)
         goal_dist = norm2(aim - pos)
-        shot_clear = bh.path_clear(pos, aim, opp, opp_ok, clearance=self.shot_clearance)
-        receiver = self.passes.choose_receiver(pos, wm.mates, wm.mate_ok, wm.opps, np.ones((self.B, self.n, self.m),
-                                                                                            bool),
-                                               np.broadcast_to(self.field_player, (self.B, self.n)))
+        # Shot, pass and clearance choices matter only on fields where a Striker holds the ball.
+        f = np.flatnonzero((hold & mask).any(1))
+        shot_clear = np.zeros((self.B, self.n), bool)
+        receiver = np.full((self.B, self.n), -1)
+        escape = yaw.copy()
+        if len(f):
+            shot_clear[f] = bh.path_clear(pos[f], aim[f], opp[f], opp_ok[f], clearance=self.shot_clearance)
+            receiver[f] = self.passes.choose_receiver(pos[f], wm.mates[f], wm.mate_ok[f], wm.opps[f],
+                                                      np.ones((len(f), self.n, self.m), bool),
+                                                      np.broadcast_to(self.field_player, (len(f), self.n)))
+            escape[f] = bh.open_direction(pos[f], yaw[f], opp[f], opp_ok[f], prefer=bh.heading_to(pos[f], aim[f]),
+                                          turn_cost=0.6)
         can_shoot = hold & (goal_dist < self.shot_range) & shot_clear
         # A lob over the robots in the way lands about a metre before the goal line.
         can_lob = hold & ~can_shoot & (goal_dist > 4.8) & (goal_dist < 12.5)
@@ -340,7 +348,6 @@ class CambadaTeam:
             return self._poke(cmd, view, aim, goal_dist, hold, opp, opp_ok)
         shoot = bh.kick_at(pos, yaw, aim, hold, np.ones(yaw.shape), obstacles, obstacle_ok, rb,
                            vel=view.vel[..., :2])
-        escape = bh.open_direction(pos, yaw, opp, opp_ok, prefer=bh.heading_to(pos, aim), turn_cost=0.6)
         out_point = pos + 5.0 * np.stack([np.cos(escape), np.sin(escape)], -1)
         clear = bh.kick_at(pos, yaw, out_point, hold, np.full(yaw.shape, 0.8), obstacles, obstacle_ok, rb,
                            tolerance=np.radians(15), vel=view.vel[..., :2], clear_length=0.6)
