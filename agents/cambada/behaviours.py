@@ -91,7 +91,10 @@ def move(pos: np.ndarray, yaw: np.ndarray, target: np.ndarray, face: np.ndarray,
     M = int(mask.sum())
 
     def rows(x, tail):
-        return np.ascontiguousarray(np.broadcast_to(np.asarray(x, float), lead + tail)[mask])
+        x = np.asarray(x, float)
+        if x.shape != lead + tail:
+            x = np.broadcast_to(x, lead + tail)
+        return x[mask]
 
     obs = np.empty((M, K + extra, 2))
     obs[:, :K] = rows(obstacles, (K, 2))
