@@ -351,6 +351,10 @@ class CambadaTeam:
         out_point = pos + 5.0 * np.stack([np.cos(escape), np.sin(escape)], -1)
         clear = bh.kick_at(pos, yaw, out_point, hold, np.full(yaw.shape, 0.8), obstacles, obstacle_ok, rb,
                            tolerance=np.radians(15), vel=view.vel[..., :2], clear_length=0.6)
+        # Until the kick is possible, carry the ball out of the crowd towards the open side.
+        escape_run = bh.dribble(pos, yaw, out_point, escape, obstacles, obstacle_ok, rb, speed=0.8,
+                                mask=mask & hold)
+        clear.vel[..., :2] = np.where((clear.kick > 0)[..., None], clear.vel[..., :2], escape_run.vel[..., :2])
         carry = bh.dribble(pos, yaw, np.broadcast_to(goal, pos.shape), bh.heading_to(pos, aim), obstacles,
                            obstacle_ok, rb, speed=0.6, mask=mask & hold)
         # Go straight for a contested ball; come from behind it only when there is time.
