@@ -56,20 +56,21 @@ class CambadaTeam:
         poke_angle: a loose ball in the kick zone is kicked at once when the goal lies within
             this angle of the heading (and the path is clear), degrees.
         guards: supporters block the shooting line while an opponent has the ball, at
-            ``guard_distances`` (m) from the ball.
+            ``guard_distances`` (m) from the ball; with ``guard_in_fights`` also while the ball
+            is fought for (an opponent at it, whoever else is).
     """
 
     def __init__(self, formation: str = "balanced", hysteresis: float = 0.3, coach_period: float = 1.0,
                  radio_quality: float = 1.0, radio_latency: float = 0.0, radio_period: float = 0.1,
                  predictor: TimeToBall | None = None, robot: RobotSpec | None = None, shot_range: float = 20.0,
                  shot_clearance: float = 0.45, poke_angle: float = 20.0, guards: bool = True,
-                 guard_distances: tuple[float, ...] = (1.2, 2.6)) -> None:
+                 guard_distances: tuple[float, ...] = (1.2, 2.6), guard_in_fights: bool = True) -> None:
         self.formation_name, self.hysteresis, self.coach_period = formation, hysteresis, coach_period
         self.radio_args = dict(period=radio_period, quality=radio_quality, latency=radio_latency)
         self.robot = robot or RobotSpec()
         self.predictor = predictor or AnalyticTimeToBall(self.robot)
         self.shot_range, self.shot_clearance, self.poke_angle = shot_range, shot_clearance, np.radians(poke_angle)
-        self.guards, self.guard_distances = guards, guard_distances
+        self.guards, self.guard_distances, self.guard_in_fights = guards, guard_distances, guard_in_fights
         self._ready = False
 
     # ------------------------------------------------------------------ TeamPolicy
@@ -282,7 +283,7 @@ class CambadaTeam:
         ball = view.ball_pos[:, :2]
         opp_d = norm2(view.opp_pos - ball[:, None]).min(1)
         our_d = norm2(view.pos - ball[:, None]).min(1)
-        theirs = (opp_d < 0.6) & (our_d > 0.6) & ~opp_sp & (view.phase == PLAY)
+        theirs = (opp_d < 0.6) & ((our_d > 0.6) | self.guard_in_fights) & ~opp_sp & (view.phase == PLAY)
         if not theirs.any():
             return tgt
         goal = np.array([-fs.half_length, 0.0])
