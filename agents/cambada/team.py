@@ -347,23 +347,20 @@ class CambadaTeam:
         if not hold.any():  # nobody has the ball: only the approach matters
             cmd = catch
             return self._poke(cmd, view, aim, goal_dist, hold, opp, opp_ok)
-        shoot = bh.kick_at(pos, yaw, aim, hold, np.ones(yaw.shape), obstacles, obstacle_ok, rb,
-                           vel=view.vel[..., :2])
+        vel2 = view.vel[..., :2]
+        shoot = self._on_fields(f, bh.kick_at, pos, yaw, aim, hold, np.ones(yaw.shape), obstacles, obstacle_ok, rb,
+                                vel=vel2)
         out_point = pos + 5.0 * np.stack([np.cos(escape), np.sin(escape)], -1)
-        clear = bh.kick_at(pos, yaw, out_point, hold, np.full(yaw.shape, 0.8), obstacles, obstacle_ok, rb,
-                           tolerance=np.radians(15), vel=view.vel[..., :2], clear_length=0.6)
+        clear = self._on_fields(f, bh.kick_at, pos, yaw, out_point, hold, np.full(yaw.shape, 0.8), obstacles,
+                                obstacle_ok, rb, tolerance=np.radians(15), vel=vel2, clear_length=0.6)
         # Until the kick is possible, carry the ball out of the crowd towards the open side.
         escape_run = bh.dribble(pos, yaw, out_point, escape, obstacles, obstacle_ok, rb, speed=0.8,
                                 mask=mask & hold)
         clear.vel[..., :2] = np.where((clear.kick > 0)[..., None], clear.vel[..., :2], escape_run.vel[..., :2])
         carry = bh.dribble(pos, yaw, np.broadcast_to(goal, pos.shape), bh.heading_to(pos, aim), obstacles,
                            obstacle_ok, rb, speed=0.6, mask=mask & hold)
-        # Go straight for a contested ball; come from behind it only when there is time.
-        contested = norm2(wm.opps - wm.ball[..., None, :]).min(-1) < 1.5
-        catch = bh.approach_and_catch(pos, yaw, wm.ball, wm.ball_vel, aim, obstacles, obstacle_ok, rb,
-                                      behind=np.where(contested, 0.0, 0.5)[..., None])
-        lob = bh.kick_at(pos, yaw, aim, hold, bh.lob_power(goal_dist - 1.0, rb), obstacles, obstacle_ok, rb,
-                         vel=view.vel[..., :2], lob=True, clear_length=0.4)
+        lob = self._on_fields(f, bh.kick_at, pos, yaw, aim, hold, bh.lob_power(goal_dist - 1.0, rb), obstacles,
+                              obstacle_ok, rb, vel=vel2, lob=True, clear_length=0.4)
         cmd = catch.where(choice == 3, carry).where(choice == 2, clear).where(choice == 0, shoot)
         cmd = cmd.where(choice == 5, lob)
         cmd = self._poke(cmd, view, aim, goal_dist, hold, opp, opp_ok)
@@ -376,6 +373,18 @@ class CambadaTeam:
             self.stats["passes_tried"] += int(start.sum())
             cmd = cmd.where(start, carry)
         return cmd
+
+    def _on_fields(self, f: np.ndarray, fn, *args, **kwargs) -> bh.Command:
+        """``fn`` (a behaviour returning a Command) evaluated on fields ``f`` only; elsewhere
+        a Command that stands still without kicking. Array arguments with a leading field
+        dimension are sliced."""
+        def cut(x):
+            return x[f] if isinstance(x, np.ndarray) and x.ndim and x.shape[0] == self.B else x
+
+        part = fn(*[cut(a) for a in args], **{k: cut(v) for k, v in kwargs.items()})
+        out = bh.Command.zeros(self.B, self.n)
+        out.vel[f], out.kick[f], out.lob[f], out.dribble[f] = part.vel, part.kick, part.lob, part.dribble
+        return out
 
     def _poke(self, cmd: bh.Command, view: TeamView, aim: np.ndarray, goal_dist: np.ndarray, hold: np.ndarray,
               opp: np.ndarray, opp_ok: np.ndarray) -> bh.Command:
