@@ -138,3 +138,22 @@ def test_state_views_are_live():
     assert np.shares_memory(p.robot_pose(), p.qpos)
     assert np.shares_memory(p.robot_vel(), p.qvel)
     assert np.shares_memory(p.ball_pos(), p.qpos)
+
+
+def test_ball_fight_nobody_holds():
+    p = make()
+    pose = p.robot_pose()
+    pose[0, 0] = (-8.0, 0.0, 0.0)
+    pose[0, 1] = (-8.0 + 0.6, 0.0, np.pi)  # facing each other, the ball between the mouths
+    p.clear_ball(np.array([0]), np.array([[-7.7, 0.0]]))
+    dribble = np.array([[True, True]])
+    for _ in range(5):
+        res = control(p, dribble=dribble)
+        p.step()
+    assert not res.holding.any()
+    # The rival leaves: the remaining dribbler takes the ball.
+    pose[0, 0] = (-8.0, 0.0, 0.0)
+    pose[0, 1] = (5.0, 5.0, 0.0)
+    p.clear_ball(np.array([0]), np.array([[-7.72, 0.0]]))
+    res = control(p, dribble=dribble)
+    assert res.holding[0].tolist() == [True, False]
