@@ -171,7 +171,7 @@ class Physics:
             kick: (B, N) kick power in [0, 1]; 0 means no kick.
             lob: (B, N) bool, lob instead of a flat kick.
             dribble: (B, N) bool, dribbler on.
-            geometry: `ball_geometry()` of the current state, if the caller has it.
+            geometry: `update_geometry()` of the current state, if the caller has it.
         """
         r, dt = self.robot, self.control_period
         pose = self._pose
