@@ -298,8 +298,3 @@ def _add_robot(spec: mujoco.MjSpec, world: mujoco.MjsBody, robot: RobotSpec, nam
         act.forcerange = [-force, force]
         act.forcelimited = True
 
-
-def ball_decel_estimate(ball: BallSpec) -> float:
-    """Expected rolling deceleration of a free-rolling ball (m/s^2), for docs and tests."""
-    return 0.6 * ball.rolling_friction * 9.81 / ball.radius
-

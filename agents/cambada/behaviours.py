@@ -49,6 +49,12 @@ class Command:
     def zeros(cls, B: int, n: int) -> Command:
         return cls(np.zeros((B, n, 3)), np.full((B, n), -1.0), np.zeros((B, n), bool), np.zeros((B, n), bool))
 
+    @classmethod
+    def moving(cls, vel: np.ndarray, dribble: bool | np.ndarray = False) -> Command:
+        """Velocity ``vel`` (..., 3) without kicking; dribbler as given (bool or array)."""
+        shape = vel.shape[:-1]
+        return cls(vel, np.full(shape, -1.0), np.zeros(shape, bool), np.broadcast_to(dribble, shape).copy())
+
     def where(self, mask: np.ndarray, other: Command) -> Command:
         """``other`` where ``mask`` (B, n), else self."""
         return Command(np.where(mask[..., None], other.vel, self.vel), np.where(mask, other.kick, self.kick),
@@ -228,8 +234,7 @@ def approach_and_catch(pos: np.ndarray, yaw: np.ndarray, ball: np.ndarray, ball_
     norm = norm2(v_lin)[..., None]
     boost = np.where(fight[..., None], v_lin / np.maximum(norm, 1e-9), v_lin)
     vel[..., :2] = np.where((norm > 1e-6), boost, v_lin)
-    B, n = yaw.shape
-    return Command(vel, np.full((B, n), -1.0), np.zeros((B, n), bool), dist < 1.2)
+    return Command.moving(vel, dist < 1.2)
 
 
 def dribble(pos: np.ndarray, yaw: np.ndarray, point: np.ndarray, face: np.ndarray, obstacles: np.ndarray,
@@ -237,8 +242,7 @@ def dribble(pos: np.ndarray, yaw: np.ndarray, point: np.ndarray, face: np.ndarra
     """bDribble: carry the held ball towards ``point`` at ``speed`` (fraction of max speed)."""
     vel = move(pos, yaw, point, face, obstacles, obstacle_ok, robot, max_speed=speed, mask=mask)
     vel[..., 2] = _robot_frame(np.zeros(pos.shape), yaw, face, robot, holding=True)[..., 2]
-    B, n = yaw.shape
-    return Command(vel, np.full((B, n), -1.0), np.zeros((B, n), bool), np.ones((B, n), bool))
+    return Command.moving(vel, True)
 
 
 def line_clear(pos: np.ndarray, yaw: np.ndarray, obstacles: np.ndarray, obstacle_ok: np.ndarray,

@@ -38,7 +38,6 @@ class PassProtocol:
         self.target = np.full((num_fields, n), -1)
         self.clock = np.zeros((num_fields, n))
         self.origin = np.zeros((num_fields, n, 2))
-        self.attempts = np.zeros(num_fields, dtype=np.int64)
 
     def reset(self, fields: np.ndarray) -> None:
         self.flag[fields] = NONE

@@ -149,6 +149,12 @@ class CambadaTeam:
         blocked = (self.blocked[:, None, None] == np.arange(self.n)[None, None, :])
         return ok & ~blocked
 
+    def _had_role(self, role_id: int, inbox: np.ndarray, fresh: np.ndarray) -> np.ndarray:
+        """(B, n, n): robot i believes teammate j had ``role_id`` last cycle (its own role for
+        itself, the last fresh radio report for the others)."""
+        heard = fresh & (np.round(inbox[..., MSG["role"]]) == role_id)
+        return np.where(np.eye(self.n, dtype=bool)[None], (self.role == role_id)[:, :, None], heard)
+
     def _assign_roles(self, view: TeamView, times: np.ndarray, inbox: np.ndarray, age: np.ndarray) -> np.ndarray:
         B, n = self.B, self.n
         phase, ours = view.phase, view.restart_ours
@@ -169,10 +175,7 @@ class CambadaTeam:
 
         eligible = self._eligible()
         fresh = age <= self.wm.staleness
-        last = np.where(fresh, np.round(inbox[..., MSG["role"]]) == R["striker"], False)
-        me = np.eye(n, dtype=bool)[None]
-        last = np.where(me, (self.role == R["striker"])[:, :, None], last)
-        striker = implicit_striker(times, eligible, last, self.hysteresis)
+        striker = implicit_striker(times, eligible, self._had_role(R["striker"], inbox, fresh), self.hysteresis)
 
         role = np.full((B, n), R["supporter"])
         role[striker] = R["striker"]
@@ -190,8 +193,7 @@ class CambadaTeam:
         self._alone = np.broadcast_to((int(self.field_player.sum()) < 2), (B, n))
         if own_sp.any():
             d_spot = norm2(self.wm.mates - spot[:, None, None, :])
-            was_toucher = np.where(me, (self.role == R["toucher"])[:, :, None],
-                                   np.where(fresh, np.round(inbox[..., MSG["role"]]) == R["toucher"], False))
+            was_toucher = self._had_role(R["toucher"], inbox, fresh)
             toucher, replacer = fastest_two(times - 1.0 * was_toucher, eligible, d_spot)
             self._alone = np.where(own_sp[:, None], replacer < 0, self._alone)  # per observer: nobody to pass to
             mine = np.arange(n)[None, :]
@@ -273,7 +275,6 @@ class CambadaTeam:
                             self._receiver(view, inbox, obstacles, obstacle_ok, aim))
         if ((role == R["toucher"]) | (role == R["replacer"])).any():
             cmd = self._set_play(view, role, cmd, obstacles, obstacle_ok)
-        # A passer/receiver pair that ended (ball caught, lost, aborted) frees the flags.
         return cmd
 
     def _guard_targets(self, view: TeamView, role: np.ndarray, tgt: np.ndarray, opp_sp: np.ndarray) -> np.ndarray:
@@ -308,7 +309,8 @@ class CambadaTeam:
 
     def _striker(self, view: TeamView, aim: np.ndarray, goal: np.ndarray, obstacles: np.ndarray,
                  obstacle_ok: np.ndarray, mask: np.ndarray) -> bh.Command:
-        """Striker: behaviours shoot > pass > dribble > catch, by priority with commitment."""
+        """Striker: shoot > pass > clear (under pressure) > dribble > catch, and lob, by priority with
+        commitment (`behaviours.arbitrate`); a loose ball towards the goal is poked at once."""
         rb, wm = self.robot, self.wm
         pos, yaw, hold = view.pos, view.yaw, view.holding
         opp = np.broadcast_to(view.opp_pos[:, None], (self.B, self.n, self.m, 2))
@@ -432,9 +434,7 @@ class CambadaTeam:
         p.clock = np.where(fire, 0.0, p.clock)
         p.target = np.where(p.flag == NONE, -1, p.target)
         is_passer = role == R["passer"]
-        cmd = cmd.where(is_passer & trying, k)
-        # After the kick the passer moves on towards the attack (free play resumes next cycle).
-        return cmd
+        return cmd.where(is_passer & trying, k)
 
     def _receiver(self, view: TeamView, inbox: np.ndarray, obstacles: np.ndarray, obstacle_ok: np.ndarray,
                   aim: np.ndarray) -> bh.Command:
@@ -445,8 +445,7 @@ class CambadaTeam:
         pflag = np.take_along_axis(inbox[..., MSG["pass_flag"]], src[..., None], axis=2)[..., 0]
         passed = np.round(pflag) == PASSED
         wait = bh.move(pos, yaw, pos, bh.heading_to(pos, ppos), obstacles, obstacle_ok, rb)
-        B, n = self.B, self.n
-        waiting = bh.Command(wait, np.full((B, n), -1.0), np.zeros((B, n), bool), np.ones((B, n), bool))
+        waiting = bh.Command.moving(wait, True)
         catch = bh.approach_and_catch(pos, yaw, wm.ball, wm.ball_vel, aim, obstacles, obstacle_ok, rb, behind=0.0)
         catch.dribble[:] = True
         aligned = np.abs(bh.wrap(bh.heading_to(pos, ppos) - yaw)) < np.radians(15)
@@ -462,8 +461,7 @@ class CambadaTeam:
         pos, yaw, hold = view.pos, view.yaw, view.holding
         ball = wm.ball
         defend = bh.goalie_defend(pos, yaw, ball, wm.ball_vel, fs.half_length, fs.goal_width, rb)
-        B, n = self.B, self.n
-        cmd = bh.Command(defend, np.full((B, n), -1.0), np.zeros((B, n), bool), np.zeros((B, n), bool))
+        cmd = bh.Command.moving(defend)
         # Clear a slow ball in our penalty area when it is closest to it.
         in_area = (ball[..., 0] < -fs.half_length + fs.penalty_area_depth) & (
             np.abs(ball[..., 1]) < fs.penalty_area_width / 2)
@@ -489,7 +487,6 @@ class CambadaTeam:
         alone = self._alone[:, 0]
         spot = np.where(alone[:, None], np.array([view.field.half_length, 0.0]), self._replacer_spot)
         tspot = toucher_spot(ball, spot, view.field)
-        B, n = self.B, self.n
         # Toucher: to its spot behind the ball (going round it), face the replacer, then
         # step in and push when aligned.
         rel = ball[:, None, :] - pos
@@ -509,12 +506,13 @@ class CambadaTeam:
         power = np.where(alone[:, None], 1.0, power)
         aligned = np.abs(bh.wrap(bh.heading_to(pos, spot[:, None, :]) - yaw)) < np.radians(8)
         in_zone = at_ball & aligned
-        toucher = bh.Command(go, np.where(in_zone, power, -1.0), np.zeros((B, n), bool), np.zeros((B, n), bool))
+        toucher = bh.Command.moving(go)
+        toucher.kick = np.where(in_zone, power, -1.0)
         cmd = cmd.where(role == R["toucher"], toucher)
         # Replacer: wait at the spot facing the ball, dribbler ready.
         wait = bh.move(pos, yaw, np.broadcast_to(spot[:, None, :], pos.shape), bh.heading_to(pos, ball[:, None, :]),
                        obstacles, obstacle_ok, rb, ball=np.broadcast_to(ball[:, None], pos.shape), ball_radius=0.8)
-        replacer = bh.Command(wait, np.full((B, n), -1.0), np.zeros((B, n), bool), np.ones((B, n), bool))
+        replacer = bh.Command.moving(wait, True)
         return cmd.where(role == R["replacer"], replacer)
 
     def _record(self, view: TeamView, role: np.ndarray) -> None:
