@@ -21,33 +21,15 @@ With full perception and a lossless radio every robot's belief is the true state
 
 from __future__ import annotations
 
-import dataclasses
-
 import numpy as np
+
+from soccer_env.perception import Perception  # noqa: F401  (re-exported: the class lives with the model)
 
 # Radio message layout (float vector) sent by every robot each radio period.
 MSG = {name: i for i, name in enumerate(
     ("x", "y", "yaw", "vx", "vy", "ball_x", "ball_y", "ball_vx", "ball_vy", "sees_ball", "role", "pass_flag",
      "pass_target", "time_to_ball"))}
 MSG_SIZE = len(MSG)
-
-
-@dataclasses.dataclass
-class Perception:
-    """What each robot perceives itself this cycle (team frame). Full information by default."""
-
-    pos: np.ndarray       # (B, n, 2) own position
-    yaw: np.ndarray       # (B, n)
-    vel: np.ndarray       # (B, n, 2)
-    ball: np.ndarray      # (B, n, 2) seen ball position (per observer)
-    ball_vel: np.ndarray  # (B, n, 2)
-    sees_ball: np.ndarray  # (B, n) bool
-    mates: np.ndarray     # (B, n, n, 2) seen teammate positions (observer, teammate)
-    mate_yaw: np.ndarray  # (B, n, n)
-    mate_vel: np.ndarray  # (B, n, n, 2)
-    sees_mate: np.ndarray  # (B, n, n) bool
-    opps: np.ndarray      # (B, n, m, 2) seen opponents
-    sees_opp: np.ndarray  # (B, n, m) bool
 
 
 def full_perception(view) -> Perception:
