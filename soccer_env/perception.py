@@ -315,7 +315,7 @@ class TeamPerception:
         ball = np.asarray(ball_pos, dtype=float)[:, None, :2]
         bvel = np.asarray(ball_vel, dtype=float)[:, :2]
         opp = np.asarray(opp_pos, dtype=float)[..., :2]
-        B, n, m = pos.shape[0], pos.shape[1], opp.shape[1]
+        B, n = pos.shape[0], pos.shape[1]
         robots = np.concatenate([pos, opp], axis=1)                 # (B, n + m, 2)
         s = self.model.sense(pos, yaw, np.concatenate([ball, robots], axis=1), robots, dt)
         sees_ball, sees_mate, sees_opp = s.seen[..., 0], s.seen[..., 1:1 + n].copy(), s.seen[..., 1 + n:]
