@@ -110,8 +110,22 @@ def test_same_seeds_same_observations():
     assert not np.array_equal(a, _random_rollout(_stacked(1, 2), 40, seed=5))
 
 
-def test_api_with_both_wrappers():
-    parallel_api_test(_stacked(0, 0, duration=3.0), num_cycles=120)
+@pytest.mark.parametrize("options", [dict(team_size=3, opponent="random", duration=3.0),
+                                     dict(team_size=(2, 3), controlled="both")])
+def test_api_with_both_wrappers(options):
+    env = soccer_env.parallel_env(**options)
+    env = Communication(FieldOfView(env, fov=150.0, noise_per_m=0.05, occlusion=True, seed=0), period=0.08,
+                        quality=0.6, latency=0.04, seed=0)
+    parallel_api_test(env, num_cycles=120)
+
+
+def test_bad_actions_are_reported_by_the_env():
+    env = Communication(FieldOfView(soccer_env.parallel_env(team_size=2)))
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match="blue_1"):
+        env.step({"blue_0": np.zeros(6), "blue_1": np.zeros(3)})
+    with pytest.raises(KeyError, match="missing"):
+        env.step({"blue_0": np.zeros(6)})
 
 
 def _message_columns(env, agent):

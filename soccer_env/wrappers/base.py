@@ -37,7 +37,7 @@ class SoccerWrapper(BaseParallelWrapper):
 
     Subclasses implement `_extra_features(agent)`, `_start(seed)` (after the inner reset)
     and `_transform(obs)` (observations dict -> observations dict), and may record the
-    actions in `_before_step`. Rewards, terminations, truncations, infos and ``state()``
+    (validated) actions in `_after_step`. Rewards, terminations, truncations, infos and ``state()``
     pass through unchanged.
     """
 
@@ -75,7 +75,7 @@ class SoccerWrapper(BaseParallelWrapper):
     def _transform(self, obs: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
         raise NotImplementedError
 
-    def _before_step(self, actions: dict[str, Any]) -> None:
+    def _after_step(self, actions: dict[str, Any]) -> None:
         pass
 
     # ------------------------------------------------------------------ API
@@ -93,8 +93,8 @@ class SoccerWrapper(BaseParallelWrapper):
         return self._transform(obs), infos
 
     def step(self, actions: dict[str, Any]) -> tuple[dict, dict, dict, dict, dict]:
-        self._before_step(actions)
-        obs, rew, term, trunc, infos = self.env.step(actions)
+        obs, rew, term, trunc, infos = self.env.step(actions)  # the env validates the actions
+        self._after_step(actions)
         return self._transform(obs), rew, term, trunc, infos
 
     # ------------------------------------------------------------------ helpers

@@ -141,7 +141,7 @@ class Communication(SoccerWrapper):
         self._steps = 0
         self._now = 0.0
 
-    def _before_step(self, actions: dict[str, Any]) -> None:
+    def _after_step(self, actions: dict[str, Any]) -> None:
         for i, a in enumerate(self.possible_agents):
             if a in actions:
                 act = actions[a]
