@@ -58,19 +58,24 @@ class CambadaTeam:
         guards: supporters block the shooting line while an opponent has the ball, at
             ``guard_distances`` (m) from the ball; with ``guard_in_fights`` also while the ball
             is fought for (an opponent at it, whoever else is).
+        fight_kick_angle: a loose ball in the kick zone with an opponent within 0.7 m of it is
+            kicked at once when the heading lies within this angle of the attacking direction,
+            degrees (0 disables; 96 matches of 90 s vs chase 5v5: goals against 75 -> 57).
     """
 
     def __init__(self, formation: str = "balanced", hysteresis: float = 0.3, coach_period: float = 1.0,
                  radio_quality: float = 1.0, radio_latency: float = 0.0, radio_period: float = 0.1,
                  predictor: TimeToBall | None = None, robot: RobotSpec | None = None, shot_range: float = 20.0,
                  shot_clearance: float = 0.45, poke_angle: float = 20.0, guards: bool = True,
-                 guard_distances: tuple[float, ...] = (1.2, 2.6), guard_in_fights: bool = True) -> None:
+                 guard_distances: tuple[float, ...] = (1.2, 2.6), guard_in_fights: bool = True,
+                 fight_kick_angle: float = 90.0) -> None:
         self.formation_name, self.hysteresis, self.coach_period = formation, hysteresis, coach_period
         self.radio_args = dict(period=radio_period, quality=radio_quality, latency=radio_latency)
         self.robot = robot or RobotSpec()
         self.predictor = predictor or AnalyticTimeToBall(self.robot)
         self.shot_range, self.shot_clearance, self.poke_angle = shot_range, shot_clearance, np.radians(poke_angle)
         self.guards, self.guard_distances, self.guard_in_fights = guards, guard_distances, guard_in_fights
+        self.fight_kick_angle = np.radians(fight_kick_angle)
         self._ready = False
 
     # ------------------------------------------------------------------ TeamPolicy
@@ -400,6 +405,12 @@ class CambadaTeam:
         poke = ~hold & in_zone & toward & (goal_dist < self.shot_range + 4)
         if poke.any():
             poke &= bh.path_clear(pos, aim, opp, opp_ok, clearance=0.3)
+        # In a fight for the ball (an opponent at it), kick it forwards at once.
+        if self.fight_kick_angle > 0:
+            fight = norm2(opp - wm.ball[..., None, :]).min(-1) < 0.7
+            fwd_ok = np.abs(bh.wrap(yaw)) < self.fight_kick_angle
+            poke |= in_zone & fight & fwd_ok & ~hold
+        if poke.any():
             cmd.kick = np.where(poke, 1.0, cmd.kick)
         return cmd
 
