@@ -1,0 +1,277 @@
+"""The seed's implicit-coordination experiments (DOMAIN.md section 4), reproduced.
+
+    python -m benchmarks.coordination [static|dynamic|all] [--quick] [--out out/coordination]
+    soccer-env bench coordination ...
+
+**Static experiment** (the seed's "simulation experiment", its figure 2): teams of
+``--robots`` robots (default 3) at random poses and velocities on the MSL field, the ball
+at a random spot; every robot decides from its own information whether it goes for the
+ball (`agents.cambada.coordination`); a trial succeeds when exactly one robot goes. Grid:
+radio quality 0-100 % (11 steps) x field of view 0-360 deg (9 steps) x the three strategies,
+``--trials`` per point (default 200), all trials of a strategy batched as fields of one
+array computation. Choices the seed leaves open (documented here and in the note):
+
+* every robot knows the ball (the experiment is about knowing the *teammates*; the ball
+  is what the whole team tracks), perception limits only what it knows of teammates;
+* perception: `soccer_env.perception.snapshot` with the field of view of the grid point,
+  unlimited range, no occlusion, position noise std ``0.05 + 0.02 d`` m at distance d
+  (``--noise-base``, ``--noise-per-m``); teammates' headings and velocities as perceived
+  are exact;
+* common random numbers: every grid point (and strategy) plays the same ``--trials``
+  scenes with the same noise and packet draws, so differences between grid points come
+  from quality and field of view, not from sampling (a point's own binomial error is still
+  up to 3.5 points at 200 trials);
+* radio: one packet per teammate per trial, arriving with probability = quality,
+  independently per link; a packet carries the sender's own pose, velocity and its
+  predicted time (exact: a robot knows itself);
+* times: `agents.cambada.prediction.LearnedTimeToBall` (the shipped model) when
+  available, else the analytic model (``--predictor``).
+
+Writes ``static.csv`` (strategy, quality, fov, trials, success) and ``static.png`` (three
+heat maps), and prints the shape figures: Pearson r of success with quality (explicit) and
+with FOV (implicit), their spread along the other axis, and the margin of
+implicit+belief over the better of the other two at every point.
+
+**Dynamic experiment** (the seed's real-play experiment, its figure 1): see `dynamic`.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import pathlib
+import time
+
+import numpy as np
+
+from agents.cambada.coordination import STRATEGIES, knowledge, success
+from agents.cambada.roles import implicit_striker
+from soccer_env.field import FieldSpec
+from soccer_env.perception import SensorSpec, snapshot
+
+QUALITIES = np.linspace(0.0, 1.0, 11)
+FOVS = np.linspace(0.0, 360.0, 9)
+
+
+def make_predictor(name: str = "learned"):
+    """The time-to-ball model by name ("learned" falls back to "analytic" when no model ships)."""
+    from agents.cambada import prediction
+
+    if name == "learned" and hasattr(prediction, "LearnedTimeToBall"):
+        try:
+            return prediction.LearnedTimeToBall()
+        except (FileNotFoundError, OSError):
+            pass
+    if name not in ("learned", "analytic"):
+        raise ValueError(f"unknown predictor {name!r}: 'learned' or 'analytic'")
+    return prediction.AnalyticTimeToBall()
+
+
+def random_scenes(trials: int, robots: int, field: FieldSpec, rng: np.random.Generator) -> dict:
+    """``trials`` random situations (team frame): robot poses and velocities, ball at rest,
+    and the trial's draws for perception noise and packet arrival."""
+    L, W = field.half_length, field.half_width
+    pos = rng.uniform([-L, -W], [L, W], (trials, robots, 2))
+    yaw = rng.uniform(-np.pi, np.pi, (trials, robots))
+    speed = rng.uniform(0.0, 2.0, (trials, robots))
+    heading = rng.uniform(-np.pi, np.pi, (trials, robots))
+    vel = np.stack([np.cos(heading), np.sin(heading)], -1) * speed[..., None]
+    ball = rng.uniform([-L, -W], [L, W], (trials, 2))
+    noise = rng.standard_normal((trials, robots, robots, 2))
+    u = rng.random((trials, robots, robots))
+    return dict(pos=pos, yaw=yaw, vel=vel, ball=ball, noise=noise, u=u)
+
+
+def decide(strategy: str, scene: dict, fov: np.ndarray, quality: np.ndarray, predictor, sensor: SensorSpec) -> np.ndarray:
+    """(B, n) bool: who goes for the ball in each trial (``fov``, ``quality`` per trial, shape (B,)).
+
+    The scene carries the trial's random draws (``noise``: standard normals (B, n, n, 2) for
+    the perception noise, ``u``: uniforms (B, n, n) for the packets), so that grid points
+    can share them (common random numbers)."""
+    pos, yaw, vel, ball = scene["pos"], scene["yaw"], scene["vel"], scene["ball"]
+    B, n = yaw.shape
+    ball_b = np.broadcast_to(ball[:, None, None, :], (B, n, n, 2))
+    zero = np.zeros((B, n, n, 2))
+    own = predictor.predict(pos, yaw, vel, ball[:, None, :], np.zeros((B, n, 2)))
+    shot = snapshot(pos, yaw, pos, SensorSpec(fov=sensor.fov, range=sensor.range), fov=fov)
+    seen_pos = shot.pos + scene["noise"] * sensor.noise_std(shot.distance)[..., None]
+    perceived = predictor.predict(seen_pos, np.broadcast_to(yaw[:, None], (B, n, n)),
+                                  np.broadcast_to(vel[:, None], (B, n, n, 2)), ball_b, zero)
+    heard = scene["u"] < quality[:, None, None]
+    announced = np.broadcast_to(own[:, None, :], (B, n, n))
+    times, known = knowledge(strategy, own, perceived=perceived, sees=shot.seen, announced=announced,
+                             reported=announced, heard=heard)
+    return implicit_striker(times, known, np.zeros((B, n, n), bool), 0.0)
+
+
+def static(robots: int = 3, trials: int = 200, qualities=QUALITIES, fovs=FOVS, seed: int = 0,
+           predictor: str = "learned", noise_base: float = 0.05, noise_per_m: float = 0.02,
+           progress: bool = True) -> dict:
+    """Run the static grid; returns {"rows": [...], "success": {strategy: (Q, F) array}, ...}."""
+    field = FieldSpec()
+    model = make_predictor(predictor)
+    sensor = SensorSpec(noise_base=noise_base, noise_per_m=noise_per_m)
+    qualities, fovs = np.asarray(qualities, float), np.asarray(fovs, float)
+    Q, F = len(qualities), len(fovs)
+    q_b = np.repeat(np.repeat(qualities, F), trials)
+    f_b = np.repeat(np.tile(fovs, Q), trials)
+    rng = np.random.default_rng(seed)
+    # Common random numbers: every grid point and strategy plays the same ``trials`` scenes
+    # with the same noise and packet draws, so differences between points come from the
+    # quality and field of view alone, not from sampling.
+    base = random_scenes(trials, robots, field, rng)
+    scene = {key: np.tile(v, (Q * F,) + (1,) * (v.ndim - 1)) for key, v in base.items()}
+    out: dict = {"rows": [], "success": {}, "robots": robots, "trials": trials, "qualities": qualities.tolist(),
+                 "fovs": fovs.tolist(), "predictor": type(model).__name__}
+    start = time.perf_counter()
+    chunk = 20000
+    with _progress(progress) as bar:
+        task = bar.add_task("static grid", total=len(STRATEGIES) * len(q_b)) if bar else None
+        for k, strategy in enumerate(STRATEGIES):
+            ok = np.empty(len(q_b), bool)
+            for a in range(0, len(q_b), chunk):
+                sl = slice(a, a + chunk)
+                part = {key: v[sl] for key, v in scene.items()}
+                ok[sl] = success(decide(strategy, part, f_b[sl], q_b[sl], model, sensor))
+                if bar:
+                    bar.advance(task, len(ok[sl]))
+            rate = ok.reshape(Q, F, trials).mean(-1)
+            out["success"][strategy] = rate
+            for i, q in enumerate(qualities):
+                for j, f in enumerate(fovs):
+                    out["rows"].append((strategy, float(q), float(f), trials, float(rate[i, j])))
+    out["seconds"] = time.perf_counter() - start
+    out["shape"] = shape_figures(out["success"], qualities, fovs)
+    return out
+
+
+def shape_figures(rates: dict, qualities: np.ndarray, fovs: np.ndarray) -> dict:
+    """The seed's figure-2 shape as numbers (success in points, 0-100)."""
+    ex, im, be = (100 * rates[s] for s in STRATEGIES)
+    Q, F = ex.shape
+    qq = np.repeat(qualities, F)
+    ff = np.tile(fovs, Q)
+    return {
+        "explicit_r_quality": float(np.corrcoef(qq, ex.ravel())[0, 1]),
+        "explicit_fov_spread": float((ex.max(1) - ex.min(1)).max()),
+        "implicit_r_fov": float(np.corrcoef(ff, im.ravel())[0, 1]),
+        "implicit_quality_spread": float((im.max(0) - im.min(0)).max()),
+        "belief_margin_min": float((be - np.maximum(ex, im)).min()),
+    }
+
+
+def check_shape(shape: dict, r_min: float = 0.9, spread_max: float = 5.0, margin_min: float = -3.0) -> list[str]:
+    """Failed shape criteria (empty when the grid has the seed's shape)."""
+    bad = []
+    if shape["explicit_r_quality"] < r_min:
+        bad.append(f"explicit vs quality r = {shape['explicit_r_quality']:.3f} < {r_min}")
+    if shape["explicit_fov_spread"] > spread_max:
+        bad.append(f"explicit varies with FOV by {shape['explicit_fov_spread']:.1f} > {spread_max} points")
+    if shape["implicit_r_fov"] < r_min:
+        bad.append(f"implicit vs FOV r = {shape['implicit_r_fov']:.3f} < {r_min}")
+    if shape["implicit_quality_spread"] > spread_max:
+        bad.append(f"implicit varies with quality by {shape['implicit_quality_spread']:.1f} > {spread_max} points")
+    if shape["belief_margin_min"] < margin_min:
+        bad.append(f"implicit+belief falls {-shape['belief_margin_min']:.1f} points below the better strategy")
+    return bad
+
+
+def write_static(result: dict, out: pathlib.Path) -> list[pathlib.Path]:
+    out.mkdir(parents=True, exist_ok=True)
+    csv_path = out / "static.csv"
+    with csv_path.open("w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["strategy", "quality", "fov_deg", "trials", "success"])
+        w.writerows(result["rows"])
+    paths = [csv_path]
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        return paths
+    fig, axes = plt.subplots(1, 3, figsize=(13, 4), sharey=True, constrained_layout=True)
+    q, f = np.array(result["qualities"]), np.array(result["fovs"])
+    for ax, s in zip(axes, STRATEGIES):
+        im = ax.imshow(100 * result["success"][s], origin="lower", aspect="auto", vmin=0, vmax=100, cmap="viridis",
+                       extent=(f[0] - 22.5, f[-1] + 22.5, 100 * q[0] - 5, 100 * q[-1] + 5))
+        ax.set_title(s)
+        ax.set_xlabel("field of view (deg)")
+    axes[0].set_ylabel("communication quality (% packets arriving)")
+    fig.colorbar(im, ax=axes, label="coordination success (%)")
+    fig.suptitle(f"Static coordination experiment: {result['robots']} robots, {result['trials']} trials per point")
+    png = out / "static.png"
+    fig.savefig(png, dpi=110)
+    plt.close(fig)
+    return paths + [png]
+
+
+class _NoBar:
+    def __enter__(self):
+        return None
+
+    def __exit__(self, *exc):
+        return False
+
+
+def _progress(enabled: bool):
+    if not enabled:
+        return _NoBar()
+    from rich.progress import Progress
+
+    return Progress(transient=True)
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="benchmarks.coordination", description=__doc__.split("\n\n")[0])
+    parser.add_argument("which", nargs="?", default="all", choices=["static", "dynamic", "all"])
+    parser.add_argument("--quick", action="store_true", help="small sizes (tests)")
+    parser.add_argument("--robots", type=int, default=3)
+    parser.add_argument("--trials", type=int, default=200, help="static trials per grid point")
+    parser.add_argument("--predictor", default="learned", choices=["learned", "analytic"])
+    parser.add_argument("--noise-base", type=float, default=0.05)
+    parser.add_argument("--noise-per-m", type=float, default=0.02)
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--out", default="out/coordination")
+    parser.add_argument("--json", action="store_true", help="print the figures as JSON")
+    args = parser.parse_args(argv)
+    out = pathlib.Path(args.out)
+    report: dict = {}
+    failed: list[str] = []
+    if args.which in ("static", "all"):
+        trials = 40 if args.quick else args.trials
+        res = static(args.robots, trials, seed=args.seed, predictor=args.predictor, noise_base=args.noise_base,
+                     noise_per_m=args.noise_per_m, progress=not args.json)
+        files = write_static(res, out)
+        report["static"] = {"seconds": res["seconds"], "trials": trials, "robots": args.robots,
+                            "predictor": res["predictor"], **res["shape"],
+                            "files": [str(p) for p in files]}
+        failed += check_shape(res["shape"], r_min=0.85 if args.quick else 0.9,
+                              spread_max=12.0 if args.quick else 5.0, margin_min=-6.0 if args.quick else -3.0)
+        if not args.json:
+            _print_static(res, trials)
+    if args.json:
+        print(json.dumps(report, indent=2))
+    for line in failed:
+        print("SHAPE NOT MET:", line)
+    return 1 if failed else 0
+
+
+def _print_static(res: dict, trials: int) -> None:
+    q, f = res["qualities"], res["fovs"]
+    print(f"static grid: {len(STRATEGIES)} strategies x {len(q)} qualities x {len(f)} FOVs x {trials} trials, "
+          f"{res['robots']} robots, predictor {res['predictor']}: {res['seconds']:.1f} s")
+    for s in STRATEGIES:
+        print(f"\n{s} (success %, rows: quality, columns: FOV deg)")
+        print("   q\\fov " + " ".join(f"{x:5.0f}" for x in f))
+        for i, qi in enumerate(q):
+            print(f"  {100 * qi:5.0f}  " + " ".join(f"{100 * v:5.1f}" for v in res["success"][s][i]))
+    print()
+    for k, v in res["shape"].items():
+        print(f"{k:26s} {v:8.3f}")
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
