@@ -157,6 +157,10 @@ class EnvConfig:
     """"motion": per-robot Box (vx, vy, omega, kick, lob, dribble); "role": per-robot Discrete over
     the CAMBADA roles (goalie, striker, supporter, passer, receiver, toucher, replacer, barrier),
     executed by the CAMBADA world model and behaviours for that robot. See the README."""
+    role_period: int = 1
+    """Role level only: control cycles a role decision is held. One env step then lasts
+    role_period x control_period s and returns the reward summed over those cycles (1: a new
+    decision every control cycle)."""
     control_period: float = 0.04
     """Time between two agent decisions, s (the seed's CAMBADA cycle)."""
     physics_step: float = 0.005
@@ -181,6 +185,11 @@ class EnvConfig:
             raise ValueError(f"controlled must be 'blue', 'yellow' or 'both', got {self.controlled!r}")
         if self.action_level not in ("motion", "role"):
             raise ValueError(f"action_level must be 'motion' or 'role', got {self.action_level!r}")
+        if isinstance(self.role_period, bool) or not isinstance(self.role_period, int) or self.role_period < 1:
+            raise ValueError(f"role_period must be an int >= 1 (control cycles), got {self.role_period!r}")
+        if self.role_period != 1 and self.action_level != "role":
+            raise ValueError(f"role_period={self.role_period} applies to action_level='role' only "
+                             f"(action_level is {self.action_level!r})")
         if self.physics_step <= 0 or self.control_period <= 0:
             raise ValueError("control_period and physics_step must be > 0")
         ratio = self.control_period / self.physics_step
@@ -198,6 +207,11 @@ class EnvConfig:
                 raise ValueError(f"team_size pair must have 2 entries, got {self.team_size!r}")
             return int(self.team_size[0]), int(self.team_size[1])
         return self.team_size, self.team_size
+
+    @property
+    def step_period(self) -> float:
+        """Simulated time of one env step, s: control_period, times role_period at the role level."""
+        return self.control_period * self.role_period
 
     @property
     def substeps(self) -> int:

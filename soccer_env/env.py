@@ -27,7 +27,10 @@ class SoccerParallelEnv(ParallelEnv):
     of the speed limits), kick power (> 0 kicks), lob (> 0), dribbler (> 0). See
     `soccer_env.actions`. Out-of-range values are clipped; NaN/inf raise ValueError.
     ``role`` level: Discrete(8) per robot, a CAMBADA role (`agents.cambada.ROLES`) that the
-    CAMBADA world model and behaviours execute for that robot; out of range raises.
+    CAMBADA world model and behaviours execute for that robot; out of range raises. A role
+    is held for ``role_period`` control cycles (one step). ``infos[a]["action_mask"]``
+    (int8, length 8; 1 = available) marks the roles available in the current game state
+    (rules in `SoccerVectorEnv.role_masks`; advisory, a masked role still executes).
 
     ## Observation Space
     Box float32 per robot, in the team's attacking frame; every feature is listed in the
@@ -71,7 +74,7 @@ class SoccerParallelEnv(ParallelEnv):
         self._act_space = self.vec.single_action_space
         self._role_level = self.vec.role_level
         self.state_space = self.vec.state_space
-        self.metadata = dict(self.metadata, render_fps=int(round(1.0 / self.config.control_period)))
+        self.metadata = dict(self.metadata, render_fps=max(1, int(round(1.0 / self.config.step_period))))
         shape = (1, len(self.possible_agents)) + (() if self.vec.role_level else (ACT_DIM,))
         self._actions = np.zeros(shape)
         self._live_set = set(self.possible_agents)
@@ -81,8 +84,8 @@ class SoccerParallelEnv(ParallelEnv):
         """Box of ``agent``'s observation (the same object every call)."""
         return self._obs_spaces[self._known(agent)]
 
-    def action_space(self, agent: str) -> gymnasium.spaces.Box:
-        """Box(-1, 1, (6,)) motion action (the same object every call)."""
+    def action_space(self, agent: str) -> gymnasium.spaces.Space:
+        """Box(-1, 1, (6,)) motion action or Discrete(8) role (the same object every call)."""
         self._known(agent)
         return self._act_space
 
@@ -176,8 +179,13 @@ class SoccerParallelEnv(ParallelEnv):
         common = {"events": events, "score": info["score"][0].tolist(), "phase": PHASES[int(info["phase"][0])],
                   "clock": float(info["clock"][0])}
         values = {k: v[0].tolist() for k, v in terms.items()}
-        return {a: dict(common, reward_terms={k: v[i] for k, v in values.items()})
-                for i, a in enumerate(self.possible_agents)}
+        infos = {a: dict(common, reward_terms={k: v[i] for k, v in values.items()})
+                 for i, a in enumerate(self.possible_agents)}
+        if "action_mask" in info:
+            mask = info["action_mask"][0].astype(np.int8)
+            for i, a in enumerate(self.possible_agents):
+                infos[a]["action_mask"] = mask[i]
+        return infos
 
 
 __all__ = ["SoccerParallelEnv", "EVENTS"]

@@ -16,7 +16,14 @@ the kickoff that starts the new episode is not counted.
 
 ``info`` per step: ``events`` (dict event name -> (B, 2) int counts for blue, yellow this
 step), ``score`` (B, 2), ``phase`` (B,) index into `PHASES`, ``clock`` (B,) s,
-``reward_terms`` (dict name -> (B, A)).
+``reward_terms`` (dict name -> (B, A)). At the role level also ``action_mask`` (B, A, R)
+bool: the roles available for the *returned* observations (after an autoreset, the new
+episode's), see `SoccerVectorEnv.role_masks`; also given by `reset`.
+
+Role level: ``act`` is (B, A) role indices. With ``role_period = k > 1`` one step runs k
+control cycles with the same roles (CAMBADA's behaviours and the opponent act every cycle)
+and returns the rewards, reward terms and events summed over them; a field whose episode
+ends inside the period reports the cycle it ended in (see `SoccerVectorEnv._held`).
 
 Both teams' observations have the same length (25 + 7 * total robots), also when the
 team sizes differ.
@@ -34,7 +41,7 @@ from soccer_env.actions import ACT_DIM, decode
 from soccer_env.config import TEAMS, EnvConfig
 from soccer_env.observation import ObservationBuilder
 from soccer_env.physics import Physics
-from soccer_env.referee import EVENTS, PHASES, Referee
+from soccer_env.referee import DROPPED_BALL, EVENTS, PHASES, PLAY, Referee
 from soccer_env.reward import Reward
 
 
@@ -89,6 +96,7 @@ class SoccerVectorEnv:
         self._done = np.zeros(self.num_fields, dtype=bool)
         self._has_reset = False
         self._full = np.zeros((self.num_fields, self.physics.num_robots, ACT_DIM))
+        self._hold = cfg.role_period if self.role_level else 1
 
     # ------------------------------------------------------------------ API
     def reset(self, seed: int | None = None) -> tuple[np.ndarray, dict]:
@@ -110,7 +118,10 @@ class SoccerVectorEnv:
         self._episode_start[:] = True
         self._done[:] = False
         self.last_events = self.referee.events.copy()
-        return self._observe(), self._info(self.last_events, {})
+        info = self._info(self.last_events, {})
+        if self.role_level:
+            info["action_mask"] = self.role_masks()
+        return self._observe(), info
 
     def step(self, actions: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict]:
         """Advance every field one control period (see module docstring for the outputs)."""
@@ -123,6 +134,27 @@ class SoccerVectorEnv:
 
     def _advance(self, acts: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict]:
         """`step` on validated actions: (B, A, 6) motion or (B, A) role indices."""
+        if self._hold > 1:
+            obs, reward, terminated, truncated, info = self._held(acts)
+        else:
+            obs, reward, terminated, truncated, info = self._cycle(acts)
+        done = terminated | truncated
+        if np.count_nonzero(done):
+            if self.autoreset:
+                info["final_observation"] = obs.copy()
+                info["_final_observation"] = done.copy()
+                info["final_score"] = info["score"].copy()
+                self._reset_fields(np.flatnonzero(done))
+                self._episode_start[done] = True
+                obs = self._observe()
+            else:
+                self._done |= done
+        if self.role_level:
+            info["action_mask"] = self.role_masks()
+        return obs, reward, terminated, truncated, info
+
+    def _cycle(self, acts: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict]:
+        """One control cycle on every field (no autoreset): observations, rewards, ends, info."""
         full = self._full
         if self.role_level:
             for t, team in self._role_teams.items():
@@ -154,20 +186,93 @@ class SoccerVectorEnv:
         terms = {k: v[:, self._agent_slice] for k, v in terms.items()}
         self.last_events = events = ref.events.copy()
         obs = self._observe()
-        done = terminated | truncated
         info = self._info(events, terms)
         self._episode_start[:] = False
-        if np.count_nonzero(done):
-            if self.autoreset:
-                info["final_observation"] = obs.copy()
-                info["_final_observation"] = done.copy()
-                info["final_score"] = ref.score.copy()
-                self._reset_fields(np.flatnonzero(done))
-                self._episode_start[done] = True
-                obs = self._observe()
-            else:
-                self._done |= done
         return obs, reward, terminated, truncated, info
+
+    def _held(self, acts: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict]:
+        """``role_period`` control cycles with the same role actions, summed (no autoreset).
+
+        A field whose episode ends inside the period reports the observation, score, phase
+        and clock of the cycle it ended in, and only the rewards and events up to then; it
+        is still simulated for the rest of the period (those cycles are discarded) and is
+        reset at the period's end (autoreset) like any other ended field.
+        """
+        ended = np.zeros(self.num_fields, dtype=bool)
+        obs, reward, terminated, truncated, info = self._cycle(acts)
+        reward, terminated, truncated = reward.copy(), terminated.copy(), truncated.copy()
+        events = self.last_events.copy()
+        terms = {k: np.array(v, dtype=np.float64) for k, v in info["reward_terms"].items()}
+        score, phase, clock = info["score"], info["phase"], info["clock"]
+        ended |= terminated | truncated
+        for _ in range(self._hold - 1):
+            if ended.all():
+                break
+            live = ~ended
+            o, r, te, tr, inf = self._cycle(acts)
+            obs[live] = o[live]
+            reward[live] += r[live]
+            for k, v in inf["reward_terms"].items():
+                terms[k][live] += v[live]
+            events[:, live] += self.last_events[:, live]
+            score[live], phase[live], clock[live] = inf["score"][live], inf["phase"][live], inf["clock"][live]
+            terminated |= te & live
+            truncated |= tr & live
+            ended |= (te | tr) & live
+        self.last_events = events
+        info = {"events": {name: events[i] for i, name in enumerate(EVENTS)}, "score": score, "phase": phase,
+                "clock": clock, "reward_terms": terms}
+        return obs, reward, terminated, truncated, info
+
+    def role_masks(self, team: int | str | None = None) -> np.ndarray:
+        """Which roles (`agents.cambada.ROLES`) are available to each robot now, (B, A, R) bool
+        for the controlled agents (``team=None``) or (B, n, R) for one team ("blue"/"yellow"/0/1).
+
+        Rules, from the team's point of view (the keeper is robot 0 of a team of two or more,
+        as in CAMBADA; the others are field players):
+
+        * goalie: the keeper, and only the goalie role for it;
+        * supporter: field players, always (so every robot has at least one role);
+        * striker: field players in open play (phase ``play`` or ``dropped_ball``);
+        * passer: a field player holding the ball in open play, with another field player to
+          pass to;
+        * receiver: field players in open play when another field player of the team touched
+          the ball last (a pass can only come from one);
+        * toucher: field players at our set pieces (kickoff, free kick, goal kick, throw-in,
+          corner awarded to us, before the ball is in play);
+        * replacer: as toucher, when the team has two or more field players;
+        * barrier: field players at the opponent's set pieces.
+
+        The mask is advisory: a masked role is still executed (CAMBADA's behaviour for it).
+        """
+        from agents.cambada.roles import R, ROLES
+
+        if team is None:
+            parts = [self.role_masks(t) for t in self.controlled_teams]
+            return parts[0] if len(parts) == 1 else np.concatenate(parts, axis=1)
+        t = TEAMS.index(team) if isinstance(team, str) else int(team)
+        ref, n = self.referee, self.sizes[t]
+        mem = self.observer.members[t]
+        keeper = 0 if n >= 2 else -1
+        field = np.arange(n) != keeper
+        fp = int(field.sum())
+        setpiece = (ref.phase != PLAY) & (ref.phase != DROPPED_BALL)
+        open_play = (~setpiece)[:, None] & field
+        ours = (setpiece & (ref.restart_team == t))[:, None] & field
+        theirs = (setpiece & (ref.restart_team == 1 - t))[:, None] & field
+        last = ref.last_touch[:, None]
+        mate_field = mem[field] if fp else np.zeros(0, dtype=int)
+        by_mate = ((last == mate_field[None, :]).any(1)[:, None]) & (last != mem[None, :])
+        mask = np.zeros((self.num_fields, n, len(ROLES)), dtype=bool)
+        mask[:, ~field, R["goalie"]] = True
+        mask[:, field, R["supporter"]] = True
+        mask[..., R["striker"]] = open_play
+        mask[..., R["passer"]] = open_play & self.physics.holding[:, mem] & (fp >= 2)
+        mask[..., R["receiver"]] = open_play & by_mate
+        mask[..., R["toucher"]] = ours
+        mask[..., R["replacer"]] = ours & (fp >= 2)
+        mask[..., R["barrier"]] = theirs
+        return mask
 
     def state(self) -> np.ndarray:
         """(B, state_dim) global state, world frame (see `state_features`)."""
