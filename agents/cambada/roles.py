@@ -7,6 +7,8 @@ Supporter, Passer, Receiver, Toucher, Replacer, Barrier.
   from its own belief (``times[b, i, j]``) and takes the Striker role only if it predicts
   itself fastest. Hysteresis: a teammate known to have been Striker last cycle gets
   ``hysteresis`` seconds of credit, so roles do not flicker when two times are close.
+  Who was Striker last cycle comes from the radio (the robots' broadcast roles) or, without
+  radio (pure implicit coordination), from the robot's own belief of the last cycle.
 * **Our set pieces**: the eligible robot predicted fastest is the Toucher, the one closest
   to the Replacer spot (of the others) the Replacer; the rest support.
 * **Their set pieces**: field players take the Barrier spots in priority order, greedily
@@ -22,6 +24,15 @@ ROLES: tuple[str, ...] = ("goalie", "striker", "supporter", "passer", "receiver"
 R = {name: i for i, name in enumerate(ROLES)}
 
 
+def believed_fastest(times: np.ndarray, eligible: np.ndarray, last_striker: np.ndarray,
+                     hysteresis: float) -> np.ndarray:
+    """(B, n) index of the teammate robot i believes fastest (with the hysteresis credit),
+    -1 when it knows no eligible teammate. Arguments as in `implicit_striker`."""
+    eff = np.where(eligible, times - hysteresis * last_striker, np.inf)
+    best = np.argmin(eff, axis=-1)
+    return np.where(np.isfinite(np.take_along_axis(eff, best[..., None], -1)[..., 0]), best, -1)
+
+
 def implicit_striker(times: np.ndarray, eligible: np.ndarray, last_striker: np.ndarray,
                      hysteresis: float) -> np.ndarray:
     """(B, n) bool: robot i decides to be the Striker.
@@ -32,11 +43,8 @@ def implicit_striker(times: np.ndarray, eligible: np.ndarray, last_striker: np.n
         last_striker: (B, n, n) bool, robot i believes teammate j was Striker last cycle.
         hysteresis: credit for the last Striker, s.
     """
-    eff = np.where(eligible, times - hysteresis * last_striker, np.inf)
-    best = np.argmin(eff, axis=-1)
     n = times.shape[-1]
-    me = np.arange(n)[None, :]
-    return (best == me) & np.isfinite(np.take_along_axis(eff, best[..., None], -1)[..., 0])
+    return believed_fastest(times, eligible, last_striker, hysteresis) == np.arange(n)[None, :]
 
 
 def fastest_two(times: np.ndarray, eligible: np.ndarray, dist_to_spot: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -28,15 +28,17 @@ from agents.cambada.geometry import norm2
 
 from agents.base import TeamView
 from agents.cambada import behaviours as bh
+from agents.cambada.coordination import check_strategy, knowledge
 from agents.cambada.formation import Formation
 from agents.cambada.passing import NONE, PASSED, READY, TRYING, PassProtocol
 from agents.cambada.positioning import assign, priority_order
 from agents.cambada.prediction import AnalyticTimeToBall, TimeToBall
-from agents.cambada.roles import R, ROLES, fastest_two, implicit_striker
+from agents.cambada.roles import R, ROLES, believed_fastest, fastest_two
 from agents.cambada.setplays import BARRIER_DISTANCE, barrier_spots, keep_away, replacer_spot, toucher_spot
 from agents.cambada.worldmodel import MSG, MSG_SIZE, WorldModel, full_perception
 from soccer_env.comms import TeamRadio
 from soccer_env.config import RobotSpec
+from soccer_env.perception import SensorSpec, TeamPerception
 from soccer_env.referee import CORNER, DROPPED_BALL, KICKOFF, PLAY
 
 
@@ -61,6 +63,12 @@ class CambadaTeam:
         fight_kick_angle: a loose ball in the kick zone with an opponent within 0.7 m of it is
             kicked at once when the heading lies within this angle of the attacking direction,
             degrees (0 disables; 96 matches of 90 s vs chase 5v5: goals against 75 -> 57).
+        coordination: who goes for the ball (`coordination.STRATEGIES`): "implicit+belief"
+            (default: perception where a robot sees, radio where it does not), "implicit"
+            (own perception only) or "explicit" (announced times over the radio only).
+        sensor: each robot's perception (`soccer_env.perception.SensorSpec`: field of view,
+            range, noise, occlusion); None is full, exact information.
+        perception_seed: seed of the perception noise (default: the ``reset`` seed).
     """
 
     def __init__(self, formation: str = "balanced", hysteresis: float = 0.3, coach_period: float = 1.0,
@@ -68,7 +76,8 @@ class CambadaTeam:
                  predictor: TimeToBall | None = None, robot: RobotSpec | None = None, shot_range: float = 20.0,
                  shot_clearance: float = 0.45, poke_angle: float = 20.0, guards: bool = True,
                  guard_distances: tuple[float, ...] = (1.2, 2.6), guard_in_fights: bool = True,
-                 fight_kick_angle: float = 90.0) -> None:
+                 fight_kick_angle: float = 90.0, coordination: str = "implicit+belief",
+                 sensor: SensorSpec | None = None, perception_seed: int | None = None) -> None:
         self.formation_name, self.hysteresis, self.coach_period = formation, hysteresis, coach_period
         self.radio_args = dict(period=radio_period, quality=radio_quality, latency=radio_latency)
         self.robot = robot or RobotSpec()
@@ -76,6 +85,8 @@ class CambadaTeam:
         self.shot_range, self.shot_clearance, self.poke_angle = shot_range, shot_clearance, np.radians(poke_angle)
         self.guards, self.guard_distances, self.guard_in_fights = guards, guard_distances, guard_in_fights
         self.fight_kick_angle = np.radians(fight_kick_angle)
+        self.coordination = check_strategy(coordination)
+        self.sensor, self.perception_seed = sensor, perception_seed
         self._ready = False
 
     # ------------------------------------------------------------------ TeamPolicy
@@ -87,8 +98,11 @@ class CambadaTeam:
         self.field_player = np.arange(n) != self.goalie
         self.radio = TeamRadio(B, n, MSG_SIZE, seed=seed, **self.radio_args)
         self.wm = WorldModel(B, n, m, goalie=self.goalie if self.goalie >= 0 else None)
+        self.perception = None if self.sensor is None else TeamPerception(
+            self.sensor, self.perception_seed if self.perception_seed is not None else seed)
         self.passes = PassProtocol(B, n)
         self.role = np.full((B, n), R["supporter"])
+        self._believed = np.full((B, n), -1)
         self.behaviour = np.full((B, n), -1)
         self.positioning = np.full((B, n), -1)
         self.coach_clock = np.full(B, np.inf)
@@ -107,17 +121,18 @@ class CambadaTeam:
             self._reset_fields(start)
         wm = self.wm
         inbox, age = self.radio.receive(self.now)
-        wm.update(full_perception(view), inbox, age)
-        times = self.predictor.predict(wm.mates, wm.mate_yaw, wm.mate_vel, wm.ball[:, :, None, :],
-                                       wm.ball_vel[:, :, None, :])  # (B, observer, teammate)
+        seen = full_perception(view) if self.perception is None else self.perception.perceive_view(view)
+        wm.update(seen, inbox, age)
+        times, known = self._times(seen, inbox, age)
         self._coach(view)
-        role = self._assign_roles(view, times, inbox, age)
+        role = self._assign_roles(view, times, known, inbox, age)
         if roles is not None:
             role = np.where(roles >= 0, roles, role)
         cmd = self._behave(view, role, inbox, age)
         self._record(view, role)
         self.role = role
         own_time = times[:, np.arange(self.n), np.arange(self.n)]
+        self.last_times, self.last_known = times, known
         self.radio.send(self.now, wm.message(role, self.passes.flag, self.passes.target, own_time))
         self.now += view.dt
         self.prev_phase = view.phase.copy()
@@ -128,6 +143,7 @@ class CambadaTeam:
         self.radio.reset(fields)
         self.passes.reset(fields)
         self.role[fields] = R["supporter"]
+        self._believed[fields] = -1
         self.behaviour[fields] = -1
         self.positioning[fields] = -1
         self.coach_clock[fields] = np.inf
@@ -148,9 +164,25 @@ class CambadaTeam:
         self.positioning = np.where(due[:, None], new, self.positioning)
         self.coach_clock[due] = 0.0
 
-    def _eligible(self) -> np.ndarray:
+    def _times(self, seen, inbox: np.ndarray, age: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(B, observer, teammate) times to the ball and which of them the observer knows,
+        by the coordination strategy (`coordination.knowledge`)."""
+        wm, n = self.wm, self.n
+        ball, bvel = wm.ball[:, :, None, :], wm.ball_vel[:, :, None, :]
+        if self.coordination == "implicit+belief":  # the fused world model is exactly that
+            times = self.predictor.predict(wm.mates, wm.mate_yaw, wm.mate_vel, ball, bvel)
+            return times, wm.mate_ok | np.eye(n, dtype=bool)[None]
+        own = self.predictor.predict(wm.pos, wm.yaw, wm.vel, wm.ball, wm.ball_vel)
+        fresh = age <= wm.staleness
+        if self.coordination == "implicit":
+            perceived = self.predictor.predict(seen.mates, seen.mate_yaw, seen.mate_vel, ball, bvel)
+            return knowledge("implicit", own, perceived=perceived, sees=seen.sees_mate)
+        announced = inbox[..., MSG["time_to_ball"]] - np.minimum(age, wm.staleness)
+        return knowledge("explicit", own, announced=announced, heard=fresh)
+
+    def _eligible(self, known: np.ndarray) -> np.ndarray:
         """(B, n, n) teammate j may take the ball in robot i's belief."""
-        ok = self.wm.mate_ok & self.field_player[None, None, :]
+        ok = known & self.field_player[None, None, :]
         blocked = (self.blocked[:, None, None] == np.arange(self.n)[None, None, :])
         return ok & ~blocked
 
@@ -160,7 +192,8 @@ class CambadaTeam:
         heard = fresh & (np.round(inbox[..., MSG["role"]]) == role_id)
         return np.where(np.eye(self.n, dtype=bool)[None], (self.role == role_id)[:, :, None], heard)
 
-    def _assign_roles(self, view: TeamView, times: np.ndarray, inbox: np.ndarray, age: np.ndarray) -> np.ndarray:
+    def _assign_roles(self, view: TeamView, times: np.ndarray, known: np.ndarray, inbox: np.ndarray,
+                      age: np.ndarray) -> np.ndarray:
         B, n = self.B, self.n
         phase, ours = view.phase, view.restart_ours
         setpiece = (phase != PLAY) & (phase != DROPPED_BALL)
@@ -178,9 +211,16 @@ class CambadaTeam:
         other_touch = mate_touch.any(1) | (norm2(view.opp_pos - ball) < 0.45).any(1)
         self.blocked = np.where((self.block_clock > 4.0) | other_touch, -1, self.blocked)
 
-        eligible = self._eligible()
+        eligible = self._eligible(known)
         fresh = age <= self.wm.staleness
-        striker = implicit_striker(times, eligible, self._had_role(R["striker"], inbox, fresh), self.hysteresis)
+        # Hysteresis credit for the last Striker: its role as heard over the radio, or under
+        # pure implicit coordination (no radio) the teammate the robot itself believed fastest.
+        if self.coordination == "implicit":
+            last = self._believed[..., None] == np.arange(n)[None, None, :]
+        else:
+            last = self._had_role(R["striker"], inbox, fresh)
+        self._believed = believed_fastest(times, eligible, last, self.hysteresis)
+        striker = self._believed == np.arange(n)[None, :]
 
         role = np.full((B, n), R["supporter"])
         role[striker] = R["striker"]

@@ -12,9 +12,9 @@ built from the robot's own perception and from its teammates' radio reports
   when no field player reports. The same check validates a robot's own ball: when at
   least two consistent teammates disagree with it by more than ``fake_ball_distance``, it
   is rejected as a fake ball.
-* **Teammates**: seen teammates from perception; otherwise the last report no older than
-  ``staleness`` s, extrapolated with its velocity; teammates with no recent report count
-  as not playing (``mate_ok`` False).
+* **Teammates** (belief exchange): the newer of the robot's own last sighting and the
+  teammate's last radio report, extrapolated with its velocity to now; a teammate neither
+  seen nor heard for ``staleness`` s counts as not playing (``mate_ok`` False).
 
 With full perception and a lossless radio every robot's belief is the true state.
 """
@@ -70,15 +70,21 @@ class WorldModel:
         self.seen = seen
         self._age = age
         fresh = age <= self.staleness  # (B, recv, send)
-        # Teammates: seen, else extrapolated report, else not playing. Self is always known.
-        rep_pos = inbox[..., [MSG["x"], MSG["y"]]] + inbox[..., [MSG["vx"], MSG["vy"]]] * np.minimum(
-            age, self.staleness)[..., None]
+        # Teammates: from the newer of the two sources, the robot's own sighting (seen now,
+        # or last seen ``mate_age`` s ago) and the teammate's last report (``age`` s old),
+        # extrapolated with its velocity over the elapsed time; older than ``staleness``
+        # from both means not playing. Self is always known.
         eye = np.eye(self.n, dtype=bool)[None]
-        seen_m = seen.sees_mate | eye
-        self.mates = np.where(seen_m[..., None], seen.mates, rep_pos)
-        self.mate_yaw = np.where(seen_m, seen.mate_yaw, inbox[..., MSG["yaw"]])
-        self.mate_vel = np.where(seen_m[..., None], seen.mate_vel, inbox[..., [MSG["vx"], MSG["vy"]]])
-        self.mate_ok = seen_m | fresh
+        seen_age = np.where(seen.sees_mate, 0.0, np.inf) if seen.mate_age is None else seen.mate_age
+        seen_age = np.where(eye, 0.0, seen_age)
+        by_sight = seen_age <= age
+        since = np.minimum(np.where(by_sight, seen_age, age), self.staleness)[..., None]
+        src_pos = np.where(by_sight[..., None], seen.mates, inbox[..., [MSG["x"], MSG["y"]]])
+        src_vel = np.where(by_sight[..., None], seen.mate_vel, inbox[..., [MSG["vx"], MSG["vy"]]])
+        self.mates = src_pos + src_vel * np.where(np.isfinite(since), since, 0.0)
+        self.mate_yaw = np.where(by_sight, seen.mate_yaw, inbox[..., MSG["yaw"]])
+        self.mate_vel = src_vel
+        self.mate_ok = np.minimum(seen_age, age) <= self.staleness
         self.opps = np.where(seen.sees_opp[..., None], seen.opps, self.opps)
         self._integrate_ball(seen, inbox, fresh)
 
