@@ -208,6 +208,134 @@ def write_static(result: dict, out: pathlib.Path) -> list[pathlib.Path]:
     return paths + [png]
 
 
+def dynamic(fields: int = 32, duration: float = 120.0, team_size: int = 5, seed: int = 0,
+            predictor: str = "learned", noise_base: float = 0.05, noise_per_m: float = 0.02,
+            opponent: str = "cambada", progress: bool = True) -> dict:
+    """The seed's real-play experiment: CAMBADA (blue) plays ``opponent`` on ``fields``
+    fields with full information (field of view 360 deg, lossless radio) but each robot's
+    own noisy perception of its teammates (``noise_base + noise_per_m * d`` m), as on real
+    robots whose world models differ slightly. Every control cycle in play with the ball
+    free is a decision; it succeeds when exactly one field player goes for the ball (the
+    team's ``approaching``: Striker, or a Receiver catching a pass). Each decision
+    is logged with dt = the difference of the two smallest times to the ball of the field
+    players (every robot's own prediction from its exact pose: the reference times).
+
+    Returns {"dt": (N,), "ok": (N,) bool, "success": rate, "tree": `fit_tree` output, ...}.
+    """
+    from agents.cambada import CambadaTeam
+    from soccer_env.referee import PLAY
+    from soccer_env.vector import SoccerVectorEnv
+
+    model = make_predictor(predictor)
+    sensor = SensorSpec(noise_base=noise_base, noise_per_m=noise_per_m)
+    team = CambadaTeam(predictor=model, sensor=sensor)
+    opp = CambadaTeam(predictor=model, sensor=sensor) if opponent == "cambada" else opponent
+    env = SoccerVectorEnv(num_fields=fields, team_size=team_size, controlled="blue", opponent=opp,
+                          autoreset=False, duration=duration)
+    env.reset(seed=seed)
+    team.reset(seed + 1, "blue", env.sizes, fields)
+    players = team.field_player
+    dts, oks = [], []
+    steps = int(round(duration / env.config.control_period))
+    start = time.perf_counter()
+    with _progress(progress) as bar:
+        task = bar.add_task("dynamic play", total=steps) if bar else None
+        for _ in range(steps):
+            view = env.team_view(0)
+            actions = team.act(view)
+            free = (view.phase == PLAY) & ~view.holding.any(1) & ~env.physics.holding.any(1)
+            if free.any():
+                own = np.diagonal(team.last_times, axis1=1, axis2=2)[free][:, players]
+                two = np.sort(own, axis=1)[:, :2]
+                strikers = team.approaching[free][:, players].sum(1)
+                dts.append(two[:, 1] - two[:, 0])
+                oks.append(strikers == 1)
+            env.step(actions)
+            if bar:
+                bar.advance(task)
+    dt, ok = np.concatenate(dts), np.concatenate(oks)
+    return {"dt": dt, "ok": ok, "success": float(ok.mean()), "decisions": int(len(ok)),
+            "seconds": time.perf_counter() - start, "tree": fit_tree(dt, ok), "fields": fields,
+            "duration": duration, "team_size": team_size, "opponent": opponent, "predictor": type(model).__name__}
+
+
+def fit_tree(dt: np.ndarray, ok: np.ndarray, depth: int = 2, min_leaf: float = 0.02) -> dict:
+    """A class-balanced decision tree (Gini) on the time difference, as in the seed.
+
+    Returns the sorted thresholds (s), the leaves (dt range, decisions, success rate,
+    predicted class), and ``fail_below`` / ``success_above``: the upper edge of the
+    leaves predicted Fail starting at dt = 0, and the lower edge of the leaves predicted
+    Success that reach dt = inf (the seed's grey zone lies between them).
+    """
+    from sklearn.tree import DecisionTreeClassifier
+
+    x = dt.reshape(-1, 1)
+    tree = DecisionTreeClassifier(max_depth=depth, class_weight="balanced",
+                                  min_samples_leaf=max(1, int(min_leaf * len(dt))), random_state=0)
+    tree.fit(x, ok.astype(int))
+    t = tree.tree_
+    thresholds = sorted(float(v) for v, c in zip(t.threshold, t.children_left) if c != -1)
+    edges = [0.0] + thresholds + [np.inf]
+    leaves = []
+    for a, b in zip(edges[:-1], edges[1:]):
+        sel = (dt > a) & (dt <= b) if a > 0 else dt <= b
+        mid = np.array([[min(b, a + 1e-3) if np.isfinite(b) else a + 1.0]])
+        leaves.append({"from": a, "to": b, "decisions": int(sel.sum()),
+                       "success": float(ok[sel].mean()) if sel.any() else float("nan"),
+                       "predicts": "success" if tree.predict(mid)[0] == 1 else "fail"})
+    fail_below = 0.0
+    for leaf in leaves:
+        if leaf["predicts"] != "fail":
+            break
+        fail_below = leaf["to"]
+    success_above = np.inf
+    for leaf in reversed(leaves):
+        if leaf["predicts"] != "success":
+            break
+        success_above = leaf["from"]
+    return {"thresholds": thresholds, "leaves": leaves, "fail_below": fail_below, "success_above": success_above}
+
+
+def write_dynamic(result: dict, out: pathlib.Path) -> list[pathlib.Path]:
+    out.mkdir(parents=True, exist_ok=True)
+    csv_path = out / "dynamic.csv"
+    with csv_path.open("w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["dt_s", "success"])
+        w.writerows(zip(np.round(result["dt"], 4).tolist(), result["ok"].astype(int).tolist()))
+    paths = [csv_path]
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        return paths
+    dt, ok, tree = result["dt"], result["ok"], result["tree"]
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 6), sharex=True, constrained_layout=True)
+    bins = np.linspace(0, min(6.0, float(np.percentile(dt, 99)) + 0.25), 49)
+    a1.hist([dt[ok], dt[~ok]], bins=bins, stacked=True, label=["success", "fail"], color=["tab:green", "tab:red"])
+    a1.set_yscale("log")
+    a1.set_ylabel("decisions")
+    a1.legend()
+    idx = np.clip(np.digitize(dt, bins) - 1, 0, len(bins) - 2)
+    cnt = np.bincount(idx, minlength=len(bins) - 1)
+    rate = np.bincount(idx, weights=ok, minlength=len(bins) - 1) / np.maximum(cnt, 1)
+    centers = (bins[:-1] + bins[1:]) / 2
+    a2.plot(centers[cnt > 0], 100 * rate[cnt > 0], "o-")
+    a2.set_ylabel("success (%)")
+    a2.set_xlabel("difference of the two smallest predicted times (s)")
+    for ax in (a1, a2):
+        for th in tree["thresholds"]:
+            ax.axvline(th, color="k", ls="--", lw=1)
+    fig.suptitle(f"Dynamic experiment: {result['success'] * 100:.1f} % success over {result['decisions']} decisions; "
+                 f"tree thresholds {', '.join(f'{t:.2f}' for t in tree['thresholds'])} s")
+    png = out / "dynamic.png"
+    fig.savefig(png, dpi=110)
+    plt.close(fig)
+    return paths + [png]
+
+
 class _NoBar:
     def __enter__(self):
         return None
@@ -233,6 +361,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--predictor", default="learned", choices=["learned", "analytic"])
     parser.add_argument("--noise-base", type=float, default=0.05)
     parser.add_argument("--noise-per-m", type=float, default=0.02)
+    parser.add_argument("--fields", type=int, default=32, help="dynamic: matches played at once")
+    parser.add_argument("--duration", type=float, default=120.0, help="dynamic: simulated seconds per match")
+    parser.add_argument("--team-size", type=int, default=5, help="dynamic: robots per team")
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--out", default="out/coordination")
     parser.add_argument("--json", action="store_true", help="print the figures as JSON")
@@ -252,8 +383,21 @@ def main(argv: list[str] | None = None) -> int:
                               spread_max=12.0 if args.quick else 5.0, margin_min=-6.0 if args.quick else -3.0)
         if not args.json:
             _print_static(res, trials)
+    if args.which in ("dynamic", "all"):
+        fields, duration = (4, 20.0) if args.quick else (args.fields, args.duration)
+        res = dynamic(fields, duration, args.team_size, seed=args.seed, predictor=args.predictor,
+                      noise_base=args.noise_base, noise_per_m=args.noise_per_m, progress=not args.json)
+        files = write_dynamic(res, out)
+        tree = res["tree"]
+        report["dynamic"] = {"success": res["success"], "decisions": res["decisions"], "seconds": res["seconds"],
+                             "thresholds": tree["thresholds"], "fail_below": tree["fail_below"],
+                             "success_above": tree["success_above"], "leaves": tree["leaves"],
+                             "files": [str(p) for p in files], "seed_reference": {"success": 0.96, "fail_below": 0.48,
+                                                                                  "success_above": 1.48}}
+        if not args.json:
+            _print_dynamic(res)
     if args.json:
-        print(json.dumps(report, indent=2))
+        print(json.dumps(report, indent=2, default=float))
     for line in failed:
         print("SHAPE NOT MET:", line)
     return 1 if failed else 0
@@ -271,6 +415,18 @@ def _print_static(res: dict, trials: int) -> None:
     print()
     for k, v in res["shape"].items():
         print(f"{k:26s} {v:8.3f}")
+
+
+def _print_dynamic(res: dict) -> None:
+    tree = res["tree"]
+    print(f"\ndynamic: {res['fields']} x {res['duration']:.0f} s, {res['team_size']}v{res['team_size']} vs "
+          f"{res['opponent']}, {res['decisions']} decisions in {res['seconds']:.0f} s")
+    print(f"  coordination success {100 * res['success']:.1f} %   (seed: 96 %)")
+    print(f"  tree thresholds {', '.join(f'{t:.2f}' for t in tree['thresholds'])} s; fail below "
+          f"{tree['fail_below']:.2f} s (seed 0.48), success above {tree['success_above']:.2f} s (seed 1.48)")
+    for leaf in tree["leaves"]:
+        print(f"    dt in ({leaf['from']:.2f}, {leaf['to']:.2f}] s: {leaf['decisions']:6d} decisions, "
+              f"{100 * leaf['success']:5.1f} % success -> {leaf['predicts']}")
 
 
 if __name__ == "__main__":

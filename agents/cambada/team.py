@@ -17,7 +17,9 @@ CAMBADA's own choice): this is the hook through which a learned policy replaces 
 the coordination layer while perception, world model and behaviours stay CAMBADA's.
 
 ``stats`` counts decision cycles for the coordination-success figure: cycles in play with
-the ball free (nobody holding it), and those with exactly one robot in the Striker role.
+the ball free (nobody holding it), and those with exactly one robot going for the ball
+(``approaching``: the Striker, a Passer without a pass under way, or a Receiver catching a
+pass that left).
 """
 
 from __future__ import annotations
@@ -128,7 +130,10 @@ class CambadaTeam:
         role = self._assign_roles(view, times, known, inbox, age)
         if roles is not None:
             role = np.where(roles >= 0, roles, role)
+        self._catching = np.zeros((self.B, self.n), bool)
         cmd = self._behave(view, role, inbox, age)
+        self.approaching = ((role == R["striker"]) | ((role == R["passer"]) & (self.passes.flag == NONE))
+                            | ((role == R["receiver"]) & self._catching))
         self._record(view, role)
         self.role = role
         own_time = times[:, np.arange(self.n), np.arange(self.n)]
@@ -495,6 +500,7 @@ class CambadaTeam:
         ppos = np.take_along_axis(wm.mates, src[..., None, None].repeat(2, -1), axis=2)[:, :, 0]
         pflag = np.take_along_axis(inbox[..., MSG["pass_flag"]], src[..., None], axis=2)[..., 0]
         passed = np.round(pflag) == PASSED
+        self._catching = (self._incoming >= 0) & passed
         wait = bh.move(pos, yaw, pos, bh.heading_to(pos, ppos), obstacles, obstacle_ok, rb)
         waiting = bh.Command.moving(wait, True)
         catch = bh.approach_and_catch(pos, yaw, wm.ball, wm.ball_vel, aim, obstacles, obstacle_ok, rb, behind=0.0)
@@ -568,14 +574,14 @@ class CambadaTeam:
 
     def _record(self, view: TeamView, role: np.ndarray) -> None:
         free = (view.phase == PLAY) & ~view.holding.any(1)
-        strikers = (role == R["striker"]).sum(1)
+        strikers = self.approaching.sum(1)
         self.stats["cycles"] += self.B
         self.stats["free_ball_cycles"] += int(free.sum())
         self.stats["one_striker_cycles"] += int((free & (strikers == 1)).sum())
 
     @property
     def coordination_success(self) -> float:
-        """Fraction of free-ball cycles with exactly one Striker (nan before any)."""
+        """Fraction of free-ball cycles with exactly one robot going for the ball (nan before any)."""
         f = self.stats["free_ball_cycles"]
         return self.stats["one_striker_cycles"] / f if f else float("nan")
 
