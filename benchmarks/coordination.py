@@ -372,7 +372,7 @@ def main(argv: list[str] | None = None) -> int:
     report: dict = {}
     failed: list[str] = []
     if args.which in ("static", "all"):
-        trials = 40 if args.quick else args.trials
+        trials = 100 if args.quick else args.trials
         res = static(args.robots, trials, seed=args.seed, predictor=args.predictor, noise_base=args.noise_base,
                      noise_per_m=args.noise_per_m, progress=not args.json)
         files = write_static(res, out)
