@@ -14,6 +14,7 @@ from soccer_env.env import SoccerParallelEnv
 from soccer_env.field import FieldSpec
 from soccer_env.match import MatchResult, play_match
 from soccer_env.referee import EVENTS, PHASES
+from soccer_env.single import SingleRobotEnv
 from soccer_env.vector import SoccerVectorEnv
 
 __version__ = "0.1.0"
@@ -44,4 +45,5 @@ def vector_env(num_fields: int = 1, nthread: int = 0, autoreset: bool = True, **
 
 
 __all__ = ["parallel_env", "vector_env", "play_match", "MatchResult", "SoccerParallelEnv", "SoccerVectorEnv",
-           "EnvConfig", "FieldSpec", "RobotSpec", "BallSpec", "RulesSpec", "RewardSpec", "EVENTS", "PHASES"]
+           "SingleRobotEnv", "EnvConfig", "FieldSpec", "RobotSpec", "BallSpec", "RulesSpec", "RewardSpec", "EVENTS",
+           "PHASES"]

@@ -1,0 +1,217 @@
+"""SingleRobotEnv: a Gymnasium env in which one robot learns and everybody else is scripted.
+
+    from soccer_env.single import SingleRobotEnv
+    env = SingleRobotEnv(team_size=3, teammates="cambada", opponent="chase")
+    obs, info = env.reset(seed=0)
+    obs, reward, terminated, truncated, info = env.step(env.action_space.sample())
+
+or ``gymnasium.make("soccer_env/SingleRobot-v0", team_size=3)`` (registered on ``import
+soccer_env``).
+
+The learning robot is robot ``robot`` of team ``team`` (default: robot 1 of a team of two
+or more, the first field player, since CAMBADA's robot 0 is the goalie; robot 0 of a team
+of one). Its teammates are driven by the ``teammates`` TeamPolicy ("cambada", "chase",
+"static", "random" or an object), the other team by ``opponent``; both act every control
+cycle on the robot's field, as in `SoccerVectorEnv`.
+
+* Observation: the robot's own observation vector (its team's attacking frame; the README
+  observation table), float32, bounds from that table.
+* Action, ``action_level="motion"``: Box(-1, 1, (6,)) float32 (`soccer_env.actions`:
+  robot-frame velocity, kick, lob, dribbler); out-of-range values are clipped, NaN/inf raise.
+  ``action_level="role"``: Discrete(8), a CAMBADA role (`agents.cambada.ROLES`) executed by
+  CAMBADA's world model and behaviours for this robot: with ``teammates="cambada"`` the same
+  CAMBADA team drives everybody (the teammates keep CAMBADA's own roles), otherwise a
+  CAMBADA team of its own drives only the learner. A role is held for ``role_period``
+  control cycles (one step, rewards summed); `action_masks()` and ``info["action_mask"]``
+  give the roles available now (`SoccerVectorEnv.role_masks`).
+* Reward: this robot's reward (`RewardSpec`; by default +1 / -1 per goal for / against).
+* Episode end: truncated at ``duration`` s, terminated at the first goal with
+  ``end_on_goal=True``.
+* ``info``: ``score`` [blue, yellow], ``phase`` (name), ``clock`` (s), ``events`` (name ->
+  [blue, yellow] counts over the step), ``reward_terms`` (this robot's, summed over the
+  step), and ``action_mask`` (int8, 8) at the role level.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import gymnasium
+import numpy as np
+
+from agents.base import TeamPolicy, make_team
+from soccer_env.actions import ACT_DIM
+from soccer_env.config import TEAMS
+from soccer_env.referee import EVENTS, PHASES
+from soccer_env.vector import SoccerVectorEnv
+
+_OWN_OPTIONS = ("controlled", "action_level", "role_period")
+
+
+class SingleRobotEnv(gymnasium.Env):
+    """One learning robot among scripted teammates and opponents (see module docstring).
+
+    Args:
+        render_mode: None or "rgb_array" (top-down view, no OpenGL).
+        team: "blue" or "yellow", the learner's team.
+        robot: index of the learner in its team (None: see module docstring).
+        teammates: TeamPolicy or name for the learner's teammates.
+        action_level: "motion" or "role".
+        role_period: control cycles a role is held (role level only).
+        **options: other `EnvConfig` options (team_size, opponent, duration, end_on_goal,
+            reward, rules, ...); ``controlled`` is set by ``team``.
+    """
+
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 25}
+
+    def __init__(self, render_mode: str | None = None, team: str = "blue", robot: int | None = None,
+                 teammates: str | TeamPolicy = "cambada", action_level: str = "motion", role_period: int = 1,
+                 **options: Any) -> None:
+        if render_mode not in (None, *self.metadata["render_modes"]):
+            raise ValueError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
+        if team not in TEAMS:
+            raise ValueError(f"team must be 'blue' or 'yellow', got {team!r}")
+        clash = [k for k in _OWN_OPTIONS if k in options]
+        if clash:
+            raise TypeError(f"SingleRobotEnv sets {clash} itself (use team=, action_level=, role_period=)")
+        if action_level not in ("motion", "role"):
+            raise ValueError(f"action_level must be 'motion' or 'role', got {action_level!r}")
+        if isinstance(role_period, bool) or not isinstance(role_period, (int, np.integer)) or role_period < 1:
+            raise ValueError(f"role_period must be an int >= 1 (control cycles), got {role_period!r}")
+        if role_period != 1 and action_level != "role":
+            raise ValueError(f"role_period={role_period} applies to action_level='role' only")
+        self.render_mode = render_mode
+        self.vec = SoccerVectorEnv(num_fields=1, autoreset=False, controlled=team, action_level="motion", **options)
+        self.config = self.vec.config
+        self.team = TEAMS.index(team)
+        n = self.vec.sizes[self.team]
+        if robot is None:
+            robot = 1 if n >= 2 else 0
+        if isinstance(robot, bool) or not isinstance(robot, (int, np.integer)) or not 0 <= robot < n:
+            raise ValueError(f"robot must be an int in [0, {n}) (team {team} has {n} robots), got {robot!r}")
+        self.robot = int(robot)
+        self.agent = f"{team}_{self.robot}"
+        self.role_level = action_level == "role"
+        self.role_period = int(role_period)
+        self.teammates = make_team(teammates)
+        self._learner_team = None
+        if self.role_level:
+            from agents.cambada import ROLES, CambadaTeam
+
+            self._roles = ROLES
+            if isinstance(self.teammates, CambadaTeam):
+                self._learner_team = self.teammates
+            else:
+                self._learner_team = CambadaTeam(robot=self.config.robot)
+            self.action_space = gymnasium.spaces.Discrete(len(ROLES))
+        else:
+            self.action_space = gymnasium.spaces.Box(-1.0, 1.0, (ACT_DIM,), dtype=np.float32)
+        obs = self.vec.observer
+        self.observation_space = gymnasium.spaces.Box(obs.lows[self.team], obs.highs[self.team], dtype=np.float32)
+        self.metadata = dict(self.metadata, render_fps=max(1, int(round(1.0 / (self.config.control_period
+                                                                                * self.role_period)))))
+        self._running = False
+
+    # ------------------------------------------------------------------ Gymnasium API
+    def reset(self, *, seed: int | None = None, options: dict | None = None) -> tuple[np.ndarray, dict]:
+        """Start a match (kickoff). ``seed`` fixes physics, referee and every scripted team."""
+        super().reset(seed=seed)
+        if options:
+            raise ValueError(f"SingleRobotEnv.reset takes no options, got {options!r}")
+        obs, _ = self.vec.reset(seed=seed)
+        sizes = (self.vec.sizes[self.team], self.vec.sizes[1 - self.team])
+        team_seeds = self.np_random.integers(2**31, size=2)
+        self.teammates.reset(int(team_seeds[0]), TEAMS[self.team], sizes, 1)
+        if self._learner_team is not None and self._learner_team is not self.teammates:
+            self._learner_team.reset(int(team_seeds[1]), TEAMS[self.team], sizes, 1)
+        self._running = True
+        return obs[0, self.robot], self._info(self.vec.last_events[:, 0], {})  # the opening kickoff
+
+    def step(self, action: Any) -> tuple[np.ndarray, float, bool, bool, dict]:
+        if not self._running:
+            raise RuntimeError("the episode has ended (or reset() was not called): call reset() before step()")
+        own = self._check(action)
+        cycles = self.role_period if self.role_level else 1
+        reward = 0.0
+        events = np.zeros((len(EVENTS), 2), dtype=np.int64)
+        terms: dict[str, float] = {}
+        for _ in range(cycles):
+            obs, rew, term, trunc, info = self.vec.step(self._team_actions(own))
+            reward += float(rew[0, self.robot])
+            events += np.stack([info["events"][e][0] for e in EVENTS])
+            for k, v in info["reward_terms"].items():
+                terms[k] = terms.get(k, 0.0) + float(v[0, self.robot])
+            terminated, truncated = bool(term[0]), bool(trunc[0])
+            if terminated or truncated:
+                self._running = False
+                break
+        return obs[0, self.robot], reward, terminated, truncated, self._info(events, terms)
+
+    def action_masks(self) -> np.ndarray:
+        """(8,) bool: roles available to the learner now (role level only; for MaskablePPO)."""
+        if not self.role_level:
+            raise AttributeError("action_masks: only at action_level='role' (the motion level is a Box)")
+        return self.vec.role_masks(self.team)[0, self.robot]
+
+    def render(self) -> np.ndarray | None:
+        """Top-down RGB image (H, W, 3) uint8 of the field, or None without render_mode."""
+        if self.render_mode is None:
+            return None
+        return self.vec.render(0)
+
+    def close(self) -> None:
+        self.vec.close()
+
+    # ------------------------------------------------------------------ helpers
+    def _check(self, action: Any) -> Any:
+        if self.role_level:
+            a = np.asarray(action)
+            if a.shape not in ((), (1,)) or not np.issubdtype(a.dtype, np.integer):
+                raise ValueError(f"role action of {self.agent!r} must be one integer, got {action!r}")
+            r = int(a.reshape(()))
+            if not 0 <= r < len(self._roles):
+                raise ValueError(f"role action of {self.agent!r} must be in [0, {len(self._roles)}), got {r}")
+            return r
+        a = np.asarray(action, dtype=np.float64)
+        if a.shape != (ACT_DIM,):
+            raise ValueError(f"action of {self.agent!r} must have shape ({ACT_DIM},), got {a.shape}")
+        if not np.isfinite(a).all():
+            raise ValueError(f"action of {self.agent!r} is not finite: {a.tolist()}")
+        return a
+
+    def _team_actions(self, own: Any) -> np.ndarray:
+        """(1, n, 6) motion actions of the learner's team for this cycle."""
+        vec, k = self.vec, self.robot
+        if self.role_level and self._learner_team is self.teammates:
+            roles = np.full((1, vec.sizes[self.team]), -1)
+            roles[0, k] = own
+            acts = np.array(self.teammates.act(vec.team_view(self.team), roles=roles), dtype=np.float64)
+        else:
+            acts = np.array(self.teammates.act(vec.team_view(self.team)), dtype=np.float64)
+        want = (1, vec.sizes[self.team], ACT_DIM)
+        if acts.shape != want:
+            raise ValueError(f"teammates {type(self.teammates).__name__}.act returned shape {acts.shape}, "
+                             f"expected {want}")
+        if self.role_level:
+            if self._learner_team is not self.teammates:
+                roles = np.full((1, vec.sizes[self.team]), -1)
+                roles[0, k] = own
+                acts[0, k] = self._learner_team.act(vec.team_view(self.team), roles=roles)[0, k]
+        else:
+            acts[0, k] = own
+        return acts
+
+    def _info(self, events: np.ndarray, terms: dict[str, float]) -> dict:
+        ref = self.vec.referee
+        info = {"score": ref.score[0].tolist(), "phase": PHASES[int(ref.phase[0])], "clock": float(ref.clock[0]),
+                "events": {e: events[i].tolist() for i, e in enumerate(EVENTS)}, "reward_terms": terms}
+        if self.role_level:
+            info["action_mask"] = self.action_masks().astype(np.int8)
+        return info
+
+
+ENV_ID = "soccer_env/SingleRobot-v0"
+if ENV_ID not in gymnasium.registry:
+    gymnasium.register(id=ENV_ID, entry_point="soccer_env.single:SingleRobotEnv")
+
+__all__ = ["SingleRobotEnv", "ENV_ID"]
