@@ -81,3 +81,15 @@ def test_learned_model_beats_analytic_on_fresh_approaches(model):
     assert learned["rmse"] < 0.8 * analytic["rmse"], rep
     assert abs(learned["bias"]) < 0.2 < abs(analytic["bias"]), rep
     assert learned["order_acc"] >= analytic["order_acc"] - 0.02, rep
+
+
+def test_cambada_team_plays_with_the_learned_model():
+    from agents.cambada import CambadaTeam
+    from soccer_env.vector import SoccerVectorEnv
+
+    env = SoccerVectorEnv(num_fields=2, team_size=3, controlled="yellow",
+                          opponent=CambadaTeam(predictor=LearnedTimeToBall()))
+    env.reset(seed=0)
+    for _ in range(10):
+        obs, *_ = env.step(np.zeros((2, 3, 6)))
+    assert np.isfinite(obs).all()
