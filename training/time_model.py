@@ -19,8 +19,8 @@
    the true ball state, until `Physics.holding` says it holds the ball. Its time is the
    number of control periods until then, s. A situation ends when all its robots hold the
    ball or at the timeout (default 8 s): robots without the ball by then are *timeouts*,
-   recorded but dropped from fitting and evaluation (their fraction is reported; they are
-   mostly far robots behind a fast ball running away). An approach whose ball reaches the
+   recorded but dropped from fitting and evaluation (their fraction is reported, ~3 %: robots
+   behind a fast ball running away, and approach failures, see below). An approach whose ball reaches the
    floor's fence band or a goal would be *out* and is dropped the same way (not expected).
 2. **Fit.** A small MLP (`prediction.LearnedTimeToBall`: three tanh hidden layers of 24,
    softplus output) on `prediction.time_features` of the start state, trained with torch
@@ -36,12 +36,13 @@
    pairs whose true times differ by more than 0.5 s. Saved as JSON next to the model
    (same name, ``.json``) and printed.
 
-What the data show about the approach (12k approaches, robot and ball at rest, robot facing
-the ball): the time is about distance / 3 m/s + 0.3 s for most directions, but it is 1.5-3.5 s
-longer when the robot comes from about 90 degrees off the ball -> aim line (85-105 degrees) or
-from exactly in front of the ball, and ~3 % of approaches time out (e.g. the robot, close in
-front of the ball and turned towards the aim, pushes it backwards). Moving the start by 1 cm
-changes the time by more than 0.5 s in ~10 % of situations.
+What the runs show about the approach itself. Scanning a resting robot facing a resting ball
+2 and 5 m away over the angle between robot -> ball and ball -> aim: the time is about
+distance / 3 m/s + 0.3 s for most angles, but 1.5-3.5 s longer from about 90 degrees off that
+line (85-105 degrees) and from exactly in front of the ball. Some approaches never catch the
+ball (a robot close in front of it, turned towards the aim, pushes it backwards). Rerunning
+128 random situations with starts moved by 1 cm / 0.01 rad changes the time by more than
+0.5 s in ~10 % of them: that sensitivity bounds any model's accuracy.
 """
 
 from __future__ import annotations
