@@ -21,9 +21,13 @@ array computation. Choices the seed leaves open (documented here and in the note
   scenes with the same noise and packet draws, so differences between grid points come
   from quality and field of view, not from sampling (a point's own binomial error is still
   up to 3.5 points at 200 trials);
+* self-localisation: each robot believes itself at its true position plus a Gaussian error
+  of std ``--loc-std`` (0.05 m); it predicts its own time from that belief;
 * radio: one packet per teammate per trial, arriving with probability = quality,
-  independently per link; a packet carries the sender's own pose, velocity and its
-  predicted time (exact: a robot knows itself);
+  independently per link; a packet carries the sender's believed pose, its velocity and
+  its own predicted time;
+* implicit+belief fuses a sighting and a report of the same teammate by inverse variance
+  (see `agents.cambada.coordination`);
 * times: `agents.cambada.prediction.LearnedTimeToBall` (the shipped model) when
   available, else the analytic model (``--predictor``).
 
@@ -47,6 +51,7 @@ import numpy as np
 
 from agents.cambada.coordination import STRATEGIES, knowledge, success
 from agents.cambada.roles import implicit_striker
+from agents.cambada.worldmodel import fuse
 from soccer_env.field import FieldSpec
 from soccer_env.perception import SensorSpec, snapshot
 
@@ -79,35 +84,45 @@ def random_scenes(trials: int, robots: int, field: FieldSpec, rng: np.random.Gen
     vel = np.stack([np.cos(heading), np.sin(heading)], -1) * speed[..., None]
     ball = rng.uniform([-L, -W], [L, W], (trials, 2))
     noise = rng.standard_normal((trials, robots, robots, 2))
+    loc = rng.standard_normal((trials, robots, 2))
     u = rng.random((trials, robots, robots))
-    return dict(pos=pos, yaw=yaw, vel=vel, ball=ball, noise=noise, u=u)
+    return dict(pos=pos, yaw=yaw, vel=vel, ball=ball, noise=noise, loc=loc, u=u)
 
 
-def decide(strategy: str, scene: dict, fov: np.ndarray, quality: np.ndarray, predictor, sensor: SensorSpec) -> np.ndarray:
+def decide(strategy: str, scene: dict, fov: np.ndarray, quality: np.ndarray, predictor, sensor: SensorSpec,
+           loc_std: float = 0.05) -> np.ndarray:
     """(B, n) bool: who goes for the ball in each trial (``fov``, ``quality`` per trial, shape (B,)).
 
     The scene carries the trial's random draws (``noise``: standard normals (B, n, n, 2) for
-    the perception noise, ``u``: uniforms (B, n, n) for the packets), so that grid points
-    can share them (common random numbers)."""
+    the perception noise, ``loc``: (B, n, 2) for each robot's self-localisation error of std
+    ``loc_std`` m, ``u``: uniforms (B, n, n) for the packets), so that grid points can share
+    them (common random numbers)."""
     pos, yaw, vel, ball = scene["pos"], scene["yaw"], scene["vel"], scene["ball"]
     B, n = yaw.shape
     ball_b = np.broadcast_to(ball[:, None, None, :], (B, n, n, 2))
     zero = np.zeros((B, n, n, 2))
-    own = predictor.predict(pos, yaw, vel, ball[:, None, :], np.zeros((B, n, 2)))
+    yaw_b, vel_b = np.broadcast_to(yaw[:, None], (B, n, n)), np.broadcast_to(vel[:, None], (B, n, n, 2))
+    # Each robot's own localisation (what it uses for itself and reports), and its sightings.
+    me = pos + scene["loc"] * loc_std
+    own = predictor.predict(me, yaw, vel, ball[:, None, :], np.zeros((B, n, 2)))
     shot = snapshot(pos, yaw, pos, SensorSpec(fov=sensor.fov, range=sensor.range), fov=fov)
-    seen_pos = shot.pos + scene["noise"] * sensor.noise_std(shot.distance)[..., None]
-    perceived = predictor.predict(seen_pos, np.broadcast_to(yaw[:, None], (B, n, n)),
-                                  np.broadcast_to(vel[:, None], (B, n, n, 2)), ball_b, zero)
+    # A sighting is relative to the observer, so it carries the observer's own localisation error.
+    seen_std = sensor.noise_std(shot.distance)
+    seen_pos = shot.pos + (me - pos)[:, :, None, :] + scene["noise"] * seen_std[..., None]
+    perceived = predictor.predict(seen_pos, yaw_b, vel_b, ball_b, zero)
     heard = scene["u"] < quality[:, None, None]
-    announced = np.broadcast_to(own[:, None, :], (B, n, n))
+    announced = np.broadcast_to(own[:, None, :], (B, n, n))  # = the time from the reported state
+    fused_pos, _ = fuse(seen_pos, seen_std**2 + loc_std**2, np.broadcast_to(me[:, None], (B, n, n, 2)),
+                        np.full((B, n, n), loc_std**2))
+    fused = predictor.predict(fused_pos, yaw_b, vel_b, ball_b, zero) if strategy == "implicit+belief" else None
     times, known = knowledge(strategy, own, perceived=perceived, sees=shot.seen, announced=announced,
-                             reported=announced, heard=heard)
+                             reported=announced, heard=heard, fused=fused)
     return implicit_striker(times, known, np.zeros((B, n, n), bool), 0.0)
 
 
 def static(robots: int = 3, trials: int = 200, qualities=QUALITIES, fovs=FOVS, seed: int = 0,
            predictor: str = "learned", noise_base: float = 0.05, noise_per_m: float = 0.02,
-           progress: bool = True) -> dict:
+           loc_std: float = 0.05, progress: bool = True) -> dict:
     """Run the static grid; returns {"rows": [...], "success": {strategy: (Q, F) array}, ...}."""
     field = FieldSpec()
     model = make_predictor(predictor)
@@ -133,7 +148,7 @@ def static(robots: int = 3, trials: int = 200, qualities=QUALITIES, fovs=FOVS, s
             for a in range(0, len(q_b), chunk):
                 sl = slice(a, a + chunk)
                 part = {key: v[sl] for key, v in scene.items()}
-                ok[sl] = success(decide(strategy, part, f_b[sl], q_b[sl], model, sensor))
+                ok[sl] = success(decide(strategy, part, f_b[sl], q_b[sl], model, sensor, loc_std))
                 if bar:
                     bar.advance(task, len(ok[sl]))
             rate = ok.reshape(Q, F, trials).mean(-1)
@@ -361,6 +376,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--predictor", default="learned", choices=["learned", "analytic"])
     parser.add_argument("--noise-base", type=float, default=0.05)
     parser.add_argument("--noise-per-m", type=float, default=0.02)
+    parser.add_argument("--loc-std", type=float, default=0.05, help="static: self-localisation error std, m")
     parser.add_argument("--fields", type=int, default=32, help="dynamic: matches played at once")
     parser.add_argument("--duration", type=float, default=120.0, help="dynamic: simulated seconds per match")
     parser.add_argument("--team-size", type=int, default=5, help="dynamic: robots per team")
@@ -374,7 +390,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.which in ("static", "all"):
         trials = 100 if args.quick else args.trials
         res = static(args.robots, trials, seed=args.seed, predictor=args.predictor, noise_base=args.noise_base,
-                     noise_per_m=args.noise_per_m, progress=not args.json)
+                     noise_per_m=args.noise_per_m, loc_std=args.loc_std, progress=not args.json)
         files = write_static(res, out)
         report["static"] = {"seconds": res["seconds"], "trials": trials, "robots": args.robots,
                             "predictor": res["predictor"], **res["shape"],

@@ -12,7 +12,12 @@ They differ only in what robot i knows about teammate j (`knowledge`):
   of view, range, noise), from its own perception only; no radio.
 * ``implicit+belief``: as implicit for the teammates it perceives; for the others, the
   time it predicts from the state they reported over the radio (their own pose and
-  velocity), extrapolated by the packet's age.
+  velocity), extrapolated by the packet's age; for a teammate it both perceives and hears,
+  the time from the two estimates fused by inverse variance (``fused``; the world model's
+  `worldmodel.fuse`). The seed uses perception alone for robots in view; fusing is our
+  choice: a teammate's report of its own localisation is usually more precise than a
+  distant sighting, and ignoring it made belief exchange fall below explicit coordination
+  at full information.
 
 Teammates a robot knows nothing about cannot compete in its decision, so limited
 information makes several robots go at once (two "Strikers"), never none.
@@ -33,7 +38,7 @@ def check_strategy(name: str) -> str:
 
 def knowledge(strategy: str, own: np.ndarray, perceived: np.ndarray | None = None, sees: np.ndarray | None = None,
               announced: np.ndarray | None = None, reported: np.ndarray | None = None,
-              heard: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+              heard: np.ndarray | None = None, fused: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Each robot's view of its teammates' times to the ball under ``strategy``.
 
     Args (B fields, n robots; ``[b, i, j]`` is robot i's view of teammate j):
@@ -43,6 +48,8 @@ def knowledge(strategy: str, own: np.ndarray, perceived: np.ndarray | None = Non
         announced: (B, n, n) time teammate j announced, as received by robot i, s.
         reported: (B, n, n) time robot i predicts from teammate j's reported state, s.
         heard: (B, n, n) bool, a fresh packet from j reached i.
+        fused: (B, n, n) time from the fused estimate where j is both perceived and heard, s
+            (default: ``perceived``).
 
     Returns:
         times (B, n, n) s and known (B, n, n) bool; the diagonal is the robot's own time.
@@ -55,7 +62,8 @@ def knowledge(strategy: str, own: np.ndarray, perceived: np.ndarray | None = Non
     elif strategy == "implicit":
         times, known = perceived, sees
     else:
-        times = np.where(sees, perceived, reported)
+        both = perceived if fused is None else np.where(heard, fused, perceived)
+        times = np.where(sees, both, reported)
         known = sees | heard
     times = np.where(eye, own[:, :, None], times)
     return times, known | eye

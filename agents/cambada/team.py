@@ -99,7 +99,8 @@ class CambadaTeam:
         self.goalie = 0 if n >= 2 else -1
         self.field_player = np.arange(n) != self.goalie
         self.radio = TeamRadio(B, n, MSG_SIZE, seed=seed, **self.radio_args)
-        self.wm = WorldModel(B, n, m, goalie=self.goalie if self.goalie >= 0 else None)
+        noise = (0.0, 0.0) if self.sensor is None else (self.sensor.noise_base, self.sensor.noise_per_m)
+        self.wm = WorldModel(B, n, m, goalie=self.goalie if self.goalie >= 0 else None, sight_noise=noise)
         self.perception = None if self.sensor is None else TeamPerception(
             self.sensor, self.perception_seed if self.perception_seed is not None else seed)
         self.passes = PassProtocol(B, n)

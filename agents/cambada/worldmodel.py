@@ -12,8 +12,11 @@ built from the robot's own perception and from its teammates' radio reports
   when no field player reports. The same check validates a robot's own ball: when at
   least two consistent teammates disagree with it by more than ``fake_ball_distance``, it
   is rejected as a fake ball.
-* **Teammates** (belief exchange): the newer of the robot's own last sighting and the
-  teammate's last radio report, extrapolated with its velocity to now; a teammate neither
+* **Teammates** (belief exchange): the robot's own last sighting of a teammate and the
+  teammate's last radio report (its own localisation), each extrapolated with its velocity
+  to now and fused by inverse variance: a sighting's std is ``sight_noise`` (base + per
+  metre, the perception's noise), a report's ``report_std``, and both grow with age by
+  unmodelled acceleration. With exact perception the sighting wins; a teammate neither
   seen nor heard for ``staleness`` s counts as not playing (``mate_ok`` False).
 
 With full perception and a lossless radio every robot's belief is the true state.
@@ -45,13 +48,36 @@ def full_perception(view) -> Perception:
         opps=np.broadcast_to(view.opp_pos[:, None], (B, n, m, 2)), sees_opp=np.ones((B, n, m), bool))
 
 
+def _finite(x: np.ndarray) -> np.ndarray:
+    return np.where(np.isfinite(x), x, 0.0)
+
+
+def _drift_var(age: np.ndarray, accel: float = 4.0) -> np.ndarray:
+    """Variance (m^2) an estimate gains in ``age`` s from unmodelled acceleration (m/s^2)."""
+    return (0.5 * accel * _finite(age) ** 2) ** 2 + np.where(np.isfinite(age), 0.0, np.inf)
+
+
+def fuse(p1: np.ndarray, var1: np.ndarray, p2: np.ndarray, var2: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Inverse-variance fusion of two position estimates (..., 2) with variances (...) m^2;
+    an infinite variance means "no estimate". Returns the fused position (``p1`` where
+    neither exists) and whether ``p1`` weighs at least as much as ``p2``."""
+    w1 = np.where(np.isfinite(var1), 1.0 / np.maximum(var1, 1e-12), 0.0)
+    w2 = np.where(np.isfinite(var2), 1.0 / np.maximum(var2, 1e-12), 0.0)
+    tot = w1 + w2
+    out = np.where((tot > 0)[..., None], (w1[..., None] * p1 + w2[..., None] * p2) / np.maximum(tot, 1e-300)[..., None],
+                   p1)
+    return out, w1 >= w2
+
+
 class WorldModel:
     """Beliefs of the n robots of a team on B fields (see module doc)."""
 
     def __init__(self, num_fields: int, n: int, m: int, staleness: float = 2.0, fake_ball_distance: float = 1.0,
-                 goalie: int | None = 0) -> None:
+                 goalie: int | None = 0, sight_noise: tuple[float, float] = (0.0, 0.0),
+                 report_std: float = 0.02) -> None:
         self.B, self.n, self.m = num_fields, n, m
         self.staleness, self.fake_ball_distance, self.goalie = staleness, fake_ball_distance, goalie
+        self.sight_noise, self.report_std = sight_noise, report_std
         self.ball = np.zeros((num_fields, n, 2))
         self.ball_vel = np.zeros((num_fields, n, 2))
         self.ball_known = np.zeros((num_fields, n), bool)
@@ -70,21 +96,26 @@ class WorldModel:
         self.seen = seen
         self._age = age
         fresh = age <= self.staleness  # (B, recv, send)
-        # Teammates: from the newer of the two sources, the robot's own sighting (seen now,
-        # or last seen ``mate_age`` s ago) and the teammate's last report (``age`` s old),
-        # extrapolated with its velocity over the elapsed time; older than ``staleness``
-        # from both means not playing. Self is always known.
+        # Teammates (belief exchange): the robot's own sighting (now, or ``mate_age`` s ago)
+        # and the teammate's last report (``age`` s old), each extrapolated with its velocity
+        # to now and fused by inverse variance (`fuse`); older than ``staleness`` from both
+        # means not playing. Self is always known.
         eye = np.eye(self.n, dtype=bool)[None]
         seen_age = np.where(seen.sees_mate, 0.0, np.inf) if seen.mate_age is None else seen.mate_age
         seen_age = np.where(eye, 0.0, seen_age)
-        by_sight = seen_age <= age
-        since = np.minimum(np.where(by_sight, seen_age, age), self.staleness)[..., None]
-        src_pos = np.where(by_sight[..., None], seen.mates, inbox[..., [MSG["x"], MSG["y"]]])
-        src_vel = np.where(by_sight[..., None], seen.mate_vel, inbox[..., [MSG["vx"], MSG["vy"]]])
-        self.mates = src_pos + src_vel * np.where(np.isfinite(since), since, 0.0)
+        rep_age = np.where(eye, np.inf, age)
+        s_pos = seen.mates + seen.mate_vel * _finite(np.minimum(seen_age, self.staleness))[..., None]
+        r_vel = inbox[..., [MSG["vx"], MSG["vy"]]]
+        r_pos = inbox[..., [MSG["x"], MSG["y"]]] + r_vel * _finite(np.minimum(rep_age, self.staleness))[..., None]
+        d = np.linalg.norm(seen.mates - self.pos[:, :, None, :], axis=-1)
+        s_var = (self.sight_noise[0] + self.sight_noise[1] * d) ** 2 + _drift_var(seen_age)
+        r_var = self.report_std**2 + _drift_var(rep_age)
+        s_var = np.where(seen_age <= self.staleness, s_var, np.inf)
+        r_var = np.where(rep_age <= self.staleness, r_var, np.inf)
+        self.mates, by_sight = fuse(s_pos, s_var, r_pos, r_var)
         self.mate_yaw = np.where(by_sight, seen.mate_yaw, inbox[..., MSG["yaw"]])
-        self.mate_vel = src_vel
-        self.mate_ok = np.minimum(seen_age, age) <= self.staleness
+        self.mate_vel = np.where(by_sight[..., None], seen.mate_vel, r_vel)
+        self.mate_ok = np.isfinite(s_var) | np.isfinite(r_var)
         self.opps = np.where(seen.sees_opp[..., None], seen.opps, self.opps)
         self._integrate_ball(seen, inbox, fresh)
 
