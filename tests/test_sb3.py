@@ -151,8 +151,19 @@ def test_vec_env_same_seed_same_trajectory(level):
     assert not np.array_equal(a, _rollout(5, level))
 
 
+@pytest.fixture
+def one_torch_thread():
+    """Small MLPs: one torch thread (on a shared 2-core machine two threads are ~100x slower)."""
+    import torch
+
+    before = torch.get_num_threads()
+    torch.set_num_threads(1)
+    yield
+    torch.set_num_threads(before)
+
+
 @pytest.mark.parametrize("level", ["motion", "role"])
-def test_ppo_smoke(level):
+def test_ppo_smoke(level, one_torch_thread):
     from stable_baselines3 import PPO
 
     opts = dict(action_level="role", role_period=5) if level == "role" else {}
@@ -162,7 +173,7 @@ def test_ppo_smoke(level):
     assert model.num_timesteps >= 256 and len(model.ep_info_buffer) > 0
 
 
-def test_maskable_ppo_smoke():
+def test_maskable_ppo_smoke(one_torch_thread):
     from sb3_contrib import MaskablePPO
 
     venv = SoccerSB3VecEnv(num_fields=2, team_size=3, opponent="chase", duration=1.0, action_level="role",

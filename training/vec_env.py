@@ -32,6 +32,9 @@ Role level: `action_masks()` gives the (num_envs, 8) bool mask of available role
 current observations (rules in `SoccerVectorEnv.role_masks`) for sb3-contrib's
 MaskablePPO; ``env_method("action_masks")`` gives the same, one row per slot.
 
+Speed: use ``torch.set_num_threads(1)`` for small MLP policies; torch's and MuJoCo's thread
+pools compete for the cores (see the README's Training section for figures).
+
 Seeding: `seed(s)` (SB3's convention, applied at the next `reset`) seeds the whole vector
 env with ``s``: one seed fixes physics, referee, opponents and the CAMBADA layer of every
 field. All slots share one simulation, so `get_attr` / `env_method` are answered by the
