@@ -93,7 +93,12 @@ class SingleRobotEnv(gymnasium.Env):
         self.agent = f"{team}_{self.robot}"
         self.role_level = action_level == "role"
         self.role_period = int(role_period)
-        self.teammates = make_team(teammates)
+        if teammates == "cambada":  # with this env's robot limits, as the role level's own CAMBADA
+            from agents.cambada import CambadaTeam
+
+            self.teammates: TeamPolicy = CambadaTeam(robot=self.config.robot)
+        else:
+            self.teammates = make_team(teammates)
         self._learner_team = None
         if self.role_level:
             from agents.cambada import ROLES, CambadaTeam
