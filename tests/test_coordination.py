@@ -62,7 +62,7 @@ def _strikers(**kw):
     env = SoccerVectorEnv(num_fields=1, team_size=4, controlled="blue", opponent="static", autoreset=False)
     env.reset(seed=0)
     # All three face the ball (so a narrow view still sees it) and none faces another.
-    place(env, ball=(2.0, 0.0), robots={"blue_1": (0.0, 3.0, -0.98), "blue_2": (0.5, -3.0, 1.11),
+    place(env, ball=(2.0, 0.0), robots={"blue_1": (0.0, 3.0, -0.98), "blue_2": (0.5, -5.0, 1.28),
                                         "blue_3": (4.5, 0.5, 2.94)})
     team = CambadaTeam(**kw)
     team.reset(0, "blue", env.sizes, 1)

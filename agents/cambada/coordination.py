@@ -4,8 +4,9 @@ All three end in the same rule (`roles.implicit_striker`): robot i goes for the 
 when its own predicted time is the smallest of the times it *knows* for its teammates.
 They differ only in what robot i knows about teammate j (`knowledge`):
 
-* ``explicit``: the time j announced over the radio (its own prediction, minus the age
-  of the packet). A teammate whose packets did not arrive is unknown, so a robot that
+* ``explicit``: the time j announced over the radio (its own prediction when it sent it),
+  compared with the robot's own last announcement (the team broadcasts in the same radio
+  period, so with a lossless radio every robot compares the same numbers). A teammate whose packets did not arrive is unknown, so a robot that
   hears nothing assumes it is the one and goes (the seed's explicit scheme relies on the
   radio alone: there is no other source for a teammate's time).
 * ``implicit``: the time robot i predicts itself for each teammate it perceives (field

@@ -86,8 +86,9 @@ class CambadaTeam:
         self.radio_args = dict(period=radio_period, quality=radio_quality, latency=radio_latency)
         self.robot = robot or RobotSpec()
         self.predictor = predictor
+        self._set_piece_time = AnalyticTimeToBall(self.robot)
         if predictor is None and robot is not None and robot != RobotSpec():
-            self.predictor = AnalyticTimeToBall(self.robot)
+            self.predictor = self._set_piece_time
         self.shot_range, self.shot_clearance, self.poke_angle = shot_range, shot_clearance, np.radians(poke_angle)
         self.guards, self.guard_distances, self.guard_in_fights = guards, guard_distances, guard_in_fights
         self.fight_kick_angle = np.radians(fight_kick_angle)
@@ -110,6 +111,7 @@ class CambadaTeam:
         self.passes = PassProtocol(B, n)
         self.role = np.full((B, n), R["supporter"])
         self._believed = np.full((B, n), -1)
+        self._announced = np.full((B, n), np.inf)
         self.behaviour = np.full((B, n), -1)
         self.positioning = np.full((B, n), -1)
         self.coach_clock = np.full(B, np.inf)
@@ -145,7 +147,8 @@ class CambadaTeam:
         self.role = role
         own_time = times[:, np.arange(self.n), np.arange(self.n)]
         self.last_times, self.last_known = times, known
-        self.radio.send(self.now, wm.message(role, self.passes.flag, self.passes.target, own_time))
+        if self.radio.send(self.now, wm.message(role, self.passes.flag, self.passes.target, own_time)):
+            self._announced = own_time.copy()
         self.now += view.dt
         self.prev_phase = view.phase.copy()
         return cmd.to_actions()
@@ -156,6 +159,7 @@ class CambadaTeam:
         self.passes.reset(fields)
         self.role[fields] = R["supporter"]
         self._believed[fields] = -1
+        self._announced[fields] = np.inf
         self.behaviour[fields] = -1
         self.positioning[fields] = -1
         self.coach_clock[fields] = np.inf
@@ -189,8 +193,10 @@ class CambadaTeam:
         if self.coordination == "implicit":
             perceived = self.predictor.predict(seen.mates, seen.mate_yaw, seen.mate_vel, ball, bvel)
             return knowledge("implicit", own, perceived=perceived, sees=seen.sees_mate)
-        announced = inbox[..., MSG["time_to_ball"]] - np.minimum(age, wm.staleness)
-        return knowledge("explicit", own, announced=announced, heard=fresh)
+        # Announced times only: a robot compares its own last announcement with the teammates'
+        # (all sent in the same radio period), so with a lossless radio all decide alike.
+        mine = np.where(np.isfinite(self._announced), self._announced, own)
+        return knowledge("explicit", mine, announced=inbox[..., MSG["time_to_ball"]], heard=fresh)
 
     def _eligible(self, known: np.ndarray) -> np.ndarray:
         """(B, n, n) teammate j may take the ball in robot i's belief."""
@@ -251,7 +257,12 @@ class CambadaTeam:
         if own_sp.any():
             d_spot = norm2(self.wm.mates - spot[:, None, None, :])
             was_toucher = self._had_role(R["toucher"], inbox, fresh)
-            toucher, replacer = fastest_two(times - 1.0 * was_toucher, eligible, d_spot)
+            # The Toucher walks to a still ball at a set piece: the analytic time fits that
+            # (the learned model predicts the open-play approach behaviour).
+            wm = self.wm
+            t_sp = self._set_piece_time.predict(wm.mates, wm.mate_yaw, wm.mate_vel, wm.ball[:, :, None, :],
+                                                wm.ball_vel[:, :, None, :])
+            toucher, replacer = fastest_two(t_sp - 1.0 * was_toucher, eligible, d_spot)
             self._alone = np.where(own_sp[:, None], replacer < 0, self._alone)  # per observer: nobody to pass to
             mine = np.arange(n)[None, :]
             sp_role = np.where(toucher == mine, R["toucher"], np.where(replacer == mine, R["replacer"],
