@@ -50,7 +50,10 @@ class TeamRadio:
         """Broadcast ``messages`` (B, n, K) if a period has elapsed since the last send."""
         if now + 1e-9 < self._next_send:
             return False
-        self._next_send = now + self.period
+        # The schedule advances by whole periods, so a 0.1 s period sends at 10 Hz on average
+        # even when calls come every 40 ms (a send at 0.12 s is followed by one at 0.2 s).
+        nxt = self._next_send + self.period
+        self._next_send = nxt if np.isfinite(nxt) and nxt > now + 1e-9 else now + self.period
         arrive = np.broadcast_to(self._others, (self.B, self.n, self.n)).copy()  # [sender, receiver]
         if self.quality < 1.0:
             arrive &= self._rng.random((self.B, self.n, self.n)) < self.quality
