@@ -317,3 +317,9 @@ def test_compiled_move_matches_numpy_reference():
     got = bh.move(robot=rb, mask=mask, **args, **extra)
     np.testing.assert_allclose(got[mask], bh._move(robot=rb, **args, **extra)[mask], atol=1e-9)
     assert (got[~mask] == 0).all()
+
+
+def test_radio_sends_at_its_period_on_average():
+    radio = TeamRadio(1, 2, 1, period=0.1)
+    sends = sum(radio.send(k * 0.04, np.zeros((1, 2, 1))) for k in range(250))  # 10 s of 40 ms cycles
+    assert sends == 100
