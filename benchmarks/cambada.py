@@ -5,10 +5,11 @@
 * **matches**: CAMBADA against chase-ball in 5v5, 3v3 and 1v1, and against itself in
   5v5; ``matches`` per pairing, CAMBADA on the blue side in half of them and yellow in
   the other half, all played at once on a `SoccerVectorEnv`. Reports wins/draws/losses,
-  the mean goal difference with its 95 % interval (normal approximation, t for small
-  samples), passes attempted (non-shot kicks) and completed, set pieces per match by
-  type, set-piece violations by CAMBADA, and coordination success (fraction of
-  free-ball decision cycles with exactly one Striker).
+  the mean goal difference with its 95 % interval (Student t), passes attempted (non-shot
+  kicks) and completed, set pieces per match by type, set-piece violations by CAMBADA,
+  and coordination success (fraction of free-ball decision cycles with exactly one robot
+  approaching the ball, `CambadaTeam.coordination_success`). Matches and statistics come
+  from `benchmarks.tournament` (`play_pairing`, `interval95`).
 * **speed**: CAMBADA vs CAMBADA on B = 64 fields, 5v5, in field-steps/s, against the raw
   vector env (random actions, no team policy) of the same size in the same run.
 """
@@ -17,62 +18,42 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import time
 
 import numpy as np
 
 import soccer_env
 from agents.cambada import CambadaTeam
+from benchmarks.tournament import Entrant, interval95, play_pairing
+
+__all__ = ["SET_PIECES", "evaluate", "interval95", "main", "speed"]
 
 SET_PIECES = ("kickoff", "throw_in", "goal_kick", "corner", "free_kick", "dropped_ball")
 
 
-def interval95(x: np.ndarray) -> tuple[float, float, float]:
-    """Mean and 95 % interval of the mean (t quantile for n < 30, else normal)."""
-    n = len(x)
-    m = float(np.mean(x))
-    if n < 2:
-        return m, m, m
-    t = {2: 12.71, 3: 4.30, 4: 3.18, 5: 2.78, 6: 2.57, 8: 2.36, 10: 2.26, 16: 2.13, 20: 2.09}.get(n, 1.96 if n >= 30
-                                                                                                    else 2.05)
-    h = t * float(np.std(x, ddof=1)) / math.sqrt(n)
-    return m, m - h, m + h
-
-
 def evaluate(opponent: str, team_size: int, matches: int, duration: float, seed: int = 0) -> dict:
-    """CAMBADA against ``opponent`` over ``matches`` (half as blue, half as yellow)."""
+    """CAMBADA against ``opponent`` over ``matches`` (half as blue, half as yellow), from
+    CAMBADA's perspective; the matches and statistics are `benchmarks.tournament`'s
+    (`play_pairing`, `interval95`), all matches of a side on one env."""
     half = max(1, matches // 2)
-    rows = []
-    coord = []
-    for side in ("blue", "yellow"):
-        us = CambadaTeam()
-        them = CambadaTeam() if opponent == "cambada" else opponent
-        blue, yellow = (us, them) if side == "blue" else (them, us)
-        r = soccer_env.play_match(blue, yellow, team_size=team_size, duration=duration, seed=seed + (side == "yellow"),
-                                  fields=half)
-        k = 0 if side == "blue" else 1
-        gd = r.goals[:, k] - r.goals[:, 1 - k]
-        ev = {name: r.events[name][:, k] for name in r.events}
-        ev_them = {name: r.events[name][:, 1 - k] for name in r.events}
-        rows.append((gd, ev, ev_them))
-        coord.append(us.coordination_success)
-    gd = np.concatenate([g for g, _, _ in rows])
-    ev = {name: np.concatenate([e[name] for _, e, _ in rows]) for name in rows[0][1]}
-    mean, lo, hi = interval95(gd)
-    n = len(gd)
-    attempted = ev["kick"] - ev["shot"]
+    pairing = play_pairing(Entrant("cambada", CambadaTeam), opponent, matches=2 * half, duration=duration,
+                           team_size=team_size, fields=half, seed=seed)
+    f = pairing.figures()
+    us = f["a"]
+    per_match = us["events_per_match"]
     return {
-        "opponent": opponent, "team_size": team_size, "matches": n, "duration": duration,
-        "wins": int((gd > 0).sum()), "draws": int((gd == 0).sum()), "losses": int((gd < 0).sum()),
-        "win_rate": float((gd > 0).mean()), "goal_difference": mean, "gd_ci95": [lo, hi],
-        "goals_for_per_match": float(ev["goal"].mean()),
-        "passes_attempted_per_match": float(attempted.mean()),
-        "passes_completed_per_match": float(ev["pass_completed"].mean()),
-        "setpieces_per_match": {s: float(ev[s].mean()) for s in SET_PIECES},
-        "setpiece_violations_per_match": float(ev["setpiece_violation"].mean()),
-        "double_touches_per_match": float(ev["double_touch"].mean()),
-        "coordination_success": float(np.nanmean(coord)),
+        "opponent": opponent, "team_size": team_size, "matches": f["matches"], "duration": duration,
+        "wins": f["wins"], "draws": f["draws"], "losses": f["losses"], "win_rate": f["win_rate"],
+        "goal_difference": f["goal_difference"], "gd_ci95": f["gd_ci95"],
+        "goals_for_per_match": us["goals_per_match"],
+        "passes_attempted_per_match": us["passes_attempted_per_match"],
+        "passes_completed_per_match": us["passes_completed_per_match"],
+        "setpieces_per_match": {s: per_match[s] for s in SET_PIECES},
+        "setpiece_violations_per_match": per_match["setpiece_violation"],
+        "double_touches_per_match": per_match["double_touch"],
+        "coordination_success": us["coordination"] if us["coordination"] is not None else float("nan"),
+        "possession": us["possession"],
+        "coordination_kinematic": us["coordination_kinematic"],
     }
 
 
