@@ -59,6 +59,10 @@ def _bench(args: argparse.Namespace) -> int:
         from benchmarks import coordination
 
         return coordination.main(args.rest)
+    if args.which == "tournament":
+        from benchmarks import tournament
+
+        return tournament.main(args.rest)
     print(f"unknown benchmark {args.which!r}", file=sys.stderr)
     return 2
 
@@ -75,7 +79,7 @@ def main(argv: list[str] | None = None) -> int:
     demo.add_argument("--frame-every", type=int, default=2, help="record every k-th control step")
     demo.add_argument("--out", default="out")
     bench = sub.add_parser("bench", help="run a benchmark")
-    bench.add_argument("which", choices=["speed", "cambada", "coordination"])
+    bench.add_argument("which", choices=["speed", "cambada", "coordination", "tournament"])
     bench.add_argument("rest", nargs=argparse.REMAINDER)
     args = parser.parse_args(argv)
     return {"demo": _demo, "bench": _bench}[args.command](args)
