@@ -562,10 +562,13 @@ def plot_tournament(pairings: list[dict[str, Any]], path: str | pathlib.Path) ->
     for key, colour in (("wins", "tab:green"), ("draws", "tab:gray"), ("losses", "tab:red")):
         frac = np.array([f[key] / f["matches"] for f in pairings])
         ax2.barh(y, frac, left=left, color=colour, label=key)
+        for i, f in enumerate(pairings):
+            if f[key]:
+                ax2.text(left[i] + frac[i] / 2, y[i], str(f[key]), ha="center", va="center", fontsize=8, color="w")
         left += frac
     ax2.set_xlim(0, 1)
     ax2.set_xlabel("fraction of matches (first team's wins / draws / losses)")
-    ax2.legend(loc="lower right", fontsize=8)
+    ax2.legend(loc="lower center", bbox_to_anchor=(0.5, 1.0), ncol=3, fontsize=8, frameon=False)
     fig.suptitle(f"{pairings[0]['matches']} matches of {pairings[0]['duration']:.0f} s per pairing, sides swapped"
                  if pairings else "tournament")
     fig.tight_layout()
