@@ -31,7 +31,10 @@ class TeamView:
     * ``phase`` (B,) int index into `soccer_env.referee.PHASES`; ``restart_ours`` (B,)
       +1 our set piece, -1 theirs, 0 none;
     * ``episode_start`` (B,) bool: the field's episode has just (re)started, clear
-      per-field memory.
+      per-field memory;
+    * ``role_mask`` (B, n, R) bool: the CAMBADA roles (`agents.cambada.ROLES`) available to
+      each robot now, by the rules of `SoccerVectorEnv.role_masks` (what the role action
+      level's ``action_mask`` holds).
 
     Plain attributes: ``team`` ("blue"/"yellow"), ``num_fields`` (B), ``n``, ``m``,
     ``field`` (`FieldSpec`), ``dt`` (control period, s).
@@ -40,7 +43,7 @@ class TeamView:
     """
 
     _LAZY = ("obs", "pos", "yaw", "vel", "holding", "opp_pos", "opp_yaw", "ball_pos", "ball_vel", "phase",
-             "restart_ours", "episode_start")
+             "restart_ours", "episode_start", "role_mask")
 
     def __init__(self, team: str, num_fields: int, n: int, m: int, field: Any, dt: float,
                  source: Callable[[str], np.ndarray]) -> None:
@@ -69,20 +72,27 @@ class TeamPolicy(Protocol):
 _REGISTRY: dict[str, Callable[[], TeamPolicy]] = {}
 
 
-def register_team(name: str, factory: Callable[[], TeamPolicy]) -> None:
-    """Make ``factory`` available as ``opponent=name`` and in ``play_match``."""
+def register_team(name: str, factory: Callable[..., TeamPolicy]) -> None:
+    """Make ``factory`` available as ``opponent=name`` and in ``play_match``.
+
+    ``"name:argument"`` calls ``factory(argument)`` (e.g. ``"learned:runs/x/model.zip"``).
+    """
     _REGISTRY[name] = factory
 
 
 def make_team(spec: str | TeamPolicy) -> TeamPolicy:
-    """A TeamPolicy from a registered name ("random", "chase", "static", ...) or as given."""
+    """A TeamPolicy from a registered name ("random", "chase", "static", ...), a
+    ``"name:argument"`` spec (``"learned:path/to/model.zip"``) or as given."""
     if isinstance(spec, str):
         import agents.cambada  # noqa: F401  (registers the built-in teams)
+        import agents.learned  # noqa: F401
         import agents.simple  # noqa: F401
 
-        if spec not in _REGISTRY:
-            raise ValueError(f"unknown team {spec!r}; known: {sorted(_REGISTRY)}")
-        return _REGISTRY[spec]()
+        name, colon, argument = spec.partition(":")
+        if name not in _REGISTRY:
+            raise ValueError(f"unknown team {spec!r}; known: {sorted(_REGISTRY)} "
+                             "(and 'learned:path/to/model.zip')")
+        return _REGISTRY[name](argument) if colon else _REGISTRY[name]()
     if not isinstance(spec, TeamPolicy):
         raise TypeError(f"a team must be a name or have reset() and act(view), got {type(spec).__name__}")
     return spec

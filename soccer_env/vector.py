@@ -310,6 +310,8 @@ class SoccerVectorEnv:
             return np.where(live, np.where(ref.restart_team == t, 1, -1), 0)
         if name == "episode_start":
             return self._episode_start.copy()
+        if name == "role_mask":
+            return self.role_masks(t)
         raise AttributeError(name)
 
     def render(self, field: int = 0) -> np.ndarray:

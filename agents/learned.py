@@ -1,0 +1,360 @@
+"""A Stable-Baselines3 policy as a team: `LearnedTeam`, and the metadata its checkpoints carry.
+
+    from soccer_env.match import play_match
+    result = play_match("learned:runs/role_vs_chase/model.zip", "cambada", team_size=3)
+    env = soccer_env.parallel_env(team_size=3, opponent="learned:runs/role_vs_chase/model.zip")
+
+A policy trained with `training.vec_env.SoccerSB3VecEnv` (PPO, or sb3-contrib's
+MaskablePPO) drives every robot of its team on every field from that robot's own
+observation vector, the very vector the training env gave it (`TeamView.obs`, the team's
+attacking frame, so the policy plays either side), in one batched ``predict`` over all
+fields x robots:
+
+* ``action_level="motion"``: the predicted (vx, vy, omega, kick, lob, dribble) actions are
+  the team's actions.
+* ``action_level="role"``: the predicted role indices (`agents.cambada.ROLES`) are executed
+  by an internal `CambadaTeam` (``act(view, roles=...)``: CAMBADA's world model and
+  behaviours, exactly as the role action level does in training). A decision is held for
+  ``role_period`` control cycles (counted per field from each episode start), as in
+  training. A MaskablePPO policy gets the role masks of `TeamView.role_mask` (the rules of
+  `SoccerVectorEnv.role_masks`).
+
+**Metadata.** Every checkpoint written by `save_policy` (what ``training.train`` uses)
+carries a `PolicyMeta` (algorithm, action level, team sizes, role period, observation
+layout, env options) as a ``soccer_env.json`` member of the zip and as a sidecar JSON
+beside it (``model.zip`` -> ``model.json``). `LearnedTeam` reads it and refuses, with a
+message saying what differs, a match the policy was not trained for: other team sizes,
+another observation layout, or a model whose spaces disagree with the metadata.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import io
+import json
+import os
+import pathlib
+import tempfile
+import warnings
+import zipfile
+from typing import Any
+
+import numpy as np
+
+from agents.base import TeamView, register_team
+
+META_MEMBER = "soccer_env.json"
+"""Name of the metadata member inside a checkpoint zip."""
+META_FORMAT = "soccer_env.learned/1"
+"""Version of the metadata format itself."""
+OBS_VERSION = 1
+"""Version of the meaning of the per-robot observation vector (`soccer_env.observation`).
+The feature names are checked too; bump this when a feature keeps its name but changes its
+meaning (frame, unit, scaling), so old checkpoints are refused."""
+ALGOS = ("ppo", "maskable_ppo")
+
+
+@dataclasses.dataclass(frozen=True)
+class PolicyMeta:
+    """What a checkpoint was trained on: enough to rebuild its inputs and refuse mismatches."""
+
+    algo: str
+    """"ppo" (stable_baselines3.PPO) or "maskable_ppo" (sb3_contrib.MaskablePPO)."""
+    action_level: str
+    """"motion" (Box(-1, 1, (6,)) per robot) or "role" (Discrete over `agents.cambada.ROLES`)."""
+    team_size: tuple[int, int]
+    """(own robots, opponent robots) the policy was trained with."""
+    role_period: int
+    """Control cycles a role decision was held (1 at the motion level)."""
+    obs_dim: int
+    """Length of the per-robot observation vector."""
+    obs_features: tuple[str, ...]
+    """Names of its entries, in order (`soccer_env.observation.observation_features`)."""
+    control_period: float
+    """Control period of the training env, s."""
+    obs_version: int = OBS_VERSION
+    """`OBS_VERSION` at training time."""
+    env_options: dict = dataclasses.field(default_factory=dict)
+    """The JSON-able `EnvConfig` options of the training env (robot, field, reward, ...)."""
+    num_timesteps: int = 0
+    """SB3 timesteps (one per controlled robot per env step) trained when saved."""
+    format: str = META_FORMAT
+    """Metadata format version."""
+
+    def to_json(self) -> str:
+        return json.dumps(dataclasses.asdict(self), indent=1)
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any], source: str = "metadata") -> PolicyMeta:
+        """Parse; raises ValueError naming ``source`` for another format or missing keys."""
+        if data.get("format") != META_FORMAT:
+            raise ValueError(f"{source}: metadata format {data.get('format')!r}, this code reads {META_FORMAT!r}")
+        names = {f.name for f in dataclasses.fields(cls)}
+        missing = sorted(n for n in names if n not in data and
+                         cls.__dataclass_fields__[n].default is dataclasses.MISSING
+                         and cls.__dataclass_fields__[n].default_factory is dataclasses.MISSING)
+        if missing:
+            raise ValueError(f"{source}: metadata lacks {missing}")
+        values = {k: v for k, v in data.items() if k in names}
+        values["team_size"] = tuple(int(s) for s in values["team_size"])
+        values["obs_features"] = tuple(values["obs_features"])
+        return cls(**values)
+
+    @classmethod
+    def from_vector_env(cls, venv: Any, algo: str, env_options: dict | None = None,
+                        num_timesteps: int = 0) -> PolicyMeta:
+        """Metadata of a policy trained on ``venv`` (a `SoccerVectorEnv`, or a
+        `SoccerSB3VecEnv` over one) for one controlled team."""
+        venv = getattr(venv, "venv", venv)
+        if len(venv.controlled_teams) != 1 and venv.sizes[0] != venv.sizes[1]:
+            raise ValueError("controlled='both' with uneven team sizes: one policy, two layouts")
+        t = venv.controlled_teams[0]
+        cfg = venv.config
+        return cls(algo=check_algo(algo, cfg.action_level), action_level=cfg.action_level,
+                   team_size=(venv.sizes[t], venv.sizes[1 - t]), role_period=cfg.role_period,
+                   obs_dim=venv.observer.dims[t], obs_features=tuple(f.name for f in venv.observer.features[t]),
+                   control_period=cfg.control_period, env_options=dict(env_options or {}),
+                   num_timesteps=int(num_timesteps))
+
+
+def check_algo(algo: str, action_level: str) -> str:
+    """Validate an algorithm name for an action level (MaskablePPO needs the role level)."""
+    if algo not in ALGOS:
+        raise ValueError(f"algo must be one of {ALGOS}, got {algo!r}")
+    if algo == "maskable_ppo" and action_level != "role":
+        raise ValueError("maskable_ppo needs action_level='role' (the motion level has no discrete actions to mask)")
+    return algo
+
+
+def algo_class(algo: str) -> type:
+    """The SB3 class of an algorithm name."""
+    if algo == "maskable_ppo":
+        from sb3_contrib import MaskablePPO
+
+        return MaskablePPO
+    if algo == "ppo":
+        from stable_baselines3 import PPO
+
+        return PPO
+    raise ValueError(f"algo must be one of {ALGOS}, got {algo!r}")
+
+
+def sidecar_path(path: str | os.PathLike) -> pathlib.Path:
+    """The sidecar JSON of a checkpoint: ``model.zip`` -> ``model.json``."""
+    return pathlib.Path(path).with_suffix(".json")
+
+
+def atomic_write(path: str | os.PathLike, data: bytes) -> None:
+    """Write ``data`` to a temporary file beside ``path``, then `os.replace` it onto
+    ``path``: readers see the old file or the whole new one, never a partial one."""
+    path = pathlib.Path(path)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp's 0600 -> what open() would have given
+        with os.fdopen(fd, "wb") as f:
+            f.write(data)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
+def save_policy(model: Any, path: str | os.PathLike, meta: PolicyMeta) -> pathlib.Path:
+    """Save an SB3 ``model`` to ``path`` (.zip) with ``meta`` inside (member `META_MEMBER`)
+    and as the sidecar JSON, both written atomically. Returns the zip path."""
+    path = pathlib.Path(path)
+    if path.suffix != ".zip":
+        raise ValueError(f"checkpoint path must end in .zip, got {path}")
+    path.parent.mkdir(parents=True, exist_ok=True)
+    meta = dataclasses.replace(meta, num_timesteps=int(model.num_timesteps))
+    buf = io.BytesIO()
+    model.save(buf, exclude=["_last_obs", "_last_original_obs", "_last_episode_starts"])  # env state
+    with zipfile.ZipFile(buf, mode="a") as archive:
+        archive.writestr(META_MEMBER, meta.to_json())
+    atomic_write(path, buf.getvalue())
+    atomic_write(sidecar_path(path), meta.to_json().encode())
+    return path
+
+
+def load_meta(path: str | os.PathLike) -> PolicyMeta:
+    """The `PolicyMeta` of a checkpoint: its zip member, else its sidecar JSON.
+
+    Raises:
+        FileNotFoundError: no such checkpoint.
+        ValueError: no metadata (a model not saved by `save_policy`), or another format.
+    """
+    path = pathlib.Path(path)
+    if not path.is_file():
+        raise FileNotFoundError(f"no checkpoint at {path}")
+    with zipfile.ZipFile(path) as archive:
+        if META_MEMBER in archive.namelist():
+            return PolicyMeta.from_dict(json.loads(archive.read(META_MEMBER)), str(path))
+    side = sidecar_path(path)
+    if side.is_file():
+        return PolicyMeta.from_dict(json.loads(side.read_text()), str(side))
+    raise ValueError(f"{path} has no soccer_env metadata (no {META_MEMBER} member, no {side.name}); save models "
+                     "with agents.learned.save_policy (training.train does) or write that sidecar from "
+                     "PolicyMeta.from_vector_env(training_env, algo).to_json()")
+
+
+def check_model(model: Any, meta: PolicyMeta, source: str) -> None:
+    """Raise ValueError if the model's spaces disagree with its metadata."""
+    import gymnasium
+
+    obs_shape = tuple(model.observation_space.shape or ())
+    if obs_shape != (meta.obs_dim,):
+        raise ValueError(f"{source}: model observation shape {obs_shape} != metadata ({meta.obs_dim},)")
+    space = model.action_space
+    if meta.action_level == "role" and not isinstance(space, gymnasium.spaces.Discrete):
+        raise ValueError(f"{source}: role-level metadata but the model's action space is {space}")
+    if meta.action_level == "motion" and not isinstance(space, gymnasium.spaces.Box):
+        raise ValueError(f"{source}: motion-level metadata but the model's action space is {space}")
+
+
+class LearnedTeam:
+    """A TeamPolicy that plays an SB3 checkpoint (see module docstring).
+
+    Args:
+        path: the checkpoint zip (written by `save_policy` / ``training.train``).
+        deterministic: play the policy's most likely action (else sample; samples draw from
+            torch's global RNG).
+        device: torch device of the policy.
+        torch_threads: set ``torch.set_num_threads`` to this at load (None leaves it): small
+            MLPs run fastest on one thread, and torch's pool competes with MuJoCo's for cores.
+
+    Raises:
+        FileNotFoundError, ValueError: no checkpoint, no or mismatched metadata (at load);
+        ValueError at `reset` / `act` for a match the policy was not trained for.
+    """
+
+    def __init__(self, path: str | os.PathLike, deterministic: bool = True, device: str = "cpu",
+                 torch_threads: int | None = 1) -> None:
+        self.path = pathlib.Path(path)
+        self.deterministic, self.device = deterministic, device
+        if torch_threads is not None:
+            import torch
+
+            torch.set_num_threads(torch_threads)
+        self.meta = load_meta(self.path)
+        self.model = algo_class(self.meta.algo).load(str(self.path), device=device)
+        check_model(self.model, self.meta, str(self.path))
+        self._setup()
+
+    @classmethod
+    def from_model(cls, model: Any, meta: PolicyMeta, deterministic: bool = True, name: str = "model") -> LearnedTeam:
+        """A LearnedTeam over an SB3 model in memory (e.g. the one being trained)."""
+        team = cls.__new__(cls)
+        team.path = pathlib.Path(name)
+        team.deterministic, team.device = deterministic, str(model.device)
+        team.meta, team.model = meta, model
+        check_model(model, meta, name)
+        team._setup()
+        return team
+
+    def load(self, path: str | os.PathLike) -> None:
+        """Swap in the weights of another checkpoint with the same metadata (self-play pools);
+        per-match state (held roles, the CAMBADA layer) is kept."""
+        meta = load_meta(path)
+        self._check_same(meta, str(path))
+        self.model.set_parameters(str(path), exact_match=True, device=self.device)
+        self.path = pathlib.Path(path)
+        self.meta = meta
+
+    def _check_same(self, meta: PolicyMeta, source: str) -> None:
+        keys = ("algo", "action_level", "team_size", "role_period", "obs_dim", "obs_features", "obs_version")
+        diff = [k for k in keys if getattr(meta, k) != getattr(self.meta, k)]
+        if diff:
+            raise ValueError(f"{source}: differs from the loaded policy in {diff}")
+
+    def _setup(self) -> None:
+        m = self.meta
+        if m.obs_version != OBS_VERSION:
+            raise ValueError(f"{self.path}: trained on observation layout version {m.obs_version}, this soccer_env "
+                             f"builds version {OBS_VERSION}; retrain the policy")
+        self.role_level = m.action_level == "role"
+        self.masked = m.algo == "maskable_ppo"
+        self._checked = False
+        self._cambada = None
+
+    # ------------------------------------------------------------------ TeamPolicy
+    def reset(self, seed: int | None, team: str, sizes: tuple[int, int], num_fields: int) -> None:
+        """Prepare a match; raises ValueError if ``sizes`` are not the trained (own, opponent)."""
+        sizes = (int(sizes[0]), int(sizes[1]))
+        if sizes != tuple(self.meta.team_size):
+            n, m = self.meta.team_size
+            raise ValueError(f"{self.path}: policy trained for {n}v{m} (own v opponent robots), "
+                             f"this match is {sizes[0]}v{sizes[1]} for {team}")
+        self.B, self.n = num_fields, sizes[0]
+        self._checked = False
+        if self.role_level:
+            from agents.cambada import CambadaTeam
+            from soccer_env.config import EnvConfig
+
+            robot = EnvConfig.from_dict({k: v for k, v in self.meta.env_options.items() if k == "robot"}).robot
+            self._cambada = CambadaTeam(robot=robot)
+            self._cambada.reset(seed, team, sizes, num_fields)
+            self._roles = np.full((num_fields, self.n), -1, dtype=np.int64)
+            self._held = np.zeros(num_fields, dtype=np.int64)    # cycles the current roles were held
+
+    def act(self, view: TeamView) -> np.ndarray:
+        """(B, n, 6) motion actions for every robot on every field."""
+        if not self._checked:
+            self._check_view(view)
+        if not self.role_level:
+            obs = view.obs.reshape(-1, self.meta.obs_dim)
+            actions, _ = self.model.predict(obs, deterministic=self.deterministic)
+            return np.asarray(actions, dtype=np.float64).reshape(view.num_fields, view.n, -1)
+        due = view.episode_start | (self._held >= self.meta.role_period)
+        if due.any():
+            obs = view.obs[due].reshape(-1, self.meta.obs_dim)
+            kwargs = {}
+            if self.masked:
+                kwargs["action_masks"] = view.role_mask[due].reshape(len(obs), -1)
+            roles, _ = self.model.predict(obs, deterministic=self.deterministic, **kwargs)
+            self._roles[due] = np.asarray(roles, dtype=np.int64).reshape(-1, view.n)
+            self._held[due] = 0
+        self._held += 1
+        return self._cambada.act(view, roles=self._roles)
+
+    def _check_view(self, view: TeamView) -> None:
+        """Observation layout of the first view against the metadata."""
+        from soccer_env.config import RulesSpec
+        from soccer_env.observation import observation_features
+
+        if not hasattr(self, "B"):
+            raise RuntimeError("LearnedTeam.act before reset")
+        if view.num_fields != self.B or view.n != self.n:
+            raise ValueError(f"{self.path}: reset for {self.B} fields x {self.n} robots, the view has "
+                             f"{view.num_fields} x {view.n}")
+        names = tuple(f.name for f in observation_features(view.field, RulesSpec(), view.n, view.m))
+        dim = view.obs.shape[-1]
+        if dim != self.meta.obs_dim or names != tuple(self.meta.obs_features):
+            first = next((i for i, (a, b) in enumerate(zip(names, self.meta.obs_features)) if a != b),
+                         min(len(names), len(self.meta.obs_features)))
+            raise ValueError(f"{self.path}: observation layout differs from training (length {dim} vs "
+                             f"{self.meta.obs_dim}; first difference at index {first})")
+        if abs(view.dt - self.meta.control_period) > 1e-9:
+            warnings.warn(f"{self.path}: trained with control period {self.meta.control_period} s, "
+                          f"playing at {view.dt} s", stacklevel=3)
+        self._checked = True
+
+
+def _from_spec(path: str = "") -> LearnedTeam:
+    """``make_team("learned:path/to/model.zip")``."""
+    if not path:
+        raise ValueError("give the checkpoint: 'learned:path/to/model.zip'")
+    return LearnedTeam(path)
+
+
+register_team("learned", _from_spec)
+
+__all__ = ["LearnedTeam", "PolicyMeta", "save_policy", "load_meta", "atomic_write", "OBS_VERSION"]
