@@ -1,4 +1,4 @@
-"""The ``soccer-env`` command: ``demo`` and ``bench``."""
+"""The ``soccer-env`` command: ``demo``, ``bench`` and ``train``."""
 
 from __future__ import annotations
 
@@ -81,6 +81,12 @@ def main(argv: list[str] | None = None) -> int:
     bench = sub.add_parser("bench", help="run a benchmark")
     bench.add_argument("which", choices=["speed", "cambada", "coordination", "tournament"])
     bench.add_argument("rest", nargs=argparse.REMAINDER)
+    sub.add_parser("train", add_help=False, help="train a policy (PPO / MaskablePPO); train --help for options")
+    argv = sys.argv[1:] if argv is None else list(argv)
+    if argv[:1] == ["train"]:  # all further arguments are training.train's own
+        from training import train
+
+        return train.main(argv[1:])
     args = parser.parse_args(argv)
     return {"demo": _demo, "bench": _bench}[args.command](args)
 
