@@ -307,8 +307,21 @@ def build_parser() -> argparse.ArgumentParser:
         elif (typing.get_origin(base) or base) is list:
             parser.add_argument(flag, dest=f.name, type=int, nargs="+", default=None, help=help_)
         else:
-            parser.add_argument(flag, dest=f.name, type=base, default=None, help=help_, choices=CHOICES.get(f.name))
+            kind = _or_none(base) if type(None) in args else base
+            parser.add_argument(flag, dest=f.name, type=kind, default=None, help=help_, choices=CHOICES.get(f.name))
     return parser
+
+
+_NONE = object()
+"""A flag given as ``none`` / ``null`` for an optional field (None itself means "not given")."""
+
+
+def _or_none(base: type) -> Any:
+    def convert(text: str) -> Any:
+        return _NONE if text.lower() in ("none", "null") else base(text)
+
+    convert.__name__ = base.__name__
+    return convert
 
 
 def parse_args(argv: list[str] | None) -> tuple[TrainConfig | None, dict[str, Any], argparse.Namespace]:
@@ -320,6 +333,7 @@ def parse_args(argv: list[str] | None) -> tuple[TrainConfig | None, dict[str, An
     args = parser.parse_args(argv)
     overrides = {f.name: getattr(args, f.name) for f in dataclasses.fields(TrainConfig)
                  if f.name != "env" and getattr(args, f.name, None) is not None}
+    overrides = {k: None if v is _NONE else v for k, v in overrides.items()}
     env_over: dict[str, Any] = {}
     for item in args.env:
         key, eq, value = item.partition("=")
