@@ -26,10 +26,14 @@ its own perspective, whichever side it played.
   a teammate), ``passes_intercepted`` (next touched by an opponent) and
   ``passes_attempted`` = kicks - shots (every non-shot kick; some end out of play or
   untouched), all per match; ``pass_completion`` = completed / attempted over all matches;
-* ``possession``: fraction of in-play time (phase "play") the team touched the ball last
-  (`Referee.last_touch_team`); the two teams' fractions sum to at most 1;
-* ``ball_held``: fraction of in-play time one of the team's robots holds the ball in its
-  dribbler (`Physics.holding`);
+* ``possession``: fraction of in-play time (phase "play") the team has the ball: one of
+  its robots holds it in the dribbler, or nobody holds it and the team touched it last;
+  the two teams' fractions sum to at most 1 (the rest: nobody has touched it since the
+  restart, or both teams hold it);
+* ``ball_held``: fraction of in-play time one of the team's robots holds the ball
+  (`Physics.holding`); ``last_touch``: fraction of in-play time the team touched the ball
+  last (`Referee.last_touch_team`; the start of a touch counts, so an opponent brushing a
+  held ball takes it over);
 * ``coordination``: the team's own decision-level figure when it reports one (an attribute
   ``coordination_success``, as `agents.cambada.CambadaTeam`: fraction of free-ball cycles
   with exactly one robot in a ball-approaching role), summed over batches weighted by their
@@ -155,6 +159,8 @@ class MatchRecorder:
     Arrays (B fields; team axis 0 blue, 1 yellow), all counted on the state after each step:
     ``in_play`` (B,) cycles in phase play; ``held`` (B, 2) of those with a robot of the team
     holding the ball; ``last_touch`` (B, 2) of those with the team the last to touch it;
+    ``possession`` (B, 2) of those with the team holding it, or nobody holding it and the
+    team the last to touch it;
     ``free`` (B, 2) free-ball cycles (in play, no robot of the team holding); ``one``
     (B, 2) free-ball cycles with exactly one robot of the team going for the ball
     (``criterion``). ``steps`` counts all cycles; ``callback(steps)`` (optional) is called
@@ -168,6 +174,7 @@ class MatchRecorder:
         self.in_play = np.zeros(B, dtype=np.int64)
         self.held = np.zeros((B, 2), dtype=np.int64)
         self.last_touch = np.zeros((B, 2), dtype=np.int64)
+        self.possession = np.zeros((B, 2), dtype=np.int64)
         self.free = np.zeros((B, 2), dtype=np.int64)
         self.one = np.zeros((B, 2), dtype=np.int64)
         self.steps = 0
@@ -185,11 +192,15 @@ class MatchRecorder:
         going = self.criterion(pose[..., :2], vel, ball[:, :2])
         last = ref.last_touch_team
         nb = env.sizes[0]
-        for t, rows in enumerate((slice(0, nb), slice(nb, None))):
-            held = phys.holding[:, rows].any(1)
+        teams = (slice(0, nb), slice(nb, None))
+        holds = [phys.holding[:, rows].any(1) for rows in teams]
+        nobody = ~(holds[0] | holds[1])
+        for t, rows in enumerate(teams):
+            held = holds[t]
             free = play & ~held
             self.held[:, t] += play & held
             self.last_touch[:, t] += play & (last == t)
+            self.possession[:, t] += play & ((held & ~holds[1 - t]) | (nobody & (last == t)))
             self.free[:, t] += free
             self.one[:, t] += free & (going[:, rows].sum(1) == 1)
         self.steps += 1
@@ -296,6 +307,8 @@ class PairingResult:
     """(M, 2) in-play cycles with the ball held by a robot of A / of B."""
     last_touch: np.ndarray
     """(M, 2) in-play cycles with A / B the last to touch the ball."""
+    possession: np.ndarray
+    """(M, 2) in-play cycles with A / B having the ball (holding it, or nobody holding and last touch)."""
     free: np.ndarray
     """(M, 2) free-ball cycles of A / B (in play, not held by the team)."""
     one: np.ndarray
@@ -327,8 +340,9 @@ class PairingResult:
             "passes_intercepted_per_match": float(ev["pass_intercepted"].mean()),
             "passes_attempted_per_match": float(attempted.mean()),
             "pass_completion": float(ev["pass_completed"].sum() / attempted.sum()) if attempted.sum() else None,
-            "possession": float(self.last_touch[:, k].sum() / play),
+            "possession": float(self.possession[:, k].sum() / play),
             "ball_held": float(self.held[:, k].sum() / play),
+            "last_touch": float(self.last_touch[:, k].sum() / play),
             "coordination": (own[0] / own[1]) if own is not None and own[1] > 0 else None,
             "coordination_kinematic": float(self.one[:, k].sum() / free) if free else None,
             "free_ball_cycles": free,
@@ -367,6 +381,7 @@ class PairingResult:
             for k, side in enumerate("ab"):
                 row[f"held_s_{side}"] = round(float(self.held[i, k] * dt), 3)
                 row[f"last_touch_s_{side}"] = round(float(self.last_touch[i, k] * dt), 3)
+                row[f"possession_s_{side}"] = round(float(self.possession[i, k] * dt), 3)
                 row[f"free_cycles_{side}"] = int(self.free[i, k])
                 row[f"one_going_cycles_{side}"] = int(self.one[i, k])
             for name in EVENTS:
@@ -432,6 +447,7 @@ def play_pairing(a: TeamSpec | Entrant, b: TeamSpec | Entrant, matches: int = 20
                       "field": np.arange(count), "goals": r.goals[:, order],
                       "events": {name: v[:, order] for name, v in r.events.items()},
                       "in_play": rec.in_play, "held": rec.held[:, order], "last_touch": rec.last_touch[:, order],
+                      "possession": rec.possession[:, order],
                       "free": rec.free[:, order], "one": rec.one[:, order]})
         for k, team in enumerate((team_a, team_b)):
             got = _own_coordination(team, int(rec.free[:, order[k]].sum()))
@@ -445,7 +461,8 @@ def play_pairing(a: TeamSpec | Entrant, b: TeamSpec | Entrant, matches: int = 20
         teams=(a.label, b.label), team_size=(na, nb), duration=duration, control_period=float(control_period),
         a_blue=cat("a_blue"), batch_seed=cat("batch_seed"), field=cat("field"), goals=cat("goals"),
         events={name: np.concatenate([p["events"][name] for p in parts]) for name in EVENTS},
-        in_play=cat("in_play"), held=cat("held"), last_touch=cat("last_touch"), free=cat("free"), one=cat("one"),
+        in_play=cat("in_play"), held=cat("held"), last_touch=cat("last_touch"),
+        possession=cat("possession"), free=cat("free"), one=cat("one"),
         own_coordination=own, wall_time=time.perf_counter() - t0)
 
 
@@ -622,8 +639,9 @@ def print_tables(result: TournamentResult, console: Any = None) -> None:
     size = cfg["team_size"]
     table = Table(title=f"{cfg['matches']} matches of {cfg['duration']:.0f} s per pairing, {size[0]}v{size[1]}, "
                         "sides swapped (first team's view)")
-    for col in ("pairing", "W-D-L", "goal diff [95% CI]", "goals", "as blue", "as yellow", "time"):
-        table.add_column(col, justify="right")
+    table.add_column("pairing", no_wrap=True)
+    for col in ("W-D-L", "goal diff [95% CI]", "goals", "as blue", "as yellow", "time"):
+        table.add_column(col, justify="right", no_wrap=True)
     for f in data["pairings"]:
         lo, hi = f["gd_ci95"]
         table.add_row(f"{f['teams'][0]} vs {f['teams'][1]}", f"{f['wins']}-{f['draws']}-{f['losses']}",
@@ -632,11 +650,12 @@ def print_tables(result: TournamentResult, console: Any = None) -> None:
                       "{wins}-{draws}-{losses}".format(**f["a_as_blue"]),
                       "{wins}-{draws}-{losses}".format(**f["a_as_yellow"]), f"{f['wall_time_s']:.1f} s")
     console.print(table)
-    teams = Table(title="per team and pairing, own perspective, per match (possession, held: share of in-play "
-                        "time; coord.: one robot going for a free ball)")
-    for col in ("team", "opponent", "goals", "shots", "passes done/tried", "possession", "held", "coord. own",
-                "coord. kin."):
-        teams.add_column(col, justify="right")
+    teams = Table(title="per team and pairing, own view, per match (poss.: has the ball, held: in the dribbler, "
+                        "share of in-play time; coord.: one robot going for a free ball, own figure / kinematic)")
+    for col in ("team", "vs"):
+        teams.add_column(col, no_wrap=True)
+    for col in ("goals", "shots", "passes ok/tried", "poss.", "held", "coord. own", "coord. kin."):
+        teams.add_column(col, justify="right", no_wrap=True)
     for f in data["pairings"]:
         for me, them in (("a", "b"), ("b", "a")):
             t = f[me]
@@ -698,6 +717,8 @@ def main(argv: list[str] | None = None) -> int:
         print(json.dumps(result.to_dict(), indent=2))
         return 0
     console = Console()
+    if not console.is_terminal:  # logs and pipes: room for the tables
+        console = Console(width=120)
     print_tables(result, console)
     console.print("written: " + ", ".join(str(p) for p in paths.values()))
     return 0

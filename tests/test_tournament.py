@@ -29,9 +29,11 @@ def test_round_robin_outcomes(quick):
     static = chase_static["b"]
     assert static["goals_per_match"] == static["shots_per_match"] == static["ball_held"] == 0.0
     assert static["coordination"] is None and static["coordination_kinematic"] < 0.05
+    assert chase_static["a"]["possession"] > 0.5 > static["possession"]
     for p in data["pairings"]:
         assert p["wins"] + p["draws"] + p["losses"] == 4
         assert p["a"]["possession"] + p["b"]["possession"] <= 1.0 + 1e-9
+        assert all(p[k]["possession"] >= p[k]["ball_held"] - 1e-9 for k in "ab")
         assert 0.0 <= p["in_play_fraction"] <= 1.0
     assert data["standings"][0]["team"] == "chase"
     assert sum(r["points"] for r in data["standings"]) in range(3 * 4 * 2, 3 * 4 * 3 + 1)
@@ -90,7 +92,7 @@ def test_cli_json_csv_plot(tmp_path, capsys):
     data = json.loads(capsys.readouterr().out)
     (p,) = data["pairings"]
     assert p["teams"] == ["chase", "static"] and p["matches"] == 4 and p["duration"] == 30.0
-    assert {"possession", "ball_held", "coordination", "coordination_kinematic", "passes_attempted_per_match",
+    assert {"possession", "ball_held", "last_touch", "coordination", "coordination_kinematic", "passes_attempted_per_match",
             "events_per_match"} <= set(p["a"])
     assert json.loads((out / "tournament.json").read_text())["pairings"][0]["wins"] == p["wins"]
     assert (out / "tournament.png").stat().st_size > 5000
