@@ -43,8 +43,9 @@ Output, ``runs/<name>/`` (``<name>`` defaults to ``<config>__<seed>__<date-time>
   plus ``eval/`` and ``speed/``);
 * ``model.zip`` + ``model.json``: the final policy (``learned:runs/<name>/model.zip``);
 * ``curves.png``: episode reward and evaluation win rate vs steps; ``summary.json``:
-  final figures, including ``raw_robot_steps_per_s`` (the same vector env stepped with
-  random valid actions for ``raw_bench_seconds`` before training) next to
+  final figures, including ``raw_robot_steps_per_s`` and ``raw_robot_steps_per_s_end``
+  (the same vector env stepped with random valid actions for ``raw_bench_seconds`` before
+  and after training; the machine's load may differ between them) next to
   ``collect_robot_steps_per_s`` (PPO's rollout collection) and ``overall_robot_steps_per_s``
   (including updates and evaluations).
 """
@@ -97,7 +98,7 @@ class TrainConfig:
     "learned:path.zip") or "self" (pool of the policy's past checkpoints)."""
     seed: int = 0
     """Seed of the policy initialisation, the matches and the self-play draws."""
-    total_steps: int = 3_000_000
+    total_steps: int = 4_000_000
     """SB3 timesteps to train (rounded up to whole rollouts)."""
     num_fields: int = 32
     """Fields simulated together (SB3 slots = num_fields x team_size)."""
@@ -725,6 +726,9 @@ class Trainer:
         if self.step != self.last_eval:
             self.last_row = self.evaluate()
         final = save_policy(self.model, self.run / "model.zip", self.meta)
+        if self.cfg.raw_bench_seconds > 0 and not self.self_play:  # again, under the machine's load now
+            end = raw_bench(self.venv.venv, self.cfg.raw_bench_seconds, self.cfg.seed)
+            self.speed |= {f"{k}_end": v for k, v in end.items()}
         curves = plot_curves(self.run)
         summary = {"run": str(self.run), "model": str(final), "curves": str(curves), "steps": self.step,
                    "algo": self.cfg.algo, "action_level": self.cfg.action_level,
@@ -802,8 +806,8 @@ def main(argv: list[str] | None = None) -> int:
     if ev:
         c.print(f"last evaluation vs {ev['opponent']}: W-D-L {ev['wins']}-{ev['draws']}-{ev['losses']}, "
                 f"goal difference {ev['goal_diff']:+.2f} per match")
-    speeds = {k: summary[k] for k in ("raw_robot_steps_per_s", "collect_robot_steps_per_s",
-                                      "overall_robot_steps_per_s") if k in summary}
+    speeds = {k: summary[k] for k in ("raw_robot_steps_per_s", "raw_robot_steps_per_s_end",
+                                      "collect_robot_steps_per_s", "overall_robot_steps_per_s") if k in summary}
     if speeds:
         c.print("robot-steps/s: " + ", ".join(f"{k.replace('_robot_steps_per_s', '')} {v:,.0f}"
                                              for k, v in speeds.items()))

@@ -1,11 +1,12 @@
 # Default: learn CAMBADA's coordination layer (roles) for 3v3 against kiddie soccer (chase).
-# Sized for about one hour on 2 cores: ~1,200-1,700 robot decisions/s collected.
+# Sized for about one hour on 2 shared cores: ~1,500-2,000 robot decisions/s collected,
+# ~1,400-1,750 overall with updates and evaluations: 4M steps in ~40-50 min unloaded.
 action_level: role
 algo: maskable_ppo
 team_size: 3
 opponent: chase
 seed: 0
-total_steps: 3_000_000       # SB3 timesteps = robot decisions (one per robot per 0.2 s of play)
+total_steps: 4_000_000       # SB3 timesteps = robot decisions (one per robot per 0.2 s of play)
 num_fields: 32               # 96 SB3 slots
 role_period: 5               # a role is held 5 x 40 ms = 0.2 s
 env:
