@@ -234,15 +234,27 @@ class Entrant:
         return make_team(self.spec)
 
 
+def _short(spec: str) -> str:
+    """A table label for a name spec: ``"name:argument"`` keeps the argument's last two
+    path parts (``learned:runs/x/model.zip`` -> ``learned:x/model.zip``)."""
+    name, sep, arg = spec.partition(":")
+    if not sep or "/" not in arg:
+        return spec
+    return f"{name}:{'/'.join(pathlib.PurePath(arg).parts[-2:])}"
+
+
 def entrant(spec: TeamSpec | Entrant, label: str | None = None) -> Entrant:
     """Check ``spec`` (a bad name raises ValueError naming the known teams, a non-team
-    TypeError) and label it: the name, a class's or factory's ``__name__``, or the
-    object's class name."""
+    TypeError) and label it: the name (shortened, `_short`), a class's or factory's
+    ``__name__``, or the object's class name. A string ``"label=spec"`` sets the label."""
     if isinstance(spec, Entrant):
         return spec
     if isinstance(spec, str):
+        given, sep, rest = spec.partition("=")
+        if sep and ":" not in given and label is None:
+            label, spec = given, rest
         make_team(spec)  # raises for an unknown name or an unloadable argument
-        return Entrant(label or spec, spec)
+        return Entrant(label or _short(spec), spec)
     if isinstance(spec, type) or (callable(spec) and not isinstance(spec, TeamPolicy)):
         return Entrant(label or getattr(spec, "__name__", type(spec).__name__), spec)
     make_team(spec)  # TypeError for something without reset() and act()
@@ -605,6 +617,7 @@ def tournament(teams: Sequence[TeamSpec] | Mapping[str, TeamSpec], opponents: Se
     os_ = entrants(opponents) if opponents is not None else None
     pairs = schedule(ts, os_)
     config = {"teams": [t.label for t in ts], "opponents": None if os_ is None else [o.label for o in os_],
+              "specs": {e.label: e.spec if isinstance(e.spec, str) else repr(e.spec) for e in ts + (os_ or [])},
               "matches": matches, "duration": duration, "team_size": list(_sizes(team_size)), "fields": fields,
               "seed": seed, "criterion": dataclasses.asdict(criterion or GoingForBall()),
               "options": {k: repr(v) for k, v in options.items()}}
@@ -679,7 +692,8 @@ def print_tables(result: TournamentResult, console: Any = None) -> None:
 def main(argv: list[str] | None = None) -> int:
     """Command line (see the module doc and ``--help``)."""
     parser = argparse.ArgumentParser(prog="soccer-env bench tournament", description=__doc__.split("\n")[0])
-    parser.add_argument("teams", nargs="+", help="team specs (cambada, chase, random, static, learned:path.zip, ...)")
+    parser.add_argument("teams", nargs="+", help="team specs (cambada, chase, random, static, learned:path.zip, "
+                                                 "...), optionally as LABEL=SPEC")
     parser.add_argument("--vs", nargs="+", metavar="TEAM", help="play every team against each of these instead "
                                                                 "of a round robin")
     parser.add_argument("--matches", type=int, default=20, help="matches per pairing (sides swapped in half)")
@@ -710,8 +724,11 @@ def main(argv: list[str] | None = None) -> int:
         def advance(label: str, steps: int) -> None:
             bar.update(task, advance=steps, description=label)
 
-        result = tournament(ts, os_, matches=args.matches, duration=args.duration, team_size=args.team_size,
-                            fields=args.fields, seed=args.seed, nthread=args.threads, progress=advance)
+        try:
+            result = tournament(ts, os_, matches=args.matches, duration=args.duration, team_size=args.team_size,
+                                fields=args.fields, seed=args.seed, nthread=args.threads, progress=advance)
+        except ValueError as err:  # e.g. a learned team trained for other team sizes
+            parser.exit(2, f"soccer-env bench tournament: error: {err}\n")
     paths = result.write(args.out, plot=not args.no_plot)
     if args.json:
         print(json.dumps(result.to_dict(), indent=2))

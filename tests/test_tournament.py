@@ -116,3 +116,5 @@ def test_factories_and_labels():
     r = tournament({"mine": ChaseTeam, "still": lambda: StaticTeam()}, matches=1, duration=1.0, team_size=1,
                    nthread=1)
     assert r.pairings[0].teams == ("mine", "still") and r.pairings[0].a_blue.tolist() == [True]
+    r = tournament(["fast=chase"], opponents=["static"], matches=1, duration=1.0, team_size=1, nthread=1)
+    assert r.pairings[0].teams == ("fast", "static") and r.config["specs"]["fast"] == "chase"
