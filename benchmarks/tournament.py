@@ -149,7 +149,8 @@ class GoingForBall:
         closing = (v * rel).sum(-1) / np.maximum(dist, 1e-9)
         speed = np.sqrt((v**2).sum(-1))
         on_ball = (dist < self.reach) & (closing >= self.near_speed)
-        running = (dist < self.radius) & (closing >= self.speed) & (closing >= math.cos(math.radians(self.cone)) * speed)
+        aimed = closing >= math.cos(math.radians(self.cone)) * speed
+        running = (dist < self.radius) & (closing >= self.speed) & aimed
         return on_ball | running
 
 
@@ -605,9 +606,12 @@ def plot_tournament(pairings: list[dict[str, Any]], path: str | pathlib.Path) ->
     plt.close(fig)
 
 
-def tournament(teams: Sequence[TeamSpec] | Mapping[str, TeamSpec], opponents: Sequence[TeamSpec] | Mapping[str, TeamSpec]
-               | None = None, matches: int = 20, duration: float = 180.0, team_size: int | tuple[int, int] = 5,
-               fields: int = 32, seed: int = 0, nthread: int = 0, criterion: GoingForBall | None = None,
+Teams = Union[Sequence[TeamSpec], Mapping[str, TeamSpec]]
+"""A list of team specs, or a mapping label -> spec."""
+
+
+def tournament(teams: Teams, opponents: Teams | None = None, matches: int = 20, duration: float = 180.0,
+               team_size: int | tuple[int, int] = 5, fields: int = 32, seed: int = 0, nthread: int = 0, criterion: GoingForBall | None = None,
                progress: Callable[[str, int], None] | None = None, **options: Any) -> TournamentResult:
     """A round robin over ``teams``, or every team of ``teams`` against every one of
     ``opponents``; see `play_pairing` for the arguments (``team_size`` a pair: robots of

@@ -92,8 +92,8 @@ def test_cli_json_csv_plot(tmp_path, capsys):
     data = json.loads(capsys.readouterr().out)
     (p,) = data["pairings"]
     assert p["teams"] == ["chase", "static"] and p["matches"] == 4 and p["duration"] == 30.0
-    assert {"possession", "ball_held", "last_touch", "coordination", "coordination_kinematic", "passes_attempted_per_match",
-            "events_per_match"} <= set(p["a"])
+    assert {"possession", "ball_held", "last_touch", "coordination", "coordination_kinematic",
+            "passes_attempted_per_match", "events_per_match"} <= set(p["a"])
     assert json.loads((out / "tournament.json").read_text())["pairings"][0]["wins"] == p["wins"]
     assert (out / "tournament.png").stat().st_size > 5000
     assert len((out / "pairings.csv").read_text().splitlines()) == 2
