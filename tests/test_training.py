@@ -205,3 +205,19 @@ def test_config_file_then_cli_flags_take_precedence(tmp_path):
     with pytest.raises(tr.ConfigError, match="env options"):
         tr.make_config({"env": {"durration": 4}})
     assert cli_main(["train", "--config", "no_such_config"]) == 2
+
+
+def test_self_play_draws_opponents_from_a_pool_of_past_checkpoints(tmp_path):
+    cfg = tr.make_config(tr.read_yaml(tr.config_path("motion_smoke")),
+                         TINY | dict(name="self", runs_dir=str(tmp_path), team_size=1, opponent="self", pool_size=2,
+                                     total_steps=256, checkpoint_every=64, eval_every=128, raw_bench_seconds=0.0,
+                                     eval_reference=None, env={"duration": 2.0}))
+    summary = tr.train(cfg)
+    run = tmp_path / "self"
+    state = json.loads((run / "checkpoints" / "state.json").read_text())
+    assert state["pool"] == ["step_0000000192.zip", "step_0000000256.zip"]     # the pool_size most recent
+    seen = [r["opponent"] for r in rows(run / "train.csv")]
+    assert seen[0] == "self:step_0000000000.zip"                              # the untrained policy first
+    assert all(s.startswith("self:step_") for s in seen)
+    assert [r["opponent"] for r in rows(run / "eval.csv")][-1] == "self:step_0000000192.zip"  # the oldest
+    assert summary["steps"] == 256

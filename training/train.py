@@ -32,7 +32,7 @@ Output, ``runs/<name>/`` (``<name>`` defaults to ``<config>__<seed>__<date-time>
   rows of ``train.csv`` / ``eval.csv`` past the checkpoint are dropped;
 * ``eval.csv`` (and ``eval/*`` in tensorboard): every ``eval_every`` steps (and at step 0 and
   the end) ``eval_matches`` matches of ``eval_duration`` s against ``eval_opponent``
-  (default: the training opponent; for ``self`` a pool member) via `play_match` with
+  (default: the training opponent; for ``self`` the oldest pool member) via `play_match` with
   `LearnedTeam` (deterministic), half as blue, half as yellow, same seeds every time:
   wins, draws, losses, win rate, mean goal difference (the learner's view);
 * ``reference.json``: ``eval_reference`` (default CAMBADA's own coordination) in the same
@@ -139,7 +139,7 @@ class TrainConfig:
     eval_duration: float = 60.0
     """Simulated seconds per evaluation match."""
     eval_opponent: str | None = None
-    """Evaluation opponent (None: the training opponent; "self": a pool member)."""
+    """Evaluation opponent (None: the training opponent; "self": the oldest pool member)."""
     eval_reference: str | None = "cambada"
     """A team evaluated once, at the start, in the same matches (same opponent, sides and
     seeds) as a yardstick for the curves: "cambada" = CAMBADA's own coordination (None: none)."""
@@ -586,7 +586,7 @@ class Trainer:
         cfg = self.cfg
         spec = cfg.eval_opponent or cfg.opponent
         if spec == "self":
-            name = self.pool[-1]
+            name = self.pool[0]
             opp = lambda: _opponent("self", self.meta, self.ckpt_dir / name, True)  # noqa: E731
             spec = f"self:{name}"
         else:
@@ -630,8 +630,8 @@ class Trainer:
     def evaluate(self) -> dict[str, Any]:
         cfg = self.cfg
         spec = cfg.eval_opponent or cfg.opponent
-        if spec == "self":
-            name = self._pool_draw()
+        if spec == "self":  # the oldest pool member: progress against the policy of pool_size checkpoints ago
+            name = self.pool[0]
             label = f"self:{name}"
             opp = lambda: _opponent("self", self.meta, self.ckpt_dir / name, True)  # noqa: E731
         else:
