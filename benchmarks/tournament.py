@@ -611,8 +611,9 @@ Teams = Union[Sequence[TeamSpec], Mapping[str, TeamSpec]]
 
 
 def tournament(teams: Teams, opponents: Teams | None = None, matches: int = 20, duration: float = 180.0,
-               team_size: int | tuple[int, int] = 5, fields: int = 32, seed: int = 0, nthread: int = 0, criterion: GoingForBall | None = None,
-               progress: Callable[[str, int], None] | None = None, **options: Any) -> TournamentResult:
+               team_size: int | tuple[int, int] = 5, fields: int = 32, seed: int = 0, nthread: int = 0,
+               criterion: GoingForBall | None = None, progress: Callable[[str, int], None] | None = None,
+               **options: Any) -> TournamentResult:
     """A round robin over ``teams``, or every team of ``teams`` against every one of
     ``opponents``; see `play_pairing` for the arguments (``team_size`` a pair: robots of
     the first and of the second team of every pairing). ``progress(pairing_label, steps)``
