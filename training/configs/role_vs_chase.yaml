@@ -1,6 +1,6 @@
 # Default: learn CAMBADA's coordination layer (roles) for 3v3 against kiddie soccer (chase).
-# Sized for about one hour on 2 shared cores: ~1,500-2,000 robot decisions/s collected,
-# ~1,400-1,750 overall with updates and evaluations: 4M steps in ~40-50 min unloaded.
+# Sized for about one hour on 2 shared cores: ~1,400-2,000 robot decisions/s collected,
+# ~1,200-1,750 overall with updates and evaluations: 4M steps in ~40-55 min.
 action_level: role
 algo: maskable_ppo
 team_size: 3
