@@ -34,7 +34,7 @@ from agents.cambada.coordination import check_strategy, knowledge
 from agents.cambada.formation import Formation
 from agents.cambada.passing import NONE, PASSED, READY, TRYING, PassProtocol
 from agents.cambada.positioning import assign, priority_order
-from agents.cambada.prediction import AnalyticTimeToBall, LearnedTimeToBall, TimeToBall
+from agents.cambada.prediction import AnalyticTimeToBall, TimeToBall
 from agents.cambada.roles import R, ROLES, believed_fastest, fastest_two
 from agents.cambada.setplays import BARRIER_DISTANCE, barrier_spots, keep_away, replacer_spot, toucher_spot
 from agents.cambada.worldmodel import MSG, MSG_SIZE, WorldModel, full_perception
@@ -53,9 +53,10 @@ class CambadaTeam:
         coach_period: seconds between positioning assignments.
         radio_quality, radio_latency, radio_period: team radio (packet arrival probability,
             delay in s, broadcast period in s).
-        predictor: a `TimeToBall` model (default: the shipped `LearnedTimeToBall` for the
-            default robot, lined up on the field's goal; the analytic model for a custom
-            ``robot``, whose limits the learned model does not know).
+        predictor: a `TimeToBall` model (default: analytic). The shipped `LearnedTimeToBall`
+            (used by the coordination experiments) predicts the uncontested approach better,
+            but as the Striker choice in play it lost more against chase: 5v5, 2 x 96
+            matches of 90 s, goal difference -0.66 vs -0.31 per match with the analytic one.
         robot: the robots' `RobotSpec` (limits used by behaviours and prediction).
         shot_range: largest distance to the goal for a shot, m.
         shot_clearance: a shot needs its path this far from every opponent, m.
@@ -85,10 +86,8 @@ class CambadaTeam:
         self.formation_name, self.hysteresis, self.coach_period = formation, hysteresis, coach_period
         self.radio_args = dict(period=radio_period, quality=radio_quality, latency=radio_latency)
         self.robot = robot or RobotSpec()
-        self.predictor = predictor
         self._set_piece_time = AnalyticTimeToBall(self.robot)
-        if predictor is None and robot is not None and robot != RobotSpec():
-            self.predictor = self._set_piece_time
+        self.predictor = predictor or self._set_piece_time
         self.shot_range, self.shot_clearance, self.poke_angle = shot_range, shot_clearance, np.radians(poke_angle)
         self.guards, self.guard_distances, self.guard_in_fights = guards, guard_distances, guard_in_fights
         self.fight_kick_angle = np.radians(fight_kick_angle)
@@ -125,8 +124,6 @@ class CambadaTeam:
     def act(self, view: TeamView, roles: np.ndarray | None = None) -> np.ndarray:
         if self._formation is None:
             self._formation = Formation(self.formation_name, view.field)
-        if self.predictor is None:
-            self.predictor = LearnedTimeToBall(goal=np.array([view.field.half_length + 0.3, 0.0]))
         start = np.flatnonzero(view.episode_start)
         if len(start):
             self._reset_fields(start)

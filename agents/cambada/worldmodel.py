@@ -113,6 +113,10 @@ class WorldModel:
         s_var = np.where(seen_age <= self.staleness, s_var, np.inf)
         r_var = np.where(rep_age <= self.staleness, r_var, np.inf)
         self.mates, by_sight = fuse(s_pos, s_var, r_pos, r_var)
+        exact = seen.sees_mate | eye
+        if self.sight_noise == (0.0, 0.0):  # an exact sighting is the truth: no fusion
+            self.mates = np.where(exact[..., None], seen.mates, self.mates)
+            by_sight = by_sight | exact
         self.mate_yaw = np.where(by_sight, seen.mate_yaw, inbox[..., MSG["yaw"]])
         self.mate_vel = np.where(by_sight[..., None], seen.mate_vel, r_vel)
         self.mate_ok = np.isfinite(s_var) | np.isfinite(r_var)
