@@ -143,7 +143,7 @@ def static(robots: int = 3, trials: int = 200, qualities=QUALITIES, fovs=FOVS, s
     chunk = 20000
     with _progress(progress) as bar:
         task = bar.add_task("static grid", total=len(STRATEGIES) * len(q_b)) if bar else None
-        for k, strategy in enumerate(STRATEGIES):
+        for strategy in STRATEGIES:
             ok = np.empty(len(q_b), bool)
             for a in range(0, len(q_b), chunk):
                 sl = slice(a, a + chunk)

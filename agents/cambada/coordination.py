@@ -6,9 +6,10 @@ They differ only in what robot i knows about teammate j (`knowledge`):
 
 * ``explicit``: the time j announced over the radio (its own prediction when it sent it),
   compared with the robot's own last announcement (the team broadcasts in the same radio
-  period, so with a lossless radio every robot compares the same numbers). A teammate whose packets did not arrive is unknown, so a robot that
-  hears nothing assumes it is the one and goes (the seed's explicit scheme relies on the
-  radio alone: there is no other source for a teammate's time).
+  period, so with a lossless radio every robot compares the same numbers). A teammate
+  whose packets did not arrive is unknown, so a robot that hears nothing assumes it is
+  the one and goes (the seed's explicit scheme relies on the radio alone: there is no
+  other source for a teammate's time).
 * ``implicit``: the time robot i predicts itself for each teammate it perceives (field
   of view, range, noise), from its own perception only; no radio.
 * ``implicit+belief``: as implicit for the teammates it perceives; for the others, the
