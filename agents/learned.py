@@ -348,6 +348,21 @@ class LearnedTeam:
         self._checked = True
 
 
+SHIPPED = pathlib.Path(__file__).parent / "policies"
+"""Policies shipped with the package (`shipped_policy`)."""
+
+
+def shipped_policy(name: str = "role_3v3_vs_chase") -> pathlib.Path:
+    """Path of a checkpoint shipped in ``agents/policies`` (``make_team("shipped")`` plays the
+    default one: role level, 3v3, MaskablePPO trained 4M robot decisions against chase
+    with ``training/configs/role_vs_chase.yaml``)."""
+    path = SHIPPED / f"{name}.zip"
+    if not path.exists():
+        known = sorted(p.stem for p in SHIPPED.glob("*.zip"))
+        raise ValueError(f"no shipped policy {name!r}; shipped: {known}")
+    return path
+
+
 def _from_spec(path: str = "") -> LearnedTeam:
     """``make_team("learned:path/to/model.zip")``."""
     if not path:
@@ -356,5 +371,6 @@ def _from_spec(path: str = "") -> LearnedTeam:
 
 
 register_team("learned", _from_spec)
+register_team("shipped", lambda name="role_3v3_vs_chase": LearnedTeam(shipped_policy(name or "role_3v3_vs_chase")))
 
-__all__ = ["LearnedTeam", "PolicyMeta", "save_policy", "load_meta", "atomic_write", "OBS_VERSION"]
+__all__ = ["LearnedTeam", "shipped_policy", "SHIPPED", "PolicyMeta", "save_policy", "load_meta", "atomic_write", "OBS_VERSION"]

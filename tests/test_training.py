@@ -221,3 +221,17 @@ def test_self_play_draws_opponents_from_a_pool_of_past_checkpoints(tmp_path):
     assert all(s.startswith("self:step_") for s in seen)
     assert [r["opponent"] for r in rows(run / "eval.csv")][-1] == "self:step_0000000192.zip"  # the oldest
     assert summary["steps"] == 256
+
+
+def test_shipped_policy_plays_and_rejects_other_sizes():
+    import soccer_env
+    from agents.base import make_team
+    from agents.learned import shipped_policy
+
+    assert shipped_policy().stat().st_size < 5_000_000  # a few MB at most
+    r = soccer_env.play_match("shipped", "chase", team_size=3, duration=4.0, seed=0, fields=2)
+    assert r.goals.shape == (2, 2)
+    with pytest.raises(ValueError, match="3v3|team"):
+        soccer_env.play_match(make_team("shipped"), "chase", team_size=2, duration=1.0, fields=1)
+    with pytest.raises(ValueError, match="shipped"):
+        shipped_policy("nope")
