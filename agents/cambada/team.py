@@ -257,8 +257,11 @@ class CambadaTeam:
             # The Toucher walks to a still ball at a set piece: the analytic time fits that
             # (the learned model predicts the open-play approach behaviour).
             wm = self.wm
-            t_sp = self._set_piece_time.predict(wm.mates, wm.mate_yaw, wm.mate_vel, wm.ball[:, :, None, :],
-                                                wm.ball_vel[:, :, None, :])
+            if self.predictor is self._set_piece_time and self.coordination == "implicit+belief":
+                t_sp = times  # the same prediction on the same belief
+            else:
+                t_sp = self._set_piece_time.predict(wm.mates, wm.mate_yaw, wm.mate_vel, wm.ball[:, :, None, :],
+                                                    wm.ball_vel[:, :, None, :])
             toucher, replacer = fastest_two(t_sp - 1.0 * was_toucher, eligible, d_spot)
             self._alone = np.where(own_sp[:, None], replacer < 0, self._alone)  # per observer: nobody to pass to
             mine = np.arange(n)[None, :]

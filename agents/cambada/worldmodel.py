@@ -101,6 +101,17 @@ class WorldModel:
         # to now and fused by inverse variance (`fuse`); older than ``staleness`` from both
         # means not playing. Self is always known.
         eye = np.eye(self.n, dtype=bool)[None]
+        if seen.mate_age is None and bool(seen.sees_mate.all()) and self.sight_noise == (0.0, 0.0):
+            # Full, exact perception (the default): every teammate is seen exactly.
+            self.mates, self.mate_yaw, self.mate_vel = seen.mates, seen.mate_yaw, seen.mate_vel
+            self.mate_ok = np.ones(seen.sees_mate.shape, bool)
+        else:
+            self._fuse_mates(seen, inbox, age, eye)
+        self.opps = np.where(seen.sees_opp[..., None], seen.opps, self.opps)
+        self._integrate_ball(seen, inbox, fresh)
+
+    def _fuse_mates(self, seen: Perception, inbox: np.ndarray, age: np.ndarray, eye: np.ndarray) -> None:
+        """Teammates from the robot's sightings and the radio reports, fused (module doc)."""
         seen_age = np.where(seen.sees_mate, 0.0, np.inf) if seen.mate_age is None else seen.mate_age
         seen_age = np.where(eye, 0.0, seen_age)
         rep_age = np.where(eye, np.inf, age)
@@ -113,15 +124,13 @@ class WorldModel:
         s_var = np.where(seen_age <= self.staleness, s_var, np.inf)
         r_var = np.where(rep_age <= self.staleness, r_var, np.inf)
         self.mates, by_sight = fuse(s_pos, s_var, r_pos, r_var)
-        exact = seen.sees_mate | eye
         if self.sight_noise == (0.0, 0.0):  # an exact sighting is the truth: no fusion
+            exact = seen.sees_mate | eye
             self.mates = np.where(exact[..., None], seen.mates, self.mates)
             by_sight = by_sight | exact
         self.mate_yaw = np.where(by_sight, seen.mate_yaw, inbox[..., MSG["yaw"]])
         self.mate_vel = np.where(by_sight[..., None], seen.mate_vel, r_vel)
         self.mate_ok = np.isfinite(s_var) | np.isfinite(r_var)
-        self.opps = np.where(seen.sees_opp[..., None], seen.opps, self.opps)
-        self._integrate_ball(seen, inbox, fresh)
 
     def _integrate_ball(self, seen: Perception, inbox: np.ndarray, fresh: np.ndarray) -> None:
         reports = inbox[..., [MSG["ball_x"], MSG["ball_y"]]]  # (B, recv, send, 2)
