@@ -618,6 +618,8 @@ def tournament(teams: Teams, opponents: Teams | None = None, matches: int = 20, 
     ``opponents``; see `play_pairing` for the arguments (``team_size`` a pair: robots of
     the first and of the second team of every pairing). ``progress(pairing_label, steps)``
     is called as control steps are played. Team specs are all checked before any match."""
+    if progress is not None and not callable(progress):
+        raise TypeError(f"progress must be None or a callable(pairing_label, steps), got {progress!r}")
     ts = entrants(teams)
     os_ = entrants(opponents) if opponents is not None else None
     pairs = schedule(ts, os_)
