@@ -67,7 +67,8 @@ class CambadaTeam:
             is fought for (an opponent at it, whoever else is).
         fight_kick_angle: a loose ball in the kick zone with an opponent within 0.7 m of it is
             kicked at once when the heading lies within this angle of the attacking direction,
-            degrees (0 disables; 96 matches of 90 s vs chase 5v5: goals against 75 -> 57).
+            degrees (0 disables; over three seeds of 96 matches of 90 s vs chase 5v5 it made
+            no measurable difference).
         coordination: who goes for the ball (`coordination.STRATEGIES`): "implicit+belief"
             (default: perception where a robot sees, radio where it does not), "implicit"
             (own perception only) or "explicit" (announced times over the radio only).
