@@ -42,6 +42,7 @@ implicit+belief over the better of the other two at every point.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import csv
 import json
 import pathlib
@@ -351,17 +352,9 @@ def write_dynamic(result: dict, out: pathlib.Path) -> list[pathlib.Path]:
     return paths + [png]
 
 
-class _NoBar:
-    def __enter__(self):
-        return None
-
-    def __exit__(self, *exc):
-        return False
-
-
 def _progress(enabled: bool):
     if not enabled:
-        return _NoBar()
+        return contextlib.nullcontext()
     from rich.progress import Progress
 
     return Progress(transient=True)
