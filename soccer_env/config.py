@@ -93,6 +93,10 @@ class RulesSpec:
     """End the episode (terminated) at the first goal instead of restarting with a kickoff."""
     setpiece_distance: float = 3.0
     """Distance the defending team keeps from the ball at a set piece, m."""
+    setpiece_grace: float = 1.0
+    """Seconds after a set piece is called during which a defender entering the circle is
+    pushed back out but not counted as a ``setpiece_violation``: the MSL refbox sends STOP
+    before the restart, so robots get time to brake (3 m/s at 4 m/s^2 needs 0.75 s)."""
     dropped_ball_distance: float = 1.0
     """Distance every robot keeps from the ball when it is dropped, m."""
     setpiece_time: float = 7.0

@@ -11,7 +11,8 @@ its spot; until then:
   circle (placed back on it with zero velocity) and each entry counts one
   ``setpiece_violation`` event for its team. This is how a learning team that ignores
   the rules is kept legal without ending the episode. A robot pushed in by an opponent
-  (in contact with one at that moment) is put back on the circle but not counted.
+  (in contact with one at that moment) is put back on the circle but not counted, nor is
+  an entry in the first ``setpiece_grace`` seconds after the call (robots braking).
 * the taking team has ``setpiece_time`` seconds; then the ball is dropped where it is.
 
 Decisions (each one an event, see `EVENTS`):
@@ -333,8 +334,10 @@ class Referee:
             d = np.hypot(p[..., 0], p[..., 1])
             rival = self.team_of[None, :] != self.team_of[robots][:, None]
             pushed = (rival & (d < 2 * self.robot.radius + 0.03)).any(axis=1)
-            entered[rows[pushed], robots[pushed]] = False
-            rows, robots = rows[~pushed], robots[~pushed]
+            # Nor is a robot still braking in the grace time after the call.
+            braking = self.restart_clock[rows] < self.rules.setpiece_grace
+            entered[rows[pushed | braking], robots[pushed | braking]] = False
+            rows, robots = rows[~(pushed | braking)], robots[~(pushed | braking)]
             np.add.at(self.events[EV["setpiece_violation"]], (rows, self.team_of[robots]), 1)
         self.violators = entered
 

@@ -14,7 +14,7 @@ from agents.cambada.setplays import BARRIER_DISTANCE, barrier_spots
 from agents.cambada.worldmodel import MSG, MSG_SIZE, Perception, WorldModel
 from soccer_env.comms import TeamRadio
 from soccer_env.field import FieldSpec
-from soccer_env.referee import CORNER
+from soccer_env.referee import CORNER, FREE_KICK, THROW_IN
 from soccer_env.scenario import place
 from soccer_env.vector import SoccerVectorEnv
 
@@ -323,3 +323,31 @@ def test_radio_sends_at_its_period_on_average():
     radio = TeamRadio(1, 2, 1, period=0.1)
     sends = sum(radio.send(k * 0.04, np.zeros((1, 2, 1))) for k in range(250))  # 10 s of 40 ms cycles
     assert sends == 100
+
+
+def test_no_setpiece_violations_when_their_set_piece_is_called_mid_play():
+    # Three fields; on each the CAMBADA team is converging on a loose ball when the referee
+    # gives the other team a corner at our end, a throw-in, or a free kick before our area.
+    env = SoccerVectorEnv(num_fields=3, team_size=5, controlled="blue", opponent="static", autoreset=False)
+    env.reset(seed=0)
+    team = CambadaTeam()
+    team.reset(0, "blue", (5, 5), 3)
+    spots = np.array([[-10.75, 6.75], [-2.0, -6.75], [-7.25, 1.0]])
+    phases = np.array([CORNER, THROW_IN, FREE_KICK])
+    for f, spot in enumerate(spots):
+        place(env, field=f, ball=(spot[0] * 0.8, spot[1] * 0.8))
+    env.observer.invalidate()
+    for _ in range(40):  # 1.6 s: the robots run at the ball
+        env.step(team.act(env.team_view(0)))
+    env.referee.award(np.arange(3), phases, np.ones(3, int), spots, np.random.default_rng(0))
+    env.observer.invalidate()
+    violations, closest = np.zeros(3, int), np.full(3, np.inf)
+    for _ in range(150):  # 6 s, past the referee's grace and the 7 s limit not reached
+        _, _, _, _, info = env.step(team.act(env.team_view(0)))
+        violations += info["events"]["setpiece_violation"][:, 0]
+        d = np.hypot(*(env.physics.robot_pose()[:, :5, :2] - env.physics.ball_pos()[:, None, :2]).transpose(2, 0, 1))
+        if env.referee.restart_clock[0] > 1.0:
+            closest = np.minimum(closest, d.min(1))
+    assert (env.referee.phase == phases).all()
+    assert (violations == 0).all()
+    assert (closest >= 3.0).all()

@@ -94,11 +94,12 @@ def test_defending_team_is_kept_at_setpiece_distance(scripted):
     _throw_in_for_yellow(env)
     ball = env.physics.ball_pos()[0, :2].copy()
     k = env.agents.index("blue_1")
-    place_robot = {"blue_1": (ball[0], ball[1] - 5.0, np.pi / 2)}  # facing the ball
+    # Facing the ball, far enough to reach the circle only after the grace time.
+    place_robot = {"blue_1": (ball[0], ball[1] - 6.5, np.pi / 2)}
     place(env, robots=place_robot, phase="throw_in", restart_team="yellow", ball=tuple(ball))
     violations = 0
     closest = np.inf
-    for _ in range(60):
+    for _ in range(75):
         a = idle(env)
         a[0, k, 0] = 1.0  # full speed ahead, at the ball
         _, _, _, _, info = env.step(a)
@@ -197,6 +198,31 @@ def test_kickoff_at_reset_keeps_defenders_out(scripted):
     assert env.referee.phase[0] == KICKOFF and env.referee.restart_team[0] == 1
     d = np.hypot(*env.physics.robot_pose()[0, :2, :2].T)
     assert np.all(d >= 3.0)
+
+
+def test_entry_while_braking_after_the_call_is_pushed_out_but_not_counted(scripted):
+    env = scripted()
+    _throw_in_for_yellow(env)
+    ball = env.physics.ball_pos()[0, :2].copy()
+    assert env.referee.rules.setpiece_grace == 1.0
+    place(env, robots={"blue_1": (ball[0], ball[1] - 3.3, np.pi / 2)}, phase="throw_in", restart_team="yellow",
+          ball=tuple(ball))
+    k = env.agents.index("blue_1")
+    violations, closest = 0, np.inf
+    for _ in range(20):  # 0.8 s, inside the grace
+        a = idle(env)
+        a[0, k, 0] = 1.0
+        _, _, _, _, info = env.step(a)
+        violations += info["events"]["setpiece_violation"][0, 0]
+        closest = min(closest, np.hypot(*(env.physics.robot_pose()[0, robot_index(env, "blue_1"), :2] - ball)))
+    assert closest >= 3.0 - 1e-9
+    assert violations == 0
+    for i in range(60):  # past the grace it backs off and comes in again: counted now
+        a = idle(env)
+        a[0, k, 0] = -1.0 if i < 15 else 1.0
+        _, _, _, _, info = env.step(a)
+        violations += info["events"]["setpiece_violation"][0, 0]
+    assert violations >= 1
 
 
 def test_robot_pushed_in_by_an_opponent_is_not_blamed(scripted):

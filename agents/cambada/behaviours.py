@@ -164,11 +164,11 @@ def _move(pos: np.ndarray, yaw: np.ndarray, target: np.ndarray, face: np.ndarray
     cap = max_speed[..., None] if max_speed.ndim else max_speed
     v = np.where(norm > cap, v / np.maximum(norm, 1e-9) * cap, v)
     if keep_out is not None:
-        v = _respect_circle(pos, v, keep_out, keep_out_radius, robot, velocity)
+        v = respect_circle(pos, v, keep_out, keep_out_radius, robot, velocity)
     return _robot_frame(v, yaw, face, robot)
 
 
-def _respect_circle(pos: np.ndarray, v: np.ndarray, centre: np.ndarray, radius: float, robot: RobotSpec,
+def respect_circle(pos: np.ndarray, v: np.ndarray, centre: np.ndarray, radius: float, robot: RobotSpec,
                     actual: np.ndarray | None) -> np.ndarray:
     """Normalised velocity that does not enter the circle: the inward command is removed
     near it, and the robot brakes outwards when its actual inward speed (m/s) would carry

@@ -344,7 +344,26 @@ class CambadaTeam:
                             self._receiver(view, inbox, obstacles, obstacle_ok, aim))
         if ((role == R["toucher"]) | (role == R["replacer"])).any():
             cmd = self._set_play(view, role, cmd, obstacles, obstacle_ok)
+        if opp_sp.any():
+            cmd.vel = self._keep_out_of_circle(view, cmd.vel, opp_sp)
         return cmd
+
+    def _keep_out_of_circle(self, view: TeamView, vel: np.ndarray, opp_sp: np.ndarray) -> np.ndarray:
+        """Last filter at their set pieces, whatever the behaviour (the goalie's included): no
+        robot drives into the ``BARRIER_DISTANCE`` circle round the ball (`behaviours.respect_circle`)."""
+        f = np.flatnonzero(opp_sp)
+        yaw = view.yaw[f]
+        c, s = np.cos(yaw), np.sin(yaw)
+        v = vel[f]
+        world = np.stack([c * v[..., 0] - s * v[..., 1], s * v[..., 0] + c * v[..., 1]], -1)
+        world = bh.respect_circle(view.pos[f], world, np.broadcast_to(view.ball_pos[f, None, :2], world.shape),
+                                  BARRIER_DISTANCE, self.robot, view.vel[f, :, :2])
+        scale = np.maximum(np.hypot(world[..., 0], world[..., 1]), 1.0)  # stays a normalised command
+        world = world / scale[..., None]
+        out = vel.copy()
+        out[f, :, 0] = c * world[..., 0] + s * world[..., 1]
+        out[f, :, 1] = -s * world[..., 0] + c * world[..., 1]
+        return out
 
     def _guard_targets(self, view: TeamView, role: np.ndarray, tgt: np.ndarray, opp_sp: np.ndarray) -> np.ndarray:
         """When an opponent has the ball in open play, the supporters closest to them step onto
