@@ -86,6 +86,7 @@ def make_team(spec: str | TeamPolicy) -> TeamPolicy:
     if isinstance(spec, str):
         import agents.cambada  # noqa: F401  (registers the built-in teams)
         import agents.learned  # noqa: F401
+        import agents.mix  # noqa: F401
         import agents.simple  # noqa: F401
 
         name, colon, argument = spec.partition(":")

@@ -319,6 +319,18 @@ def test_compiled_move_matches_numpy_reference():
     assert (got[~mask] == 0).all()
 
 
+def test_compiled_time_to_ball_matches_numpy_reference():
+    rng = np.random.default_rng(1)
+    model = AnalyticTimeToBall()
+    B, n = 6, 5
+    pos, yaw, vel = rng.uniform(-8, 8, (B, n, n, 2)), rng.uniform(-3, 3, (B, n, n)), rng.uniform(-3, 3, (B, n, n, 2))
+    ball, bvel = rng.uniform(-8, 8, (B, n, 1, 2)), rng.uniform(-6, 6, (B, n, 1, 2))
+    bvel[0] = 0.0  # a still ball
+    np.testing.assert_allclose(model.predict(pos, yaw, vel, ball, bvel), model.predict_numpy(pos, yaw, vel, ball, bvel),
+                               rtol=1e-12, atol=1e-12)
+    assert model.predict(pos[0, 0, 0], yaw[0, 0, 0], vel[0, 0, 0], ball[0, 0, 0], bvel[0, 0, 0]).shape == ()
+
+
 def test_radio_sends_at_its_period_on_average():
     radio = TeamRadio(1, 2, 1, period=0.1)
     sends = sum(radio.send(k * 0.04, np.zeros((1, 2, 1))) for k in range(250))  # 10 s of 40 ms cycles

@@ -1,8 +1,9 @@
-"""Compiled (numba) bMove: the CAMBADA behaviour called most often.
+"""Compiled (numba) kernels of the CAMBADA team's hottest numpy code.
 
-`move_rows` computes, row by row, exactly what `behaviours._move` computes with numpy
-(a test checks that they agree): at several calls per cycle over (robots x obstacles)
-arrays, numpy's per-operation overhead dominated the CAMBADA team's time.
+`move_rows` computes, row by row, exactly what `behaviours._move` computes with numpy, and
+`time_to_ball_rows` what `prediction.AnalyticTimeToBall.predict_numpy` computes (tests
+check that they agree): at several calls per cycle over (robots x obstacles) or (observer x
+teammate) arrays, numpy's per-operation overhead dominated the CAMBADA team's time.
 """
 
 from __future__ import annotations
@@ -68,3 +69,34 @@ def move_rows(pos, yaw, target, face, obstacles, ok, radius, max_speed, brake, c
         err = (face[i] - yaw[i] + math.pi) % (2 * math.pi) - math.pi
         rate = min(min(6.0 * abs(err), 0.8 * math.sqrt(2 * turn_accel * abs(err))), w_max)
         out[i, 2] = math.copysign(rate, err) / w_max if err != 0 else 0.0
+
+
+@numba.njit(cache=True, nogil=True)
+def time_to_ball_rows(pos, yaw, vel, ball, ball_vel, v_max, accel, w_max, reach, iterations, ball_decel,
+                      turn_weight, out):
+    """Analytic time to the ball for M rows: pos, vel, ball, ball_vel (M, 2), yaw (M,); writes
+    out (M,) seconds (see `prediction.AnalyticTimeToBall`)."""
+    for i in range(pos.shape[0]):
+        bvx, bvy = ball_vel[i, 0], ball_vel[i, 1]
+        speed_b = math.sqrt(bvx * bvx + bvy * bvy)
+        dx, dy = bvx / max(speed_b, 1e-9), bvy / max(speed_b, 1e-9)
+        stop = speed_b / ball_decel
+        t = 0.0
+        for _ in range(iterations):
+            tt = min(t, stop)
+            travel = speed_b * tt - 0.5 * ball_decel * tt * tt
+            rx = ball[i, 0] + dx * travel - pos[i, 0]
+            ry = ball[i, 1] + dy * travel - pos[i, 1]
+            dist = math.sqrt(rx * rx + ry * ry)
+            d = max(dist - reach, 0.0)
+            ux, uy = rx / max(dist, 1e-9), ry / max(dist, 1e-9)
+            v0 = min(max(vel[i, 0] * ux + vel[i, 1] * uy, -v_max), v_max)
+            t_acc = (v_max - v0) / accel
+            d_acc = (v_max * v_max - v0 * v0) / (2 * accel)
+            if d > d_acc:
+                t_run = t_acc + (d - d_acc) / v_max
+            else:
+                t_run = (-v0 + math.sqrt(max(v0 * v0 + 2 * accel * d, 0.0))) / accel
+            err = (math.atan2(ry, rx) - yaw[i] + math.pi) % (2 * math.pi) - math.pi
+            t = t_run + turn_weight * abs(err) / w_max
+        out[i] = t

@@ -21,6 +21,7 @@ from typing import Protocol
 import numpy as np
 
 from agents.cambada.geometry import norm2
+from agents.cambada.kernels import time_to_ball_rows
 
 from soccer_env.config import RobotSpec
 
@@ -45,6 +46,25 @@ class AnalyticTimeToBall:
 
     def predict(self, pos: np.ndarray, yaw: np.ndarray, vel: np.ndarray, ball: np.ndarray,
                 ball_vel: np.ndarray) -> np.ndarray:
+        """See `TimeToBall.predict`; compiled (`kernels.time_to_ball_rows`), equal to
+        `predict_numpy`."""
+        r = self.robot
+        pos, vel, ball, ball_vel = np.broadcast_arrays(pos, vel, ball, ball_vel)
+        lead = pos.shape[:-1]
+        yaw = np.broadcast_to(yaw, lead)
+
+        def flat(x, tail):
+            return np.ascontiguousarray(x, dtype=float).reshape((-1,) + tail)
+
+        out = np.empty(int(np.prod(lead)))
+        time_to_ball_rows(flat(pos, (2,)), flat(yaw, ()), flat(vel, (2,)), flat(ball, (2,)), flat(ball_vel, (2,)),
+                          float(r.max_speed), float(r.max_accel), float(r.max_turn_rate), float(self.reach),
+                          int(self.iterations), float(self.ball_decel), float(self.turn_weight), out)
+        return out.reshape(lead)
+
+    def predict_numpy(self, pos: np.ndarray, yaw: np.ndarray, vel: np.ndarray, ball: np.ndarray,
+                      ball_vel: np.ndarray) -> np.ndarray:
+        """The numpy reference of `predict`."""
         r = self.robot
         t = np.zeros(pos.shape[:-1])
         speed_b = norm2(ball_vel)
