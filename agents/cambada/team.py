@@ -83,7 +83,9 @@ class CambadaTeam:
                  shot_clearance: float = 0.45, poke_angle: float = 20.0, guards: bool = True,
                  guard_distances: tuple[float, ...] = (1.2, 2.6), guard_in_fights: bool = True,
                  fight_kick_angle: float = 90.0, coordination: str = "implicit+belief",
-                 sensor: SensorSpec | None = None, perception_seed: int | None = None) -> None:
+                 sensor: SensorSpec | None = None, perception_seed: int | None = None,
+                 replacer_distance: float = 2.0, replacer_distance_own: float = 2.0) -> None:
+        self.replacer_distance, self.replacer_distance_own = replacer_distance, replacer_distance_own
         self.formation_name, self.hysteresis, self.coach_period = formation, hysteresis, coach_period
         self.radio_args = dict(period=radio_period, quality=radio_quality, latency=radio_latency)
         self.robot = robot or RobotSpec()
@@ -196,6 +198,12 @@ class CambadaTeam:
         mine = np.where(np.isfinite(self._announced), self._announced, own)
         return knowledge("explicit", mine, announced=inbox[..., MSG["time_to_ball"]], heard=fresh)
 
+    def _replacer_distance(self, ball: np.ndarray, field) -> np.ndarray:
+        """(B,) m from the ball to the Replacer: ``replacer_distance`` in the attacking half,
+        growing linearly to ``replacer_distance_own`` at our goal line (away from the crowd)."""
+        own = np.clip(-ball[:, 0] / field.half_length, 0.0, 1.0)
+        return self.replacer_distance + own * (self.replacer_distance_own - self.replacer_distance)
+
     def _eligible(self, known: np.ndarray) -> np.ndarray:
         """(B, n, n) teammate j may take the ball in robot i's belief."""
         ok = known & self.field_player[None, None, :]
@@ -249,7 +257,7 @@ class CambadaTeam:
 
         # Our set pieces: Toucher and Replacer (spots kept for role overrides at any time).
         ball = view.ball_pos[:, :2]
-        spot = replacer_spot(ball, phase == CORNER, view.field)
+        spot = replacer_spot(ball, phase == CORNER, view.field, self._replacer_distance(ball, view.field))
         self._replacer_spot = spot
         self._alone = np.broadcast_to((int(self.field_player.sum()) < 2), (B, n))
         if own_sp.any():
