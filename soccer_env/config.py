@@ -114,6 +114,17 @@ class RulesSpec:
     double_touch_free_kick: bool = True
     """The robot that put a set piece in play may not be the next to touch it (FIFA/MSL):
     doing so gives a free kick to the other team."""
+    pushing_fouls: bool = False
+    """Call pushing fouls (FIFA Law 12, "pushes an opponent"; off by default so results stay
+    comparable): a robot in contact with an opponent that drives into it while the opponent
+    is moved away from it ``push_speed`` faster than it commands, for ``push_time``, gives the
+    opponent's team a free kick where the pushed robot stands (a ``foul`` event for the
+    pushing team). Two robots pushing head-on without either giving way are no foul."""
+    push_speed: float = 0.3
+    """See `pushing_fouls`: how much faster than its own command (m/s) the pushed robot moves
+    away from the pusher (the pusher itself drives towards it at >= 0.2 m/s)."""
+    push_time: float = 0.3
+    """See `pushing_fouls`: how long the push lasts before the whistle, s."""
     kickoff_team: Literal["blue", "yellow", "random"] = "random"
     """Who kicks off at reset ("random": drawn from the reset seed)."""
     start_noise: float = 0.1

@@ -28,7 +28,7 @@ EVENT_DOCS = {
     "pass_intercepted": "a non-shot kick whose next touch was by an opponent (kicker's team)",
     "possession_change": "the team touching the ball changed (counted for the team that gained it)",
     "kickoff": "a kickoff was awarded (the opening one and after each goal)",
-    "free_kick": "a free kick was awarded (double touch or scripted)",
+    "free_kick": "a free kick was awarded (double touch, pushing foul or scripted)",
     "goal_kick": "a goal kick was awarded",
     "throw_in": "a throw-in was awarded",
     "corner": "a corner kick was awarded",
@@ -36,6 +36,7 @@ EVENT_DOCS = {
     "setpiece_violation": "a robot entered the set-piece circle of an opponent set piece (it is stopped on the circle)",
     "double_touch": "the robot that put a set piece in play touched the ball again first",
     "ball_out": "the ball left the field (counted for the team that touched it last)",
+    "foul": "a pushing foul (only with rules.pushing_fouls), counted for the pushing team",
 }
 
 

@@ -42,8 +42,12 @@ restarts; a pass is a non-shot kick whose next touch is by a teammate
 (``pass_completed``) or an opponent (``pass_intercepted``). A kick is a ``shot`` when its
 initial direction crosses the opponent goal line between the posts (+0.1 m).
 
-Neutral events (dropped ball) are counted for both teams. Penalties need fouls, which the
-simulation does not detect: they are not implemented.
+* foul (only with ``pushing_fouls``): a robot pushing an opponent (see
+  `RulesSpec.pushing_fouls`) gives the opponent's team a free kick where the pushed robot
+  stands; ``foul`` counts for the pushing team. A foul in the offender's own penalty area
+  is a free kick too (penalties are not implemented).
+
+Neutral events (dropped ball) are counted for both teams.
 """
 
 from __future__ import annotations
@@ -61,7 +65,7 @@ PLAY, KICKOFF, FREE_KICK, GOAL_KICK, THROW_IN, CORNER, DROPPED_BALL = range(len(
 EVENTS: tuple[str, ...] = (
     "goal", "kick", "shot", "pass_completed", "pass_intercepted", "possession_change",
     "kickoff", "free_kick", "goal_kick", "throw_in", "corner", "dropped_ball",
-    "setpiece_violation", "double_touch", "ball_out",
+    "setpiece_violation", "double_touch", "ball_out", "foul",
 )
 EV = {name: i for i, name in enumerate(EVENTS)}
 #: Event index of each restart phase.
@@ -108,6 +112,9 @@ class Referee:
         self.version = 0
         """Bumped whenever phase, restart_team, last_touch or score change (caches key on it)."""
         self.violators = np.zeros((B, N), dtype=bool)
+        self.push_clock = np.zeros((B, N, N)) if rules.pushing_fouls else None
+        """(B, pusher, pushed) seconds a push has lasted (with ``pushing_fouls``)."""
+        self._rival = self.team_of[:, None] != self.team_of[None, :]
 
     # ------------------------------------------------------------------ queries
     @property
@@ -194,6 +201,8 @@ class Referee:
         goals = self._ball_out(ball, rng) if out or self.dirty else self._no_goals
         if stuck:
             self._stuck_restart(ball, rng)
+        if self.push_clock is not None:
+            self._pushing(rng)
         if guarded or self.dirty:
             self._enforce(pose, ball)
         elif np.count_nonzero(self.inside):
@@ -315,6 +324,33 @@ class Referee:
         if len(f):
             self._restart(f, np.full(len(f), DROPPED_BALL), np.full(len(f), -1), ball[f, :2], rng)
 
+    def _pushing(self, rng: np.random.Generator) -> None:
+        """Pushing fouls in open play (see `RulesSpec.pushing_fouls`)."""
+        rules = self.rules
+        pose = self.phys.robot_pose()[..., :2]
+        vel = self.phys.robot_vel()[..., :2]
+        want = self.phys.target[..., :2]
+        d = pose[:, None, :, :] - pose[:, :, None, :]  # [b, a, v]: from robot a to robot v
+        dist = np.sqrt((d**2).sum(-1))
+        u = d / np.maximum(dist, 1e-9)[..., None]
+        contact = (dist < 2 * self.robot.radius + 0.03) & self._rival[None] & (self.phase == PLAY)[:, None, None]
+        if not np.count_nonzero(contact):
+            self.push_clock[:] = 0.0
+            return
+        # The pushed robot v moves away from a faster than it commands; a drives into v.
+        given_way = ((vel[:, None, :, :] - want[:, None, :, :]) * u).sum(-1) > rules.push_speed
+        driving = (vel[:, :, None, :] * u).sum(-1) > 0.2
+        self.push_clock = np.where(contact & given_way & driving, self.push_clock + self.dt, 0.0)
+        whistle = self.push_clock >= rules.push_time - 1e-9
+        f = np.flatnonzero(whistle.any(axis=(1, 2)))
+        if not len(f):
+            return
+        flat = np.argmax(whistle[f].reshape(len(f), -1), axis=1)  # one foul per field
+        pusher, pushed = np.divmod(flat, self.N)
+        np.add.at(self.events[EV["foul"]], (f, self.team_of[pusher]), 1)
+        self.push_clock[f] = 0.0
+        self._restart(f, np.full(len(f), FREE_KICK), self.team_of[pushed], pose[f, pushed].copy(), rng)
+
     def _enforce(self, pose: np.ndarray, ball: np.ndarray) -> None:
         """Keep the defending team out of the set-piece circle; count entries as violations."""
         guarded = self._guarded[self.phase]
@@ -365,6 +401,8 @@ class Referee:
         self.pending_kicker[fields] = -1
         self.taker[fields] = -1
         self.inside[fields] = False
+        if self.push_clock is not None:
+            self.push_clock[fields] = 0.0
         for p in np.unique(phase):
             sel = phase == p
             f, t = fields[sel], team[sel]

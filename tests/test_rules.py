@@ -242,3 +242,39 @@ def test_robot_pushed_in_by_an_opponent_is_not_blamed(scripted):
     d = np.hypot(*(env.physics.robot_pose()[0, robot_index(env, "blue_1"), :2] - ball))
     assert d >= 3.0 - 1e-9  # still kept out
     assert violations[0] == 0
+
+
+def _push(env, pusher_speed, pushed_speed, steps=40):
+    """yellow_1 at x = -0.6 faces blue_1 at x = 0 (both on y = -3, facing each other); each
+    drives forwards at the given fraction of its top speed. Returns the summed events."""
+    place(env, robots={"yellow_1": (-0.6, -3.0, 0.0), "blue_1": (0.0, -3.0, np.pi)}, ball=(6.0, 5.0))
+    ky, kb = env.agents.index("yellow_1"), env.agents.index("blue_1")
+    total = {}
+    for _ in range(steps):
+        a = idle(env)
+        a[0, ky, 0], a[0, kb, 0] = pusher_speed, pushed_speed
+        _, _, _, _, info = env.step(a)
+        for name in ("foul", "free_kick"):
+            total[name] = total.get(name, 0) + info["events"][name][0]
+        if env.referee.phase[0] != PLAY:
+            break
+    return total
+
+
+def test_pushing_an_opponent_away_is_a_foul_with_a_free_kick_where_it_stood(scripted):
+    env = scripted(rules={"pushing_fouls": True})
+    total = _push(env, 1.0, 0.0)
+    assert total["foul"].tolist() == [0, 1]        # yellow pushed
+    assert total["free_kick"].tolist() == [1, 0]   # blue's free kick
+    assert env.referee.phase[0] == FREE_KICK and env.referee.restart_team[0] == 0
+    spot = env.physics.ball_pos()[0, :2]
+    assert abs(spot[1] + 3.0) < 0.2 and 0.0 < spot[0] < 2.5  # where blue_1 was pushed to
+
+
+def test_head_on_pushing_and_the_default_rules_call_no_foul(scripted):
+    env = scripted(rules={"pushing_fouls": True})
+    assert _push(env, 1.0, 1.0)["foul"].sum() == 0  # neither gives way
+    assert env.referee.phase[0] == PLAY
+    env = scripted()
+    assert env.referee.push_clock is None
+    assert _push(env, 1.0, 0.0)["foul"].sum() == 0  # off by default

@@ -75,6 +75,10 @@ class CambadaTeam:
         sensor: each robot's perception (`soccer_env.perception.SensorSpec`: field of view,
             range, noise, occlusion); None is full, exact information.
         perception_seed: seed of the perception noise (default: the ``reset`` seed).
+        replacer_distance, replacer_distance_own: how far (m) the Replacer waits from the ball
+            at our set pieces, in the attacking half and at our own goal line (linear in
+            between). Moving it to 7 m in our half (away from the crowd) made no measurable
+            difference vs chase 5v5 (four seeds, 160 matches of 90 s), so both default to 2 m.
     """
 
     def __init__(self, formation: str = "balanced", hysteresis: float = 0.3, coach_period: float = 1.0,
@@ -339,7 +343,7 @@ class CambadaTeam:
             cmd = cmd.where(role == R["barrier"], bh.Command(bar, cmd.kick, cmd.lob, cmd.dribble))
 
         if self.goalie >= 0:
-            cmd = cmd.where(role == R["goalie"], self._goalie(view, obstacles, obstacle_ok, circle_ball))
+            cmd = cmd.where(role == R["goalie"], self._goalie(view, obstacles, obstacle_ok))
 
         # A Passer with no pass under way plays as the Striker (it may start one).
         striker = (role == R["striker"]) | ((role == R["passer"]) & (self.passes.flag == NONE))
@@ -558,38 +562,53 @@ class CambadaTeam:
                                              self.passes.flag))
         return waiting.where(passed, catch)
 
-    def _goalie(self, view: TeamView, obstacles: np.ndarray, obstacle_ok: np.ndarray,
-                circle_ball: np.ndarray) -> bh.Command:
+    def _goalie(self, view: TeamView, obstacles: np.ndarray, obstacle_ok: np.ndarray) -> bh.Command:
+        """bGoalieDefend, and clearing a slow ball in our area; computed for the goalie's
+        column only (the other robots get a zero Command)."""
         rb, wm, fs = self.robot, self.wm, view.field
-        pos, yaw, hold = view.pos, view.yaw, view.holding
-        ball = wm.ball
-        defend = bh.goalie_defend(pos, yaw, ball, wm.ball_vel, fs.half_length, fs.goal_width, rb)
+        g = slice(self.goalie, self.goalie + 1)
+        pos, yaw, hold = view.pos[:, g], view.yaw[:, g], view.holding[:, g]
+        obstacles, obstacle_ok = obstacles[:, g], obstacle_ok[:, g]
+        ball, ball_vel = wm.ball[:, g], wm.ball_vel[:, g]
+        defend = bh.goalie_defend(pos, yaw, ball, ball_vel, fs.half_length, fs.goal_width, rb)
         cmd = bh.Command.moving(defend)
         # Clear a slow ball in our penalty area when it is closest to it.
         in_area = (ball[..., 0] < -fs.half_length + fs.penalty_area_depth) & (
             np.abs(ball[..., 1]) < fs.penalty_area_width / 2)
-        slow = norm2(wm.ball_vel) < 1.0
+        slow = norm2(ball_vel) < 1.0
         live = (view.phase == PLAY) | (view.phase == DROPPED_BALL) | (view.restart_ours > 0)
         clear = in_area & slow & live[:, None]
         if clear.any():
             away = np.broadcast_to(np.array([0.0, 0.0]), pos.shape).copy()
             away[..., 1] = np.where(ball[..., 1] > 0, fs.half_width * 0.6, -fs.half_width * 0.6)
-            catch = bh.approach_and_catch(pos, yaw, ball, wm.ball_vel, away, obstacles, obstacle_ok, rb)
+            catch = bh.approach_and_catch(pos, yaw, ball, ball_vel, away, obstacles, obstacle_ok, rb)
             kick = bh.kick_at(pos, yaw, away, hold, np.ones(yaw.shape), obstacles, obstacle_ok, rb,
                               tolerance=np.radians(20))
             cmd = cmd.where(clear, catch.where(hold, kick))
-        return cmd
+        out = bh.Command.zeros(self.B, self.n)
+        out.vel[:, g], out.kick[:, g], out.lob[:, g], out.dribble[:, g] = cmd.vel, cmd.kick, cmd.lob, cmd.dribble
+        return out
 
     def _set_play(self, view: TeamView, role: np.ndarray, cmd: bh.Command, obstacles: np.ndarray,
                   obstacle_ok: np.ndarray) -> bh.Command:
-        """Toucher pushes the ball to the Replacer and withdraws; the Replacer waits, then plays."""
+        """Toucher pushes the ball to the Replacer and withdraws; the Replacer waits, then plays.
+        Computed on the fields with a Toucher or Replacer only."""
+        f = np.flatnonzero(((role == R["toucher"]) | (role == R["replacer"])).any(1))
+        sub = bh.Command(cmd.vel[f], cmd.kick[f], cmd.lob[f], cmd.dribble[f])
+        part = self._set_play_fields(sub, view.pos[f], view.yaw[f], view.ball_pos[f, :2], self._alone[f, 0],
+                                     self._replacer_spot[f], role[f], obstacles[f], obstacle_ok[f], view.field)
+        out = bh.Command(cmd.vel.copy(), cmd.kick.copy(), cmd.lob.copy(), cmd.dribble.copy())
+        out.vel[f], out.kick[f], out.lob[f], out.dribble[f] = part.vel, part.kick, part.lob, part.dribble
+        return out
+
+    def _set_play_fields(self, cmd: bh.Command, pos: np.ndarray, yaw: np.ndarray, ball: np.ndarray,
+                         alone: np.ndarray, replacer_spot: np.ndarray, role: np.ndarray, obstacles: np.ndarray,
+                         obstacle_ok: np.ndarray, field) -> bh.Command:
+        """`_set_play` on a subset of fields: every argument has that leading dimension."""
         rb = self.robot
-        pos, yaw = view.pos, view.yaw
-        ball = view.ball_pos[:, :2]
         # Without a Replacer the Toucher plays the ball at the goal itself.
-        alone = self._alone[:, 0]
-        spot = np.where(alone[:, None], np.array([view.field.half_length, 0.0]), self._replacer_spot)
-        tspot = toucher_spot(ball, spot, view.field)
+        spot = np.where(alone[:, None], np.array([field.half_length, 0.0]), replacer_spot)
+        tspot = toucher_spot(ball, spot, field)
         # Toucher: to its spot behind the ball (going round it), face the replacer, then
         # step in and push when aligned.
         rel = ball[:, None, :] - pos
