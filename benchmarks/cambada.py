@@ -2,8 +2,8 @@
 
     python -m benchmarks.cambada [--matches 100] [--duration 180] [--quick] [--json]
 
-* **matches**: CAMBADA against chase-ball in 5v5, 3v3 and 1v1, and against itself in
-  5v5; ``matches`` per pairing, CAMBADA on the blue side in half of them and yellow in
+* **matches**: CAMBADA against chase-ball in 5v5, 3v3 and 1v1, against itself in 5v5, and
+  against chase 5v5 with pushing fouls called (`RulesSpec.pushing_fouls`); ``matches`` per pairing, CAMBADA on the blue side in half of them and yellow in
   the other half, all played at once on a `SoccerVectorEnv`. Reports wins/draws/losses,
   the mean goal difference with its 95 % interval (Student t), passes attempted (non-shot
   kicks) and completed, set pieces per match by type, set-piece violations by CAMBADA,
@@ -31,18 +31,22 @@ __all__ = ["SET_PIECES", "evaluate", "interval95", "main", "speed"]
 SET_PIECES = ("kickoff", "throw_in", "goal_kick", "corner", "free_kick", "dropped_ball")
 
 
-def evaluate(opponent: str, team_size: int, matches: int, duration: float, seed: int = 0) -> dict:
+def evaluate(opponent: str, team_size: int, matches: int, duration: float, seed: int = 0,
+             pushing_fouls: bool = False) -> dict:
     """CAMBADA against ``opponent`` over ``matches`` (half as blue, half as yellow), from
     CAMBADA's perspective; the matches and statistics are `benchmarks.tournament`'s
-    (`play_pairing`, `interval95`), all matches of a side on one env."""
+    (`play_pairing`, `interval95`), all matches of a side on one env. ``pushing_fouls``
+    plays with `RulesSpec.pushing_fouls` on."""
     half = max(1, matches // 2)
+    rules = {"pushing_fouls": True} if pushing_fouls else {}
     pairing = play_pairing(Entrant("cambada", CambadaTeam), opponent, matches=2 * half, duration=duration,
-                           team_size=team_size, fields=half, seed=seed)
+                           team_size=team_size, fields=half, seed=seed, rules=rules)
     f = pairing.figures()
     us = f["a"]
     per_match = us["events_per_match"]
     return {
-        "opponent": opponent, "team_size": team_size, "matches": f["matches"], "duration": duration,
+        "opponent": opponent, "team_size": team_size, "pushing_fouls": pushing_fouls, "matches": f["matches"],
+        "duration": duration,
         "wins": f["wins"], "draws": f["draws"], "losses": f["losses"], "win_rate": f["win_rate"],
         "goal_difference": f["goal_difference"], "gd_ci95": f["gd_ci95"],
         "goals_for_per_match": us["goals_per_match"],
@@ -51,6 +55,8 @@ def evaluate(opponent: str, team_size: int, matches: int, duration: float, seed:
         "setpieces_per_match": {s: per_match[s] for s in SET_PIECES},
         "setpiece_violations_per_match": per_match["setpiece_violation"],
         "double_touches_per_match": per_match["double_touch"],
+        "fouls_per_match": per_match["foul"],
+        "opponent_fouls_per_match": f["b"]["events_per_match"]["foul"],
         "coordination_success": us["coordination"] if us["coordination"] is not None else float("nan"),
         "possession": us["possession"],
         "coordination_kinematic": us["coordination_kinematic"],
@@ -98,14 +104,15 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     if args.quick:
         args.matches, args.duration = 4, 30.0
-    pairings = [("chase", 5), ("chase", 3), ("chase", 1), ("cambada", 5)]
+    pairings = [("chase", 5, False), ("chase", 3, False), ("chase", 1, False), ("cambada", 5, False),
+                ("chase", 5, True)]  # the last with pushing fouls called
     results = []
     from rich.progress import Progress
 
     with Progress(transient=True) as progress:
         task = progress.add_task("matches", total=len(pairings))
-        for opp, n in pairings:
-            results.append(evaluate(opp, n, args.matches, args.duration))
+        for opp, n, fouls in pairings:
+            results.append(evaluate(opp, n, args.matches, args.duration, pushing_fouls=fouls))
             progress.advance(task)
     out = {"matches": results}
     if not args.no_speed:
@@ -122,7 +129,7 @@ def main(argv: list[str] | None = None) -> int:
         table.add_column(col, justify="right")
     for r in results:
         lo, hi = r["gd_ci95"]
-        table.add_row(r["opponent"], f"{r['team_size']}v{r['team_size']}", f"{r['wins']}-{r['draws']}-{r['losses']}",
+        table.add_row(r["opponent"] + (" (fouls)" if r["pushing_fouls"] else ""), f"{r['team_size']}v{r['team_size']}", f"{r['wins']}-{r['draws']}-{r['losses']}",
                       f"{100 * r['win_rate']:.0f}", f"{r['goal_difference']:+.2f} [{lo:+.2f}, {hi:+.2f}]",
                       f"{r['passes_completed_per_match']:.1f}/{r['passes_attempted_per_match']:.1f}",
                       f"{r['setpiece_violations_per_match']:.2f}", f"{100 * r['coordination_success']:.1f}%")
@@ -133,7 +140,7 @@ def main(argv: list[str] | None = None) -> int:
     for s in SET_PIECES:
         sp.add_column(s, justify="right")
     for r in results:
-        sp.add_row(f"{r['opponent']} {r['team_size']}v{r['team_size']}",
+        sp.add_row(f"{r['opponent']} {r['team_size']}v{r['team_size']}" + (" (fouls)" if r["pushing_fouls"] else ""),
                    *[f"{r['setpieces_per_match'][s]:.1f}" for s in SET_PIECES])
     console.print(sp)
     if "speed" in out:

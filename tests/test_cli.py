@@ -33,3 +33,6 @@ def test_cambada_benchmark_structure():
     assert r["matches"] == 2 and r["wins"] + r["draws"] + r["losses"] == 2
     assert set(r["setpieces_per_match"]) == set(SET_PIECES)
     assert 0.0 <= r["coordination_success"] <= 1.0
+    assert r["pushing_fouls"] is False and r["fouls_per_match"] == 0 == r["opponent_fouls_per_match"]
+    f = evaluate("chase", 3, matches=2, duration=20.0, pushing_fouls=True)
+    assert f["pushing_fouls"] is True and f["fouls_per_match"] + f["opponent_fouls_per_match"] > 0
