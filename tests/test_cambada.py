@@ -319,6 +319,27 @@ def test_compiled_move_matches_numpy_reference():
     assert (got[~mask] == 0).all()
 
 
+def test_compiled_approach_matches_numpy_reference():
+    from agents.cambada import behaviours as bh
+    from soccer_env.config import RobotSpec
+
+    rng = np.random.default_rng(2)
+    B, n, K = 9, 5, 9
+    rb = RobotSpec()
+    pos = rng.uniform(-4, 4, (B, n, 2))
+    ball = rng.uniform(-4, 4, (B, n, 2))
+    ball[:3] = pos[:3] + rng.uniform(-0.8, 0.8, (3, n, 2))  # some robots at the ball
+    obstacles = rng.uniform(-4, 4, (B, n, K, 2))
+    obstacles[:, :, 0] = ball + 0.5  # contested balls
+    args = (pos, rng.uniform(-3, 3, (B, n)), ball, rng.uniform(-3, 3, (B, n, 2)), rng.uniform(-11, 11, (B, n, 2)),
+            obstacles, rng.random((B, n, K)) < 0.8, rb)
+    for kw in ({}, {"behind": 0.0}, {"behind": np.where(rng.random((B, n)) < 0.5, 0.0, 0.5)[..., None],
+                                     "mask": rng.random((B, n)) < 0.6}):
+        got, want = bh.approach_and_catch(*args, **kw), bh._approach_and_catch(*args, **kw)
+        np.testing.assert_allclose(got.vel, want.vel, atol=1e-9)
+        assert (got.dribble == want.dribble).all() and (got.kick == want.kick).all()
+
+
 def test_compiled_time_to_ball_matches_numpy_reference():
     rng = np.random.default_rng(1)
     model = AnalyticTimeToBall()

@@ -26,7 +26,7 @@ import dataclasses
 import numpy as np
 
 from agents.cambada.geometry import norm2
-from agents.cambada.kernels import move_rows
+from agents.cambada.kernels import approach_rows, move_rows
 
 from soccer_env.config import RobotSpec
 
@@ -213,7 +213,32 @@ def passive_intercept(pos: np.ndarray, yaw: np.ndarray, ball: np.ndarray, ball_v
 def approach_and_catch(pos: np.ndarray, yaw: np.ndarray, ball: np.ndarray, ball_vel: np.ndarray,
                        aim: np.ndarray, obstacles: np.ndarray, obstacle_ok: np.ndarray, robot: RobotSpec,
                        behind: float | np.ndarray = 0.5, mask: np.ndarray | None = None) -> Command:
-    """Reach the ball from behind with respect to ``aim`` (B, n, 2), facing it, dribbler on."""
+    """Reach the ball from behind with respect to ``aim`` (B, n, 2), facing it, dribbler on
+    within 1.2 m; only the robots in ``mask`` (B, n) move (the others get zero velocity).
+    Compiled (`kernels.approach_rows`), equal to the numpy reference `_approach_and_catch`."""
+    lead = yaw.shape
+    K = obstacles.shape[-2]
+
+    def flat(x, tail, dtype=float):
+        return np.ascontiguousarray(np.broadcast_to(np.asarray(x, dtype), lead + tail)).reshape((-1,) + tail)
+
+    M = int(np.prod(lead))
+    vel, drib = np.empty((M, 3)), np.empty(M, bool)
+    behind_rows = np.asarray(behind, float)
+    if behind_rows.ndim == len(lead) + 1:  # (..., 1) like the reference's broadcast
+        behind_rows = behind_rows[..., 0]
+    approach_rows(flat(pos, (2,)), flat(yaw, ()), flat(ball, (2,)), flat(ball_vel, (2,)), flat(aim, (2,)),
+                  flat(behind_rows, ()),
+                  flat(obstacles, (K, 2)), flat(obstacle_ok, (K,), bool),
+                  flat(True if mask is None else mask, (), bool), OBSTACLE_RADIUS + robot.radius + 0.35,
+                  robot.max_speed, robot.max_turn_rate, robot.max_turn_accel, robot.max_accel, vel, drib)
+    return Command.moving(vel.reshape(lead + (3,)), drib.reshape(lead))
+
+
+def _approach_and_catch(pos: np.ndarray, yaw: np.ndarray, ball: np.ndarray, ball_vel: np.ndarray,
+                        aim: np.ndarray, obstacles: np.ndarray, obstacle_ok: np.ndarray, robot: RobotSpec,
+                        behind: float | np.ndarray = 0.5, mask: np.ndarray | None = None) -> Command:
+    """The numpy reference of `approach_and_catch`."""
     lead = ball + ball_vel * np.clip(norm2(ball - pos) / robot.max_speed, 0, 1.0)[..., None]
     to_aim = aim - lead
     to_aim /= np.maximum(norm2(to_aim)[..., None], 1e-9)

@@ -1,8 +1,9 @@
 """Compiled (numba) kernels of the CAMBADA team's hottest numpy code.
 
-`move_rows` computes, row by row, exactly what `behaviours._move` computes with numpy, and
-`time_to_ball_rows` what `prediction.AnalyticTimeToBall.predict_numpy` computes (tests
-check that they agree): at several calls per cycle over (robots x obstacles) or (observer x
+`move_rows` computes, row by row, what `behaviours._move` computes with numpy,
+`approach_rows` what `behaviours._approach_and_catch` computes, and `time_to_ball_rows` what
+`prediction.AnalyticTimeToBall.predict_numpy` computes (tests check that they agree to
+1e-9; float rounding differs in the last digits, so long games diverge chaotically): at several calls per cycle over (robots x obstacles) or (observer x
 teammate) arrays, numpy's per-operation overhead dominated the CAMBADA team's time.
 """
 
@@ -11,6 +12,7 @@ from __future__ import annotations
 import math
 
 import numba
+import numpy as np
 
 
 @numba.njit(cache=True, nogil=True)
@@ -100,3 +102,83 @@ def time_to_ball_rows(pos, yaw, vel, ball, ball_vel, v_max, accel, w_max, reach,
             err = (math.atan2(ry, rx) - yaw[i] + math.pi) % (2 * math.pi) - math.pi
             t = t_run + turn_weight * abs(err) / w_max
         out[i] = t
+
+
+@numba.njit(cache=True, nogil=True)
+def approach_rows(pos, yaw, ball, ball_vel, aim, behind, obstacles, ok, mask, obstacle_radius, v_max, w_max,
+                  turn_accel, accel, out_vel, out_dribble):
+    """`behaviours._approach_and_catch` for M robots: pos, ball, ball_vel, aim (M, 2), yaw,
+    behind (M,), obstacles (M, K, 2), ok (M, K) bool, mask (M,) bool (robots to move; the
+    others get zero velocity); writes out_vel (M, 3) and out_dribble (M,) bool."""
+    M, K = ok.shape
+    rows = 0
+    for i in range(M):
+        if mask[i]:
+            rows += 1
+    p2 = np.empty((rows, 2))
+    y1 = np.empty(rows)
+    spot = np.empty((rows, 2))
+    face = np.empty(rows)
+    obs = np.empty((rows, K + 1, 2))
+    okk = np.empty((rows, K + 1), np.bool_)
+    rad = np.full((rows, K + 1), obstacle_radius)
+    cap = np.ones(rows)
+    centre = np.full((rows, 2), 1e9)
+    actual = np.zeros((rows, 2))
+    fight = np.zeros(M, np.bool_)
+    j = 0
+    for i in range(M):
+        bx, by = ball[i, 0], ball[i, 1]
+        gx, gy = bx - pos[i, 0], by - pos[i, 1]
+        g = min(max(math.sqrt(gx * gx + gy * gy) / v_max, 0.0), 1.0)
+        lx, ly = bx + ball_vel[i, 0] * g, by + ball_vel[i, 1] * g
+        ax, ay = aim[i, 0] - lx, aim[i, 1] - ly
+        an = max(math.sqrt(ax * ax + ay * ay), 1e-9)
+        ax, ay = ax / an, ay / an
+        rx, ry = lx - pos[i, 0], ly - pos[i, 1]
+        dist = math.sqrt(rx * rx + ry * ry)
+        out_dribble[i] = dist < 1.2
+        out_vel[i, 0] = 0.0
+        out_vel[i, 1] = 0.0
+        out_vel[i, 2] = 0.0
+        if not mask[i]:
+            continue
+        behind_ok = (rx * ax + ry * ay > 0.7 * dist) or (behind[i] <= 0)
+        p2[j, 0], p2[j, 1], y1[j] = pos[i, 0], pos[i, 1], yaw[i]
+        if behind_ok or dist < 0.45:
+            spot[j, 0], spot[j, 1] = lx, ly
+        else:
+            spot[j, 0], spot[j, 1] = lx - behind[i] * ax, ly - behind[i] * ay
+        if dist < 1.0:
+            face[j] = math.atan2(aim[i, 1] - pos[i, 1], aim[i, 0] - pos[i, 0])
+        else:
+            face[j] = math.atan2(ly - pos[i, 1], lx - pos[i, 0])
+        contested = False
+        for k in range(K):
+            ox, oy = obstacles[i, k, 0], obstacles[i, k, 1]
+            near = math.sqrt((ox - bx) ** 2 + (oy - by) ** 2) < 0.9
+            obs[j, k, 0], obs[j, k, 1] = ox, oy
+            okk[j, k] = ok[i, k] and not near
+            if near and ok[i, k]:
+                contested = True
+        if behind_ok or dist < 0.6:
+            obs[j, K, 0], obs[j, K, 1] = 1e6, 1e6
+        else:
+            obs[j, K, 0], obs[j, K, 1] = bx, by
+        okk[j, K] = True
+        rad[j, K] = 0.45
+        fight[i] = contested and dist < 1.0
+        j += 1
+    res = np.empty((rows, 3))
+    move_rows(p2, y1, spot, face, obs, okk, rad, cap, 6.0, centre, 0.0, actual, v_max, w_max, turn_accel,
+              accel, res)
+    j = 0
+    for i in range(M):
+        if not mask[i]:
+            continue
+        vx, vy = res[j, 0], res[j, 1]
+        n = math.sqrt(vx * vx + vy * vy)
+        if fight[i] and n > 1e-6:  # a contested ball is fought for at full push
+            vx, vy = vx / n, vy / n
+        out_vel[i, 0], out_vel[i, 1], out_vel[i, 2] = vx, vy, res[j, 2]
+        j += 1
