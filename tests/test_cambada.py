@@ -14,7 +14,7 @@ from agents.cambada.setplays import BARRIER_DISTANCE, barrier_spots
 from agents.cambada.worldmodel import MSG, MSG_SIZE, Perception, WorldModel
 from soccer_env.comms import TeamRadio
 from soccer_env.field import FieldSpec
-from soccer_env.referee import CORNER, FREE_KICK, THROW_IN
+from soccer_env.referee import CORNER, FREE_KICK, GOAL_KICK, PLAY, THROW_IN
 from soccer_env.scenario import place
 from soccer_env.vector import SoccerVectorEnv
 
@@ -384,3 +384,42 @@ def test_no_setpiece_violations_when_their_set_piece_is_called_mid_play():
     assert (env.referee.phase == phases).all()
     assert (violations == 0).all()
     assert (closest >= 3.0).all()
+
+
+def test_open_spot_picks_the_line_away_from_the_opponents():
+    from agents.cambada.setplays import open_spot
+
+    F = FieldSpec()
+    ball = np.array([[-10.25, 1.95], [-5.0, -6.75]])
+    # Field 0: a goal kick, the opponents wait round the ball up the field and towards the
+    # near side line; field 1: a throw-in, the opponents block the run along the line.
+    opps = np.array([[[-7.2, 2.5], [-7.5, 4.0], [-8.5, 4.6], [-9.7, 4.9], [-7.0, 1.0]],
+                     [[-2.0, -6.3], [-1.0, -6.0], [-2.5, -5.5], [8.0, 0.0], [8.0, 3.0]]])
+    spot = open_spot(ball, opps, F, distance=8.0, half_angle=50.0)
+    d = np.linalg.norm(spot - ball, axis=1)
+    assert (d > 5.0).all() and (np.abs(spot) <= [F.half_length, F.half_width]).all()
+    assert spot[0, 1] < ball[0, 1] - 2.0 and spot[0, 0] > ball[0, 0] + 3.0  # forwards, away from them
+    assert spot[1, 1] > -4.0  # into the field, away from the wall along the line
+
+
+def test_goalie_leaves_our_goal_kick_to_the_toucher():
+    env = SoccerVectorEnv(num_fields=1, team_size=3, controlled="blue", opponent="static", autoreset=False)
+    env.reset(seed=0)
+    team = CambadaTeam()
+    team.reset(0, "blue", (3, 3), 1)
+    place(env, robots={"yellow_0": (10.0, 0.0, 0.0), "yellow_1": (5.0, -5.0, 0.0), "yellow_2": (5.0, 5.0, 0.0)})
+    env.referee.award(np.array([0]), GOAL_KICK, np.array([0]), np.array([[-10.25, 1.95]]), np.random.default_rng(0))
+    env.observer.invalidate()
+    spot, closest, kicks, toucher_seen = np.array([-10.25, 1.95]), np.inf, 0, False
+    for _ in range(150):
+        a = team.act(env.team_view(0))
+        assert team.role[0, 0] == R["goalie"]
+        toucher_seen |= bool((team.role[0, 1:] == R["toucher"]).any())
+        if env.referee.phase[0] == GOAL_KICK:
+            closest = min(closest, np.hypot(*(env.physics.robot_pose()[0, 0, :2] - spot)))
+        _, _, _, _, info = env.step(a)
+        kicks += info["events"]["kick"][0, 0]
+    assert toucher_seen and kicks >= 1 and env.referee.phase[0] == PLAY  # the Toucher put it in play
+    assert closest > 0.8  # the goalie stayed in its goal
+    ball = env.physics.ball_pos()[0, :2]
+    assert ball[0] > -7.0  # the goal kick was cleared up the field, not pushed towards our goal

@@ -47,6 +47,26 @@ def replacer_spot(ball: np.ndarray, corner: np.ndarray, field: FieldSpec,
     return _inside(np.where(corner[:, None], corner_spot, spot), field)
 
 
+def open_spot(ball: np.ndarray, opps: np.ndarray, field: FieldSpec, distance: float = 6.0,
+              half_angle: float = 80.0, count: int = 9) -> np.ndarray:
+    """(B, 2) the most open of ``count`` spots ``distance`` m from ``ball`` (B, 2), at angles
+    within ``half_angle`` degrees of the attacking direction (+x), inside the field: the one
+    whose ball -> spot segment passes the opponents ``opps`` (B, m, 2) at the largest
+    distance (ties to the more forward spot). Where the Replacer waits at our set pieces in
+    our own half, so the Toucher's pass leaves the crowd round the ball."""
+    a = np.radians(np.linspace(-half_angle, half_angle, count))
+    spots = _inside(ball[:, None, :] + distance * np.stack([np.cos(a), np.sin(a)], -1)[None], field, margin=0.8)
+    ab = spots - ball[:, None, :]
+    L = np.maximum(norm2(ab), 1e-9)
+    u = ab / L[..., None]
+    rel = opps[:, None, :, :] - ball[:, None, None, :]                     # (B, count, m, 2)
+    t = np.clip((rel * u[:, :, None, :]).sum(-1), 0.0, L[..., None])
+    gap = norm2(rel - u[:, :, None, :] * t[..., None]).min(-1)            # (B, count)
+    score = np.minimum(gap, 2.5) + 0.05 * spots[..., 0] / field.half_length + 0.2 * (L > distance - 1.5)
+    best = np.argmax(score, axis=1)
+    return spots[np.arange(len(ball)), best]
+
+
 def toucher_spot(ball: np.ndarray, replacer: np.ndarray, field: FieldSpec) -> np.ndarray:
     """(B, 2) where the Toucher stands to push the ball towards the Replacer (0.6 m behind
     the ball; within the fence)."""

@@ -36,7 +36,8 @@ from agents.cambada.passing import NONE, PASSED, READY, TRYING, PassProtocol
 from agents.cambada.positioning import assign, priority_order
 from agents.cambada.prediction import AnalyticTimeToBall, TimeToBall
 from agents.cambada.roles import R, ROLES, believed_fastest, fastest_two
-from agents.cambada.setplays import BARRIER_DISTANCE, barrier_spots, keep_away, replacer_spot, toucher_spot
+from agents.cambada.setplays import (BARRIER_DISTANCE, barrier_spots, keep_away, open_spot, replacer_spot,
+                                     toucher_spot)
 from agents.cambada.worldmodel import MSG, MSG_SIZE, WorldModel, full_perception
 from soccer_env.comms import TeamRadio
 from soccer_env.config import RobotSpec
@@ -75,10 +76,12 @@ class CambadaTeam:
         sensor: each robot's perception (`soccer_env.perception.SensorSpec`: field of view,
             range, noise, occlusion); None is full, exact information.
         perception_seed: seed of the perception noise (default: the ``reset`` seed).
-        replacer_distance, replacer_distance_own: how far (m) the Replacer waits from the ball
-            at our set pieces, in the attacking half and at our own goal line (linear in
-            between). Moving it to 7 m in our half (away from the crowd) made no measurable
-            difference vs chase 5v5 (four seeds, 160 matches of 90 s), so both default to 2 m.
+        open_setplays: at our throw-ins, goal kicks and free kicks in our own half the Replacer
+            waits at the most open spot ``open_spot_distance`` m from the ball
+            (`setplays.open_spot`, chosen when the set piece is called) instead of 2 m
+            towards the attacked goal, where the opponents wait round the circle.
+        replacer_wait: the Toucher pushes only once its Replacer is within 0.8 m of its spot,
+            or after this many seconds of the set piece (the rules give 7 s).
     """
 
     def __init__(self, formation: str = "balanced", hysteresis: float = 0.3, coach_period: float = 1.0,
@@ -88,8 +91,10 @@ class CambadaTeam:
                  guard_distances: tuple[float, ...] = (1.2, 2.6), guard_in_fights: bool = True,
                  fight_kick_angle: float = 90.0, coordination: str = "implicit+belief",
                  sensor: SensorSpec | None = None, perception_seed: int | None = None,
-                 replacer_distance: float = 2.0, replacer_distance_own: float = 2.0) -> None:
-        self.replacer_distance, self.replacer_distance_own = replacer_distance, replacer_distance_own
+                 open_setplays: bool = True, open_spot_distance: float = 8.0, clear_x: float = -0.4,
+                 replacer_wait: float = 4.0) -> None:
+        self.open_setplays, self.open_spot_distance, self.replacer_wait = open_setplays, open_spot_distance, replacer_wait
+        self.clear_x = clear_x
         self.formation_name, self.hysteresis, self.coach_period = formation, hysteresis, coach_period
         self.radio_args = dict(period=radio_period, quality=radio_quality, latency=radio_latency)
         self.robot = robot or RobotSpec()
@@ -122,6 +127,9 @@ class CambadaTeam:
         self.positioning = np.full((B, n), -1)
         self.coach_clock = np.full(B, np.inf)
         self.blocked = np.full(B, -1)        # toucher barred from touching again (double touch)
+        self._sp_clock = np.zeros(B)         # s since our set piece was called
+        self._open_spot = np.zeros((B, 2))
+        self._clearing = np.zeros(B, bool)
         self.block_clock = np.zeros(B)
         self.prev_phase = np.full(B, KICKOFF)
         self.now = 0.0
@@ -202,12 +210,6 @@ class CambadaTeam:
         mine = np.where(np.isfinite(self._announced), self._announced, own)
         return knowledge("explicit", mine, announced=inbox[..., MSG["time_to_ball"]], heard=fresh)
 
-    def _replacer_distance(self, ball: np.ndarray, field) -> np.ndarray:
-        """(B,) m from the ball to the Replacer: ``replacer_distance`` in the attacking half,
-        growing linearly to ``replacer_distance_own`` at our goal line (away from the crowd)."""
-        own = np.clip(-ball[:, 0] / field.half_length, 0.0, 1.0)
-        return self.replacer_distance + own * (self.replacer_distance_own - self.replacer_distance)
-
     def _eligible(self, known: np.ndarray) -> np.ndarray:
         """(B, n, n) teammate j may take the ball in robot i's belief."""
         ok = known & self.field_player[None, None, :]
@@ -261,7 +263,16 @@ class CambadaTeam:
 
         # Our set pieces: Toucher and Replacer (spots kept for role overrides at any time).
         ball = view.ball_pos[:, :2]
-        spot = replacer_spot(ball, phase == CORNER, view.field, self._replacer_distance(ball, view.field))
+        spot = replacer_spot(ball, phase == CORNER, view.field)
+        started = own_sp & (self.prev_phase != phase)
+        self._sp_clock = np.where(started, 0.0, self._sp_clock + view.dt)
+        if self.open_setplays and started.any():
+            self._open_spot[started] = open_spot(ball[started], view.opp_pos[started], view.field,
+                                                 self.open_spot_distance, half_angle=50.0)
+        # Deep in our half the Toucher clears the ball long through the most open line.
+        self._clearing = own_sp & (ball[:, 0] < self.clear_x * view.field.half_length) & (phase != CORNER) & (
+            phase != KICKOFF) & self.open_setplays
+        spot = np.where(self._clearing[:, None], self._open_spot, spot)
         self._replacer_spot = spot
         self._alone = np.broadcast_to((int(self.field_player.sum()) < 2), (B, n))
         if own_sp.any():
@@ -576,7 +587,7 @@ class CambadaTeam:
         in_area = (ball[..., 0] < -fs.half_length + fs.penalty_area_depth) & (
             np.abs(ball[..., 1]) < fs.penalty_area_width / 2)
         slow = norm2(ball_vel) < 1.0
-        live = (view.phase == PLAY) | (view.phase == DROPPED_BALL) | (view.restart_ours > 0)
+        live = (view.phase == PLAY) | (view.phase == DROPPED_BALL)  # our set pieces: the Toucher's
         clear = in_area & slow & live[:, None]
         if clear.any():
             away = np.broadcast_to(np.array([0.0, 0.0]), pos.shape).copy()
@@ -595,16 +606,22 @@ class CambadaTeam:
         Computed on the fields with a Toucher or Replacer only."""
         f = np.flatnonzero(((role == R["toucher"]) | (role == R["replacer"])).any(1))
         sub = bh.Command(cmd.vel[f], cmd.kick[f], cmd.lob[f], cmd.dribble[f])
+        # The Toucher pushes once the Replacer stands at its spot (or time runs short).
+        rep = role[f] == R["replacer"]
+        rep_d = np.where(rep, norm2(view.pos[f] - self._replacer_spot[f, None, :]), np.inf).min(1)
+        ready = (rep_d < 0.8) | ~rep.any(1) | (self._sp_clock[f] > self.replacer_wait) | self._clearing[f]
         part = self._set_play_fields(sub, view.pos[f], view.yaw[f], view.ball_pos[f, :2], self._alone[f, 0],
-                                     self._replacer_spot[f], role[f], obstacles[f], obstacle_ok[f], view.field)
+                                     self._replacer_spot[f], role[f], obstacles[f], obstacle_ok[f], view.field,
+                                     ready, self._clearing[f])
         out = bh.Command(cmd.vel.copy(), cmd.kick.copy(), cmd.lob.copy(), cmd.dribble.copy())
         out.vel[f], out.kick[f], out.lob[f], out.dribble[f] = part.vel, part.kick, part.lob, part.dribble
         return out
 
     def _set_play_fields(self, cmd: bh.Command, pos: np.ndarray, yaw: np.ndarray, ball: np.ndarray,
                          alone: np.ndarray, replacer_spot: np.ndarray, role: np.ndarray, obstacles: np.ndarray,
-                         obstacle_ok: np.ndarray, field) -> bh.Command:
-        """`_set_play` on a subset of fields: every argument has that leading dimension."""
+                         obstacle_ok: np.ndarray, field, ready: np.ndarray, clearing: np.ndarray) -> bh.Command:
+        """`_set_play` on a subset of fields: every argument has that leading dimension;
+        ``ready`` (F,) the Toucher may push; ``clearing`` (F,) it kicks at full power."""
         rb = self.robot
         # Without a Replacer the Toucher plays the ball at the goal itself.
         spot = np.where(alone[:, None], np.array([field.half_length, 0.0]), replacer_spot)
@@ -616,8 +633,18 @@ class CambadaTeam:
         to_rep = spot - ball
         to_rep = to_rep / np.maximum(norm2(to_rep)[..., None], 1e-9)
         behind = ((rel * to_rep[:, None, :]).sum(-1) > 0.93 * dist) & (dist < 0.9)
-        at_ball = behind | (dist < 0.4)
-        go = bh.move(pos, yaw, np.where(at_ball[..., None], ball[:, None, :], tspot[:, None, :]),
+        at_ball = behind | ((dist < 0.4) & ((rel * to_rep[:, None, :]).sum(-1) > 0.7 * dist))  # not from aside
+        # Not yet behind the ball: first to its side (a waypoint 0.85 m beside it, on the
+        # robot's side), so the Toucher never runs through the ball to reach its spot.
+        b = (rel * to_rep[:, None, :]).sum(-1)
+        perp = np.stack([-to_rep[:, 1], to_rep[:, 0]], -1)[:, None, :]
+        side = np.where(((pos - ball[:, None, :]) * perp).sum(-1) >= 0, 1.0, -1.0)[..., None]
+        waypoint = ball[:, None, :] + 0.85 * side * perp - 0.5 * to_rep[:, None, :]  # b = 0.5 there
+        lim = np.array([field.half_length + field.border - 0.3, field.half_width + field.border - 0.3])
+        waypoint = np.clip(waypoint, -lim, lim)
+        around = (b < 0.35) & (dist < 2.5) & ~at_ball
+        target = np.where(around[..., None], waypoint, tspot[:, None, :])
+        go = bh.move(pos, yaw, np.where((at_ball & ready[:, None])[..., None], ball[:, None, :], target),
                      bh.heading_to(pos, spot[:, None, :]), obstacles, obstacle_ok, rb,
                      ball=np.where(at_ball[..., None], np.full_like(pos, 1e6),
                                    np.broadcast_to(ball[:, None], pos.shape)),
@@ -625,9 +652,9 @@ class CambadaTeam:
         push_d = norm2(spot - ball)[:, None]
         power = self.passes.kick_power(np.broadcast_to(push_d, dist.shape), rb.min_kick_speed, rb.flat_kick_speed,
                                        arrive=1.0)
-        power = np.where(alone[:, None], 1.0, power)
+        power = np.where((alone | clearing)[:, None], 1.0, power)
         aligned = np.abs(bh.wrap(bh.heading_to(pos, spot[:, None, :]) - yaw)) < np.radians(8)
-        in_zone = at_ball & aligned
+        in_zone = at_ball & aligned & ready[:, None]
         toucher = bh.Command.moving(go)
         toucher.kick = np.where(in_zone, power, -1.0)
         cmd = cmd.where(role == R["toucher"], toucher)
