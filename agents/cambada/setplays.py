@@ -5,12 +5,14 @@ All positions in the team frame (x towards the goal attacked), metres.
 * **Toucher-Replacer** (throw-in, goal kick, free kick, kickoff): the Replacer waits at
   `replacer_spot`, ``REPLACER_DISTANCE`` from the ball towards the attacked side; the
   Toucher pushes the ball to it and withdraws; the Replacer engages the ball and shoots.
-  At a corner kick the Replacer waits at the near post's side of the penalty area.
+  At a corner kick the Replacer waits at the near post's side of the penalty area. In our
+  own half (CambadaTeam ``open_setplays``) the spot is `open_spot` instead, the most open
+  line 8 m away, and the Toucher kicks the ball there at full power (a clearance).
 * **Barrier** (opponent set pieces), the four placement rules of DOMAIN.md: (1) on the
   line from the ball to our goal, as close to the ball as allowed; (3) near the ball at
   45 degrees from that line; (2) two near our penalty area on either side of that line;
   (4) blocking the ball's progression along the nearest side line. Every spot keeps
-  ``BARRIER_DISTANCE`` (3.2 m, CAMBADA's margin over the 3 m rule) from the ball and lies
+  ``BARRIER_DISTANCE`` (3.5 m: CAMBADA used 3.2 m over the 3 m rule; more here, as robots brake from speed) from the ball and lies
   inside the field.
 """
 
