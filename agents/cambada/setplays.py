@@ -12,8 +12,8 @@ All positions in the team frame (x towards the goal attacked), metres.
   line from the ball to our goal, as close to the ball as allowed; (3) near the ball at
   45 degrees from that line; (2) two near our penalty area on either side of that line;
   (4) blocking the ball's progression along the nearest side line. Every spot keeps
-  ``BARRIER_DISTANCE`` (3.5 m: CAMBADA used 3.2 m over the 3 m rule; more here, as robots brake from speed) from the ball and lies
-  inside the field.
+  ``BARRIER_DISTANCE`` from the ball (3.5 m: CAMBADA used 3.2 m over the 3 m rule; more
+  here, as robots brake from speed) and lies inside the field.
 """
 
 from __future__ import annotations
