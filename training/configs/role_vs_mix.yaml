@@ -1,5 +1,7 @@
 # Learn CAMBADA's coordination layer (roles) for 3v3 against a mix: chase on half the fields,
 # CAMBADA on the other half (`agents.mix`), so one policy meets both opponents.
+# Measured (seed 0, 4M decisions, 51.5 min): 3v3 vs chase 43-32-25 (+0.47 per match), vs
+# CAMBADA 24-20-56 (-0.86), 100 matches of 180 s each: between the two specialists.
 # Sized for about one hour on 2 shared cores: ~1,400-2,000 robot decisions/s collected,
 # ~1,200-1,750 overall with updates and evaluations: 4M steps in ~40-55 min.
 action_level: role
