@@ -3,8 +3,9 @@
     python -m benchmarks.cambada [--matches 100] [--duration 180] [--quick] [--json]
 
 * **matches**: CAMBADA against chase-ball in 5v5, 3v3 and 1v1, against itself in 5v5, and
-  against chase 5v5 with pushing fouls called (`RulesSpec.pushing_fouls`); ``matches`` per pairing, CAMBADA on the blue side in half of them and yellow in
-  the other half, all played at once on a `SoccerVectorEnv`. Reports wins/draws/losses,
+  against chase 5v5 with pushing fouls called (`RulesSpec.pushing_fouls`); ``matches`` per
+  pairing, CAMBADA on the blue side in half of them and yellow in the other half, all
+  played at once on a `SoccerVectorEnv`. Reports wins/draws/losses,
   the mean goal difference with its 95 % interval (Student t), passes attempted (non-shot
   kicks) and completed, set pieces per match by type, set-piece violations by CAMBADA,
   and coordination success (fraction of free-ball decision cycles with exactly one robot
@@ -129,7 +130,8 @@ def main(argv: list[str] | None = None) -> int:
         table.add_column(col, justify="right")
     for r in results:
         lo, hi = r["gd_ci95"]
-        table.add_row(r["opponent"] + (" (fouls)" if r["pushing_fouls"] else ""), f"{r['team_size']}v{r['team_size']}", f"{r['wins']}-{r['draws']}-{r['losses']}",
+        name = r["opponent"] + (" (fouls)" if r["pushing_fouls"] else "")
+        table.add_row(name, f"{r['team_size']}v{r['team_size']}", f"{r['wins']}-{r['draws']}-{r['losses']}",
                       f"{100 * r['win_rate']:.0f}", f"{r['goal_difference']:+.2f} [{lo:+.2f}, {hi:+.2f}]",
                       f"{r['passes_completed_per_match']:.1f}/{r['passes_attempted_per_match']:.1f}",
                       f"{r['setpiece_violations_per_match']:.2f}", f"{100 * r['coordination_success']:.1f}%")

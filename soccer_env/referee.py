@@ -362,7 +362,8 @@ class Referee:
         before = pose[..., :2].copy()  # contacts are judged where the robots were
         inside = self._push_out(defending, ball[:, :2], self.rules.setpiece_distance)
         entered = inside & ~self.inside
-        self.inside = inside
+        # Entries in the grace time are not remembered: one still pressing in after it counts.
+        self.inside = inside & (self.restart_clock >= self.rules.setpiece_grace)[:, None]
         if np.count_nonzero(entered):
             # A robot pushed in by an opponent (in contact with one) is put back but not blamed.
             rows, robots = np.nonzero(entered)

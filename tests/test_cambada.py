@@ -265,6 +265,29 @@ def test_role_action_level():
     for _ in range(50):
         vec.step(np.array([[R["goalie"], R["striker"]]]))
     assert np.linalg.norm(vec.physics.robot_pose()[0, 1, :2] - vec.physics.ball_pos()[0, :2]) < d0 - 3.0
+    # A field player forced into the goalie role defends the goal like the keeper.
+    vec.reset(seed=0)
+    place(vec, ball=(3.0, 0.0), robots={"blue_1": (-3.0, 2.0, 0.0)})
+    for _ in range(75):
+        vec.step(np.array([[R["goalie"], R["goalie"]]]))
+    assert vec.physics.robot_pose()[0, 1, 0] < -8.0
+
+
+def test_set_piece_clock_restarts_with_every_episode():
+    env = soccer_env.vector_env(num_fields=2, team_size=3, opponent="static", duration=0.6,
+                                rules={"kickoff_team": "blue"})
+    env.reset(seed=0)
+    team = CambadaTeam()
+    team.reset(0, "blue", (3, 3), 2)
+    at_start = []
+    for _ in range(60):  # four episodes of 0.6 s, each starting with our kickoff
+        view = env.team_view(0)
+        starting = view.episode_start.copy()
+        a = team.act(view)
+        if starting.any():
+            at_start.append(team._sp_clock[starting].max())
+        env.step(a)
+    assert len(at_start) >= 3 and max(at_start) < 0.05
 
 
 def test_cambada_is_the_default_opponent():

@@ -225,6 +225,23 @@ def test_entry_while_braking_after_the_call_is_pushed_out_but_not_counted(script
     assert violations >= 1
 
 
+def test_pressing_in_from_the_grace_time_on_counts_once_after_it(scripted):
+    env = scripted()
+    _throw_in_for_yellow(env)
+    ball = env.physics.ball_pos()[0, :2].copy()
+    place(env, robots={"blue_1": (ball[0], ball[1] - 3.3, np.pi / 2)}, phase="throw_in", restart_team="yellow",
+          ball=tuple(ball))
+    k = env.agents.index("blue_1")
+    violations = 0
+    for _ in range(100):  # 4 s of pressing on the circle without backing off
+        a = idle(env)
+        a[0, k, 0] = 1.0
+        _, _, _, _, info = env.step(a)
+        violations += info["events"]["setpiece_violation"][0, 0]
+    assert env.referee.phase[0] == THROW_IN
+    assert violations == 1
+
+
 def test_robot_pushed_in_by_an_opponent_is_not_blamed(scripted):
     env = scripted()
     _throw_in_for_yellow(env)

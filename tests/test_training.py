@@ -202,6 +202,10 @@ def test_config_file_then_cli_flags_take_precedence(tmp_path):
         tr.make_config({"action_level": "motion", "algo": "maskable_ppo"})
     with pytest.raises(tr.ConfigError, match="top-level"):
         tr.make_config({"env": {"team_size": 4}})
+    with pytest.raises(tr.ConfigError, match="eval_matches must be >= 4"):
+        tr.make_config({"opponent": "mix:chase+cambada", "eval_matches": 3})
+    with pytest.raises(tr.ConfigError, match="num_fields must be >= 2"):
+        tr.make_config({"opponent": "mix:chase+cambada", "num_fields": 1})
     with pytest.raises(tr.ConfigError, match="env options"):
         tr.make_config({"env": {"durration": 4}})
     assert cli_main(["train", "--config", "no_such_config"]) == 2

@@ -183,6 +183,16 @@ class TrainConfig:
             raise ConfigError("eval_opponent='self' needs opponent='self' (the pool of past checkpoints)")
         if self.eval_every < 0 or self.checkpoint_every < 1:
             raise ConfigError("eval_every must be >= 0 and checkpoint_every >= 1")
+        # A mix of k teams needs k fields wherever it plays: training fields, and evaluation
+        # matches per side (the smaller side has eval_matches // 2).
+        def members(spec: str | None) -> int:
+            return len([m for m in spec[4:].split("+") if m]) if spec and spec.startswith("mix:") else 0
+
+        k_train, k_eval = members(self.opponent), members(self.eval_opponent or self.opponent)
+        if k_train > self.num_fields:
+            raise ConfigError(f"opponent {self.opponent!r} mixes {k_train} teams: num_fields must be >= {k_train}")
+        if k_eval > self.eval_matches // 2:
+            raise ConfigError(f"the evaluation opponent mixes {k_eval} teams: eval_matches must be >= {2 * k_eval}")
         from soccer_env.config import EnvConfig
 
         try:

@@ -3,8 +3,9 @@
 `move_rows` computes, row by row, what `behaviours._move` computes with numpy,
 `approach_rows` what `behaviours._approach_and_catch` computes, and `time_to_ball_rows` what
 `prediction.AnalyticTimeToBall.predict_numpy` computes (tests check that they agree to
-1e-9; float rounding differs in the last digits, so long games diverge chaotically): at several calls per cycle over (robots x obstacles) or (observer x
-teammate) arrays, numpy's per-operation overhead dominated the CAMBADA team's time.
+1e-9; float rounding differs in the last digits, so long games diverge chaotically): at
+several calls per cycle over (robots x obstacles) or (observer x teammate) arrays, numpy's
+per-operation overhead dominated the CAMBADA team's time.
 """
 
 from __future__ import annotations

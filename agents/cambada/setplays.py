@@ -5,9 +5,10 @@ All positions in the team frame (x towards the goal attacked), metres.
 * **Toucher-Replacer** (throw-in, goal kick, free kick, kickoff): the Replacer waits at
   `replacer_spot`, ``REPLACER_DISTANCE`` from the ball towards the attacked side; the
   Toucher pushes the ball to it and withdraws; the Replacer engages the ball and shoots.
-  At a corner kick the Replacer waits at the near post's side of the penalty area. In our
-  own half (CambadaTeam ``open_setplays``) the spot is `open_spot` instead, the most open
-  line 8 m away, and the Toucher kicks the ball there at full power (a clearance).
+  At a corner kick the Replacer waits at the near post's side of the penalty area. Deep in
+  our half (CambadaTeam ``open_setplays``, ball x below ``clear_x`` of the half length) the
+  spot is `open_spot` instead, the most open line 8 m away, and the Toucher kicks the ball
+  there at full power (a clearance).
 * **Barrier** (opponent set pieces), the four placement rules of DOMAIN.md: (1) on the
   line from the ball to our goal, as close to the ball as allowed; (3) near the ball at
   45 degrees from that line; (2) two near our penalty area on either side of that line;

@@ -76,10 +76,12 @@ class CambadaTeam:
         sensor: each robot's perception (`soccer_env.perception.SensorSpec`: field of view,
             range, noise, occlusion); None is full, exact information.
         perception_seed: seed of the perception noise (default: the ``reset`` seed).
-        open_setplays: at our throw-ins, goal kicks and free kicks in our own half the Replacer
-            waits at the most open spot ``open_spot_distance`` m from the ball
-            (`setplays.open_spot`, chosen when the set piece is called) instead of 2 m
-            towards the attacked goal, where the opponents wait round the circle.
+        open_setplays: at our throw-ins, goal kicks and free kicks deep in our half (ball x
+            below ``clear_x`` times the half length, default -0.4) the Toucher clears the ball
+            at full power to the most open spot ``open_spot_distance`` m away
+            (`setplays.open_spot`, chosen when the set piece is called; the Replacer heads
+            there) instead of pushing it 2 m towards the attacked goal, where the opponents
+            wait round the circle.
         replacer_wait: the Toucher pushes only once its Replacer is within 0.8 m of its spot,
             or after this many seconds of the set piece (the rules give 7 s).
     """
@@ -93,8 +95,8 @@ class CambadaTeam:
                  sensor: SensorSpec | None = None, perception_seed: int | None = None,
                  open_setplays: bool = True, open_spot_distance: float = 8.0, clear_x: float = -0.4,
                  replacer_wait: float = 4.0) -> None:
-        self.open_setplays, self.open_spot_distance, self.replacer_wait = open_setplays, open_spot_distance, replacer_wait
-        self.clear_x = clear_x
+        self.open_setplays, self.open_spot_distance = open_setplays, open_spot_distance
+        self.clear_x, self.replacer_wait = clear_x, replacer_wait
         self.formation_name, self.hysteresis, self.coach_period = formation, hysteresis, coach_period
         self.radio_args = dict(period=radio_period, quality=radio_quality, latency=radio_latency)
         self.robot = robot or RobotSpec()
@@ -132,6 +134,7 @@ class CambadaTeam:
         self._clearing = np.zeros(B, bool)
         self.block_clock = np.zeros(B)
         self.prev_phase = np.full(B, KICKOFF)
+        self.prev_ours = np.zeros(B)
         self.now = 0.0
         self.stats = {"cycles": 0, "free_ball_cycles": 0, "one_striker_cycles": 0, "passes_tried": 0}
         self._formation: Formation | None = None
@@ -163,6 +166,7 @@ class CambadaTeam:
             self._announced = own_time.copy()
         self.now += view.dt
         self.prev_phase = view.phase.copy()
+        self.prev_ours = view.restart_ours.copy()
         return cmd.to_actions()
 
     # ------------------------------------------------------------------ layers
@@ -176,6 +180,10 @@ class CambadaTeam:
         self.positioning[fields] = -1
         self.coach_clock[fields] = np.inf
         self.blocked[fields] = -1
+        self.prev_phase[fields] = -1  # the first phase of the episode is a new one
+        self.prev_ours[fields] = 0
+        self._sp_clock[fields] = 0.0
+        self._clearing[fields] = False
 
     def _coach(self, view: TeamView) -> None:
         """Every coach period: positionings for the field players, greedy by priority."""
@@ -264,7 +272,7 @@ class CambadaTeam:
         # Our set pieces: Toucher and Replacer (spots kept for role overrides at any time).
         ball = view.ball_pos[:, :2]
         spot = replacer_spot(ball, phase == CORNER, view.field)
-        started = own_sp & (self.prev_phase != phase)
+        started = own_sp & ((self.prev_phase != phase) | (self.prev_ours <= 0))
         self._sp_clock = np.where(started, 0.0, self._sp_clock + view.dt)
         if self.open_setplays and started.any():
             self._open_spot[started] = open_spot(ball[started], view.opp_pos[started], view.field,
@@ -353,8 +361,8 @@ class CambadaTeam:
                           mask=role == R["barrier"])
             cmd = cmd.where(role == R["barrier"], bh.Command(bar, cmd.kick, cmd.lob, cmd.dribble))
 
-        if self.goalie >= 0:
-            cmd = cmd.where(role == R["goalie"], self._goalie(view, obstacles, obstacle_ok))
+        if (role == R["goalie"]).any():
+            cmd = cmd.where(role == R["goalie"], self._goalie(view, role, obstacles, obstacle_ok))
 
         # A Passer with no pass under way plays as the Striker (it may start one).
         striker = (role == R["striker"]) | ((role == R["passer"]) & (self.passes.flag == NONE))
@@ -573,11 +581,13 @@ class CambadaTeam:
                                              self.passes.flag))
         return waiting.where(passed, catch)
 
-    def _goalie(self, view: TeamView, obstacles: np.ndarray, obstacle_ok: np.ndarray) -> bh.Command:
-        """bGoalieDefend, and clearing a slow ball in our area; computed for the goalie's
-        column only (the other robots get a zero Command)."""
+    def _goalie(self, view: TeamView, role: np.ndarray, obstacles: np.ndarray, obstacle_ok: np.ndarray) -> bh.Command:
+        """bGoalieDefend, and clearing a slow ball in our area; computed for the keeper's
+        column only (the other robots get a zero Command) unless a role override gives the
+        goalie role to another robot too (then for all)."""
         rb, wm, fs = self.robot, self.wm, view.field
-        g = slice(self.goalie, self.goalie + 1)
+        others = (role == R["goalie"]) & (np.arange(self.n) != self.goalie)[None]
+        g = slice(self.goalie, self.goalie + 1) if self.goalie >= 0 and not others.any() else slice(None)
         pos, yaw, hold = view.pos[:, g], view.yaw[:, g], view.holding[:, g]
         obstacles, obstacle_ok = obstacles[:, g], obstacle_ok[:, g]
         ball, ball_vel = wm.ball[:, g], wm.ball_vel[:, g]
