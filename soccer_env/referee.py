@@ -11,8 +11,9 @@ its spot; until then:
   circle (placed back on it with zero velocity) and each entry counts one
   ``setpiece_violation`` event for its team. This is how a learning team that ignores
   the rules is kept legal without ending the episode. A robot pushed in by an opponent
-  (in contact with one at that moment) is put back on the circle but not counted, nor is
-  an entry in the first ``setpiece_grace`` seconds after the call (robots braking).
+  (in contact with one at that moment, or with a teammate in contact with one) is put back
+  on the circle but not counted, nor is an entry in the first ``setpiece_grace`` seconds
+  after the call (robots braking).
 * the taking team has ``setpiece_time`` seconds; then the ball is dropped where it is.
 
 Decisions (each one an event, see `EVENTS`):
@@ -365,12 +366,17 @@ class Referee:
         # Entries in the grace time are not remembered: one still pressing in after it counts.
         self.inside = inside & (self.restart_clock >= self.rules.setpiece_grace)[:, None]
         if np.count_nonzero(entered):
-            # A robot pushed in by an opponent (in contact with one) is put back but not blamed.
+            # A robot pushed in by an opponent (in contact with one, or with a teammate that
+            # is in contact with one: a chain) is put back but not blamed.
             rows, robots = np.nonzero(entered)
-            p = before[rows] - before[rows, robots, None]
-            d = np.hypot(p[..., 0], p[..., 1])
-            rival = self.team_of[None, :] != self.team_of[robots][:, None]
-            pushed = (rival & (d < 2 * self.robot.radius + 0.03)).any(axis=1)
+            reach = 2 * self.robot.radius + 0.03
+            q = before[rows][:, :, None, :] - before[rows][:, None, :, :]   # (E, N, N, 2)
+            touch = np.hypot(q[..., 0], q[..., 1]) < reach
+            touch &= ~np.eye(self.N, dtype=bool)[None]
+            rival = self.team_of[None, :] != self.team_of[robots][:, None]      # (E, N)
+            mine = touch[np.arange(len(rows)), robots]                         # (E, N) in contact with me
+            rival_contact = (touch & (self.team_of[None, None, :] != self.team_of[None, :, None])).any(axis=2)
+            pushed = (mine & rival).any(axis=1) | (mine & ~rival & rival_contact).any(axis=1)
             # Nor is a robot still braking in the grace time after the call.
             braking = self.restart_clock[rows] < self.rules.setpiece_grace
             entered[rows[pushed | braking], robots[pushed | braking]] = False

@@ -249,6 +249,7 @@ def test_robot_pushed_in_by_an_opponent_is_not_blamed(scripted):
     # blue_1 stands just outside the circle; yellow_1 drives through it towards the ball.
     place(env, robots={"blue_1": (ball[0], ball[1] - 3.1, np.pi / 2), "yellow_1": (ball[0], ball[1] - 4.0, np.pi / 2)},
           phase="throw_in", restart_team="yellow", ball=tuple(ball))
+    env.referee.restart_clock[0] = 2.0  # past the grace time
     k = env.agents.index("yellow_1")
     violations = np.zeros(2, int)
     for _ in range(30):
@@ -258,6 +259,27 @@ def test_robot_pushed_in_by_an_opponent_is_not_blamed(scripted):
         violations += info["events"]["setpiece_violation"][0]
     d = np.hypot(*(env.physics.robot_pose()[0, robot_index(env, "blue_1"), :2] - ball))
     assert d >= 3.0 - 1e-9  # still kept out
+    assert violations[0] == 0
+
+
+def test_robot_pushed_in_through_a_teammate_is_not_blamed(scripted):
+    env = scripted()
+    _throw_in_for_yellow(env)
+    ball = env.physics.ball_pos()[0, :2].copy()
+    # A chain: yellow_1 drives into blue_0, which pushes blue_1 into the circle.
+    place(env, robots={"blue_1": (ball[0], ball[1] - 3.1, np.pi / 2), "blue_0": (ball[0], ball[1] - 3.6, np.pi / 2),
+                       "yellow_1": (ball[0], ball[1] - 4.5, np.pi / 2)},
+          phase="throw_in", restart_team="yellow", ball=tuple(ball))
+    env.referee.restart_clock[0] = 2.0
+    k = env.agents.index("yellow_1")
+    violations = np.zeros(2, int)
+    for _ in range(40):
+        a = idle(env)
+        a[0, k, 0] = 1.0
+        _, _, _, _, info = env.step(a)
+        violations += info["events"]["setpiece_violation"][0]
+    d = np.hypot(*(env.physics.robot_pose()[0, robot_index(env, "blue_1"), :2] - ball))
+    assert d >= 3.0 - 1e-9 and d < 3.05  # it was pushed onto the circle
     assert violations[0] == 0
 
 
