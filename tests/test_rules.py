@@ -242,44 +242,37 @@ def test_pressing_in_from_the_grace_time_on_counts_once_after_it(scripted):
     assert violations == 1
 
 
-def test_robot_pushed_in_by_an_opponent_is_not_blamed(scripted):
-    env = scripted()
+def _drive_into_throw_in(env, robots, pusher, steps):
+    """A yellow throw-in past the grace time with ``robots`` placed; ``pusher`` drives at
+    full speed for ``steps``. Returns blue_1's final distance to the ball and the
+    violations (blue, yellow)."""
     _throw_in_for_yellow(env)
     ball = env.physics.ball_pos()[0, :2].copy()
-    # blue_1 stands just outside the circle; yellow_1 drives through it towards the ball.
-    place(env, robots={"blue_1": (ball[0], ball[1] - 3.1, np.pi / 2), "yellow_1": (ball[0], ball[1] - 4.0, np.pi / 2)},
+    place(env, robots={name: (ball[0] + dx, ball[1] + dy, np.pi / 2) for name, (dx, dy) in robots.items()},
           phase="throw_in", restart_team="yellow", ball=tuple(ball))
     env.referee.restart_clock[0] = 2.0  # past the grace time
-    k = env.agents.index("yellow_1")
+    k = env.agents.index(pusher)
     violations = np.zeros(2, int)
-    for _ in range(30):
+    for _ in range(steps):
         a = idle(env)
         a[0, k, 0] = 1.0
         _, _, _, _, info = env.step(a)
         violations += info["events"]["setpiece_violation"][0]
-    d = np.hypot(*(env.physics.robot_pose()[0, robot_index(env, "blue_1"), :2] - ball))
+    return np.hypot(*(env.physics.robot_pose()[0, robot_index(env, "blue_1"), :2] - ball)), violations
+
+
+def test_robot_pushed_in_by_an_opponent_is_not_blamed(scripted):
+    # blue_1 stands just outside the circle; yellow_1 drives through it towards the ball.
+    d, violations = _drive_into_throw_in(scripted(), {"blue_1": (0.0, -3.1), "yellow_1": (0.0, -4.0)}, "yellow_1", 30)
     assert d >= 3.0 - 1e-9  # still kept out
     assert violations[0] == 0
 
 
 def test_robot_pushed_in_through_a_teammate_is_not_blamed(scripted):
-    env = scripted()
-    _throw_in_for_yellow(env)
-    ball = env.physics.ball_pos()[0, :2].copy()
     # A chain: yellow_1 drives into blue_0, which pushes blue_1 into the circle.
-    place(env, robots={"blue_1": (ball[0], ball[1] - 3.1, np.pi / 2), "blue_0": (ball[0], ball[1] - 3.6, np.pi / 2),
-                       "yellow_1": (ball[0], ball[1] - 4.5, np.pi / 2)},
-          phase="throw_in", restart_team="yellow", ball=tuple(ball))
-    env.referee.restart_clock[0] = 2.0
-    k = env.agents.index("yellow_1")
-    violations = np.zeros(2, int)
-    for _ in range(40):
-        a = idle(env)
-        a[0, k, 0] = 1.0
-        _, _, _, _, info = env.step(a)
-        violations += info["events"]["setpiece_violation"][0]
-    d = np.hypot(*(env.physics.robot_pose()[0, robot_index(env, "blue_1"), :2] - ball))
-    assert d >= 3.0 - 1e-9 and d < 3.05  # it was pushed onto the circle
+    d, violations = _drive_into_throw_in(scripted(), {"blue_1": (0.0, -3.1), "blue_0": (0.0, -3.6),
+                                                      "yellow_1": (0.0, -4.5)}, "yellow_1", 40)
+    assert 3.0 - 1e-9 <= d < 3.05  # it was pushed onto the circle
     assert violations[0] == 0
 
 
