@@ -349,7 +349,6 @@ class Referee:
         flat = np.argmax(whistle[f].reshape(len(f), -1), axis=1)  # one foul per field
         pusher, pushed = np.divmod(flat, self.N)
         np.add.at(self.events[EV["foul"]], (f, self.team_of[pusher]), 1)
-        self.push_clock[f] = 0.0
         self._restart(f, np.full(len(f), FREE_KICK), self.team_of[pushed], pose[f, pushed].copy(), rng)
 
     def _enforce(self, pose: np.ndarray, ball: np.ndarray) -> None:
@@ -373,10 +372,10 @@ class Referee:
             q = before[rows][:, :, None, :] - before[rows][:, None, :, :]   # (E, N, N, 2)
             touch = np.hypot(q[..., 0], q[..., 1]) < reach
             touch &= ~np.eye(self.N, dtype=bool)[None]
-            rival = self.team_of[None, :] != self.team_of[robots][:, None]      # (E, N)
-            mine = touch[np.arange(len(rows)), robots]                         # (E, N) in contact with me
-            rival_contact = (touch & (self.team_of[None, None, :] != self.team_of[None, :, None])).any(axis=2)
-            pushed = (mine & rival).any(axis=1) | (mine & ~rival & rival_contact).any(axis=1)
+            mine = touch[np.arange(len(rows)), robots]                 # (E, N) in contact with me
+            rival_contact = (touch & self._rival[None]).any(axis=2)    # (E, N) in contact with an opponent
+            # (an opponent touching me is itself in contact with an opponent: me)
+            pushed = (mine & rival_contact).any(axis=1)
             # Nor is a robot still braking in the grace time after the call.
             braking = self.restart_clock[rows] < self.rules.setpiece_grace
             entered[rows[pushed | braking], robots[pushed | braking]] = False

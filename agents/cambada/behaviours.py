@@ -25,7 +25,7 @@ import dataclasses
 
 import numpy as np
 
-from agents.cambada.geometry import norm2
+from agents.cambada.geometry import flat_rows, norm2
 from agents.cambada.kernels import approach_rows, move_rows
 
 from soccer_env.config import RobotSpec
@@ -220,7 +220,7 @@ def approach_and_catch(pos: np.ndarray, yaw: np.ndarray, ball: np.ndarray, ball_
     K = obstacles.shape[-2]
 
     def flat(x, tail, dtype=float):
-        return np.ascontiguousarray(np.broadcast_to(np.asarray(x, dtype), lead + tail)).reshape((-1,) + tail)
+        return flat_rows(x, lead, tail, dtype)
 
     M = int(np.prod(lead))
     vel, drib = np.empty((M, 3)), np.empty(M, bool)

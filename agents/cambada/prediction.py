@@ -20,7 +20,7 @@ from typing import Protocol
 
 import numpy as np
 
-from agents.cambada.geometry import norm2
+from agents.cambada.geometry import flat_rows, norm2
 from agents.cambada.kernels import time_to_ball_rows
 
 from soccer_env.config import RobotSpec
@@ -49,12 +49,10 @@ class AnalyticTimeToBall:
         """See `TimeToBall.predict`; compiled (`kernels.time_to_ball_rows`), equal to
         `predict_numpy`."""
         r = self.robot
-        pos, vel, ball, ball_vel = np.broadcast_arrays(pos, vel, ball, ball_vel)
-        lead = pos.shape[:-1]
-        yaw = np.broadcast_to(yaw, lead)
+        lead = np.broadcast_shapes(np.shape(pos), np.shape(vel), np.shape(ball), np.shape(ball_vel))[:-1]
 
         def flat(x, tail):
-            return np.ascontiguousarray(x, dtype=float).reshape((-1,) + tail)
+            return flat_rows(x, lead, tail)
 
         out = np.empty(int(np.prod(lead)))
         time_to_ball_rows(flat(pos, (2,)), flat(yaw, ()), flat(vel, (2,)), flat(ball, (2,)), flat(ball_vel, (2,)),

@@ -34,15 +34,13 @@ def _inside(p: np.ndarray, field: FieldSpec, margin: float = 0.4) -> np.ndarray:
                      np.clip(p[..., 1], -field.half_width + margin, field.half_width - margin)], -1)
 
 
-def replacer_spot(ball: np.ndarray, corner: np.ndarray, field: FieldSpec,
-                  distance: float | np.ndarray = REPLACER_DISTANCE) -> np.ndarray:
-    """(B, 2) where the Replacer waits, for ``ball`` (B, 2); ``corner`` (B,) bool for corner
-    kicks; ``distance`` (m, scalar or (B,)) from the ball towards the attacked side."""
+def replacer_spot(ball: np.ndarray, corner: np.ndarray, field: FieldSpec) -> np.ndarray:
+    """(B, 2) where the Replacer waits, for ``ball`` (B, 2); ``corner`` (B,) bool for corner kicks."""
     goal = np.array([field.half_length, 0.0])
     towards = goal - ball
     towards[:, 1] *= 0.5
     towards /= np.maximum(norm2(towards)[..., None], 1e-9)
-    spot = ball + np.reshape(distance, (-1, 1)) * towards
+    spot = ball + REPLACER_DISTANCE * towards
     at_kickoff = norm2(ball) < 0.3
     spot = np.where(at_kickoff[:, None], np.array([-0.3, 1.6]), spot)  # kickoff: back and aside, own half
     corner_spot = np.stack([np.full(len(ball), field.half_length - field.penalty_area_depth - 1.0),
@@ -50,8 +48,8 @@ def replacer_spot(ball: np.ndarray, corner: np.ndarray, field: FieldSpec,
     return _inside(np.where(corner[:, None], corner_spot, spot), field)
 
 
-def open_spot(ball: np.ndarray, opps: np.ndarray, field: FieldSpec, distance: float = 6.0,
-              half_angle: float = 80.0, count: int = 9) -> np.ndarray:
+def open_spot(ball: np.ndarray, opps: np.ndarray, field: FieldSpec, distance: float = 8.0,
+              half_angle: float = 50.0, count: int = 9) -> np.ndarray:
     """(B, 2) the most open of ``count`` spots ``distance`` m from ``ball`` (B, 2), at angles
     within ``half_angle`` degrees of the attacking direction (+x), inside the field: the one
     whose ball -> spot segment passes the opponents ``opps`` (B, m, 2) at the largest

@@ -276,7 +276,7 @@ class CambadaTeam:
         self._sp_clock = np.where(started, 0.0, self._sp_clock + view.dt)
         if self.open_setplays and started.any():
             self._open_spot[started] = open_spot(ball[started], view.opp_pos[started], view.field,
-                                                 self.open_spot_distance, half_angle=50.0)
+                                                 self.open_spot_distance)
         # Deep in our half the Toucher clears the ball long through the most open line.
         self._clearing = own_sp & (ball[:, 0] < self.clear_x * view.field.half_length) & (phase != CORNER) & (
             phase != KICKOFF) & self.open_setplays
@@ -642,11 +642,11 @@ class CambadaTeam:
         dist = norm2(rel)
         to_rep = spot - ball
         to_rep = to_rep / np.maximum(norm2(to_rep)[..., None], 1e-9)
-        behind = ((rel * to_rep[:, None, :]).sum(-1) > 0.93 * dist) & (dist < 0.9)
-        at_ball = behind | ((dist < 0.4) & ((rel * to_rep[:, None, :]).sum(-1) > 0.7 * dist))  # not from aside
+        b = (rel * to_rep[:, None, :]).sum(-1)  # how far behind the ball along the push, m
+        behind = (b > 0.93 * dist) & (dist < 0.9)
+        at_ball = behind | ((dist < 0.4) & (b > 0.7 * dist))  # not from aside
         # Not yet behind the ball: first to its side (a waypoint 0.85 m beside it, on the
         # robot's side), so the Toucher never runs through the ball to reach its spot.
-        b = (rel * to_rep[:, None, :]).sum(-1)
         perp = np.stack([-to_rep[:, 1], to_rep[:, 0]], -1)[:, None, :]
         side = np.where(((pos - ball[:, None, :]) * perp).sum(-1) >= 0, 1.0, -1.0)[..., None]
         waypoint = ball[:, None, :] + 0.85 * side * perp - 0.5 * to_rep[:, None, :]  # b = 0.5 there
