@@ -225,8 +225,9 @@ def test_pass_drill_in_own_half():
     env.reset(seed=0)
     team = CambadaTeam()
     team.reset(0, "blue", (3, 3), 1)
-    # yellow_2 blocks the long shot, so passing is the play.
-    far = {"yellow_0": (9.0, 6.0, 0.0), "yellow_1": (9.0, -6.0, 0.0), "yellow_2": (0.5, 1.3, 0.0)}
+    # yellow_2 blocks the long shot and yellow_0 keeps goal (no lob at an empty goal), so
+    # passing is the play.
+    far = {"yellow_0": (10.3, 0.0, np.pi), "yellow_1": (9.0, -6.0, 0.0), "yellow_2": (0.5, 1.3, 0.0)}
     place(env, robots={"blue_0": (-10.5, 0.0, 0.0), "blue_1": (-9.0, 2.0, np.pi / 4), "blue_2": (-6.0, 5.0, np.pi),
                        **far},
           ball=(-9.0 + 0.27 * np.cos(np.pi / 4), 2.0 + 0.27 * np.sin(np.pi / 4)))

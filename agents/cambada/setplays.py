@@ -27,6 +27,7 @@ from soccer_env.field import FieldSpec
 
 REPLACER_DISTANCE = 2.0
 BARRIER_DISTANCE = 3.5
+VOLLEY_DISTANCE = 2.5
 
 
 def _inside(p: np.ndarray, field: FieldSpec, margin: float = 0.4) -> np.ndarray:
@@ -46,6 +47,37 @@ def replacer_spot(ball: np.ndarray, corner: np.ndarray, field: FieldSpec) -> np.
     corner_spot = np.stack([np.full(len(ball), field.half_length - field.penalty_area_depth - 1.0),
                             np.sign(ball[:, 1]) * 1.2], -1)
     return _inside(np.where(corner[:, None], corner_spot, spot), field)
+
+
+def volley_spot(ball: np.ndarray, field: FieldSpec, distance: float = VOLLEY_DISTANCE, margin: float = 0.6,
+                max_angle: float = 60.0, count: int = 36) -> tuple[np.ndarray, np.ndarray]:
+    """The lay-off-and-volley set play: (B, 2) the Replacer's spot ``distance`` m from the
+    ball ``ball`` (B, 2), and (B,) bool whether the play is on.
+
+    The Replacer stands there facing the attacked goal's centre; the Toucher pushes the ball
+    to the point just in front of its mouth and the Replacer lobs it first time. Of ``count``
+    spots round the ball inside the field by ``margin`` m, the one where the ball comes in
+    closest to the Replacer's heading (behind the ball on the goal line when that lies
+    inside); the play is on when that angle is below ``max_angle`` degrees (near a side
+    line the ball comes in from the side and crosses the kick zone)."""
+    goal = np.array([field.half_length, 0.0])
+    a = np.linspace(0.0, 2 * np.pi, count, endpoint=False)
+    spots = ball[:, None, :] + distance * np.stack([np.cos(a), np.sin(a)], -1)[None]   # (B, count, 2)
+    inside = (np.abs(spots[..., 0]) < field.half_length - margin) & (np.abs(spots[..., 1]) < field.half_width - margin)
+    to_goal = np.arctan2(goal[1] - spots[..., 1], goal[0] - spots[..., 0])
+    to_ball = np.arctan2(ball[:, None, 1] - spots[..., 1], ball[:, None, 0] - spots[..., 0])
+    angle = np.abs((to_ball - to_goal + np.pi) % (2 * np.pi) - np.pi)
+    angle = np.where(inside, angle, np.inf)
+    best = np.argmin(angle, axis=1)
+    rows = np.arange(len(ball))
+    return spots[rows, best], angle[rows, best] < np.radians(max_angle)
+
+
+def volley_point(spot: np.ndarray, goal: np.ndarray, reach: float = 0.32) -> np.ndarray:
+    """(B, 2) the point ``reach`` m in front of a Replacer at ``spot`` (B, 2) facing ``goal``
+    (2,): where the Toucher pushes the ball for the volley."""
+    u = goal - spot
+    return spot + reach * u / np.maximum(norm2(u)[..., None], 1e-9)
 
 
 def open_spot(ball: np.ndarray, opps: np.ndarray, field: FieldSpec, distance: float = 8.0,

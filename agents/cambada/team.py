@@ -37,12 +37,12 @@ from agents.cambada.positioning import assign, priority_order
 from agents.cambada.prediction import AnalyticTimeToBall, TimeToBall
 from agents.cambada.roles import R, ROLES, believed_fastest, fastest_two
 from agents.cambada.setplays import (BARRIER_DISTANCE, barrier_spots, keep_away, open_spot, replacer_spot,
-                                     toucher_spot)
+                                     toucher_spot, volley_point, volley_spot)
 from agents.cambada.worldmodel import MSG, MSG_SIZE, WorldModel, full_perception
 from soccer_env.comms import TeamRadio
 from soccer_env.config import RobotSpec
 from soccer_env.perception import SensorSpec, TeamPerception
-from soccer_env.referee import CORNER, DROPPED_BALL, KICKOFF, PLAY
+from soccer_env.referee import CORNER, DROPPED_BALL, FREE_KICK, KICKOFF, PLAY, THROW_IN
 
 
 class CambadaTeam:
@@ -94,7 +94,10 @@ class CambadaTeam:
                  fight_kick_angle: float = 90.0, coordination: str = "implicit+belief",
                  sensor: SensorSpec | None = None, perception_seed: int | None = None,
                  open_setplays: bool = True, open_spot_distance: float = 8.0, clear_x: float = -0.4,
-                 replacer_wait: float = 4.0) -> None:
+                 replacer_wait: float = 4.0, empty_goal_lob: float = 24.0,
+                 tackle: bool = True, volley: bool = True, volley_time: float = 2.5) -> None:
+        self.empty_goal_lob, self.tackle = empty_goal_lob, tackle
+        self.volley, self.volley_time = volley, volley_time
         self.open_setplays, self.open_spot_distance = open_setplays, open_spot_distance
         self.clear_x, self.replacer_wait = clear_x, replacer_wait
         self.formation_name, self.hysteresis, self.coach_period = formation, hysteresis, coach_period
@@ -132,6 +135,11 @@ class CambadaTeam:
         self._sp_clock = np.zeros(B)         # s since our set piece was called
         self._open_spot = np.zeros((B, 2))
         self._clearing = np.zeros(B, bool)
+        self._volley_sp = np.zeros(B, bool)        # our set piece is played as a lay-off and volley
+        self._volley_spot = np.zeros((B, 2))
+        self._volley_robot = np.full(B, -1)        # the volleying Replacer once the ball is live
+        self._volley_clock = np.zeros(B)
+        self._volley_sp_prev = np.zeros(B, bool)
         self.block_clock = np.zeros(B)
         self.prev_phase = np.full(B, KICKOFF)
         self.prev_ours = np.zeros(B)
@@ -157,7 +165,8 @@ class CambadaTeam:
         self._catching = np.zeros((self.B, self.n), bool)
         cmd = self._behave(view, role, inbox, age)
         self.approaching = ((role == R["striker"]) | ((role == R["passer"]) & (self.passes.flag == NONE))
-                            | ((role == R["receiver"]) & self._catching))
+                            | ((role == R["receiver"]) & self._catching)
+                            | ((role == R["replacer"]) & (self._volley_robot >= 0)[:, None]))
         self._record(view, role)
         self.role = role
         own_time = times[:, np.arange(self.n), np.arange(self.n)]
@@ -167,6 +176,7 @@ class CambadaTeam:
         self.now += view.dt
         self.prev_phase = view.phase.copy()
         self.prev_ours = view.restart_ours.copy()
+        self._volley_sp_prev = self._volley_sp.copy()
         return cmd.to_actions()
 
     # ------------------------------------------------------------------ layers
@@ -184,6 +194,9 @@ class CambadaTeam:
         self.prev_ours[fields] = 0
         self._sp_clock[fields] = 0.0
         self._clearing[fields] = False
+        self._volley_sp[fields] = False
+        self._volley_robot[fields] = -1
+        self._volley_sp_prev[fields] = False
 
     def _coach(self, view: TeamView) -> None:
         """Every coach period: positionings for the field players, greedy by priority."""
@@ -248,6 +261,7 @@ class CambadaTeam:
         mate_touch[np.arange(B), np.maximum(self.blocked, 0)] = False
         other_touch = mate_touch.any(1) | (norm2(view.opp_pos - ball) < 0.45).any(1)
         self.blocked = np.where((self.block_clock > 4.0) | other_touch, -1, self.blocked)
+        self._update_volley(view, went_live)
 
         eligible = self._eligible(known)
         fresh = age <= self.wm.staleness
@@ -281,6 +295,14 @@ class CambadaTeam:
         self._clearing = own_sp & (ball[:, 0] < self.clear_x * view.field.half_length) & (phase != CORNER) & (
             phase != KICKOFF) & self.open_setplays
         spot = np.where(self._clearing[:, None], self._open_spot, spot)
+        if self.volley:
+            # An unguarded goal: the Toucher lays the ball back to the Replacer, which lobs it
+            # first time over the players round the ball (free kicks and throw-ins).
+            vspot, inside = volley_spot(ball, view.field)
+            can = inside & self._goal_empty(view) & ((phase == FREE_KICK) | (phase == THROW_IN)) & ~self._clearing
+            self._volley_sp = np.where(started, can, self._volley_sp) & own_sp
+            self._volley_spot = np.where(started[:, None], vspot, self._volley_spot)
+            spot = np.where((self._volley_sp | (self._volley_robot >= 0))[:, None], self._volley_spot, spot)
         self._replacer_spot = spot
         self._alone = np.broadcast_to((int(self.field_player.sum()) < 2), (B, n))
         if own_sp.any():
@@ -317,7 +339,33 @@ class CambadaTeam:
                                                                                    role))
         if self.goalie >= 0:
             role[:, self.goalie] = R["goalie"]
+        # A live volley: the Replacer waits for the laid-off ball; nobody else goes for it.
+        live = self._volley_robot >= 0
+        if live.any():
+            role = np.where(live[:, None] & (role == R["striker"]), R["supporter"], role)
+            f = np.flatnonzero(live)
+            role[f, self._volley_robot[f]] = R["replacer"]
         return role
+
+    def _update_volley(self, view: TeamView, went_live: np.ndarray) -> None:
+        """Start the live part of a volley set play when it goes into play; end it once the
+        ball moves away from the volleying robot, an opponent reaches the ball, play stops or
+        ``volley_time`` s have passed."""
+        rep = self.role == R["replacer"]
+        start = went_live & self._volley_sp_prev & rep.any(1)
+        self._volley_robot = np.where(start, np.argmax(rep, axis=1), self._volley_robot)
+        self._volley_clock = np.where(start, 0.0, self._volley_clock + view.dt)
+        live = self._volley_robot >= 0
+        if not live.any():
+            return
+        r = np.maximum(self._volley_robot, 0)
+        me = view.pos[np.arange(self.B), r]
+        ball, bvel = view.ball_pos[:, :2], view.ball_vel[:, :2]
+        rel = ball - me
+        away = ((rel * bvel).sum(-1) > 0) & (norm2(rel) > 0.6)
+        theirs = (norm2(view.opp_pos - ball[:, None]) < 0.45).any(1)
+        end = away | theirs | (view.phase != PLAY) | (self._volley_clock > self.volley_time)
+        self._volley_robot = np.where(live & end, -1, self._volley_robot)
 
     # ------------------------------------------------------------------ behaviours
     def _behave(self, view: TeamView, role: np.ndarray, inbox: np.ndarray, age: np.ndarray) -> bh.Command:
@@ -449,7 +497,8 @@ class CambadaTeam:
                                           turn_cost=0.6)
         can_shoot = hold & (goal_dist < self.shot_range) & shot_clear
         # A lob over the robots in the way lands about a metre before the goal line.
-        can_lob = hold & ~can_shoot & (goal_dist > 4.8) & (goal_dist < 12.5)
+        lob_max = np.where(self._goal_empty(view), self.empty_goal_lob, 12.5)[:, None]
+        can_lob = hold & ~can_shoot & (goal_dist > 4.8) & (goal_dist < lob_max)
         can_pass = hold & (receiver >= 0) & ~can_shoot & ~can_lob
         near_opp = norm2(opp - pos[..., None, :]).min(-1) < 1.0
         pressured = hold & near_opp & ~can_shoot & ~can_pass
@@ -457,13 +506,21 @@ class CambadaTeam:
         inv = np.stack([can_shoot, can_pass, pressured, hold, ~hold, can_lob], -1)
         inv[..., 2:5] &= ~can_lob[..., None]
         com = np.stack([hold & shot_clear & (goal_dist < self.shot_range + 1), can_pass, hold & near_opp, hold, ~hold,
-                        hold & (goal_dist > 4.0) & (goal_dist < 13.0)], -1)
+                        hold & (goal_dist > 4.0) & (goal_dist < lob_max + 0.5)], -1)
         running = np.where(self.role == R["striker"], self.behaviour, -1)
         choice = bh.arbitrate(running, com, inv)
         self.behaviour = np.where(self.role == R["striker"], choice, self.behaviour)
         # Go straight for a contested ball; come from behind it only when there is time.
         contested = norm2(wm.opps - wm.ball[..., None, :]).min(-1) < 1.5
-        catch = bh.approach_and_catch(pos, yaw, wm.ball, wm.ball_vel, aim, obstacles, obstacle_ok, rb,
+        # A ball an opponent holds is tackled: straight at it, facing it (a side-on contact puts it
+        # in our kick zone, which breaks the hold and lets the fight poke kick it away).
+        catch_aim = aim
+        if self.tackle:
+            to_ball = wm.ball - pos
+            to_ball = to_ball / np.maximum(norm2(to_ball), 1e-9)[..., None]
+            theirs = (norm2(wm.opps - wm.ball[..., None, :]).min(-1) < 0.42) & ~hold.any(1)[:, None]
+            catch_aim = np.where(theirs[..., None], pos + 10.0 * to_ball, aim)
+        catch = bh.approach_and_catch(pos, yaw, wm.ball, wm.ball_vel, catch_aim, obstacles, obstacle_ok, rb,
                                       behind=np.where(contested, 0.0, 0.5)[..., None], mask=mask & ~hold)
         if not hold.any():  # nobody has the ball: only the approach matters
             cmd = catch
@@ -494,6 +551,11 @@ class CambadaTeam:
             self.stats["passes_tried"] += int(start.sum())
             cmd = cmd.where(start, carry)
         return cmd
+
+    def _goal_empty(self, view: TeamView) -> np.ndarray:
+        """(B,) bool: no opponent within 2.5 m of the centre of the goal we attack."""
+        goal = np.array([view.field.half_length, 0.0])
+        return (norm2(view.opp_pos - goal) > 2.5).all(1)
 
     def _on_fields(self, f: np.ndarray, fn, *args, **kwargs) -> bh.Command:
         """``fn`` (a behaviour returning a Command) evaluated on fields ``f`` only; elsewhere
@@ -619,22 +681,33 @@ class CambadaTeam:
         # The Toucher pushes once the Replacer stands at its spot (or time runs short).
         rep = role[f] == R["replacer"]
         rep_d = np.where(rep, norm2(view.pos[f] - self._replacer_spot[f, None, :]), np.inf).min(1)
+        volley = self._volley_sp[f] | (self._volley_robot[f] >= 0)
+        goal = np.array([view.field.half_length + 0.3, 0.0])
+        if volley.any():  # the volleying Replacer stands still, facing the goal
+            err = np.abs(bh.wrap(bh.heading_to(view.pos[f], goal) - view.yaw[f]))
+            steady = (err < np.radians(2.0)) & (norm2(view.vel[f, :, :2]) < 0.3)
+            rep_d = np.where(volley & ~(rep & steady).any(1), np.inf, rep_d)
         ready = (rep_d < 0.8) | ~rep.any(1) | (self._sp_clock[f] > self.replacer_wait) | self._clearing[f]
         part = self._set_play_fields(sub, view.pos[f], view.yaw[f], view.ball_pos[f, :2], self._alone[f, 0],
                                      self._replacer_spot[f], role[f], obstacles[f], obstacle_ok[f], view.field,
-                                     ready, self._clearing[f])
+                                     ready, self._clearing[f], volley, goal)
         out = bh.Command(cmd.vel.copy(), cmd.kick.copy(), cmd.lob.copy(), cmd.dribble.copy())
         out.vel[f], out.kick[f], out.lob[f], out.dribble[f] = part.vel, part.kick, part.lob, part.dribble
         return out
 
     def _set_play_fields(self, cmd: bh.Command, pos: np.ndarray, yaw: np.ndarray, ball: np.ndarray,
                          alone: np.ndarray, replacer_spot: np.ndarray, role: np.ndarray, obstacles: np.ndarray,
-                         obstacle_ok: np.ndarray, field, ready: np.ndarray, clearing: np.ndarray) -> bh.Command:
+                         obstacle_ok: np.ndarray, field, ready: np.ndarray, clearing: np.ndarray,
+                         volley: np.ndarray, goal: np.ndarray) -> bh.Command:
         """`_set_play` on a subset of fields: every argument has that leading dimension;
-        ``ready`` (F,) the Toucher may push; ``clearing`` (F,) it kicks at full power."""
+        ``ready`` (F,) the Toucher may push; ``clearing`` (F,) it kicks at full power;
+        ``volley`` (F,) the lay-off-and-volley play (the Replacer lobs first time at ``goal``)."""
         rb = self.robot
         # Without a Replacer the Toucher plays the ball at the goal itself.
         spot = np.where(alone[:, None], np.array([field.half_length, 0.0]), replacer_spot)
+        rep_spot = spot
+        if volley.any():  # the push goes just in front of the volleying Replacer's mouth
+            spot = np.where((volley & ~alone)[:, None], volley_point(spot, goal), spot)
         tspot = toucher_spot(ball, spot, field)
         # Toucher: to its spot behind the ball (going round it), face the replacer, then
         # step in and push when aligned.
@@ -663,15 +736,27 @@ class CambadaTeam:
         power = self.passes.kick_power(np.broadcast_to(push_d, dist.shape), rb.min_kick_speed, rb.flat_kick_speed,
                                        arrive=1.0)
         power = np.where((alone | clearing)[:, None], 1.0, power)
-        aligned = np.abs(bh.wrap(bh.heading_to(pos, spot[:, None, :]) - yaw)) < np.radians(8)
+        if volley.any():  # a firmer lay-off: the volley needs no catch
+            firm = self.passes.kick_power(np.broadcast_to(push_d, dist.shape), rb.min_kick_speed, rb.flat_kick_speed,
+                                          arrive=2.5)
+            power = np.where(volley[:, None] & ~alone[:, None], firm, power)
+        tolerance = np.where(volley, np.radians(3.0), np.radians(8.0))[:, None]  # the volley needs a precise lay-off
+        aligned = np.abs(bh.wrap(bh.heading_to(pos, spot[:, None, :]) - yaw)) < tolerance
         in_zone = at_ball & aligned & ready[:, None]
         toucher = bh.Command.moving(go)
         toucher.kick = np.where(in_zone, power, -1.0)
         cmd = cmd.where(role == R["toucher"], toucher)
         # Replacer: wait at the spot facing the ball, dribbler ready.
+        spot = rep_spot
         wait = bh.move(pos, yaw, np.broadcast_to(spot[:, None, :], pos.shape), bh.heading_to(pos, ball[:, None, :]),
                        obstacles, obstacle_ok, rb, ball=np.broadcast_to(ball[:, None], pos.shape), ball_radius=0.8)
         replacer = bh.Command.moving(wait, True)
+        if volley.any():
+            face = bh.heading_to(pos, goal)
+            stand = bh.move(pos, yaw, np.broadcast_to(spot[:, None, :], pos.shape), face, obstacles, obstacle_ok, rb)
+            lob = bh.lob_power(norm2(goal - pos) - 1.0, rb)
+            shot = bh.Command(stand, lob, np.ones(lob.shape, bool), np.zeros(lob.shape, bool))
+            replacer = replacer.where(np.broadcast_to(volley[:, None], lob.shape), shot)
         return cmd.where(role == R["replacer"], replacer)
 
     def _record(self, view: TeamView, role: np.ndarray) -> None:
