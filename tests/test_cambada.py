@@ -447,3 +447,78 @@ def test_goalie_leaves_our_goal_kick_to_the_toucher():
     assert closest > 0.8  # the goalie stayed in its goal
     ball = env.physics.ball_pos()[0, :2]
     assert ball[0] > -7.0  # the goal kick was cleared up the field, not pushed towards our goal
+
+
+def test_volley_spot_behind_the_ball_or_beside_it_near_a_side_line():
+    from agents.cambada.setplays import volley_spot
+    spot, ok = volley_spot(np.array([[0.0, 0.0], [-5.0, 6.75], [10.4, 6.75]]), F)
+    assert ok[0] and np.allclose(spot[0], [-2.5, 0.0], atol=1e-9)  # on the goal line, behind the ball
+    assert ok[1] and abs(spot[1, 1]) < F.half_width - 0.6 and spot[1, 0] < -5.0  # inside, upfield of the ball
+    goal = np.array([F.half_length, 0.0])
+    in_angle = np.degrees(abs(np.arctan2(*(np.array([-5.0, 6.75]) - spot[1])[::-1])
+                              - np.arctan2(*(goal - spot[1])[::-1])))
+    assert in_angle < 60.0
+    assert not ok[2]  # beside the attacked corner the ball would come in from behind the Replacer
+
+
+def _free_kick_env(keeper: bool):
+    env = SoccerVectorEnv(num_fields=1, team_size=3, controlled="blue", opponent="static", autoreset=False)
+    env.reset(seed=0)
+    # A wall of two opponents 3.5 m in front of the ball; the third keeps goal or stands aside.
+    third = (10.6, 0.0, np.pi) if keeper else (-6.0, -5.0, 0.0)
+    place(env, robots={"yellow_0": third, "yellow_1": (5.5, 1.4, np.pi), "yellow_2": (5.5, 0.6, np.pi)})
+    env.referee.award(np.array([0]), FREE_KICK, np.array([0]), np.array([[2.0, 1.0]]), np.random.default_rng(0))
+    env.observer.invalidate()
+    team = CambadaTeam()
+    team.reset(0, "blue", (3, 3), 1)
+    return env, team
+
+
+def test_free_kick_at_an_unguarded_goal_is_laid_off_and_volleyed_in():
+    env, team = _free_kick_env(keeper=False)
+    top, goals, replacer_x = 0.0, 0, []
+    for _ in range(300):
+        a = team.act(env.team_view(0))
+        rep = np.flatnonzero(team.role[0] == R["replacer"])
+        if env.referee.phase[0] == FREE_KICK and len(rep):
+            replacer_x.append(env.physics.robot_pose()[0, rep[0], 0])
+        _, _, _, _, info = env.step(a)
+        top = max(top, float(env.physics.ball_pos()[0, 2]))
+        goals += int(info["events"]["goal"][0, 0])
+        if goals:
+            break
+    assert replacer_x and replacer_x[-1] < 2.0 - 1.5  # the Replacer waited behind the ball
+    assert goals == 1 and top > 1.0  # a lob over the wall went in
+
+
+def test_free_kick_against_a_keeper_is_the_usual_toucher_replacer_play():
+    env, team = _free_kick_env(keeper=True)
+    replacer_x = []
+    for _ in range(150):
+        a = team.act(env.team_view(0))
+        rep = np.flatnonzero(team.role[0] == R["replacer"])
+        if env.referee.phase[0] == FREE_KICK and len(rep):
+            replacer_x.append(env.physics.robot_pose()[0, rep[0], 0])
+        env.step(a)
+    assert replacer_x and replacer_x[-1] > 2.0 + 1.0  # the Replacer waited towards the goal
+
+
+def test_striker_lobs_at_an_unguarded_goal_from_its_own_half():
+    for keeper in (False, True):
+        env = SoccerVectorEnv(num_fields=1, team_size=2, controlled="blue", opponent="static", autoreset=False)
+        env.reset(seed=0)
+        # An opponent right in front blocks the flat shot; the other keeps goal or stands aside.
+        other = (10.6, 0.0, np.pi) if keeper else (-8.0, 5.0, 0.0)
+        place(env, robots={"blue_1": (-6.0, 0.0, 0.0), "yellow_0": (-4.6, 0.0, np.pi), "yellow_1": other},
+              ball=(-5.73, 0.0))
+        team = CambadaTeam()
+        team.reset(0, "blue", (2, 2), 1)
+        top, goals = 0.0, 0
+        for _ in range(100):
+            _, _, _, _, info = env.step(team.act(env.team_view(0)))
+            top = max(top, float(env.physics.ball_pos()[0, 2]))
+            goals += int(info["events"]["goal"][0, 0])
+        if keeper:
+            assert goals == 0 and top < 0.5  # 17 m out with a keeper: no lob
+        else:
+            assert goals == 1 and top > 1.0

@@ -95,7 +95,9 @@ class CambadaTeam:
                  sensor: SensorSpec | None = None, perception_seed: int | None = None,
                  open_setplays: bool = True, open_spot_distance: float = 8.0, clear_x: float = -0.4,
                  replacer_wait: float = 4.0, empty_goal_lob: float = 24.0,
-                 tackle: bool = True, volley: bool = True, volley_time: float = 2.5) -> None:
+                 tackle: bool = True, volley: bool = True, volley_time: float = 2.5,
+                 safe_fight_kicks: bool = False) -> None:
+        self.safe_fight_kicks = safe_fight_kicks
         self.empty_goal_lob, self.tackle = empty_goal_lob, tackle
         self.volley, self.volley_time = volley, volley_time
         self.open_setplays, self.open_spot_distance = open_setplays, open_spot_distance
@@ -585,6 +587,11 @@ class CambadaTeam:
         if self.fight_kick_angle > 0:
             fight = norm2(opp - wm.ball[..., None, :]).min(-1) < 0.7
             fwd_ok = np.abs(bh.wrap(yaw)) < self.fight_kick_angle
+            if self.safe_fight_kicks:  # any heading whose line misses our goal mouth by >= 1.5 m
+                fs = view.field
+                back = np.cos(yaw) < -1e-3
+                y_hit = wm.ball[..., 1] + (-fs.half_length - wm.ball[..., 0]) * np.tan(yaw)
+                fwd_ok |= back & (np.abs(y_hit) > fs.goal_width / 2 + 1.5)
             poke |= in_zone & fight & fwd_ok & ~hold
         if poke.any():
             cmd.kick = np.where(poke, 1.0, cmd.kick)
