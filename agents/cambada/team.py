@@ -84,6 +84,22 @@ class CambadaTeam:
             wait round the circle.
         replacer_wait: the Toucher pushes only once its Replacer is within 0.8 m of its spot,
             or after this many seconds of the set piece (the rules give 7 s).
+        empty_goal_lob: with no opponent within 2.5 m of the centre of the goal we attack, the
+            Striker holding the ball lobs at it from up to this many metres (a full-power lob
+            flies ~10.8 m over the robots and rolls on); with the goal guarded, 12.5 m. Against
+            chase (no keeper) 24 m raised CAMBADA's goals from 19 to 34 in 32 matches of 90 s.
+        tackle: the Striker goes for a ball an opponent holds facing the ball (not the goal),
+            so a contact from the side puts it in our kick zone: the hold breaks (a ball fight)
+            and the fight kick sends it away (+0.1 to +0.25 goals per 90 s vs chase 5v5 over
+            two sets of 192 matches).
+        volley, volley_time: at our free kicks and throw-ins with their goal unguarded, the
+            lay-off-and-volley play (`setplays.volley_spot`): the Replacer waits 2.5 m from
+            the ball facing the goal, the Toucher pushes the ball just in front of its mouth
+            and the Replacer lobs it first time over the opponents round the circle (the
+            Replacer is the second robot to touch the ball, so it may score). Nobody else
+            goes for the ball for up to ``volley_time`` s after it is in play.
+        safe_fight_kicks: also kick a fought-for ball in any direction whose line misses our
+            goal mouth by 1.5 m (off: +0.1 goals per 90 s over 320 matches, within the noise).
     """
 
     def __init__(self, formation: str = "balanced", hysteresis: float = 0.3, coach_period: float = 1.0,
