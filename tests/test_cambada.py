@@ -453,7 +453,7 @@ def test_volley_spot_behind_the_ball_or_beside_it_near_a_side_line():
     from agents.cambada.setplays import volley_spot
     spot, ok = volley_spot(np.array([[0.0, 0.0], [-5.0, 6.75], [10.4, 6.75]]), F)
     assert ok[0] and np.allclose(spot[0], [-2.5, 0.0], atol=1e-9)  # on the goal line, behind the ball
-    assert ok[1] and abs(spot[1, 1]) < F.half_width - 0.6 and spot[1, 0] < -5.0  # inside, upfield of the ball
+    assert ok[1] and abs(spot[1, 1]) < F.half_width - 0.6 and spot[1, 0] < -5.0  # inside, behind the ball
     goal = np.array([F.half_length, 0.0])
     in_angle = np.degrees(abs(np.arctan2(*(np.array([-5.0, 6.75]) - spot[1])[::-1])
                               - np.arctan2(*(goal - spot[1])[::-1])))
@@ -476,19 +476,25 @@ def _free_kick_env(keeper: bool):
 
 def test_free_kick_at_an_unguarded_goal_is_laid_off_and_volleyed_in():
     env, team = _free_kick_env(keeper=False)
-    top, goals, replacer_x = 0.0, 0, []
+    top, goals, replacer_x, volleyed, held = 0.0, 0, [], False, False
     for _ in range(300):
         a = team.act(env.team_view(0))
         rep = np.flatnonzero(team.role[0] == R["replacer"])
         if env.referee.phase[0] == FREE_KICK and len(rep):
             replacer_x.append(env.physics.robot_pose()[0, rep[0], 0])
+        live = env.referee.phase[0] == PLAY
+        volleyed |= bool(live and team._volley_robot[0] >= 0)
         _, _, _, _, info = env.step(a)
+        held |= bool(live and env.physics.holding[0].any())
         top = max(top, float(env.physics.ball_pos()[0, 2]))
         goals += int(info["events"]["goal"][0, 0])
         if goals:
             break
     assert replacer_x and replacer_x[-1] < 2.0 - 1.5  # the Replacer waited behind the ball
+    assert volleyed and not held  # met first time: nobody caught the lay-off
     assert goals == 1 and top > 1.0  # a lob over the wall went in
+    team.act(env.team_view(0))
+    assert team._volley_robot[0] == -1  # the volley is over
 
 
 def test_free_kick_against_a_keeper_is_the_usual_toucher_replacer_play():

@@ -57,8 +57,8 @@ def volley_spot(ball: np.ndarray, field: FieldSpec, distance: float = VOLLEY_DIS
     The Replacer stands there facing the attacked goal's centre; the Toucher pushes the ball
     to the point just in front of its mouth and the Replacer lobs it first time. Of ``count``
     spots round the ball inside the field by ``margin`` m, the one where the ball comes in
-    closest to the Replacer's heading (behind the ball on the goal line when that lies
-    inside); the play is on when that angle is below ``max_angle`` degrees (near a side
+    closest to the Replacer's heading (behind the ball on the line from the goal's centre
+    through the ball when that lies inside); the play is on when that angle is below ``max_angle`` degrees (near a side
     line the ball comes in from the side and crosses the kick zone)."""
     goal = np.array([field.half_length, 0.0])
     a = np.linspace(0.0, 2 * np.pi, count, endpoint=False)

@@ -157,7 +157,6 @@ class CambadaTeam:
         self._volley_spot = np.zeros((B, 2))
         self._volley_robot = np.full(B, -1)        # the volleying Replacer once the ball is live
         self._volley_clock = np.zeros(B)
-        self._volley_sp_prev = np.zeros(B, bool)
         self.block_clock = np.zeros(B)
         self.prev_phase = np.full(B, KICKOFF)
         self.prev_ours = np.zeros(B)
@@ -194,7 +193,6 @@ class CambadaTeam:
         self.now += view.dt
         self.prev_phase = view.phase.copy()
         self.prev_ours = view.restart_ours.copy()
-        self._volley_sp_prev = self._volley_sp.copy()
         return cmd.to_actions()
 
     # ------------------------------------------------------------------ layers
@@ -214,7 +212,6 @@ class CambadaTeam:
         self._clearing[fields] = False
         self._volley_sp[fields] = False
         self._volley_robot[fields] = -1
-        self._volley_sp_prev[fields] = False
 
     def _coach(self, view: TeamView) -> None:
         """Every coach period: positionings for the field players, greedy by priority."""
@@ -318,6 +315,7 @@ class CambadaTeam:
             # first time over the players round the ball (free kicks and throw-ins).
             vspot, inside = volley_spot(ball, view.field)
             can = inside & self._goal_empty(view) & ((phase == FREE_KICK) | (phase == THROW_IN)) & ~self._clearing
+            can &= int(self.field_player.sum()) >= 2  # a Toucher and a Replacer
             self._volley_sp = np.where(started, can, self._volley_sp) & own_sp
             self._volley_spot = np.where(started[:, None], vspot, self._volley_spot)
             spot = np.where((self._volley_sp | (self._volley_robot >= 0))[:, None], self._volley_spot, spot)
@@ -370,7 +368,7 @@ class CambadaTeam:
         ball moves away from the volleying robot, an opponent reaches the ball, play stops or
         ``volley_time`` s have passed."""
         rep = self.role == R["replacer"]
-        start = went_live & self._volley_sp_prev & rep.any(1)
+        start = went_live & self._volley_sp & rep.any(1)  # _volley_sp: still last cycle's
         self._volley_robot = np.where(start, np.argmax(rep, axis=1), self._volley_robot)
         self._volley_clock = np.where(start, 0.0, self._volley_clock + view.dt)
         live = self._volley_robot >= 0
@@ -381,8 +379,9 @@ class CambadaTeam:
         ball, bvel = view.ball_pos[:, :2], view.ball_vel[:, :2]
         rel = ball - me
         away = ((rel * bvel).sum(-1) > 0) & (norm2(rel) > 0.6)
+        stopped = (norm2(bvel) < 0.3) & (norm2(rel) > self.robot.grab_distance)  # the lay-off fell short
         theirs = (norm2(view.opp_pos - ball[:, None]) < 0.45).any(1)
-        end = away | theirs | (view.phase != PLAY) | (self._volley_clock > self.volley_time)
+        end = away | stopped | theirs | (view.phase != PLAY) | (self._volley_clock > self.volley_time)
         self._volley_robot = np.where(live & end, -1, self._volley_robot)
 
     # ------------------------------------------------------------------ behaviours
@@ -710,10 +709,11 @@ class CambadaTeam:
             err = np.abs(bh.wrap(bh.heading_to(view.pos[f], goal) - view.yaw[f]))
             steady = (err < np.radians(2.0)) & (norm2(view.vel[f, :, :2]) < 0.3)
             rep_d = np.where(volley & ~(rep & steady).any(1), np.inf, rep_d)
+            rep_d = np.where(volley & (rep_d > 0.3), np.inf, rep_d)  # close to its spot, too
         ready = (rep_d < 0.8) | ~rep.any(1) | (self._sp_clock[f] > self.replacer_wait) | self._clearing[f]
         part = self._set_play_fields(sub, view.pos[f], view.yaw[f], view.ball_pos[f, :2], self._alone[f, 0],
                                      self._replacer_spot[f], role[f], obstacles[f], obstacle_ok[f], view.field,
-                                     ready, self._clearing[f], volley, goal)
+                                     ready, self._clearing[f], volley, self._volley_robot[f] >= 0, goal)
         out = bh.Command(cmd.vel.copy(), cmd.kick.copy(), cmd.lob.copy(), cmd.dribble.copy())
         out.vel[f], out.kick[f], out.lob[f], out.dribble[f] = part.vel, part.kick, part.lob, part.dribble
         return out
@@ -721,16 +721,19 @@ class CambadaTeam:
     def _set_play_fields(self, cmd: bh.Command, pos: np.ndarray, yaw: np.ndarray, ball: np.ndarray,
                          alone: np.ndarray, replacer_spot: np.ndarray, role: np.ndarray, obstacles: np.ndarray,
                          obstacle_ok: np.ndarray, field, ready: np.ndarray, clearing: np.ndarray,
-                         volley: np.ndarray, goal: np.ndarray) -> bh.Command:
+                         volley: np.ndarray, live: np.ndarray, goal: np.ndarray) -> bh.Command:
         """`_set_play` on a subset of fields: every argument has that leading dimension;
         ``ready`` (F,) the Toucher may push; ``clearing`` (F,) it kicks at full power;
-        ``volley`` (F,) the lay-off-and-volley play (the Replacer lobs first time at ``goal``)."""
+        ``volley`` (F,) the lay-off-and-volley play (the Replacer lobs first time at ``goal``),
+        ``live`` (F,) its ball is in play (the Replacer's lob is armed only then)."""
         rb = self.robot
         # Without a Replacer the Toucher plays the ball at the goal itself.
         spot = np.where(alone[:, None], np.array([field.half_length, 0.0]), replacer_spot)
         rep_spot = spot
         if volley.any():  # the push goes just in front of the volleying Replacer's mouth
-            spot = np.where((volley & ~alone)[:, None], volley_point(spot, goal), spot)
+            is_rep = role == R["replacer"]
+            at = np.where(is_rep.any(1)[:, None], pos[np.arange(len(pos)), np.argmax(is_rep, 1)], spot)
+            spot = np.where((volley & ~alone)[:, None], volley_point(at, goal), spot)
         tspot = toucher_spot(ball, spot, field)
         # Toucher: to its spot behind the ball (going round it), face the replacer, then
         # step in and push when aligned.
@@ -763,7 +766,7 @@ class CambadaTeam:
             firm = self.passes.kick_power(np.broadcast_to(push_d, dist.shape), rb.min_kick_speed, rb.flat_kick_speed,
                                           arrive=2.5)
             power = np.where(volley[:, None] & ~alone[:, None], firm, power)
-        tolerance = np.where(volley, np.radians(3.0), np.radians(8.0))[:, None]  # the volley needs a precise lay-off
+        tolerance = np.where(volley & ~alone, np.radians(3.0), np.radians(8.0))[:, None]  # the volley needs a precise lay-off
         aligned = np.abs(bh.wrap(bh.heading_to(pos, spot[:, None, :]) - yaw)) < tolerance
         in_zone = at_ball & aligned & ready[:, None]
         toucher = bh.Command.moving(go)
@@ -776,8 +779,12 @@ class CambadaTeam:
         replacer = bh.Command.moving(wait, True)
         if volley.any():
             face = bh.heading_to(pos, goal)
-            stand = bh.move(pos, yaw, np.broadcast_to(spot[:, None, :], pos.shape), face, obstacles, obstacle_ok, rb)
-            lob = bh.lob_power(norm2(goal - pos) - 1.0, rb)
+            # Before the lay-off it keeps clear of the ball like any Replacer; once the ball is
+            # live it stands its ground and the lob is armed.
+            away = np.where(live[:, None, None], np.full_like(pos, 1e6), np.broadcast_to(ball[:, None], pos.shape))
+            stand = bh.move(pos, yaw, np.broadcast_to(spot[:, None, :], pos.shape), face, obstacles, obstacle_ok, rb,
+                            ball=away, ball_radius=0.8)
+            lob = np.where(live[:, None], bh.lob_power(norm2(goal - pos) - 1.0, rb), -1.0)
             shot = bh.Command(stand, lob, np.ones(lob.shape, bool), np.zeros(lob.shape, bool))
             replacer = replacer.where(np.broadcast_to(volley[:, None], lob.shape), shot)
         return cmd.where(role == R["replacer"], replacer)
