@@ -528,3 +528,26 @@ def test_striker_lobs_at_an_unguarded_goal_from_its_own_half():
             assert goals == 0 and top < 0.5  # 17 m out with a keeper: no lob
         else:
             assert goals == 1 and top > 1.0
+
+
+def test_striker_tackles_a_dribbler_side_on():
+    """A chaser dribbles at our goal past our Striker: facing the ball (``tackle``) breaks
+    its hold within a second in some starts; facing the goal never does."""
+    def broken_early(tackle: bool) -> int:
+        count = 0
+        for dy in (0.6, 0.8, 1.0, -0.7, 1.3):
+            env = SoccerVectorEnv(num_fields=1, team_size=(2, 1), controlled="blue", opponent="chase",
+                                  autoreset=False)
+            env.reset(seed=0)
+            place(env, robots={"yellow_0": (3.0, 0.0, np.pi), "blue_0": (-10.5, 0.0, 0.0), "blue_1": (2.0, dy, 0.0)},
+                  ball=(2.73, 0.0))
+            team = CambadaTeam(tackle=tackle)
+            team.reset(0, "blue", (2, 1), 1)
+            for t in range(25):
+                env.step(team.act(env.team_view(0)))
+                if t > 5 and not env.physics.holding[0, 2]:  # yellow_0 is robot 2 of the field
+                    count += 1
+                    break
+        return count
+
+    assert broken_early(True) >= 2 and broken_early(False) == 0
