@@ -551,3 +551,22 @@ def test_striker_tackles_a_dribbler_side_on():
         return count
 
     assert broken_early(True) >= 2 and broken_early(False) == 0
+
+
+def test_protected_volley_ignores_role_overrides_while_live():
+    env, team = _free_kick_env(keeper=False)
+    team = CambadaTeam(protect_volley=True)
+    team.reset(0, "blue", (3, 3), 1)
+    override = np.array([[-1, R["supporter"], R["supporter"]]])
+    kept = False
+    for _ in range(300):
+        # Our set piece: let CAMBADA pick Toucher and Replacer; in play, override everybody.
+        live = env.referee.phase[0] == PLAY
+        a = team.act(env.team_view(0), roles=override if live else None)
+        if live and team._volley_robot[0] >= 0:
+            assert team.role[0, team._volley_robot[0]] == R["replacer"]
+            kept = True
+        _, _, _, _, info = env.step(a)
+        if info["events"]["goal"][0, 0]:
+            break
+    assert kept and info["events"]["goal"][0, 0] == 1

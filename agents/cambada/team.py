@@ -100,6 +100,10 @@ class CambadaTeam:
             goes for the ball for up to ``volley_time`` s after it is in play.
         safe_fight_kicks: also kick a fought-for ball in any direction whose line misses our
             goal mouth by 1.5 m (off: +0.1 goals per 90 s over 320 matches, within the noise).
+        protect_volley: role overrides (``act(view, roles=...)``) do not apply on a field
+            while its volley is live, so a learned coordination layer cannot break the set
+            play off (off: the shipped chase-trained policy went from +0.24 to +0.53 goals per
+            match vs chase 3v3 with it, 100 matches each on the same seeds, without retraining).
     """
 
     def __init__(self, formation: str = "balanced", hysteresis: float = 0.3, coach_period: float = 1.0,
@@ -112,8 +116,8 @@ class CambadaTeam:
                  open_setplays: bool = True, open_spot_distance: float = 8.0, clear_x: float = -0.4,
                  replacer_wait: float = 4.0, empty_goal_lob: float = 24.0,
                  tackle: bool = True, volley: bool = True, volley_time: float = 2.5,
-                 safe_fight_kicks: bool = False) -> None:
-        self.safe_fight_kicks = safe_fight_kicks
+                 safe_fight_kicks: bool = False, protect_volley: bool = False) -> None:
+        self.safe_fight_kicks, self.protect_volley = safe_fight_kicks, protect_volley
         self.empty_goal_lob, self.tackle = empty_goal_lob, tackle
         self.volley, self.volley_time = volley, volley_time
         self.open_setplays, self.open_spot_distance = open_setplays, open_spot_distance
@@ -178,7 +182,8 @@ class CambadaTeam:
         self._coach(view)
         role = self._assign_roles(view, times, known, inbox, age)
         if roles is not None:
-            role = np.where(roles >= 0, roles, role)
+            keep = (self._volley_robot >= 0)[:, None] & self.protect_volley  # a live volley plays on
+            role = np.where((roles >= 0) & ~keep, roles, role)
         self._catching = np.zeros((self.B, self.n), bool)
         cmd = self._behave(view, role, inbox, age)
         self.approaching = ((role == R["striker"]) | ((role == R["passer"]) & (self.passes.flag == NONE))
