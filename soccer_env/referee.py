@@ -11,7 +11,8 @@ its spot; until then:
   circle (placed back on it with zero velocity) and each entry counts one
   ``setpiece_violation`` event for its team. This is how a learning team that ignores
   the rules is kept legal without ending the episode. A robot pushed in by an opponent
-  (in contact with one at that moment, or with a teammate in contact with one) is put back
+  (in contact with one at that moment — centres within 2 radii + 0.15 m, as the step that
+  pushed it may already have separated them — or with a teammate in contact with one) is put back
   on the circle but not counted, nor is an entry in the first ``setpiece_grace`` seconds
   after the call (robots braking).
 * the taking team has ``setpiece_time`` seconds; then the ball is dropped where it is.
@@ -368,7 +369,7 @@ class Referee:
             # A robot pushed in by an opponent (in contact with one, or with a teammate that
             # is in contact with one: a chain) is put back but not blamed.
             rows, robots = np.nonzero(entered)
-            reach = 2 * self.robot.radius + 0.03
+            reach = 2 * self.robot.radius + 0.15  # in contact, or just separated by the step that pushed it
             q = before[rows][:, :, None, :] - before[rows][:, None, :, :]   # (E, N, N, 2)
             touch = np.hypot(q[..., 0], q[..., 1]) < reach
             touch &= ~np.eye(self.N, dtype=bool)[None]
