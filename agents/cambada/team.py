@@ -161,6 +161,7 @@ class CambadaTeam:
         self._volley_spot = np.zeros((B, 2))
         self._volley_robot = np.full(B, -1)        # the volleying Replacer once the ball is live
         self._volley_clock = np.zeros(B)
+        self._goal_open = np.zeros(B, bool)        # no opponent near the goal we attack (this cycle)
         self.block_clock = np.zeros(B)
         self.prev_phase = np.full(B, KICKOFF)
         self.prev_ours = np.zeros(B)
@@ -178,6 +179,7 @@ class CambadaTeam:
         inbox, age = self.radio.receive(self.now)
         seen = full_perception(view) if self.perception is None else self.perception.perceive_view(view)
         wm.update(seen, inbox, age)
+        self._goal_open = self._goal_empty(view)
         times, known = self._times(seen, inbox, age)
         self._coach(view)
         role = self._assign_roles(view, times, known, inbox, age)
@@ -318,11 +320,15 @@ class CambadaTeam:
         if self.volley:
             # An unguarded goal: the Toucher lays the ball back to the Replacer, which lobs it
             # first time over the players round the ball (free kicks and throw-ins).
-            vspot, inside = volley_spot(ball, view.field)
-            can = inside & self._goal_empty(view) & ((phase == FREE_KICK) | (phase == THROW_IN)) & ~self._clearing
-            can &= int(self.field_player.sum()) >= 2  # a Toucher and a Replacer
-            self._volley_sp = np.where(started, can, self._volley_sp) & own_sp
-            self._volley_spot = np.where(started[:, None], vspot, self._volley_spot)
+            # (decided when the set piece is called, on those fields only)
+            st = np.flatnonzero(started)
+            if len(st):
+                vspot, inside = volley_spot(ball[st], view.field)
+                kind = (phase[st] == FREE_KICK) | (phase[st] == THROW_IN)
+                can = inside & self._goal_open[st] & kind & ~self._clearing[st]
+                self._volley_sp[st] = can & (int(self.field_player.sum()) >= 2)  # a Toucher and a Replacer
+                self._volley_spot[st] = vspot
+            self._volley_sp &= own_sp
             spot = np.where((self._volley_sp | (self._volley_robot >= 0))[:, None], self._volley_spot, spot)
         self._replacer_spot = spot
         self._alone = np.broadcast_to((int(self.field_player.sum()) < 2), (B, n))
@@ -519,7 +525,7 @@ class CambadaTeam:
                                           turn_cost=0.6)
         can_shoot = hold & (goal_dist < self.shot_range) & shot_clear
         # A lob over the robots in the way lands about a metre before the goal line.
-        lob_max = np.where(self._goal_empty(view), self.empty_goal_lob, 12.5)[:, None]
+        lob_max = np.where(self._goal_open, self.empty_goal_lob, 12.5)[:, None]
         can_lob = hold & ~can_shoot & (goal_dist > 4.8) & (goal_dist < lob_max)
         can_pass = hold & (receiver >= 0) & ~can_shoot & ~can_lob
         near_opp = norm2(opp - pos[..., None, :]).min(-1) < 1.0
@@ -713,8 +719,7 @@ class CambadaTeam:
         if volley.any():  # the volleying Replacer stands still, facing the goal
             err = np.abs(bh.wrap(bh.heading_to(view.pos[f], goal) - view.yaw[f]))
             steady = (err < np.radians(2.0)) & (norm2(view.vel[f, :, :2]) < 0.3)
-            rep_d = np.where(volley & ~(rep & steady).any(1), np.inf, rep_d)
-            rep_d = np.where(volley & (rep_d > 0.3), np.inf, rep_d)  # close to its spot, too
+            rep_d = np.where(volley & (~(rep & steady).any(1) | (rep_d > 0.3)), np.inf, rep_d)  # and on its spot
         ready = (rep_d < 0.8) | ~rep.any(1) | (self._sp_clock[f] > self.replacer_wait) | self._clearing[f]
         part = self._set_play_fields(sub, view.pos[f], view.yaw[f], view.ball_pos[f, :2], self._alone[f, 0],
                                      self._replacer_spot[f], role[f], obstacles[f], obstacle_ok[f], view.field,
@@ -734,17 +739,18 @@ class CambadaTeam:
         rb = self.robot
         # Without a Replacer the Toucher plays the ball at the goal itself.
         spot = np.where(alone[:, None], np.array([field.half_length, 0.0]), replacer_spot)
-        rep_spot = spot
-        if volley.any():  # the push goes just in front of the volleying Replacer's mouth
+        lay_off = volley & ~alone
+        push_at = spot  # where the Toucher sends the ball
+        if lay_off.any():  # just in front of the volleying Replacer's mouth, where it stands
             is_rep = role == R["replacer"]
             at = np.where(is_rep.any(1)[:, None], pos[np.arange(len(pos)), np.argmax(is_rep, 1)], spot)
-            spot = np.where((volley & ~alone)[:, None], volley_point(at, goal), spot)
-        tspot = toucher_spot(ball, spot, field)
+            push_at = np.where(lay_off[:, None], volley_point(at, goal), spot)
+        tspot = toucher_spot(ball, push_at, field)
         # Toucher: to its spot behind the ball (going round it), face the replacer, then
         # step in and push when aligned.
         rel = ball[:, None, :] - pos
         dist = norm2(rel)
-        to_rep = spot - ball
+        to_rep = push_at - ball
         to_rep = to_rep / np.maximum(norm2(to_rep)[..., None], 1e-9)
         b = (rel * to_rep[:, None, :]).sum(-1)  # how far behind the ball along the push, m
         behind = (b > 0.93 * dist) & (dist < 0.9)
@@ -759,39 +765,34 @@ class CambadaTeam:
         around = (b < 0.35) & (dist < 2.5) & ~at_ball
         target = np.where(around[..., None], waypoint, tspot[:, None, :])
         go = bh.move(pos, yaw, np.where((at_ball & ready[:, None])[..., None], ball[:, None, :], target),
-                     bh.heading_to(pos, spot[:, None, :]), obstacles, obstacle_ok, rb,
+                     bh.heading_to(pos, push_at[:, None, :]), obstacles, obstacle_ok, rb,
                      ball=np.where(at_ball[..., None], np.full_like(pos, 1e6),
                                    np.broadcast_to(ball[:, None], pos.shape)),
                      ball_radius=0.75, brake=3.0, max_speed=np.where(at_ball, 0.35, 1.0))
-        push_d = norm2(spot - ball)[:, None]
+        push_d = norm2(push_at - ball)[:, None]
+        arrive = np.where(lay_off, 2.5, 1.0)[:, None]  # a firmer lay-off: the volley needs no catch
         power = self.passes.kick_power(np.broadcast_to(push_d, dist.shape), rb.min_kick_speed, rb.flat_kick_speed,
-                                       arrive=1.0)
-        power = np.where((alone | clearing)[:, None], 1.0, power)
-        if volley.any():  # a firmer lay-off: the volley needs no catch
-            firm = self.passes.kick_power(np.broadcast_to(push_d, dist.shape), rb.min_kick_speed, rb.flat_kick_speed,
-                                          arrive=2.5)
-            power = np.where(volley[:, None] & ~alone[:, None], firm, power)
-        tolerance = np.where(volley & ~alone, np.radians(3.0), np.radians(8.0))[:, None]  # the volley needs a precise lay-off
-        aligned = np.abs(bh.wrap(bh.heading_to(pos, spot[:, None, :]) - yaw)) < tolerance
+                                       arrive=arrive)
+        power = np.where(((alone | clearing) & ~lay_off)[:, None], 1.0, power)
+        tolerance = np.where(lay_off, np.radians(3.0), np.radians(8.0))[:, None]  # the volley needs a precise lay-off
+        aligned = np.abs(bh.wrap(bh.heading_to(pos, push_at[:, None, :]) - yaw)) < tolerance
         in_zone = at_ball & aligned & ready[:, None]
         toucher = bh.Command.moving(go)
         toucher.kick = np.where(in_zone, power, -1.0)
         cmd = cmd.where(role == R["toucher"], toucher)
-        # Replacer: wait at the spot facing the ball, dribbler ready.
-        spot = rep_spot
-        wait = bh.move(pos, yaw, np.broadcast_to(spot[:, None, :], pos.shape), bh.heading_to(pos, ball[:, None, :]),
-                       obstacles, obstacle_ok, rb, ball=np.broadcast_to(ball[:, None], pos.shape), ball_radius=0.8)
-        replacer = bh.Command.moving(wait, True)
+        # Replacer: wait at the spot facing the ball, dribbler ready, keeping clear of the ball.
+        # Volleying, it faces the goal; once the ball is live it stands its ground (no ball
+        # avoidance), dribbler off, its lob armed.
+        v = volley[:, None]
+        face = np.where(v, bh.heading_to(pos, goal), bh.heading_to(pos, ball[:, None, :]))
+        avoid = np.where((volley & live)[:, None, None], np.full_like(pos, 1e6), np.broadcast_to(ball[:, None], pos.shape))
+        wait = bh.move(pos, yaw, np.broadcast_to(spot[:, None, :], pos.shape), face, obstacles, obstacle_ok, rb,
+                       ball=avoid, ball_radius=0.8)
+        replacer = bh.Command.moving(wait, ~np.broadcast_to(v, face.shape))
         if volley.any():
-            face = bh.heading_to(pos, goal)
-            # Before the lay-off it keeps clear of the ball like any Replacer; once the ball is
-            # live it stands its ground and the lob is armed.
-            away = np.where(live[:, None, None], np.full_like(pos, 1e6), np.broadcast_to(ball[:, None], pos.shape))
-            stand = bh.move(pos, yaw, np.broadcast_to(spot[:, None, :], pos.shape), face, obstacles, obstacle_ok, rb,
-                            ball=away, ball_radius=0.8)
-            lob = np.where(live[:, None], bh.lob_power(norm2(goal - pos) - 1.0, rb), -1.0)
-            shot = bh.Command(stand, lob, np.ones(lob.shape, bool), np.zeros(lob.shape, bool))
-            replacer = replacer.where(np.broadcast_to(volley[:, None], lob.shape), shot)
+            lob = np.where((volley & live)[:, None], bh.lob_power(norm2(goal - pos) - 1.0, rb), -1.0)
+            replacer.kick = np.where(v, lob, replacer.kick)
+            replacer.lob = np.broadcast_to(v, face.shape).copy()
         return cmd.where(role == R["replacer"], replacer)
 
     def _record(self, view: TeamView, role: np.ndarray) -> None:
