@@ -214,8 +214,13 @@ def check_model(model: Any, meta: PolicyMeta, source: str) -> None:
     if obs_shape != (meta.obs_dim,):
         raise ValueError(f"{source}: model observation shape {obs_shape} != metadata ({meta.obs_dim},)")
     space = model.action_space
-    if meta.action_level == "role" and not isinstance(space, gymnasium.spaces.Discrete):
-        raise ValueError(f"{source}: role-level metadata but the model's action space is {space}")
+    if meta.action_level == "role":
+        from agents.cambada import ROLES
+
+        want = len(ROLES) + bool(meta.env_options.get("role_auto", False))
+        if not isinstance(space, gymnasium.spaces.Discrete) or int(space.n) != want:
+            raise ValueError(f"{source}: role-level metadata wants Discrete({want}) (role_auto="
+                             f"{bool(meta.env_options.get('role_auto', False))}), the model's action space is {space}")
     if meta.action_level == "motion" and not isinstance(space, gymnasium.spaces.Box):
         raise ValueError(f"{source}: motion-level metadata but the model's action space is {space}")
 
@@ -272,6 +277,8 @@ class LearnedTeam:
     def _check_same(self, meta: PolicyMeta, source: str) -> None:
         keys = ("algo", "action_level", "team_size", "role_period", "obs_dim", "obs_features", "obs_version")
         diff = [k for k in keys if getattr(meta, k) != getattr(self.meta, k)]
+        diff += [f"env_options[{k!r}]" for k in ("role_auto", "cambada")
+                 if meta.env_options.get(k) != self.meta.env_options.get(k)]
         if diff:
             raise ValueError(f"{source}: differs from the loaded policy in {diff}")
 
@@ -281,6 +288,12 @@ class LearnedTeam:
             raise ValueError(f"{self.path}: trained on observation layout version {m.obs_version}, this soccer_env "
                              f"builds version {OBS_VERSION}; retrain the policy")
         self.role_level = m.action_level == "role"
+        self.auto = bool(m.env_options.get("role_auto", False))
+        from agents.cambada import ROLES
+
+        self._auto_index = len(ROLES)  # the "auto" action with role_auto
+        self.decisions = np.zeros(len(ROLES) + self.auto, dtype=np.int64)
+        """Role decisions taken so far, per action index (ROLES, then "auto"), over all matches."""
         self.masked = m.algo == "maskable_ppo"
         self._checked = False
         self._cambada = None
@@ -296,11 +309,11 @@ class LearnedTeam:
         self.B, self.n = num_fields, sizes[0]
         self._checked = False
         if self.role_level:
-            from agents.cambada import CambadaTeam
             from soccer_env.config import EnvConfig
+            from soccer_env.vector import make_role_team
 
-            robot = EnvConfig.from_dict({k: v for k, v in self.meta.env_options.items() if k == "robot"}).robot
-            self._cambada = CambadaTeam(robot=robot)
+            opts = {k: v for k, v in self.meta.env_options.items() if k in ("robot", "cambada")}
+            self._cambada = make_role_team(EnvConfig.from_dict(opts | {"action_level": "role"}))
             self._cambada.reset(seed, team, sizes, num_fields)
             self._roles = np.full((num_fields, self.n), -1, dtype=np.int64)
             self._held = np.zeros(num_fields, dtype=np.int64)    # cycles the current roles were held
@@ -318,9 +331,14 @@ class LearnedTeam:
             obs = view.obs[due].reshape(-1, self.meta.obs_dim)
             kwargs = {}
             if self.masked:
-                kwargs["action_masks"] = view.role_mask[due].reshape(len(obs), -1)
+                mask = view.role_mask[due]
+                if self.auto:  # "auto" (keep CAMBADA's choice) is always available
+                    mask = np.concatenate([mask, np.ones(mask.shape[:2] + (1,), dtype=bool)], axis=2)
+                kwargs["action_masks"] = mask.reshape(len(obs), -1)
             roles, _ = self.model.predict(obs, deterministic=self.deterministic, **kwargs)
-            self._roles[due] = np.asarray(roles, dtype=np.int64).reshape(-1, view.n)
+            roles = np.asarray(roles, dtype=np.int64).reshape(-1, view.n)
+            self.decisions += np.bincount(roles.ravel(), minlength=len(self.decisions))
+            self._roles[due] = np.where(roles == self._auto_index, -1, roles) if self.auto else roles
             self._held[due] = 0
         self._held += 1
         return self._cambada.act(view, roles=self._roles)

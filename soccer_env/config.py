@@ -176,6 +176,14 @@ class EnvConfig:
     """Role level only: control cycles a role decision is held. One env step then lasts
     role_period x control_period s and returns the reward summed over those cycles (1: a new
     decision every control cycle)."""
+    role_auto: bool = False
+    """Role level only: one more action, index ``len(ROLES)`` (8, "auto"), that keeps CAMBADA's
+    own choice for that robot (implicit coordination, set plays, passes) for the decision;
+    always available in the action mask. The policy then learns where to override CAMBADA."""
+    cambada: dict = dataclasses.field(default_factory=dict)
+    """Role level only: options of the `agents.cambada.CambadaTeam` that executes the roles,
+    e.g. ``{"protect_volley": True}`` (its keyword arguments except ``robot``, which is this
+    env's). Checkpoints record them, so a learned team plays on the behaviours it learned."""
     control_period: float = 0.04
     """Time between two agent decisions, s (the seed's CAMBADA cycle)."""
     physics_step: float = 0.005
@@ -205,6 +213,15 @@ class EnvConfig:
         if self.role_period != 1 and self.action_level != "role":
             raise ValueError(f"role_period={self.role_period} applies to action_level='role' only "
                              f"(action_level is {self.action_level!r})")
+        if not isinstance(self.role_auto, bool):
+            raise ValueError(f"role_auto must be a bool, got {self.role_auto!r}")
+        if not isinstance(self.cambada, dict):
+            raise ValueError(f"cambada must be a dict of CambadaTeam options, got {self.cambada!r}")
+        for name, on in (("role_auto", self.role_auto), ("cambada", bool(self.cambada))):
+            if on and self.action_level != "role":
+                raise ValueError(f"{name} applies to action_level='role' only (action_level is {self.action_level!r})")
+        if "robot" in self.cambada:
+            raise ValueError("cambada options must not set 'robot' (the role layer uses this env's robot)")
         if self.physics_step <= 0 or self.control_period <= 0:
             raise ValueError("control_period and physics_step must be > 0")
         ratio = self.control_period / self.physics_step

@@ -27,9 +27,10 @@ class SoccerParallelEnv(ParallelEnv):
     of the speed limits), kick power (> 0 kicks), lob (> 0), dribbler (> 0). See
     `soccer_env.actions`. Out-of-range values are clipped; NaN/inf raise ValueError.
     ``role`` level: Discrete(8) per robot, a CAMBADA role (`agents.cambada.ROLES`) that the
-    CAMBADA world model and behaviours execute for that robot; out of range raises. A role
-    is held for ``role_period`` control cycles (one step). ``infos[a]["action_mask"]``
-    (int8, length 8; 1 = available) marks the roles available in the current game state
+    CAMBADA world model and behaviours execute for that robot (with ``role_auto``
+    Discrete(9): 8 = "auto", CAMBADA's own choice); out of range raises. A role is held for
+    ``role_period`` control cycles (one step). ``infos[a]["action_mask"]`` (int8, length 8
+    or 9; 1 = available) marks the roles available in the current game state
     (rules in `SoccerVectorEnv.role_masks`; advisory, a masked role still executes).
 
     ## Observation Space
@@ -85,7 +86,7 @@ class SoccerParallelEnv(ParallelEnv):
         return self._obs_spaces[self._known(agent)]
 
     def action_space(self, agent: str) -> gymnasium.spaces.Space:
-        """Box(-1, 1, (6,)) motion action or Discrete(8) role (the same object every call)."""
+        """Box(-1, 1, (6,)) motion action or Discrete(8) role (9 with role_auto) (the same object every call)."""
         self._known(agent)
         return self._act_space
 

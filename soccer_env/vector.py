@@ -45,6 +45,17 @@ from soccer_env.referee import DROPPED_BALL, EVENTS, PHASES, PLAY, Referee
 from soccer_env.reward import Reward
 
 
+def make_role_team(cfg: EnvConfig) -> Any:
+    """The `CambadaTeam` that executes role actions: ``cfg.cambada`` options, ``cfg.robot``.
+    Raises ValueError naming the bad option."""
+    from agents.cambada import CambadaTeam
+
+    try:
+        return CambadaTeam(robot=cfg.robot, **cfg.cambada)
+    except TypeError as e:
+        raise ValueError(f"cambada options {sorted(cfg.cambada)}: {e}") from None
+
+
 class SoccerVectorEnv:
     """B MSL fields stepped together (see module docstring)."""
 
@@ -83,11 +94,11 @@ class SoccerVectorEnv:
         self.single_observation_space = gymnasium.spaces.Box(low, high, dtype=np.float32)
         self.role_level = cfg.action_level == "role"
         if self.role_level:
-            from agents.cambada import ROLES, CambadaTeam
+            from agents.cambada import ROLES
 
-            self.roles = ROLES
-            self._role_teams = {t: CambadaTeam(robot=cfg.robot) for t in self.controlled_teams}
-            self.single_action_space = gymnasium.spaces.Discrete(len(ROLES))
+            self.roles = ROLES + ("auto",) if cfg.role_auto else ROLES
+            self._role_teams = {t: make_role_team(cfg) for t in self.controlled_teams}
+            self.single_action_space = gymnasium.spaces.Discrete(len(self.roles))
         else:
             self.single_action_space = gymnasium.spaces.Box(-1.0, 1.0, (ACT_DIM,), dtype=np.float32)
         self.state_space = gymnasium.spaces.Box(self.observer.state_low, self.observer.state_high, dtype=np.float32)
@@ -159,6 +170,8 @@ class SoccerVectorEnv:
         if self.role_level:
             for t, team in self._role_teams.items():
                 roles = acts[:, self.observer._slices[t].start - self._agent_slice.start:][:, : self.sizes[t]]
+                if self.config.role_auto:  # "auto" (the last index) keeps CAMBADA's own choice
+                    roles = np.where(roles == len(self.roles) - 1, -1, roles)
                 full[:, self.observer._slices[t]] = team.act(self.team_view(t), roles=roles)
         else:
             full[:, self._agent_slice] = acts
@@ -225,8 +238,21 @@ class SoccerVectorEnv:
         return obs, reward, terminated, truncated, info
 
     def role_masks(self, team: int | str | None = None) -> np.ndarray:
-        """Which roles (`agents.cambada.ROLES`) are available to each robot now, (B, A, R) bool
-        for the controlled agents (``team=None``) or (B, n, R) for one team ("blue"/"yellow"/0/1).
+        """The action masks: which role actions (`roles`) are available to each robot now,
+        (B, A, R) bool for the controlled agents (``team=None``) or (B, n, R) for one team
+        ("blue"/"yellow"/0/1). With ``role_auto`` the last column ("auto", keep CAMBADA's
+        choice) is always True; the others follow `cambada_role_masks`."""
+        if team is None:
+            parts = [self.role_masks(t) for t in self.controlled_teams]
+            return parts[0] if len(parts) == 1 else np.concatenate(parts, axis=1)
+        mask = self.cambada_role_masks(team)
+        if self.role_level and self.config.role_auto:
+            mask = np.concatenate([mask, np.ones(mask.shape[:2] + (1,), dtype=bool)], axis=2)
+        return mask
+
+    def cambada_role_masks(self, team: int | str) -> np.ndarray:
+        """Which CAMBADA roles (`agents.cambada.ROLES`) are available to each robot of ``team``
+        ("blue"/"yellow"/0/1) now, (B, n, 8) bool (also `TeamView.role_mask`).
 
         Rules, from the team's point of view (the keeper is robot 0 of a team of two or more,
         as in CAMBADA; the others are field players):
@@ -247,9 +273,6 @@ class SoccerVectorEnv:
         """
         from agents.cambada.roles import R, ROLES
 
-        if team is None:
-            parts = [self.role_masks(t) for t in self.controlled_teams]
-            return parts[0] if len(parts) == 1 else np.concatenate(parts, axis=1)
         t = TEAMS.index(team) if isinstance(team, str) else int(team)
         ref, n = self.referee, self.sizes[t]
         mem = self.observer.members[t]
@@ -311,7 +334,7 @@ class SoccerVectorEnv:
         if name == "episode_start":
             return self._episode_start.copy()
         if name == "role_mask":
-            return self.role_masks(t)
+            return self.cambada_role_masks(t)
         raise AttributeError(name)
 
     def render(self, field: int = 0) -> np.ndarray:

@@ -73,6 +73,11 @@ def test_parallel_api_at_role_level_with_period_and_masks():
     mask = infos["blue_1"]["action_mask"]
     assert mask.dtype == np.int8 and mask.shape == (env.action_space("blue_1").n,) and mask.any()
     assert env.metadata["render_fps"] == 6  # one step = 4 x 40 ms
+    auto = soccer_env.parallel_env(team_size=2, action_level="role", role_auto=True, duration=1.0, opponent="chase")
+    parallel_api_test(auto, num_cycles=20)
+    _, infos = auto.reset(seed=1)
+    assert auto.action_space("blue_1").n == 9 and infos["blue_1"]["action_mask"].shape == (9,)
+    assert infos["blue_0"]["action_mask"][8] == 1
 
 
 # ---------------------------------------------------------------- SB3 VecEnv adapter
@@ -181,6 +186,43 @@ def test_maskable_ppo_smoke(one_torch_thread):
     model = MaskablePPO("MlpPolicy", venv, n_steps=16, batch_size=48, n_epochs=1, seed=0, device="cpu")
     model.learn(total_timesteps=256)
     assert model.num_timesteps >= 256
+
+
+def test_auto_action_plays_cambadas_own_choice_with_the_given_options():
+    """role_auto: action 8 on every robot is exactly CAMBADA's coordination (a twin CambadaTeam
+    on the same views gives the same commands), always in the mask; cambada options reach it."""
+    import copy
+
+    from agents.cambada import ROLES
+
+    vec = soccer_env.vector_env(num_fields=3, team_size=3, opponent="chase", action_level="role", role_auto=True,
+                                cambada={"protect_volley": True, "formation": "defensive"})
+    obs, info = vec.reset(seed=4)
+    assert vec.single_action_space.n == 9 and vec.roles == ROLES + ("auto",)
+    assert info["action_mask"].shape == (3, 3, 9) and info["action_mask"][..., 8].all()
+    assert vec.team_view(0).role_mask.shape == (3, 3, 8)           # what a TeamPolicy sees: CAMBADA's roles
+    inner = vec._role_teams[0]
+    assert inner.protect_volley and inner.formation_name == "defensive"
+    twin = copy.deepcopy(inner)
+    blue = vec.observer._slices[0]
+    for _ in range(60):
+        want = twin.act(vec.team_view(0))
+        vec.step(np.full((3, 3), 8))
+        np.testing.assert_array_equal(vec._full[:, blue], want)
+        assert vec.role_masks()[..., 8].all()
+    # Without role_auto index 8 is out of range; the options need the role level; bad options name themselves.
+    plain = soccer_env.vector_env(num_fields=1, team_size=2, action_level="role", opponent="static")
+    plain.reset(seed=0)
+    with pytest.raises(ValueError, match=r"must be in \[0, 8\)"):
+        plain.step(np.full((1, 2), 8))
+    with pytest.raises(ValueError, match="role_auto applies to action_level='role' only"):
+        soccer_env.vector_env(team_size=2, role_auto=True)
+    with pytest.raises(ValueError, match="cambada applies to action_level='role' only"):
+        soccer_env.vector_env(team_size=2, cambada={"tackle": False})
+    with pytest.raises(ValueError, match=r"cambada options \['tackel'\]"):
+        soccer_env.vector_env(team_size=2, action_level="role", cambada={"tackel": False})
+    with pytest.raises(ValueError, match="robot"):
+        soccer_env.vector_env(team_size=2, action_level="role", cambada={"robot": None})
 
 
 def test_vec_env_bad_arguments():

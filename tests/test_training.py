@@ -1,6 +1,7 @@
 """Training CLI and LearnedTeam: tiny runs, kill + resume, playing checkpoints, mismatches, config precedence."""
 
 import csv
+import dataclasses
 import json
 import os
 import pathlib
@@ -150,6 +151,7 @@ def _lockstep(level, **kw):
 def test_learned_team_sees_and_does_exactly_what_training_did():
     _lockstep("motion")
     _lockstep("role", role_period=3)
+    _lockstep("role", role_period=3, role_auto=True, cambada={"protect_volley": True})
 
 
 def test_mismatched_checkpoints_give_clear_errors(runs, tmp_path):
@@ -177,6 +179,11 @@ def test_mismatched_checkpoints_give_clear_errors(runs, tmp_path):
         LearnedTeam.from_model(team.model, wrong)
     with pytest.raises(ValueError, match="metadata format"):
         PolicyMeta.from_dict(json.loads(meta.to_json()) | {"format": "other/9"})
+    # A Discrete(8) role model whose metadata says role_auto (Discrete(9)).
+    role = LearnedTeam(runs["role"][1] / "model.zip")
+    auto = dataclasses.replace(role.meta, env_options=role.meta.env_options | {"role_auto": True})
+    with pytest.raises(ValueError, match=r"wants Discrete\(9\) \(role_auto=True\)"):
+        LearnedTeam.from_model(role.model, auto)
 
 
 def test_config_file_then_cli_flags_take_precedence(tmp_path):

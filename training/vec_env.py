@@ -15,7 +15,7 @@ uncontrolled team is the ``opponent`` TeamPolicy, run inside the vector env as u
 
 Spaces: ``observation_space`` = the vector env's ``single_observation_space`` (float32,
 ``obs_dim``); ``action_space`` = Box(-1, 1, (6,)) at ``action_level="motion"`` (see
-`soccer_env.actions`) or Discrete(8) at ``action_level="role"`` (`agents.cambada.ROLES`).
+`soccer_env.actions`) or Discrete(8) at ``action_level="role"`` (9 with ``role_auto``) (`agents.cambada.ROLES`).
 
 Episode ends (the vector env autoresets each field): all slots of an ended field are
 ``done`` together and their ``infos[i]`` hold
