@@ -186,6 +186,24 @@ def test_mismatched_checkpoints_give_clear_errors(runs, tmp_path):
         LearnedTeam.from_model(role.model, auto)
 
 
+def test_auto_prior_starts_the_policy_close_to_cambada():
+    from sb3_contrib import MaskablePPO
+
+    venv = SoccerSB3VecEnv(num_fields=1, team_size=2, opponent="static", action_level="role", role_auto=True)
+    model = MaskablePPO("MlpPolicy", venv, n_steps=8, batch_size=16, seed=0, device="cpu")
+    obs = torch.as_tensor(venv.reset())
+    before = model.policy.get_distribution(obs).distribution.probs[:, 8]
+    tr.set_auto_prior(model, 0.8)
+    after = model.policy.get_distribution(obs).distribution.probs[:, 8]
+    assert np.allclose(before.detach(), 1 / 9, atol=0.02) and np.allclose(after.detach(), 0.8, atol=0.02)
+    cfg = tr.make_config(tr.read_yaml(tr.config_path("role_5v5_vs_chase")))
+    assert cfg.env["role_auto"] and cfg.env["cambada"] == {"protect_volley": True} and cfg.team_size == 5
+    with pytest.raises(tr.ConfigError, match="auto_prior needs"):
+        tr.make_config({"auto_prior": 0.5})
+    with pytest.raises(tr.ConfigError, match="probability"):
+        tr.make_config({"auto_prior": 1.0, "env": {"role_auto": True}})
+
+
 def test_config_file_then_cli_flags_take_precedence(tmp_path):
     cfg_file = tmp_path / "mine.yaml"
     cfg_file.write_text(yaml.safe_dump({"action_level": "motion", "seed": 5, "n_steps": 32, "team_size": 2,

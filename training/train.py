@@ -132,6 +132,11 @@ class TrainConfig:
     """Gradient norm clip."""
     net_arch: list = dataclasses.field(default_factory=lambda: [128, 128])
     """Hidden layer widths of the policy and value MLPs."""
+    auto_prior: float | None = None
+    """With ``env: {role_auto: true}``: the initial probability of the "auto" action (keep
+    CAMBADA's choice) when every action is available, so the policy starts close to CAMBADA
+    and learns where overriding it pays (a residual-policy start). None: SB3's near-uniform
+    initial policy."""
     eval_every: int = 250_000
     """Steps between evaluations (also one at step 0 and one at the end; 0: only those)."""
     eval_matches: int = 8
@@ -181,6 +186,11 @@ class TrainConfig:
                 raise ConfigError(f"{key} must be >= 1, got {getattr(self, key)}")
         if self.eval_opponent == "self" and self.opponent != "self":
             raise ConfigError("eval_opponent='self' needs opponent='self' (the pool of past checkpoints)")
+        if self.auto_prior is not None:
+            if not self.env.get("role_auto", False):
+                raise ConfigError("auto_prior needs env: {role_auto: true} (the auto action)")
+            if not 0.0 < self.auto_prior < 1.0:
+                raise ConfigError(f"auto_prior must be a probability in (0, 1), got {self.auto_prior}")
         if self.eval_every < 0 or self.checkpoint_every < 1:
             raise ConfigError("eval_every must be >= 0 and checkpoint_every >= 1")
         # A mix of k teams needs k fields wherever it plays: training fields, and evaluation
@@ -217,6 +227,17 @@ class TrainConfig:
         if isinstance(opts.get("rules"), dict):
             opts["rules"] = {k: v for k, v in opts["rules"].items() if k not in ("duration", "end_on_goal")}
         return opts
+
+
+def set_auto_prior(model: Any, p: float) -> None:
+    """Shift the bias of the last action logit (the "auto" action of ``role_auto``) so that,
+    with all k actions available and the other logits equal, auto has probability ``p``.
+    SB3 initialises the action head with gain 0.01, so the logits start close to equal."""
+    import torch
+
+    k = int(model.action_space.n)
+    with torch.no_grad():
+        model.policy.action_net.bias[-1] += float(np.log(p * (k - 1) / (1.0 - p)))
 
 
 # ---------------------------------------------------------------------- configuration
@@ -569,6 +590,8 @@ class Trainer:
                              gae_lambda=cfg.gae_lambda, clip_range=cfg.clip_range, ent_coef=cfg.ent_coef,
                              vf_coef=cfg.vf_coef, max_grad_norm=cfg.max_grad_norm,
                              policy_kwargs={"net_arch": list(cfg.net_arch)}, seed=cfg.seed, device="cpu", verbose=0)
+            if cfg.auto_prior is not None:
+                set_auto_prior(self.model, cfg.auto_prior)
         self.venv.seed(cfg.seed + step)
         from stable_baselines3.common.logger import configure
 
