@@ -42,6 +42,7 @@ from typing import Any
 import numpy as np
 
 from agents.base import TeamView, register_team
+from agents.cambada.roles import ROLES, auto_to_keep, with_auto
 
 META_MEMBER = "soccer_env.json"
 """Name of the metadata member inside a checkpoint zip."""
@@ -215,8 +216,6 @@ def check_model(model: Any, meta: PolicyMeta, source: str) -> None:
         raise ValueError(f"{source}: model observation shape {obs_shape} != metadata ({meta.obs_dim},)")
     space = model.action_space
     if meta.action_level == "role":
-        from agents.cambada import ROLES
-
         want = len(ROLES) + bool(meta.env_options.get("role_auto", False))
         if not isinstance(space, gymnasium.spaces.Discrete) or int(space.n) != want:
             raise ValueError(f"{source}: role-level metadata wants Discrete({want}) (role_auto="
@@ -289,9 +288,6 @@ class LearnedTeam:
                              f"builds version {OBS_VERSION}; retrain the policy")
         self.role_level = m.action_level == "role"
         self.auto = bool(m.env_options.get("role_auto", False))
-        from agents.cambada import ROLES
-
-        self._auto_index = len(ROLES)  # the "auto" action with role_auto
         self.decisions = np.zeros(len(ROLES) + self.auto, dtype=np.int64)
         """Role decisions taken so far, per action index (ROLES, then "auto"), over all matches."""
         self.masked = m.algo == "maskable_ppo"
@@ -331,14 +327,12 @@ class LearnedTeam:
             obs = view.obs[due].reshape(-1, self.meta.obs_dim)
             kwargs = {}
             if self.masked:
-                mask = view.role_mask[due]
-                if self.auto:  # "auto" (keep CAMBADA's choice) is always available
-                    mask = np.concatenate([mask, np.ones(mask.shape[:2] + (1,), dtype=bool)], axis=2)
+                mask = with_auto(view.role_mask[due]) if self.auto else view.role_mask[due]
                 kwargs["action_masks"] = mask.reshape(len(obs), -1)
             roles, _ = self.model.predict(obs, deterministic=self.deterministic, **kwargs)
             roles = np.asarray(roles, dtype=np.int64).reshape(-1, view.n)
             self.decisions += np.bincount(roles.ravel(), minlength=len(self.decisions))
-            self._roles[due] = np.where(roles == self._auto_index, -1, roles) if self.auto else roles
+            self._roles[due] = auto_to_keep(roles) if self.auto else roles
             self._held[due] = 0
         self._held += 1
         return self._cambada.act(view, roles=self._roles)

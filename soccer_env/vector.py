@@ -37,6 +37,7 @@ import gymnasium
 import numpy as np
 
 from agents.base import TeamPolicy, TeamView, make_team
+from agents.cambada.roles import auto_to_keep, with_auto
 from soccer_env.actions import ACT_DIM, decode
 from soccer_env.config import TEAMS, EnvConfig
 from soccer_env.observation import ObservationBuilder
@@ -94,7 +95,7 @@ class SoccerVectorEnv:
         self.single_observation_space = gymnasium.spaces.Box(low, high, dtype=np.float32)
         self.role_level = cfg.action_level == "role"
         if self.role_level:
-            from agents.cambada import ROLES
+            from agents.cambada.roles import ROLES
 
             self.roles = ROLES + ("auto",) if cfg.role_auto else ROLES
             self._role_teams = {t: make_role_team(cfg) for t in self.controlled_teams}
@@ -170,8 +171,8 @@ class SoccerVectorEnv:
         if self.role_level:
             for t, team in self._role_teams.items():
                 roles = acts[:, self.observer._slices[t].start - self._agent_slice.start:][:, : self.sizes[t]]
-                if self.config.role_auto:  # "auto" (the last index) keeps CAMBADA's own choice
-                    roles = np.where(roles == len(self.roles) - 1, -1, roles)
+                if self.config.role_auto:  # "auto" keeps CAMBADA's own choice
+                    roles = auto_to_keep(roles)
                 full[:, self.observer._slices[t]] = team.act(self.team_view(t), roles=roles)
         else:
             full[:, self._agent_slice] = acts
@@ -246,9 +247,7 @@ class SoccerVectorEnv:
             parts = [self.role_masks(t) for t in self.controlled_teams]
             return parts[0] if len(parts) == 1 else np.concatenate(parts, axis=1)
         mask = self.cambada_role_masks(team)
-        if self.role_level and self.config.role_auto:
-            mask = np.concatenate([mask, np.ones(mask.shape[:2] + (1,), dtype=bool)], axis=2)
-        return mask
+        return with_auto(mask) if self.role_level and self.config.role_auto else mask
 
     def cambada_role_masks(self, team: int | str) -> np.ndarray:
         """Which CAMBADA roles (`agents.cambada.ROLES`) are available to each robot of ``team``

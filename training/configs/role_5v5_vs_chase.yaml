@@ -8,6 +8,7 @@ algo: maskable_ppo
 team_size: 5
 opponent: chase
 seed: 0
+auto_prior: 0.8           # the policy starts as CAMBADA: "auto" with probability 0.8
 total_steps: 5_000_000       # SB3 timesteps = robot decisions (one per robot per 0.2 s of play)
 num_fields: 32               # 160 SB3 slots
 role_period: 5               # a role is held 5 x 40 ms = 0.2 s
