@@ -131,8 +131,11 @@ class Referee:
 
     # ------------------------------------------------------------------ reset
     def reset(self, fields: np.ndarray, kickoff_team: np.ndarray, rng: np.random.Generator) -> None:
-        """Start new matches in ``fields`` (index array): score 0, clock 0, kickoff."""
+        """Start new matches in ``fields`` (index array): score 0, clock 0, nobody has touched
+        the ball, kickoff."""
         self.score[fields] = 0
+        self.last_touch[fields] = -1
+        self.touching[fields] = False
         self.version += 1
         self.clock[fields] = 0.0
         self.events[:, fields] = 0

@@ -64,6 +64,27 @@ def test_same_seed_same_trajectory_chase_vector():
     assert np.array_equal(roll(1), roll(1))
 
 
+@pytest.mark.parametrize("opts", [dict(opponent="chase"), dict(opponent="static", action_level="role")])
+def test_reset_with_a_seed_after_play_replays_a_fresh_env(opts):
+    """Nothing of an earlier match leaks into a new one: reset(seed) after some play gives
+    the trajectory of a fresh env (the last touch used to survive the reset)."""
+    def roll(pre):
+        env = soccer_env.vector_env(num_fields=4, team_size=3, **opts)
+        act = (lambda r: r.integers(0, 8, (4, 3))) if env.role_level else (lambda r: r.uniform(-1, 1, (4, 3, 6)))
+        if pre:
+            env.reset(seed=0)
+            warm = np.random.default_rng(9)
+            for _ in range(pre):
+                env.step(act(warm))
+        seq = [env.reset(seed=3)[0]]
+        rng = np.random.default_rng(1)
+        for _ in range(40):
+            seq.append(env.step(act(rng))[0])
+        return np.array(seq)
+
+    assert np.array_equal(roll(0), roll(37))
+
+
 def test_spaces_are_cached_and_contain_observations():
     env = soccer_env.parallel_env(team_size=3, controlled="both")
     obs, _ = env.reset(seed=0)

@@ -1,4 +1,7 @@
-# Default: learn CAMBADA's coordination layer (roles) for 3v3 against kiddie soccer (chase).
+# Default: learn CAMBADA's coordination layer (roles) for 3v3 against kiddie soccer (chase),
+# on top of CAMBADA: the extra action "auto" (role_auto) keeps CAMBADA's own choice for a
+# robot, the policy starts close to CAMBADA (auto_prior) and learns where overriding pays;
+# the role layer protects CAMBADA's lay-off-and-volley set play from overrides.
 # Sized for about one hour on 2 shared cores: ~1,400-2,000 robot decisions/s collected,
 # ~1,200-1,750 overall with updates and evaluations: 4M steps in ~40-55 min.
 action_level: role
@@ -6,11 +9,15 @@ algo: maskable_ppo
 team_size: 3
 opponent: chase
 seed: 0
+auto_prior: 0.8              # the policy starts as CAMBADA: "auto" with probability 0.8
 total_steps: 4_000_000       # SB3 timesteps = robot decisions (one per robot per 0.2 s of play)
 num_fields: 32               # 96 SB3 slots
 role_period: 5               # a role is held 5 x 40 ms = 0.2 s
 env:
   duration: 120.0            # s per episode (600 decisions per robot)
+  role_auto: true            # action 8 = keep CAMBADA's choice
+  cambada:
+    protect_volley: true     # overrides wait while CAMBADA's volley is live
   reward:
     goal: 1.0
     ball_progress: 0.05      # per m the ball advances towards the opponent goal (potential-like shaping)
