@@ -264,3 +264,10 @@ def test_shipped_policy_plays_and_rejects_other_sizes():
         soccer_env.play_match(make_team("shipped"), "chase", team_size=2, duration=1.0, fields=1)
     with pytest.raises(ValueError, match="shipped"):
         shipped_policy("nope")
+    # The 5v5 policy on top of CAMBADA: it rebuilds its role layer from its metadata and
+    # delegates part of its decisions to CAMBADA ("auto").
+    five = make_team("shipped:role_5v5_vs_chase")
+    assert five.auto and five.meta.env_options["cambada"] == {"protect_volley": True}
+    soccer_env.play_match(five, "chase", team_size=5, duration=4.0, seed=0, fields=2)
+    assert five._cambada.protect_volley and len(five.decisions) == 9
+    assert 0 < five.decisions[8] < five.decisions.sum()

@@ -10,7 +10,7 @@ team_size: 3
 opponent: chase
 seed: 0
 auto_prior: 0.8              # the policy starts as CAMBADA: "auto" with probability 0.8
-total_steps: 4_000_000       # SB3 timesteps = robot decisions (one per robot per 0.2 s of play)
+total_steps: 2_000_000       # SB3 timesteps = robot decisions (one per robot per 0.2 s of play)
 num_fields: 32               # 96 SB3 slots
 role_period: 5               # a role is held 5 x 40 ms = 0.2 s
 env:
@@ -28,7 +28,7 @@ n_epochs: 10
 gamma: 0.99                  # per 0.2 s step: a 20 s horizon
 gae_lambda: 0.95
 clip_range: 0.2
-ent_coef: 0.01
+ent_coef: 0.001              # small: the entropy bonus pushes the policy away from "auto"
 vf_coef: 0.5
 max_grad_norm: 0.5
 net_arch: [128, 128]
