@@ -1,5 +1,5 @@
-# make demo: create .venv, install, play CAMBADA vs chase (5v5) and the shipped CAMBADA-trained policy vs
-# CAMBADA (3v3), writing videos and result tables to out/
+# make demo: create .venv, install, play CAMBADA vs chase (5v5) and the shipped learned policy (on top of
+# CAMBADA, trained against chase) vs CAMBADA (5v5), writing videos and result tables to out/
 # make test: create .venv, install, run the test suite
 PY ?= python3
 VENV := .venv
@@ -18,7 +18,7 @@ $(STAMP): pyproject.toml
 
 demo: $(STAMP)
 	$(BIN)/soccer-env demo --out out
-	$(BIN)/soccer-env demo --blue shipped:role_3v3_vs_cambada --yellow cambada --team-size 3 --duration 30 --out out/learned_vs_cambada
+	$(BIN)/soccer-env demo --blue shipped:role_5v5_vs_chase --yellow cambada --team-size 5 --duration 30 --out out/learned_vs_cambada
 
 test: $(STAMP)
 	$(BIN)/python -m pytest -q

@@ -364,10 +364,11 @@ SHIPPED = pathlib.Path(__file__).parent / "policies"
 """Policies shipped with the package (`shipped_policy`)."""
 
 
-def shipped_policy(name: str = "role_3v3_vs_chase") -> pathlib.Path:
+def shipped_policy(name: str = "role_5v5_vs_chase") -> pathlib.Path:
     """Path of a checkpoint shipped in ``agents/policies`` (``make_team("shipped")`` plays the
-    default one: role level, 3v3, MaskablePPO trained 4M robot decisions against chase
-    with ``training/configs/role_vs_chase.yaml``)."""
+    default one: role level on top of CAMBADA (``role_auto``), 5v5, MaskablePPO trained 2M
+    robot decisions against chase with ``training/configs/role_5v5_vs_chase.yaml``; the
+    others: ``role_3v3_vs_chase``, ``role_3v3_vs_cambada``)."""
     path = SHIPPED / f"{name}.zip"
     if not path.exists():
         known = sorted(p.stem for p in SHIPPED.glob("*.zip"))
@@ -383,6 +384,6 @@ def _from_spec(path: str = "") -> LearnedTeam:
 
 
 register_team("learned", _from_spec)
-register_team("shipped", lambda name="role_3v3_vs_chase": LearnedTeam(shipped_policy(name or "role_3v3_vs_chase")))
+register_team("shipped", lambda name="role_5v5_vs_chase": LearnedTeam(shipped_policy(name or "role_5v5_vs_chase")))
 
 __all__ = ["LearnedTeam", "shipped_policy", "SHIPPED", "PolicyMeta", "save_policy", "load_meta", "atomic_write", "OBS_VERSION"]

@@ -215,9 +215,9 @@ def test_config_file_then_cli_flags_take_precedence(tmp_path):
     assert cfg.env == {"duration": 30.0, "reward": {"goal": 2.0, "ball_progress": 0.1}}
     assert cfg.eval_reference is None and cfg.net_arch == [32, 32]
     assert cfg.name.startswith("mine__5__")
-    default, _, _ = tr.parse_args([])                                                  # role_vs_chase.yaml
+    default, _, _ = tr.parse_args([])                                                  # role_5v5_vs_chase.yaml
     assert (default.action_level, default.algo, default.opponent, default.team_size) == \
-        ("role", "maskable_ppo", "chase", 3)
+        ("role", "maskable_ppo", "chase", 5)
     assert tr.make_config(tr.read_yaml(tr.config_path("motion_smoke"))).action_level == "motion"
     with pytest.raises(tr.ConfigError, match="unknown option"):
         tr.make_config({"n_stepz": 3})
@@ -258,15 +258,15 @@ def test_shipped_policy_plays_and_rejects_other_sizes():
     from agents.learned import shipped_policy
 
     assert shipped_policy().stat().st_size < 5_000_000  # a few MB at most
-    r = soccer_env.play_match("shipped", "chase", team_size=3, duration=4.0, seed=0, fields=2)
+    r = soccer_env.play_match("shipped:role_3v3_vs_chase", "chase", team_size=3, duration=4.0, seed=0, fields=2)
     assert r.goals.shape == (2, 2)
-    with pytest.raises(ValueError, match="3v3|team"):
-        soccer_env.play_match(make_team("shipped"), "chase", team_size=2, duration=1.0, fields=1)
+    with pytest.raises(ValueError, match="5v5|team"):
+        soccer_env.play_match(make_team("shipped"), "chase", team_size=3, duration=1.0, fields=1)
     with pytest.raises(ValueError, match="shipped"):
         shipped_policy("nope")
     # The 5v5 policy on top of CAMBADA: it rebuilds its role layer from its metadata and
     # delegates part of its decisions to CAMBADA ("auto").
-    five = make_team("shipped:role_5v5_vs_chase")
+    five = make_team("shipped")
     assert five.auto and five.meta.env_options["cambada"] == {"protect_volley": True}
     soccer_env.play_match(five, "chase", team_size=5, duration=4.0, seed=0, fields=2)
     assert five._cambada.protect_volley and len(five.decisions) == 9

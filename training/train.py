@@ -1,12 +1,12 @@
 """Train a team policy with PPO / MaskablePPO on `SoccerSB3VecEnv`: ``soccer-env train``.
 
-    soccer-env train                                   # training/configs/role_vs_chase.yaml
+    soccer-env train                                   # training/configs/role_5v5_vs_chase.yaml
     soccer-env train --config motion_smoke --total-steps 2000 --name smoke
     soccer-env train --config role_vs_chase --opponent self --seed 3 --env duration=60
     soccer-env train --resume runs/role_vs_chase__0__20250101-120000   # continue a killed run
 
 (or ``python -m training.train ...``). Precedence: `TrainConfig` defaults < the YAML file
-(``--config``: a path, or a name in ``training/configs/``; default ``role_vs_chase``) <
+(``--config``: a path, or a name in ``training/configs/``; default ``role_5v5_vs_chase``) <
 command-line flags (one per `TrainConfig` field, ``--n-steps 64``; ``--env KEY=VALUE``
 sets one `EnvConfig` option of the training env, dotted keys for sections:
 ``--env reward.ball_progress=0.1``; values are parsed as YAML).
@@ -66,7 +66,7 @@ from typing import Any
 import numpy as np
 
 CONFIG_DIR = pathlib.Path(__file__).parent / "configs"
-DEFAULT_CONFIG = "role_vs_chase"
+DEFAULT_CONFIG = "role_5v5_vs_chase"
 TOP_LEVEL_ENV = ("team_size", "controlled", "opponent", "action_level", "role_period")
 """`EnvConfig` options `TrainConfig` sets itself (not allowed in ``env``)."""
 EVAL_ENV = ("field", "robot", "ball", "control_period", "physics_step", "rules")
