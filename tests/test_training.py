@@ -42,7 +42,8 @@ def runs(tmp_path_factory):
                                         checkpoint_every=128, eval_every=128, env={"duration": 4.0}))
     role = tr.make_config(tr.read_yaml(tr.config_path("role_vs_chase")),
                           TINY | dict(name="role", runs_dir=str(base), team_size=2, role_period=3, n_steps=16,
-                                      total_steps=128, checkpoint_every=64, eval_every=0, env={"duration": 2.0}))
+                                      total_steps=128, checkpoint_every=64, eval_every=0, env={"duration": 2.0},
+                                      auto_prior=None))  # the 8 plain roles
     return {"motion": (tr.train(motion), base / "motion"), "role": (tr.train(role), base / "role")}
 
 
