@@ -9,7 +9,7 @@ team_size: 5
 opponent: chase
 seed: 0
 auto_prior: 0.8           # the policy starts as CAMBADA: "auto" with probability 0.8
-total_steps: 2_000_000       # SB3 timesteps = robot decisions (one per robot per 0.2 s of play)
+total_steps: 4_000_000       # SB3 timesteps = robot decisions (one per robot per 0.2 s of play)
 num_fields: 32               # 160 SB3 slots
 role_period: 5               # a role is held 5 x 40 ms = 0.2 s
 env:
