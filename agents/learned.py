@@ -366,7 +366,7 @@ SHIPPED = pathlib.Path(__file__).parent / "policies"
 
 def shipped_policy(name: str = "role_5v5_vs_chase") -> pathlib.Path:
     """Path of a checkpoint shipped in ``agents/policies`` (``make_team("shipped")`` plays the
-    default one: role level on top of CAMBADA (``role_auto``), 5v5, MaskablePPO trained 2M
+    default one: role level on top of CAMBADA (``role_auto``), 5v5, MaskablePPO trained 4M
     robot decisions against chase with ``training/configs/role_5v5_vs_chase.yaml``; the
     others: ``role_3v3_vs_chase``, ``role_3v3_vs_cambada``)."""
     path = SHIPPED / f"{name}.zip"

@@ -1,9 +1,10 @@
-# Default: learn CAMBADA's coordination layer (roles) for 3v3 against kiddie soccer (chase),
+# Learn CAMBADA's coordination layer (roles) for 3v3 against kiddie soccer (chase),
 # on top of CAMBADA: the extra action "auto" (role_auto) keeps CAMBADA's own choice for a
 # robot, the policy starts close to CAMBADA (auto_prior) and learns where overriding pays;
 # the role layer protects CAMBADA's lay-off-and-volley set play from overrides.
-# Sized for about one hour on 2 shared cores: ~1,400-2,000 robot decisions/s collected,
-# ~1,200-1,750 overall with updates and evaluations: 4M steps in ~40-55 min.
+# ~2,000 robot decisions/s overall on 2 cores: 2M steps in ~17 min. Measured (seed 0):
+# 100 x 180 s vs chase 69-13-18 (+1.79), vs CAMBADA 12-18-70 (-1.41)
+# (agents/policies/role_3v3_vs_chase.zip).
 action_level: role
 algo: maskable_ppo
 team_size: 3
