@@ -74,6 +74,10 @@ class SingleRobotEnv(gymnasium.Env):
         clash = [k for k in _OWN_OPTIONS if k in options]
         if clash:
             raise TypeError(f"SingleRobotEnv sets {clash} itself (use team=, action_level=, role_period=)")
+        unsupported = [k for k in ("role_auto", "cambada") if k in options]
+        if unsupported:
+            raise TypeError(f"SingleRobotEnv does not support {unsupported} (its role layer is a default "
+                            "CambadaTeam); use SoccerVectorEnv / SoccerSB3VecEnv for them")
         if action_level not in ("motion", "role"):
             raise ValueError(f"action_level must be 'motion' or 'role', got {action_level!r}")
         if isinstance(role_period, bool) or not isinstance(role_period, (int, np.integer)) or role_period < 1:

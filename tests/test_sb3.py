@@ -299,6 +299,8 @@ def test_single_robot_env_bad_arguments():
         SingleRobotEnv(team_size=2, robot=2)
     with pytest.raises(TypeError, match="sets"):
         SingleRobotEnv(controlled="both")
+    with pytest.raises(TypeError, match=r"does not support \['role_auto'\]"):
+        SingleRobotEnv(action_level="role", role_auto=True)
     with pytest.raises(ValueError, match="unknown team"):
         SingleRobotEnv(teammates="brazil")
     with pytest.raises(ValueError, match="role_period"):
