@@ -43,7 +43,12 @@ its own perspective, whichever side it played.
   with none of the team's robots holding the ball (CAMBADA's definition), and it succeeds
   when exactly one robot of the team goes for the ball. It reads robots, not intentions:
   CAMBADA's supporters moving up with the ball count, a Striker turning behind the ball does
-  not, so for CAMBADA it is far below its own figure (README); use it to compare teams.
+  not, so for CAMBADA it is far below its own figure (README); use it to compare teams;
+* ``goals_by_origin``: the team's goals per match by the last restart before them
+  (`ORIGINS`: ``own_throw_in`` = after a throw-in the team took, ``their_kickoff`` = after
+  the other team's kickoff, ..., ``dropped_ball``); the table shows the two largest shares;
+  ``goals_deflected_per_match``: its goals last touched by the conceding team (own goals,
+  and blocks or clearances pushed over the line); the table's "defl." is their share.
 
 Possession and the kinematic figure are measured after every control step through
 ``play_match(on_step=...)`` (`MatchRecorder`, a few numpy operations over all fields).
@@ -71,7 +76,12 @@ import numpy as np
 
 from agents.base import TeamPolicy, make_team
 from soccer_env.match import play_match
-from soccer_env.referee import EVENTS, PLAY
+from soccer_env.referee import DROPPED_BALL, EVENTS, KICKOFF, PHASES, PLAY
+
+ORIGINS: tuple[str, ...] = tuple(f"{side}_{phase}" for phase in PHASES[1:DROPPED_BALL] for side in ("own", "their")) + (
+    "dropped_ball",)
+"""Where a goal came from: the last restart before it, taken by the scoring team ("own_...")
+or by the other team ("their_..."), or a dropped ball (`MatchRecorder.goal_origin`)."""
 
 TeamSpec = Union[str, TeamPolicy, Callable[[], TeamPolicy]]
 """A registered name (or ``"name:argument"``), a TeamPolicy object, or a factory."""
@@ -166,6 +176,11 @@ class MatchRecorder:
     (B, 2) free-ball cycles with exactly one robot of the team going for the ball
     (``criterion``). ``steps`` counts all cycles; ``callback(steps)`` (optional) is called
     every ``every`` steps with the steps since its last call (a progress bar).
+
+    Goals: ``goal_origin`` (B, 2, len(`ORIGINS`)) counts each team's goals by the last restart
+    before them (the opening kickoff included), ``deflected`` (B, 2) the goals whose last
+    touch was by a robot of the conceding team (own goals and deflections, blocks pushed over
+    the line).
     """
 
     def __init__(self, num_fields: int, criterion: GoingForBall | None = None,
@@ -178,6 +193,11 @@ class MatchRecorder:
         self.possession = np.zeros((B, 2), dtype=np.int64)
         self.free = np.zeros((B, 2), dtype=np.int64)
         self.one = np.zeros((B, 2), dtype=np.int64)
+        self.goal_origin = np.zeros((B, 2, len(ORIGINS)), dtype=np.int64)
+        self.deflected = np.zeros((B, 2), dtype=np.int64)
+        self._origin_phase = np.full(B, KICKOFF)
+        self._origin_team = np.full(B, -1)
+        self._score = np.zeros((B, 2), dtype=np.int64)
         self.steps = 0
         self.control_period = float("nan")
         """Seconds per control cycle, read from the env at the first step."""
@@ -187,6 +207,8 @@ class MatchRecorder:
         phys, ref = env.physics, env.referee
         if self.steps == 0:
             self.control_period = float(env.config.control_period)
+            self._origin_team[:] = ref.restart_team  # the opening kickoff's
+        self._count_goals(ref)
         play = ref.phase == PLAY
         self.in_play += play
         pose, vel, ball = phys.robot_pose(), phys.robot_vel(), phys.ball_pos()
@@ -208,6 +230,20 @@ class MatchRecorder:
         if self.callback is not None and self.steps - self._reported >= self.every:
             self.callback(self.steps - self._reported)
             self._reported = self.steps
+
+    def _count_goals(self, ref: Any) -> None:
+        """Attribute this step's goals to the restart before them, then note this step's restarts."""
+        scored = ref.score - self._score
+        if np.count_nonzero(scored):
+            f, t = np.nonzero(scored)
+            phase, team = self._origin_phase[f], self._origin_team[f]
+            col = np.where(phase == DROPPED_BALL, len(ORIGINS) - 1, 2 * (phase - KICKOFF) + (team != t))
+            np.add.at(self.goal_origin, (f, t, col), scored[f, t])
+            np.add.at(self.deflected, (f, t), scored[f, t] * (ref.last_touch_team[f] == 1 - t))
+            self._score = ref.score.copy()
+        if ref.restarted.any():
+            self._origin_phase = np.where(ref.restarted, ref.phase, self._origin_phase)
+            self._origin_team = np.where(ref.restarted, ref.restart_team, self._origin_team)
 
     def flush(self) -> None:
         """Report the steps not yet passed to ``callback``."""
@@ -326,6 +362,10 @@ class PairingResult:
     """(M, 2) free-ball cycles of A / B (in play, not held by the team)."""
     one: np.ndarray
     """(M, 2) free-ball cycles with exactly one robot of the team going for the ball (kinematic)."""
+    goal_origin: np.ndarray
+    """(M, 2, len(ORIGINS)) goals of A / B by the restart before them (`MatchRecorder`)."""
+    deflected: np.ndarray
+    """(M, 2) goals of A / B last touched by the conceding team."""
     own_coordination: list[list[float] | None]
     """Per team [successful, free-ball] cycles it reported of itself over all batches, or None."""
     wall_time: float
@@ -359,6 +399,8 @@ class PairingResult:
             "coordination": (own[0] / own[1]) if own is not None and own[1] > 0 else None,
             "coordination_kinematic": float(self.one[:, k].sum() / free) if free else None,
             "free_ball_cycles": free,
+            "goals_by_origin": {name: float(v) for name, v in zip(ORIGINS, self.goal_origin[:, k].mean(0))},
+            "goals_deflected_per_match": float(self.deflected[:, k].mean()),
             "events_per_match": {name: float(v.mean()) for name, v in ev.items()},
         }
 
@@ -461,7 +503,8 @@ def play_pairing(a: TeamSpec | Entrant, b: TeamSpec | Entrant, matches: int = 20
                       "events": {name: v[:, order] for name, v in r.events.items()},
                       "in_play": rec.in_play, "held": rec.held[:, order], "last_touch": rec.last_touch[:, order],
                       "possession": rec.possession[:, order],
-                      "free": rec.free[:, order], "one": rec.one[:, order]})
+                      "free": rec.free[:, order], "one": rec.one[:, order],
+                      "goal_origin": rec.goal_origin[:, order], "deflected": rec.deflected[:, order]})
         for k, team in enumerate((team_a, team_b)):
             got = _own_coordination(team, int(rec.free[:, order[k]].sum()))
             if got is not None:
@@ -475,7 +518,8 @@ def play_pairing(a: TeamSpec | Entrant, b: TeamSpec | Entrant, matches: int = 20
         a_blue=cat("a_blue"), batch_seed=cat("batch_seed"), field=cat("field"), goals=cat("goals"),
         events={name: np.concatenate([p["events"][name] for p in parts]) for name in EVENTS},
         in_play=cat("in_play"), held=cat("held"), last_touch=cat("last_touch"),
-        possession=cat("possession"), free=cat("free"), one=cat("one"),
+        possession=cat("possession"), free=cat("free"), one=cat("one"), goal_origin=cat("goal_origin"),
+        deflected=cat("deflected"),
         own_coordination=own, wall_time=time.perf_counter() - t0)
 
 
@@ -554,7 +598,9 @@ def _flat_pairing(f: dict[str, Any]) -> dict[str, Any]:
            "a_as_yellow_wdl": "{wins}-{draws}-{losses}".format(**f["a_as_yellow"])}
     for side in "ab":
         for key, value in f[side].items():
-            if key not in ("team", "events_per_match"):
+            if key == "goals_by_origin":
+                row.update({f"{side}_goals_after_{name}": v for name, v in value.items()})
+            elif key not in ("team", "events_per_match"):
                 row[f"{side}_{key}"] = "" if value is None else value
     row["wall_time_s"] = f["wall_time_s"]
     return row
@@ -647,6 +693,16 @@ def _pct(x: float | None) -> str:
     return "n/a" if x is None else f"{100 * x:.0f}%"
 
 
+def _share(x: float, team: dict[str, Any]) -> str:
+    return _pct(x / team["goals_per_match"] if team["goals_per_match"] else None)
+
+
+def _origins(team: dict[str, Any], top: int = 2) -> str:
+    """The ``top`` restarts most goals of ``team`` came after, with their shares."""
+    ranked = sorted(team["goals_by_origin"].items(), key=lambda kv: -kv[1])[:top]
+    return ", ".join(f"{name.replace('_', ' ')} {_share(v, team)}" for name, v in ranked if v > 0) or "-"
+
+
 def print_tables(result: TournamentResult, console: Any = None) -> None:
     """Rich tables: the pairings (first team's view), every team's figures per pairing and,
     for more than two teams, the standings."""
@@ -684,6 +740,16 @@ def print_tables(result: TournamentResult, console: Any = None) -> None:
                           _pct(t["possession"]), _pct(t["ball_held"]), _pct(t["coordination"]),
                           _pct(t["coordination_kinematic"]))
     console.print(teams)
+    goals = Table(title="where the goals came from (share of the team's goals: last touched by the conceding "
+                        "team; the restarts they followed)")
+    for col in ("team", "vs", "goals", "deflected in", "mostly after"):
+        goals.add_column(col, no_wrap=col in ("team", "vs"), justify="right" if col in ("goals", "deflected in") else "left")
+    for f in data["pairings"]:
+        for me, them in (("a", "b"), ("b", "a")):
+            t = f[me]
+            goals.add_row(t["team"], f[them]["team"], f"{t['goals_per_match']:.2f}",
+                          _share(t["goals_deflected_per_match"], t), _origins(t, 3))
+    console.print(goals)
     standings = data["standings"]
     if len(standings) > 2:
         st = Table(title="standings (3 points a win, 1 a draw)")

@@ -168,22 +168,26 @@ def one_torch_thread():
 
 
 @pytest.mark.parametrize("level", ["motion", "role"])
-def test_ppo_smoke(level, one_torch_thread):
+def test_ppo_smoke(level, one_torch_thread, tmp_path):
     from stable_baselines3 import PPO
+    from stable_baselines3.common.logger import configure
 
     opts = dict(action_level="role", role_period=5) if level == "role" else {}
     venv = SoccerSB3VecEnv(num_fields=2, team_size=2, opponent="chase", duration=2.0, **opts)
     model = PPO("MlpPolicy", venv, n_steps=32, batch_size=64, n_epochs=1, seed=0, device="cpu")
+    model.set_logger(configure(str(tmp_path), []))  # SB3's default logger leaves a dir in /tmp
     model.learn(total_timesteps=256)
     assert model.num_timesteps >= 256 and len(model.ep_info_buffer) > 0
 
 
-def test_maskable_ppo_smoke(one_torch_thread):
+def test_maskable_ppo_smoke(one_torch_thread, tmp_path):
     from sb3_contrib import MaskablePPO
+    from stable_baselines3.common.logger import configure
 
     venv = SoccerSB3VecEnv(num_fields=2, team_size=3, opponent="chase", duration=1.0, action_level="role",
                            role_period=5)
     model = MaskablePPO("MlpPolicy", venv, n_steps=16, batch_size=48, n_epochs=1, seed=0, device="cpu")
+    model.set_logger(configure(str(tmp_path), []))
     model.learn(total_timesteps=256)
     assert model.num_timesteps >= 256
 

@@ -7,7 +7,7 @@ import pytest
 
 from agents.cambada import CambadaTeam
 from agents.simple import ChaseTeam, StaticTeam
-from benchmarks.tournament import GoingForBall, interval95, play_pairing, t975, tournament
+from benchmarks.tournament import ORIGINS, GoingForBall, MatchRecorder, interval95, play_pairing, t975, tournament
 from soccer_env.cli import main
 from soccer_env.match import play_match
 
@@ -51,6 +51,34 @@ def test_swapped_sides_are_own_perspective(quick):
     r = play_match("static", "chase", team_size=2, duration=SHORT["duration"], seed=1, fields=2, nthread=1)
     np.testing.assert_array_equal(pairing.goals[~blue], r.goals[:, ::-1])
     np.testing.assert_array_equal(pairing.events["kick"][~blue], r.events["kick"][:, ::-1])
+
+
+def test_goals_are_attributed_to_the_restart_before_them(quick):
+    from types import SimpleNamespace
+
+    from soccer_env.referee import KICKOFF, PLAY, THROW_IN
+
+    rec = MatchRecorder(1)
+    ref = SimpleNamespace(score=np.zeros((1, 2), np.int64), restarted=np.array([True]),
+                          phase=np.array([THROW_IN]), restart_team=np.array([0]), last_touch_team=np.array([0]))
+    rec._count_goals(ref)  # blue's throw-in
+    ref.restarted, ref.phase = np.array([False]), np.array([PLAY])
+    rec._count_goals(ref)
+    # Blue scores, yellow touched it last (a deflection); yellow kicks off at once.
+    ref.score = np.array([[1, 0]]); ref.last_touch_team = np.array([1])
+    ref.restarted, ref.phase, ref.restart_team = np.array([True]), np.array([KICKOFF]), np.array([1])
+    rec._count_goals(ref)
+    ref.score = np.array([[1, 1]]); ref.restarted = np.array([True]); ref.restart_team = np.array([0])
+    rec._count_goals(ref)  # yellow scores straight from its kickoff, its own touch last
+    assert rec.goal_origin[0, 0, ORIGINS.index("own_throw_in")] == 1 and rec.goal_origin[0, 0].sum() == 1
+    assert rec.goal_origin[0, 1, ORIGINS.index("own_kickoff")] == 1 and rec.goal_origin[0, 1].sum() == 1
+    assert rec.deflected.tolist() == [[1, 0]]
+    # In real matches every goal has exactly one origin, from each team's own view.
+    for p in quick.pairings:
+        np.testing.assert_array_equal(p.goal_origin.sum(-1), p.goals)
+        assert (p.deflected <= p.goals).all()
+    f = quick.pairings[0].figures()["a"]  # chase against static
+    assert f["goals_per_match"] > 0 and abs(sum(f["goals_by_origin"].values()) - f["goals_per_match"]) < 1e-9
 
 
 def test_uneven_sizes_and_own_coordination():
