@@ -46,9 +46,10 @@ its own perspective, whichever side it played.
   not, so for CAMBADA it is far below its own figure (README); use it to compare teams;
 * ``goals_by_origin``: the team's goals per match by the last restart before them
   (`ORIGINS`: ``own_throw_in`` = after a throw-in the team took, ``their_kickoff`` = after
-  the other team's kickoff, ..., ``dropped_ball``); the table shows the two largest shares;
-  ``goals_deflected_per_match``: its goals last touched by the conceding team (own goals,
-  and blocks or clearances pushed over the line); the table's "defl." is their share.
+  the other team's kickoff, ..., ``dropped_ball``); ``goals_deflected_per_match``: its goals
+  last touched by the conceding team (own goals, and blocks or clearances pushed over the
+  line); the console's "where the goals came from" table shows the deflected share and the
+  three largest origins.
 
 Possession and the kinematic figure are measured after every control step through
 ``play_match(on_step=...)`` (`MatchRecorder`, a few numpy operations over all fields).
@@ -697,7 +698,7 @@ def _share(x: float, team: dict[str, Any]) -> str:
     return _pct(x / team["goals_per_match"] if team["goals_per_match"] else None)
 
 
-def _origins(team: dict[str, Any], top: int = 2) -> str:
+def _origins(team: dict[str, Any], top: int = 3) -> str:
     """The ``top`` restarts most goals of ``team`` came after, with their shares."""
     ranked = sorted(team["goals_by_origin"].items(), key=lambda kv: -kv[1])[:top]
     return ", ".join(f"{name.replace('_', ' ')} {_share(v, team)}" for name, v in ranked if v > 0) or "-"
@@ -748,7 +749,7 @@ def print_tables(result: TournamentResult, console: Any = None) -> None:
         for me, them in (("a", "b"), ("b", "a")):
             t = f[me]
             goals.add_row(t["team"], f[them]["team"], f"{t['goals_per_match']:.2f}",
-                          _share(t["goals_deflected_per_match"], t), _origins(t, 3))
+                          _share(t["goals_deflected_per_match"], t), _origins(t))
     console.print(goals)
     standings = data["standings"]
     if len(standings) > 2:
