@@ -180,6 +180,23 @@ def test_time_to_ball_grows_with_distance_and_turning():
     assert t[0] < t[1] and t[0] < t[2]
 
 
+def test_time_to_a_ball_rolling_at_the_robot_is_its_arrival():
+    """A ball rolling straight at a robot that stands facing it meets it when the ball arrives
+    (the earliest meeting), not after the robot has chased it past itself; a still ball's time
+    is the same as the fixed-point iteration's."""
+    p, fixed = AnalyticTimeToBall(), AnalyticTimeToBall(horizon=0.0)
+    pos, yaw, vel = np.zeros((1, 2)), np.zeros(1), np.zeros((1, 2))
+    ball, rolling = np.array([[1.2, 0.0]]), np.array([[-3.0, 0.0]])
+    t = p.predict(pos, yaw, vel, ball, rolling)[0]
+    assert t <= (1.2 - p.reach) / 3.0  # no later than the ball's own arrival at the mouth
+    assert t < fixed.predict(pos, yaw, vel, ball, rolling)[0] - 0.2  # the old answer: 0.5 s
+    # A robot aside the path needs longer than the one in it.
+    aside = p.predict(np.array([[0.0, 1.5]]), np.array([-np.pi / 2]), vel, ball, rolling)[0]
+    assert aside > t
+    still = np.zeros((1, 2))
+    assert p.predict(pos, yaw, vel, ball, still)[0] == fixed.predict(pos, yaw, vel, ball, still)[0]
+
+
 def test_pass_receiver_choice():
     pp = PassProtocol(1, 3)
     pos = np.array([[[-6.0, 0.0], [-9.0, 0.0], [-2.0, 1.0]]])

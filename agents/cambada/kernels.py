@@ -74,35 +74,67 @@ def move_rows(pos, yaw, target, face, obstacles, ok, radius, max_speed, brake, c
         out[i, 2] = math.copysign(rate, err) / w_max if err != 0 else 0.0
 
 
+SEARCH_STEP, SEARCH_GROWTH = 0.04, 0.15
+"""The earliest-meeting search of `time_to_ball_rows` steps t by SEARCH_STEP + SEARCH_GROWTH * t, s."""
+
+
+@numba.njit(cache=True, nogil=True)
+def _time_needed(px, py, yaw, vx, vy, bx, by, dx, dy, speed_b, stop, t, v_max, accel, w_max, reach, ball_decel,
+                 turn_weight):
+    """Seconds a robot needs to reach where the ball will be after ``t`` s (one row)."""
+    tt = min(t, stop)
+    travel = speed_b * tt - 0.5 * ball_decel * tt * tt
+    rx = bx + dx * travel - px
+    ry = by + dy * travel - py
+    dist = math.sqrt(rx * rx + ry * ry)
+    d = max(dist - reach, 0.0)
+    ux, uy = rx / max(dist, 1e-9), ry / max(dist, 1e-9)
+    v0 = min(max(vx * ux + vy * uy, -v_max), v_max)
+    t_acc = (v_max - v0) / accel
+    d_acc = (v_max * v_max - v0 * v0) / (2 * accel)
+    if d > d_acc:
+        t_run = t_acc + (d - d_acc) / v_max
+    else:
+        t_run = (-v0 + math.sqrt(max(v0 * v0 + 2 * accel * d, 0.0))) / accel
+    err = (math.atan2(ry, rx) - yaw + math.pi) % (2 * math.pi) - math.pi
+    return t_run + turn_weight * abs(err) / w_max
+
+
 @numba.njit(cache=True, nogil=True)
 def time_to_ball_rows(pos, yaw, vel, ball, ball_vel, v_max, accel, w_max, reach, iterations, ball_decel,
-                      turn_weight, out):
+                      turn_weight, horizon, out):
     """Analytic time to the ball for M rows: pos, vel, ball, ball_vel (M, 2), yaw (M,); writes
-    out (M,) seconds (see `prediction.AnalyticTimeToBall`)."""
+    out (M,) seconds (see `prediction.AnalyticTimeToBall`; ``horizon`` <= 0 skips the search
+    for the earliest meeting)."""
     for i in range(pos.shape[0]):
         bvx, bvy = ball_vel[i, 0], ball_vel[i, 1]
         speed_b = math.sqrt(bvx * bvx + bvy * bvy)
         dx, dy = bvx / max(speed_b, 1e-9), bvy / max(speed_b, 1e-9)
         stop = speed_b / ball_decel
-        t = 0.0
-        for _ in range(iterations):
-            tt = min(t, stop)
-            travel = speed_b * tt - 0.5 * ball_decel * tt * tt
-            rx = ball[i, 0] + dx * travel - pos[i, 0]
-            ry = ball[i, 1] + dy * travel - pos[i, 1]
-            dist = math.sqrt(rx * rx + ry * ry)
-            d = max(dist - reach, 0.0)
-            ux, uy = rx / max(dist, 1e-9), ry / max(dist, 1e-9)
-            v0 = min(max(vel[i, 0] * ux + vel[i, 1] * uy, -v_max), v_max)
-            t_acc = (v_max - v0) / accel
-            d_acc = (v_max * v_max - v0 * v0) / (2 * accel)
-            if d > d_acc:
-                t_run = t_acc + (d - d_acc) / v_max
-            else:
-                t_run = (-v0 + math.sqrt(max(v0 * v0 + 2 * accel * d, 0.0))) / accel
-            err = (math.atan2(ry, rx) - yaw[i] + math.pi) % (2 * math.pi) - math.pi
-            t = t_run + turn_weight * abs(err) / w_max
-        out[i] = t
+        px, py, yw, vx, vy, bx, by = pos[i, 0], pos[i, 1], yaw[i], vel[i, 0], vel[i, 1], ball[i, 0], ball[i, 1]
+        found = False
+        if horizon > 0 and speed_b > 0:
+            # The earliest meeting: march t until the robot can be where the ball is by then.
+            t = 0.0
+            f = _time_needed(px, py, yw, vx, vy, bx, by, dx, dy, speed_b, stop, 0.0, v_max, accel, w_max, reach,
+                             ball_decel, turn_weight)
+            if f <= 0.0:
+                out[i] = 0.0
+                found = True
+            while not found and t < horizon:
+                h = SEARCH_STEP + SEARCH_GROWTH * t
+                g = _time_needed(px, py, yw, vx, vy, bx, by, dx, dy, speed_b, stop, t + h, v_max, accel, w_max,
+                                 reach, ball_decel, turn_weight) - (t + h)
+                if g <= 0.0:
+                    out[i] = t + h * f / (f - g)
+                    found = True
+                t, f = t + h, g
+        if not found:
+            t = 0.0
+            for _ in range(iterations):
+                t = _time_needed(px, py, yw, vx, vy, bx, by, dx, dy, speed_b, stop, t, v_max, accel, w_max, reach,
+                                 ball_decel, turn_weight)
+            out[i] = t
 
 
 @numba.njit(cache=True, nogil=True)

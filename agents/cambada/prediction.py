@@ -21,6 +21,7 @@ from typing import Protocol
 import numpy as np
 
 from agents.cambada.geometry import flat_rows, norm2
+from agents.cambada import kernels
 from agents.cambada.kernels import time_to_ball_rows
 
 from soccer_env.config import RobotSpec
@@ -36,13 +37,22 @@ class TimeToBall(Protocol):
 class AnalyticTimeToBall:
     """Distance, heading and speed limits (see module doc). ``reach`` is the distance at
     which the robot has the ball (its mouth), m; turning to face the ball overlaps the run
-    in part, so ``turn_weight`` of the turning time is added."""
+    in part, so ``turn_weight`` of the turning time is added.
+
+    For a moving ball the result is the *earliest* meeting: the smallest t at which the robot
+    can be where the ball will be after t s, found by stepping t up to ``horizon`` s (steps of
+    `kernels.SEARCH_STEP` + `kernels.SEARCH_GROWTH` t, interpolated linearly at the crossing).
+    The fixed-point iteration alone (``horizon=0``, and beyond the horizon) may settle on a
+    later meeting: for a ball rolling straight at a robot it chased the ball past the robot
+    (0.56 s instead of 0.29 s for a ball 1.2 m away at 3 m/s), so a robot standing in an
+    opponent's dribbling path lost the Striker role to a teammate running in from aside.
+    """
 
     def __init__(self, robot: RobotSpec | None = None, reach: float = 0.3, iterations: int = 3,
-                 ball_decel: float = 0.4, turn_weight: float = 0.5) -> None:
+                 ball_decel: float = 0.4, turn_weight: float = 0.5, horizon: float = 4.0) -> None:
         self.robot = robot or RobotSpec()
         self.reach, self.iterations, self.ball_decel = reach, iterations, ball_decel
-        self.turn_weight = turn_weight
+        self.turn_weight, self.horizon = turn_weight, horizon
 
     def predict(self, pos: np.ndarray, yaw: np.ndarray, vel: np.ndarray, ball: np.ndarray,
                 ball_vel: np.ndarray) -> np.ndarray:
@@ -57,35 +67,59 @@ class AnalyticTimeToBall:
         out = np.empty(int(np.prod(lead)))
         time_to_ball_rows(flat(pos, (2,)), flat(yaw, ()), flat(vel, (2,)), flat(ball, (2,)), flat(ball_vel, (2,)),
                           float(r.max_speed), float(r.max_accel), float(r.max_turn_rate), float(self.reach),
-                          int(self.iterations), float(self.ball_decel), float(self.turn_weight), out)
+                          int(self.iterations), float(self.ball_decel), float(self.turn_weight), float(self.horizon),
+                          out)
         return out.reshape(lead)
+
+    def _needed(self, t: np.ndarray, pos, yaw, vel, ball, ball_vel) -> np.ndarray:
+        """Seconds the robots need to reach where the ball will be after ``t`` s."""
+        r = self.robot
+        speed_b = norm2(ball_vel)
+        # Where the (decelerating) ball will be after t seconds.
+        stop = speed_b / self.ball_decel
+        tt = np.minimum(t, stop)
+        travel = speed_b * tt - 0.5 * self.ball_decel * tt**2
+        direction = ball_vel / np.maximum(speed_b, 1e-9)[..., None]
+        meet = ball + direction * travel[..., None]
+        rel = meet - pos
+        d = np.maximum(norm2(rel) - self.reach, 0.0)
+        unit = rel / np.maximum(norm2(rel), 1e-9)[..., None]
+        v0 = np.clip((vel * unit).sum(-1), -r.max_speed, r.max_speed)  # current speed towards it
+        # Accelerate from v0 to max speed, then cruise.
+        t_acc = (r.max_speed - v0) / r.max_accel
+        d_acc = (r.max_speed**2 - v0**2) / (2 * r.max_accel)
+        t_run = np.where(d > d_acc, t_acc + (d - d_acc) / r.max_speed,
+                         (-v0 + np.sqrt(np.maximum(v0**2 + 2 * r.max_accel * d, 0.0))) / r.max_accel)
+        heading = np.arctan2(rel[..., 1], rel[..., 0])
+        turn = np.abs((heading - yaw + np.pi) % (2 * np.pi) - np.pi) / r.max_turn_rate
+        return t_run + self.turn_weight * turn
 
     def predict_numpy(self, pos: np.ndarray, yaw: np.ndarray, vel: np.ndarray, ball: np.ndarray,
                       ball_vel: np.ndarray) -> np.ndarray:
         """The numpy reference of `predict`."""
-        r = self.robot
-        t = np.zeros(pos.shape[:-1])
-        speed_b = norm2(ball_vel)
+        shape = np.broadcast_shapes(np.shape(pos), np.shape(vel), np.shape(ball), np.shape(ball_vel))
+        pos, vel, ball, ball_vel = (np.broadcast_to(x, shape) for x in (pos, vel, ball, ball_vel))
+        yaw = np.broadcast_to(yaw, shape[:-1])
+        args = (pos, yaw, vel, ball, ball_vel)
+        out = np.full(shape[:-1], np.nan)
+        if self.horizon > 0:  # the earliest meeting (see the class doc)
+            moving = norm2(ball_vel) > 0
+            t = np.zeros(shape[:-1])
+            f = self._needed(t, *args)
+            out = np.where(moving & (f <= 0), 0.0, out)
+            active = moving & (f > 0)
+            while active.any():
+                h = kernels.SEARCH_STEP + kernels.SEARCH_GROWTH * t
+                g = self._needed(t + h, *args) - (t + h)
+                hit = active & (g <= 0)
+                out = np.where(hit, t + h * f / np.where(hit, f - g, 1.0), out)
+                active &= ~hit
+                t, f = np.where(active, t + h, t), np.where(active, g, f)
+                active &= t < self.horizon
+        t = np.zeros(shape[:-1])
         for _ in range(self.iterations):
-            # Where the (decelerating) ball will be after t seconds.
-            stop = speed_b / self.ball_decel
-            tt = np.minimum(t, stop)
-            travel = speed_b * tt - 0.5 * self.ball_decel * tt**2
-            direction = ball_vel / np.maximum(speed_b, 1e-9)[..., None]
-            meet = ball + direction * travel[..., None]
-            rel = meet - pos
-            d = np.maximum(norm2(rel) - self.reach, 0.0)
-            unit = rel / np.maximum(norm2(rel), 1e-9)[..., None]
-            v0 = np.clip((vel * unit).sum(-1), -r.max_speed, r.max_speed)  # current speed towards it
-            # Accelerate from v0 to max speed, then cruise.
-            t_acc = (r.max_speed - v0) / r.max_accel
-            d_acc = (r.max_speed**2 - v0**2) / (2 * r.max_accel)
-            t_run = np.where(d > d_acc, t_acc + (d - d_acc) / r.max_speed,
-                             (-v0 + np.sqrt(np.maximum(v0**2 + 2 * r.max_accel * d, 0.0))) / r.max_accel)
-            heading = np.arctan2(rel[..., 1], rel[..., 0])
-            turn = np.abs((heading - yaw + np.pi) % (2 * np.pi) - np.pi) / r.max_turn_rate
-            t = t_run + self.turn_weight * turn
-        return t
+            t = self._needed(t, *args)
+        return np.where(np.isnan(out), t, out)
 
 
 DEFAULT_MODEL = pathlib.Path(__file__).parent / "data" / "time_to_ball.npz"
