@@ -520,7 +520,10 @@ def test_free_kick_against_a_keeper_is_the_usual_toucher_replacer_play():
     for _ in range(150):
         a = team.act(env.team_view(0))
         rep = np.flatnonzero(team.role[0] == R["replacer"])
-        if env.referee.phase[0] == FREE_KICK and len(rep):
+        # While the ball waits (once pushed, it rolls at the Replacer, which may then take the
+        # Toucher role: it is the closer one).
+        still = np.hypot(*env.physics.ball_vel()[0, :2]) < 0.1
+        if env.referee.phase[0] == FREE_KICK and len(rep) and still:
             replacer_x.append(env.physics.robot_pose()[0, rep[0], 0])
         env.step(a)
     assert replacer_x and replacer_x[-1] > 2.0 + 1.0  # the Replacer waited towards the goal

@@ -336,17 +336,13 @@ class CambadaTeam:
             d_spot = norm2(self.wm.mates - spot[:, None, None, :])
             was_toucher = self._had_role(R["toucher"], inbox, fresh)
             # The Toucher walks to a still ball at a set piece: the analytic time fits that
-            # (the learned model predicts the open-play approach behaviour). The ball counts as
-            # still: once the Toucher has pushed it towards the Replacer (the set piece not yet
-            # over), the roles must not swap because the ball now rolls at the Replacer.
+            # (the learned model predicts the open-play approach behaviour).
             wm = self.wm
-            ball_sp = wm.ball[:, :, None, :]
-            if self.predictor is self._set_piece_time and self.coordination == "implicit+belief" and not (
-                    wm.ball_vel[own_sp] != 0).any():
+            if self.predictor is self._set_piece_time and self.coordination == "implicit+belief":
                 t_sp = times  # the same prediction on the same belief
             else:
-                t_sp = self._set_piece_time.predict(wm.mates, wm.mate_yaw, wm.mate_vel, ball_sp,
-                                                    np.zeros_like(ball_sp))
+                t_sp = self._set_piece_time.predict(wm.mates, wm.mate_yaw, wm.mate_vel, wm.ball[:, :, None, :],
+                                                    wm.ball_vel[:, :, None, :])
             toucher, replacer = fastest_two(t_sp - 1.0 * was_toucher, eligible, d_spot)
             self._alone = np.where(own_sp[:, None], replacer < 0, self._alone)  # per observer: nobody to pass to
             mine = np.arange(n)[None, :]
