@@ -3,8 +3,8 @@
 # choice for a robot, so the policy learns where overriding CAMBADA's roles pays; the role
 # layer protects CAMBADA's lay-off-and-volley set play from overrides (protect_volley).
 # Sized for under one hour on 2 shared cores: ~3,400 robot decisions/s raw at 5v5, ~2,300
-# overall: 4M steps in ~30 min. Measured (seed 0): 100 x 180 s vs chase 87-7-6 (+2.50),
-# vs CAMBADA 37-40-23 (+0.27 [+0.03, +0.51]) (agents/policies/role_5v5_vs_chase.zip).
+# overall: 4M steps in ~30 min. Measured (seed 0, 30 min): 100 x 180 s vs chase 96-2-2 (+2.69),
+# vs CAMBADA 38-24-38 (-0.02 [-0.31, +0.27]) (agents/policies/role_5v5_vs_chase.zip).
 action_level: role
 algo: maskable_ppo
 team_size: 5
