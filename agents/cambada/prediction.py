@@ -44,7 +44,7 @@ class AnalyticTimeToBall:
     `kernels.SEARCH_STEP` + `kernels.SEARCH_GROWTH` t, interpolated linearly at the crossing).
     The fixed-point iteration alone (``horizon=0``, and beyond the horizon) may settle on a
     later meeting: for a ball rolling straight at a robot it chased the ball past the robot
-    (0.56 s instead of 0.29 s for a ball 1.2 m away at 3 m/s), so a robot standing in an
+    (0.56 s instead of 0.26 s for a ball 1.2 m away at 3 m/s), so a robot standing in an
     opponent's dribbling path lost the Striker role to a teammate running in from aside.
     """
 
