@@ -21,8 +21,7 @@ from typing import Protocol
 import numpy as np
 
 from agents.cambada.geometry import flat_rows, norm2
-from agents.cambada import kernels
-from agents.cambada.kernels import time_to_ball_rows
+from agents.cambada.kernels import SEARCH_GROWTH, SEARCH_STEP, time_to_ball_rows
 
 from soccer_env.config import RobotSpec
 
@@ -109,7 +108,7 @@ class AnalyticTimeToBall:
             out = np.where(moving & (f <= 0), 0.0, out)
             active = moving & (f > 0)
             while active.any():
-                h = kernels.SEARCH_STEP + kernels.SEARCH_GROWTH * t
+                h = SEARCH_STEP + SEARCH_GROWTH * t
                 g = self._needed(t + h, *args) - (t + h)
                 hit = active & (g <= 0)
                 out = np.where(hit, t + h * f / np.where(hit, f - g, 1.0), out)
