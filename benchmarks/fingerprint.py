@@ -1,0 +1,118 @@
+"""Behaviour fingerprints: SHA-256 of whole trajectories, to show a refactor changed nothing.
+
+    python -m benchmarks.fingerprint [--steps 3000] [--fields 24] [--only cambada_vs_chase]
+
+Each case plays a fixed-seed run and hashes, after every control step, the global state
+(`SoccerVectorEnv.state`, world frame), the score and the phase of every field, plus the
+rewards the env returned. Two runs of the same code give the same digest; a change of
+behaviour anywhere (physics, referee, a team's decisions) changes it. The digests depend
+on the numpy / MuJoCo / numba builds, so compare them on one machine, before and after.
+
+Cases:
+
+* ``cambada_vs_chase``: CAMBADA (blue) vs chase-ball (yellow), 5v5, through `play_match`.
+* ``shipped_vs_chase``: the shipped learned role policy (on top of CAMBADA) vs chase, 5v5.
+* ``role_level``: the vector env at the role level (role_auto, role_period 3, a CAMBADA
+  option set), blue controlled by a seeded random role sequence, vs CAMBADA.
+* ``single_role``: `SingleRobotEnv` at the role level (3v3, teammates CAMBADA), a seeded
+  random role sequence for the learner, vs chase.
+"""
+
+from __future__ import annotations
+
+import argparse
+import hashlib
+import json
+from typing import Callable
+
+import numpy as np
+
+import soccer_env
+
+
+class _Hasher:
+    def __init__(self) -> None:
+        self.h = hashlib.sha256()
+        self.steps = 0
+
+    def add(self, *arrays: np.ndarray) -> None:
+        for a in arrays:
+            self.h.update(np.ascontiguousarray(a).tobytes())
+        self.steps += 1
+
+    def hexdigest(self) -> str:
+        return self.h.hexdigest()[:16]
+
+
+def _hash_env(h: _Hasher, env) -> None:
+    ref = env.referee
+    h.add(env.state().astype(np.float64), ref.score, ref.phase)
+
+
+def match_case(blue: str, yellow: str, steps: int, fields: int, team_size: int = 5, seed: int = 0) -> str:
+    """Digest of ``steps`` control steps of ``blue`` vs ``yellow`` on ``fields`` fields."""
+    h = _Hasher()
+    soccer_env.play_match(blue, yellow, team_size=team_size, duration=steps * 0.04, seed=seed, fields=fields,
+                          nthread=1, on_step=lambda env: _hash_env(h, env))
+    return h.hexdigest()
+
+
+def role_level_case(steps: int, fields: int, seed: int = 0) -> str:
+    """Digest of the vector env at the role level under a seeded random role sequence."""
+    env = soccer_env.vector_env(num_fields=fields, nthread=1, team_size=5, opponent="cambada",
+                                action_level="role", role_auto=True, role_period=3,
+                                cambada={"protect_volley": True}, duration=steps * 0.04)
+    rng = np.random.default_rng(seed)
+    env.reset(seed=seed)
+    h = _Hasher()
+    n = env.single_action_space.n
+    for _ in range(steps // 3):
+        _, rew, _, _, info = env.step(rng.integers(0, n, (fields, len(env.agents))))
+        _hash_env(h, env)
+        h.add(rew, info["action_mask"])
+    return h.hexdigest()
+
+
+def single_role_case(steps: int, seed: int = 0) -> str:
+    """Digest of `SingleRobotEnv` at the role level under a seeded random role sequence."""
+    env = soccer_env.SingleRobotEnv(team_size=3, opponent="chase", action_level="role", role_period=2,
+                                    duration=steps * 0.04)
+    rng = np.random.default_rng(seed)
+    env.reset(seed=seed)
+    h = _Hasher()
+    for _ in range(steps // 2):
+        obs, rew, term, trunc, info = env.step(int(rng.integers(0, env.action_space.n)))
+        h.add(obs, np.array([rew]), info["action_mask"])
+        _hash_env(h, env.vec)
+        if term or trunc:
+            env.reset()
+    return h.hexdigest()
+
+
+CASES: dict[str, Callable[[int, int], str]] = {
+    "cambada_vs_chase": lambda steps, fields: match_case("cambada", "chase", steps, fields),
+    "shipped_vs_chase": lambda steps, fields: match_case("shipped", "chase", steps, fields),
+    "role_level": lambda steps, fields: role_level_case(steps, fields),
+    "single_role": lambda steps, fields: single_role_case(steps),
+}
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--steps", type=int, default=3000)
+    p.add_argument("--fields", type=int, default=24)
+    p.add_argument("--only", action="append", choices=sorted(CASES))
+    p.add_argument("--json", action="store_true")
+    a = p.parse_args(argv)
+    out = {}
+    for name in a.only or CASES:
+        out[name] = CASES[name](a.steps, a.fields)
+        if not a.json:
+            print(f"{name:18s} {out[name]}", flush=True)
+    if a.json:
+        print(json.dumps({"steps": a.steps, "fields": a.fields, "digests": out}))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

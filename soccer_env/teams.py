@@ -1,0 +1,206 @@
+"""The environment's contracts with the teams that play in it: `TeamView`, `TeamPolicy`,
+`ActionLayer`, and the registries that turn a name into a team or an action layer.
+
+A **TeamPolicy** drives one team on all B fields of a `SoccerVectorEnv` at once:
+
+    policy.reset(seed, team="blue", sizes=(5, 5), num_fields=B)   # once per env reset
+    actions = policy.act(view)                                    # every control cycle
+
+``act`` returns motion actions, float array (B, n, 6), in the normalised units of the env's
+motion action space (`soccer_env.actions`): robot-frame velocity (vx, vy, omega) in [-1, 1]
+of the limits, kick power, lob flag, dribbler flag.
+
+An **ActionLayer** is an action level above the motion level (CAMBADA's role level,
+`agents.cambada.role_layer`): the env hands it the controlled team's actions once per env
+step and asks it for motion actions every control cycle (see `ActionLayer`).
+
+**Names.** ``make_team("chase")`` and ``make_action_layer("role", config)`` resolve names
+through tables of ``"module:attribute"`` strings, imported on first use: ``import
+soccer_env`` loads no team code, and the env package imports nothing from ``agents``,
+``training`` or ``benchmarks``. `register_team` adds a name at run time.
+"""
+
+from __future__ import annotations
+
+import importlib
+from typing import Any, Callable, Mapping, Protocol, runtime_checkable
+
+import gymnasium
+import numpy as np
+
+VIEW_FIELDS: dict[str, str] = {
+    "obs": "(B, n, obs_dim) float32: the robots' observation vectors (README observation table).",
+    "pos": "(B, n, 2) m: own robots' positions.",
+    "yaw": "(B, n) rad: own robots' headings.",
+    "vel": "(B, n, 3) (m/s, m/s, rad/s): own robots' velocities (vx, vy, omega).",
+    "holding": "(B, n) bool: the robot's dribbler holds the ball.",
+    "opp_pos": "(B, m, 2) m: opponents' positions.",
+    "opp_yaw": "(B, m) rad: opponents' headings.",
+    "ball_pos": "(B, 3) m: ball position.",
+    "ball_vel": "(B, 3) m/s: ball velocity.",
+    "phase": "(B,) int: game phase, index into `soccer_env.referee.PHASES`.",
+    "restart_ours": "(B,) int: +1 our set piece, -1 theirs, 0 none.",
+    "last_touch": "(B,) int: own robot that touched the ball last, -1 if an opponent or nobody.",
+    "episode_start": "(B,) bool: the field's episode has just (re)started; clear per-field memory.",
+}
+"""The lazily computed arrays of a `TeamView`: name -> shape, units and meaning (team frame)."""
+
+
+class TeamView:
+    """What a team may know on every field, in its own attacking frame (x towards the goal
+    it attacks). Arrays have a leading field dimension B; n own robots, m opponents.
+
+    The arrays of `VIEW_FIELDS` are computed on first access from ``sources`` (a team that
+    ignores the state costs nothing) and cached for this view (one control cycle).
+    Plain attributes: ``team`` ("blue"/"yellow"), ``num_fields`` (B), ``n``, ``m``,
+    ``field`` (`FieldSpec`), ``dt`` (control period, s). The arrays carry the same (full)
+    information as the observation vectors.
+    """
+
+    def __init__(self, team: str, num_fields: int, n: int, m: int, field: Any, dt: float,
+                 sources: Mapping[str, Callable[[], np.ndarray]]) -> None:
+        if set(sources) != set(VIEW_FIELDS):
+            raise ValueError(f"TeamView sources {sorted(sources)} != VIEW_FIELDS {sorted(VIEW_FIELDS)}")
+        self.team, self.num_fields, self.n, self.m, self.field, self.dt = team, num_fields, n, m, field, dt
+        self._sources = sources
+
+    def __getattr__(self, name: str) -> np.ndarray:
+        if name in VIEW_FIELDS:
+            value = self.__dict__["_sources"][name]()
+            setattr(self, name, value)
+            return value
+        raise AttributeError(name)
+
+
+@runtime_checkable
+class TeamPolicy(Protocol):
+    """A team: resets once per env reset and acts for all robots on all fields."""
+
+    def reset(self, seed: int | None, team: str, sizes: tuple[int, int], num_fields: int) -> None:
+        """Prepare to play ``team`` with ``sizes`` = (own, opponent) robots on ``num_fields``."""
+
+    def act(self, view: TeamView) -> np.ndarray:
+        """Return (B, n, 6) motion actions for the team's robots."""
+
+
+@runtime_checkable
+class ActionLayer(Protocol):
+    """An action level above the motion level, for one team on all B fields.
+
+    Per env step the env calls ``check`` on the caller's actions, then ``decide`` once, then
+    ``act`` on each of the step's control cycles; ``action_mask`` after every step.
+
+    Attributes:
+        action_space: the per-robot action space (created once, returned by identity).
+        period: control cycles one decision lasts (one env step), >= 1.
+    """
+
+    action_space: gymnasium.Space
+    period: int
+
+    def reset(self, seed: int | None, team: str, sizes: tuple[int, int], num_fields: int) -> None:
+        """Prepare for a new match, as `TeamPolicy.reset`."""
+
+    def check(self, actions: Any, agents: list[str]) -> np.ndarray:
+        """Validate (B, n) actions of the robots ``agents``; raise ValueError naming the
+        agent and the field; return them as an array."""
+
+    def decide(self, actions: np.ndarray) -> None:
+        """Take checked actions as the decision for the coming ``period`` cycles."""
+
+    def act(self, view: TeamView) -> np.ndarray:
+        """(B, n, 6) motion actions for this control cycle."""
+
+    def action_mask(self, view: TeamView) -> np.ndarray | None:
+        """(B, n, K) bool: the actions available to each robot now, or None (no mask)."""
+
+
+TEAMS_BUILTIN: dict[str, str] = {
+    "random": "agents.simple:RandomTeam",
+    "static": "agents.simple:StaticTeam",
+    "chase": "agents.simple:ChaseTeam",
+    "cambada": "agents.cambada:CambadaTeam",
+    "learned": "agents.learned:team_from_spec",
+    "shipped": "agents.learned:shipped_team",
+    "mix": "agents.mix:team_from_spec",
+}
+"""Built-in team names -> ``"module:attribute"`` of a factory (imported on first use).
+``"name:argument"`` calls ``factory(argument)``."""
+
+ACTION_LAYERS_BUILTIN: dict[str, str] = {
+    "role": "agents.cambada.role_layer:RoleLayer.from_config",
+}
+"""Action-level names (besides ``"motion"``) -> ``"module:attribute"`` of a factory
+``factory(config: EnvConfig) -> ActionLayer`` (imported on first use)."""
+
+_TEAMS: dict[str, Callable[..., TeamPolicy] | str] = dict(TEAMS_BUILTIN)
+_LAYERS: dict[str, Callable[..., ActionLayer] | str] = dict(ACTION_LAYERS_BUILTIN)
+
+
+def _resolve(target: Callable | str) -> Callable:
+    if not isinstance(target, str):
+        return target
+    module, _, attr = target.partition(":")
+    obj: Any = importlib.import_module(module)
+    for part in attr.split("."):
+        obj = getattr(obj, part)
+    return obj
+
+
+def register_team(name: str, factory: Callable[..., TeamPolicy] | str) -> None:
+    """Make ``factory`` (a callable or a ``"module:attribute"`` string) available as
+    ``opponent=name`` and everywhere a team name is accepted; ``"name:argument"`` calls
+    ``factory(argument)``."""
+    if not isinstance(name, str) or not name or ":" in name:
+        raise ValueError(f"a team name must be a non-empty string without ':', got {name!r}")
+    _TEAMS[name] = factory
+
+
+def team_names() -> list[str]:
+    """The registered team names."""
+    return sorted(_TEAMS)
+
+
+def make_team(spec: str | TeamPolicy) -> TeamPolicy:
+    """A TeamPolicy from a registered name ("random", "chase", "static", "cambada", ...),
+    a ``"name:argument"`` spec (``"learned:path/to/model.zip"``) or as given.
+
+    Raises:
+        ValueError: an unknown name. TypeError: an object without ``reset`` and ``act``.
+    """
+    if isinstance(spec, str):
+        name, colon, argument = spec.partition(":")
+        if name not in _TEAMS:
+            raise ValueError(f"unknown team {spec!r}; known: {team_names()} (and 'learned:path/to/model.zip')")
+        factory = _resolve(_TEAMS[name])
+        return factory(argument) if colon else factory()
+    if not isinstance(spec, TeamPolicy):
+        raise TypeError(f"a team must be a name or have reset() and act(view), got {type(spec).__name__}")
+    return spec
+
+
+def register_action_layer(name: str, factory: Callable[..., ActionLayer] | str) -> None:
+    """Make ``factory(config) -> ActionLayer`` available as ``action_level=name``."""
+    if not isinstance(name, str) or not name or name == "motion":
+        raise ValueError(f"an action level name must be a non-empty string other than 'motion', got {name!r}")
+    _LAYERS[name] = factory
+
+
+def action_levels() -> list[str]:
+    """Names accepted as ``action_level``: "motion" and the registered layers."""
+    return ["motion", *sorted(_LAYERS)]
+
+
+def make_action_layer(name: str, config: Any) -> ActionLayer:
+    """The `ActionLayer` registered as ``name``, built for ``config`` (an `EnvConfig`)."""
+    if name not in _LAYERS:
+        raise ValueError(f"unknown action_level {name!r}; known: {action_levels()}")
+    layer = _resolve(_LAYERS[name])(config)
+    if not isinstance(layer, ActionLayer):
+        raise TypeError(f"action layer {name!r} lacks the ActionLayer methods: {type(layer).__name__}")
+    return layer
+
+
+__all__ = ["TeamView", "TeamPolicy", "ActionLayer", "VIEW_FIELDS", "make_team", "register_team", "team_names",
+           "make_action_layer", "register_action_layer", "action_levels", "TEAMS_BUILTIN",
+           "ACTION_LAYERS_BUILTIN"]
