@@ -1,5 +1,5 @@
-"""Team policies: the TeamPolicy protocol and the built-in teams."""
+"""Team policies: the built-in teams (`simple`, `mix`, `cambada`, `learned`).
 
-from agents.base import TeamPolicy, TeamView, make_team
-
-__all__ = ["TeamPolicy", "TeamView", "make_team"]
+The contracts they implement (`TeamPolicy`, `TeamView`, `ActionLayer`) and the team-name
+registry belong to the environment: `soccer_env.teams`.
+"""

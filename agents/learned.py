@@ -13,11 +13,11 @@ fields x robots:
 * ``action_level="motion"``: the predicted (vx, vy, omega, kick, lob, dribble) actions are
   the team's actions.
 * ``action_level="role"``: the predicted role indices (`agents.cambada.ROLES`) are executed
-  by an internal `CambadaTeam` (``act(view, roles=...)``: CAMBADA's world model and
-  behaviours, exactly as the role action level does in training). A decision is held for
-  ``role_period`` control cycles (counted per field from each episode start), as in
-  training. A MaskablePPO policy gets the role masks of `TeamView.role_mask` (the rules of
-  `SoccerVectorEnv.role_masks`).
+  by the role layer the training env used (`agents.cambada.role_layer.RoleLayer`: CAMBADA's
+  world model and behaviours, with the checkpoint's ``role_auto`` and ``cambada`` options).
+  A decision is held for ``role_period`` control cycles (counted per field from each
+  episode start, `RoleLayer.due`), as in training. A MaskablePPO policy gets the layer's
+  action masks (`agents.cambada.role_layer.role_masks`).
 
 **Metadata.** Every checkpoint written by `save_policy` (what ``training.train`` uses)
 carries a `PolicyMeta` (algorithm, action level, team sizes, role period, observation
@@ -41,8 +41,10 @@ from typing import Any
 
 import numpy as np
 
-from agents.base import TeamView, register_team
-from agents.cambada.roles import ROLES, auto_to_keep, with_auto
+from agents.cambada.role_layer import RoleLayer
+from agents.cambada.roles import ROLES
+from soccer_env.config import EnvConfig, RoleSpec
+from soccer_env.teams import TeamView
 
 META_MEMBER = "soccer_env.json"
 """Name of the metadata member inside a checkpoint zip."""
@@ -112,7 +114,7 @@ class PolicyMeta:
         t = venv.controlled_teams[0]
         cfg = venv.config
         return cls(algo=check_algo(algo, cfg.action_level), action_level=cfg.action_level,
-                   team_size=(venv.sizes[t], venv.sizes[1 - t]), role_period=cfg.role_period,
+                   team_size=(venv.sizes[t], venv.sizes[1 - t]), role_period=cfg.role.period if cfg.action_level != "motion" else 1,
                    obs_dim=venv.observer.dims[t], obs_features=tuple(f.name for f in venv.observer.features[t]),
                    control_period=cfg.control_period, env_options=dict(env_options or {}),
                    num_timesteps=int(num_timesteps))
@@ -216,12 +218,27 @@ def check_model(model: Any, meta: PolicyMeta, source: str) -> None:
         raise ValueError(f"{source}: model observation shape {obs_shape} != metadata ({meta.obs_dim},)")
     space = model.action_space
     if meta.action_level == "role":
-        want = len(ROLES) + bool(meta.env_options.get("role_auto", False))
+        auto = role_spec(meta).auto
+        want = len(ROLES) + auto
         if not isinstance(space, gymnasium.spaces.Discrete) or int(space.n) != want:
             raise ValueError(f"{source}: role-level metadata wants Discrete({want}) (role_auto="
-                             f"{bool(meta.env_options.get('role_auto', False))}), the model's action space is {space}")
+                             f"{auto}), the model's action space is {space}")
     if meta.action_level == "motion" and not isinstance(space, gymnasium.spaces.Box):
         raise ValueError(f"{source}: motion-level metadata but the model's action space is {space}")
+
+
+_ROLE_OPTIONS = ("robot", "role", "role_period", "role_auto", "cambada")
+
+
+def role_spec(meta: PolicyMeta) -> RoleSpec:
+    """The role level a checkpoint was trained at (`RoleSpec`; ``period`` from the metadata),
+    from its env options in either spelling (``role={...}`` or the flat shortcuts)."""
+    return dataclasses.replace(_role_config(meta).role, period=int(meta.role_period))
+
+
+def _role_config(meta: PolicyMeta) -> EnvConfig:
+    opts = {k: v for k, v in meta.env_options.items() if k in _ROLE_OPTIONS}
+    return EnvConfig.from_dict(opts | {"action_level": "role"})
 
 
 class LearnedTeam:
@@ -276,8 +293,8 @@ class LearnedTeam:
     def _check_same(self, meta: PolicyMeta, source: str) -> None:
         keys = ("algo", "action_level", "team_size", "role_period", "obs_dim", "obs_features", "obs_version")
         diff = [k for k in keys if getattr(meta, k) != getattr(self.meta, k)]
-        diff += [f"env_options[{k!r}]" for k in ("role_auto", "cambada")
-                 if meta.env_options.get(k) != self.meta.env_options.get(k)]
+        if self.role_level and role_spec(meta) != role_spec(self.meta):
+            diff.append(f"role options ({role_spec(meta)} vs {role_spec(self.meta)})")
         if diff:
             raise ValueError(f"{source}: differs from the loaded policy in {diff}")
 
@@ -287,12 +304,18 @@ class LearnedTeam:
             raise ValueError(f"{self.path}: trained on observation layout version {m.obs_version}, this soccer_env "
                              f"builds version {OBS_VERSION}; retrain the policy")
         self.role_level = m.action_level == "role"
-        self.auto = bool(m.env_options.get("role_auto", False))
-        self.decisions = np.zeros(len(ROLES) + self.auto, dtype=np.int64)
-        """Role decisions taken so far, per action index (ROLES, then "auto"), over all matches."""
         self.masked = m.algo == "maskable_ppo"
         self._checked = False
-        self._cambada = None
+        self.layer: RoleLayer | None = None
+        if self.role_level:
+            cfg = _role_config(m)
+            self.layer = RoleLayer(role_spec(m), cfg.robot)
+        self.auto = bool(self.layer is not None and self.layer.auto)
+
+    @property
+    def decisions(self) -> np.ndarray:
+        """Role decisions taken so far, per action index (ROLES, then "auto"), over all matches."""
+        return self.layer.decisions if self.layer is not None else np.zeros(0, dtype=np.int64)
 
     # ------------------------------------------------------------------ TeamPolicy
     def reset(self, seed: int | None, team: str, sizes: tuple[int, int], num_fields: int) -> None:
@@ -304,15 +327,8 @@ class LearnedTeam:
                              f"this match is {sizes[0]}v{sizes[1]} for {team}")
         self.B, self.n = num_fields, sizes[0]
         self._checked = False
-        if self.role_level:
-            from soccer_env.config import EnvConfig
-            from soccer_env.vector import make_role_team
-
-            opts = {k: v for k, v in self.meta.env_options.items() if k in ("robot", "cambada")}
-            self._cambada = make_role_team(EnvConfig.from_dict(opts | {"action_level": "role"}))
-            self._cambada.reset(seed, team, sizes, num_fields)
-            self._roles = np.full((num_fields, self.n), -1, dtype=np.int64)
-            self._held = np.zeros(num_fields, dtype=np.int64)    # cycles the current roles were held
+        if self.layer is not None:
+            self.layer.reset(seed, team, sizes, num_fields)
 
     def act(self, view: TeamView) -> np.ndarray:
         """(B, n, 6) motion actions for every robot on every field."""
@@ -322,20 +338,16 @@ class LearnedTeam:
             obs = view.obs.reshape(-1, self.meta.obs_dim)
             actions, _ = self.model.predict(obs, deterministic=self.deterministic)
             return np.asarray(actions, dtype=np.float64).reshape(view.num_fields, view.n, -1)
-        due = view.episode_start | (self._held >= self.meta.role_period)
+        layer = self.layer
+        due = layer.due(view)
         if due.any():
             obs = view.obs[due].reshape(-1, self.meta.obs_dim)
             kwargs = {}
             if self.masked:
-                mask = with_auto(view.role_mask[due]) if self.auto else view.role_mask[due]
-                kwargs["action_masks"] = mask.reshape(len(obs), -1)
+                kwargs["action_masks"] = layer.action_mask(view)[due].reshape(len(obs), -1)
             roles, _ = self.model.predict(obs, deterministic=self.deterministic, **kwargs)
-            roles = np.asarray(roles, dtype=np.int64).reshape(-1, view.n)
-            self.decisions += np.bincount(roles.ravel(), minlength=len(self.decisions))
-            self._roles[due] = auto_to_keep(roles) if self.auto else roles
-            self._held[due] = 0
-        self._held += 1
-        return self._cambada.act(view, roles=self._roles)
+            layer.decide(np.asarray(roles, dtype=np.int64).reshape(-1, view.n), fields=due)
+        return layer.act(view)
 
     def _check_view(self, view: TeamView) -> None:
         """Observation layout of the first view against the metadata."""
@@ -376,14 +388,16 @@ def shipped_policy(name: str = "role_5v5_vs_chase") -> pathlib.Path:
     return path
 
 
-def _from_spec(path: str = "") -> LearnedTeam:
+def team_from_spec(path: str = "") -> LearnedTeam:
     """``make_team("learned:path/to/model.zip")``."""
     if not path:
         raise ValueError("give the checkpoint: 'learned:path/to/model.zip'")
     return LearnedTeam(path)
 
 
-register_team("learned", _from_spec)
-register_team("shipped", lambda name="role_5v5_vs_chase": LearnedTeam(shipped_policy(name or "role_5v5_vs_chase")))
+def shipped_team(name: str = "") -> LearnedTeam:
+    """``make_team("shipped")`` / ``make_team("shipped:role_3v3_vs_chase")``: a shipped policy."""
+    return LearnedTeam(shipped_policy(name or "role_5v5_vs_chase"))
+
 
 __all__ = ["LearnedTeam", "shipped_policy", "SHIPPED", "PolicyMeta", "save_policy", "load_meta", "atomic_write", "OBS_VERSION"]

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from agents.base import TeamPolicy, TeamView, make_team, register_team
+from soccer_env.teams import VIEW_FIELDS, TeamPolicy, TeamView, make_team
 
 
 class MixTeam:
@@ -41,17 +41,19 @@ class MixTeam:
 
 def _sub_view(view: TeamView, block: slice) -> TeamView:
     """The fields ``block`` of ``view`` (attributes sliced on first access)."""
+    def part(name: str):
+        return lambda: getattr(view, name)[block]
+
     return TeamView(view.team, block.stop - block.start, view.n, view.m, view.field, view.dt,
-                    lambda name: getattr(view, name)[block])
+                    {name: part(name) for name in VIEW_FIELDS})
 
 
-def _from_spec(argument: str) -> MixTeam:
+def team_from_spec(argument: str) -> MixTeam:
+    """``make_team("mix:a+b+...")``."""
     members = [m for m in argument.split("+") if m]
     if not members:
         raise ValueError("mix needs member teams, e.g. 'mix:chase+cambada'")
     return MixTeam(members)
 
 
-register_team("mix", _from_spec)
-
-__all__ = ["MixTeam"]
+__all__ = ["MixTeam", "team_from_spec"]

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from agents.base import TeamView, register_team
+from soccer_env.teams import TeamView
 
 ACT_DIM = 6
 
@@ -93,6 +93,3 @@ class ChaseTeam:
         return out
 
 
-register_team("random", RandomTeam)
-register_team("static", StaticTeam)
-register_team("chase", ChaseTeam)

@@ -3,7 +3,7 @@
     python -m benchmarks.tournament chase static random [--matches 20] [--duration 180] [--json]
     soccer-env bench tournament cambada --vs chase random static [--team-size 3] [--out out/tournament]
 
-Teams are anything `agents.base.make_team` accepts (registered names: ``cambada``,
+Teams are anything `soccer_env.teams.make_team` accepts (registered names: ``cambada``,
 ``chase``, ``random``, ``static``, ``learned:path.zip``, ...) and, from Python, TeamPolicy
 objects or factories (a class or a zero-argument callable returning a TeamPolicy).
 
@@ -75,7 +75,7 @@ from typing import Any, Callable, Mapping, Sequence, Union
 
 import numpy as np
 
-from agents.base import TeamPolicy, make_team
+from soccer_env.teams import TeamPolicy, make_team
 from soccer_env.match import play_match
 from soccer_env.referee import DROPPED_BALL, EVENTS, KICKOFF, PHASES, PLAY
 

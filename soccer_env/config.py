@@ -154,7 +154,40 @@ class RewardSpec:
         return tuple(f.name for f in dataclasses.fields(self))
 
 
-ActionLevel = Literal["motion", "role"]
+@dataclasses.dataclass(frozen=True)
+class RoleSpec:
+    """The role action level (``action_level="role"``): how role decisions are held and
+    which CAMBADA executes them (`agents.cambada.role_layer.RoleLayer`)."""
+
+    period: int = 1
+    """Control cycles a role decision is held. One env step then lasts period x
+    control_period s and returns the reward summed over those cycles (1: a new decision
+    every control cycle)."""
+    auto: bool = False
+    """One more action, index 8 ("auto"), that keeps CAMBADA's own choice for that robot
+    (implicit coordination, set plays, passes) for the decision; always available in the
+    action mask. The policy then learns where to override CAMBADA."""
+    cambada: dict = dataclasses.field(default_factory=dict)
+    """Options of the CAMBADA team that executes the roles (`agents.cambada.CambadaParams`,
+    nested sections or flat names, e.g. ``{"protect_volley": True}``); the robot limits are
+    this env's ``robot``. Checkpoints record them, so a learned team plays on the behaviours
+    it learned."""
+
+    def __post_init__(self) -> None:
+        if isinstance(self.period, bool) or not isinstance(self.period, int) or self.period < 1:
+            raise ValueError(f"role_period (role.period) must be an int >= 1 (control cycles), got {self.period!r}")
+        if not isinstance(self.auto, bool):
+            raise ValueError(f"role_auto (role.auto) must be a bool, got {self.auto!r}")
+        if not isinstance(self.cambada, dict):
+            raise ValueError(f"role.cambada must be a dict of CAMBADA options, got {self.cambada!r}")
+        if "robot" in self.cambada:
+            raise ValueError("role.cambada must not set 'robot' (the role layer uses this env's robot)")
+
+
+ROLE_SHORTCUTS: dict[str, str] = {"role_period": "period", "role_auto": "auto", "cambada": "cambada"}
+"""Flat `EnvConfig.from_dict` options -> `RoleSpec` fields."""
+
+ActionLevel = str
 Controlled = Literal["blue", "yellow", "both"]
 
 
@@ -171,19 +204,11 @@ class EnvConfig:
     action_level: ActionLevel = "motion"
     """"motion": per-robot Box (vx, vy, omega, kick, lob, dribble); "role": per-robot Discrete over
     the CAMBADA roles (goalie, striker, supporter, passer, receiver, toucher, replacer, barrier),
-    executed by the CAMBADA world model and behaviours for that robot. See the README."""
-    role_period: int = 1
-    """Role level only: control cycles a role decision is held. One env step then lasts
-    role_period x control_period s and returns the reward summed over those cycles (1: a new
-    decision every control cycle)."""
-    role_auto: bool = False
-    """Role level only: one more action, index ``len(ROLES)`` (8, "auto"), that keeps CAMBADA's
-    own choice for that robot (implicit coordination, set plays, passes) for the decision;
-    always available in the action mask. The policy then learns where to override CAMBADA."""
-    cambada: dict = dataclasses.field(default_factory=dict)
-    """Role level only: options of the `agents.cambada.CambadaTeam` that executes the roles,
-    e.g. ``{"protect_volley": True}`` (its keyword arguments except ``robot``, which is this
-    env's). Checkpoints record them, so a learned team plays on the behaviours it learned."""
+    executed by the CAMBADA world model and behaviours for that robot (the action layer
+    `agents.cambada.role_layer.RoleLayer`, options in ``role``). Other names: action layers
+    registered with `soccer_env.teams.register_action_layer`."""
+    role: RoleSpec = dataclasses.field(default_factory=RoleSpec)
+    """Options of the role action level (``action_level="role"`` only)."""
     control_period: float = 0.04
     """Time between two agent decisions, s (the seed's CAMBADA cycle)."""
     physics_step: float = 0.005
@@ -206,22 +231,17 @@ class EnvConfig:
                 raise ValueError(f"team_size must be an int 1-5 or a pair of them, got {self.team_size!r}")
         if self.controlled not in ("blue", "yellow", "both"):
             raise ValueError(f"controlled must be 'blue', 'yellow' or 'both', got {self.controlled!r}")
-        if self.action_level not in ("motion", "role"):
-            raise ValueError(f"action_level must be 'motion' or 'role', got {self.action_level!r}")
-        if isinstance(self.role_period, bool) or not isinstance(self.role_period, int) or self.role_period < 1:
-            raise ValueError(f"role_period must be an int >= 1 (control cycles), got {self.role_period!r}")
-        if self.role_period != 1 and self.action_level != "role":
-            raise ValueError(f"role_period={self.role_period} applies to action_level='role' only "
-                             f"(action_level is {self.action_level!r})")
-        if not isinstance(self.role_auto, bool):
-            raise ValueError(f"role_auto must be a bool, got {self.role_auto!r}")
-        if not isinstance(self.cambada, dict):
-            raise ValueError(f"cambada must be a dict of CambadaTeam options, got {self.cambada!r}")
-        for name, on in (("role_auto", self.role_auto), ("cambada", bool(self.cambada))):
-            if on and self.action_level != "role":
-                raise ValueError(f"{name} applies to action_level='role' only (action_level is {self.action_level!r})")
-        if "robot" in self.cambada:
-            raise ValueError("cambada options must not set 'robot' (the role layer uses this env's robot)")
+        from soccer_env.teams import action_levels
+
+        if self.action_level not in action_levels():
+            raise ValueError(f"action_level must be one of {action_levels()}, got {self.action_level!r}")
+        if not isinstance(self.role, RoleSpec):
+            raise TypeError(f"role must be a RoleSpec or a dict, got {type(self.role).__name__}")
+        if self.action_level == "motion" and self.role != RoleSpec():
+            changed = [flat for flat, name in ROLE_SHORTCUTS.items()
+                       if getattr(self.role, name) != getattr(RoleSpec(), name)]
+            raise ValueError(f"{', '.join(changed)} applies to action_level='role' only (the role section; "
+                             "action_level is 'motion')")
         if self.physics_step <= 0 or self.control_period <= 0:
             raise ValueError("control_period and physics_step must be > 0")
         ratio = self.control_period / self.physics_step
@@ -243,7 +263,7 @@ class EnvConfig:
     @property
     def step_period(self) -> float:
         """Simulated time of one env step, s: control_period, times role_period at the role level."""
-        return self.control_period * self.role_period
+        return self.control_period * (self.role.period if self.action_level != "motion" else 1)
 
     @property
     def substeps(self) -> int:
@@ -254,16 +274,20 @@ class EnvConfig:
     def from_dict(cls, options: dict[str, Any]) -> EnvConfig:
         """Build from flat keyword options; nested sections may be dicts or spec objects.
 
-        Flat shortcuts: ``duration``, ``end_on_goal`` go to ``rules``. Unknown keys raise.
+        Flat shortcuts: ``duration``, ``end_on_goal`` go to ``rules``; ``role_period``,
+        ``role_auto``, ``cambada`` to ``role`` (as ``period``, ``auto``, ``cambada``: the
+        spelling of training configs and checkpoints). Unknown keys raise.
         """
         options = dict(options)
         rules_over = {k: options.pop(k) for k in ("duration", "end_on_goal") if k in options}
+        role_over = {name: options.pop(flat) for flat, name in ROLE_SHORTCUTS.items() if flat in options}
         names = {f.name for f in dataclasses.fields(cls)}
         unknown = sorted(set(options) - names)
         if unknown:
-            valid = sorted(names | {"duration", "end_on_goal"})
+            valid = sorted(names | {"duration", "end_on_goal"} | set(ROLE_SHORTCUTS))
             raise TypeError(f"unknown option(s) {unknown}; valid options: {valid}")
-        sections = {"field": FieldSpec, "robot": RobotSpec, "ball": BallSpec, "rules": RulesSpec, "reward": RewardSpec}
+        sections = {"field": FieldSpec, "robot": RobotSpec, "ball": BallSpec, "rules": RulesSpec, "reward": RewardSpec,
+                    "role": RoleSpec}
         for key, spec_cls in sections.items():
             if isinstance(options.get(key), dict):
                 options[key] = _strict(spec_cls, options[key])
@@ -275,6 +299,10 @@ class EnvConfig:
             options["team_size"] = tuple(options["team_size"])
         if rules_over:
             options["rules"] = dataclasses.replace(options.get("rules", RulesSpec()), **rules_over)
+        if role_over:
+            if not isinstance(options.get("role", RoleSpec()), RoleSpec):
+                raise TypeError(f"role must be a RoleSpec or a dict, got {type(options['role']).__name__}")
+            options["role"] = dataclasses.replace(options.get("role", RoleSpec()), **role_over)
         return cls(**options)
 
 

@@ -27,11 +27,12 @@ class SoccerParallelEnv(ParallelEnv):
     of the speed limits), kick power (> 0 kicks), lob (> 0), dribbler (> 0). See
     `soccer_env.actions`. Out-of-range values are clipped; NaN/inf raise ValueError.
     ``role`` level: Discrete(8) per robot, a CAMBADA role (`agents.cambada.ROLES`) that the
-    CAMBADA world model and behaviours execute for that robot (with ``role_auto``
-    Discrete(9): 8 = "auto", CAMBADA's own choice); out of range raises. A role is held for
-    ``role_period`` control cycles (one step). ``infos[a]["action_mask"]`` (int8, length 8
-    or 9; 1 = available) marks the roles available in the current game state
-    (rules in `SoccerVectorEnv.role_masks`; advisory, a masked role still executes).
+    CAMBADA world model and behaviours execute for that robot (the role layer,
+    `agents.cambada.role_layer.RoleLayer`; with ``role_auto`` Discrete(9): 8 = "auto",
+    CAMBADA's own choice); out of range raises. A role is held for ``role_period`` control
+    cycles (one step). ``infos[a]["action_mask"]`` (int8, length 8 or 9; 1 = available)
+    marks the roles available in the current game state (rules in
+    `agents.cambada.role_layer.role_masks`; advisory, a masked role still executes).
 
     ## Observation Space
     Box float32 per robot, in the team's attacking frame; every feature is listed in the
@@ -73,10 +74,10 @@ class SoccerParallelEnv(ParallelEnv):
             t = TEAMS.index(a.split("_")[0])
             self._obs_spaces[a] = gymnasium.spaces.Box(obs.lows[t], obs.highs[t], dtype=np.float32)
         self._act_space = self.vec.single_action_space
-        self._role_level = self.vec.role_level
+        self._layered = bool(self.vec.action_layers)
         self.state_space = self.vec.state_space
         self.metadata = dict(self.metadata, render_fps=max(1, int(round(1.0 / self.config.step_period))))
-        shape = (1, len(self.possible_agents)) + (() if self.vec.role_level else (ACT_DIM,))
+        shape = (1, len(self.possible_agents)) + (() if self._layered else (ACT_DIM,))
         self._actions = np.zeros(shape)
         self._live_set = set(self.possible_agents)
         self._viewer3d = None
@@ -100,11 +101,11 @@ class SoccerParallelEnv(ParallelEnv):
             raise RuntimeError("the episode has ended (or reset() was not called): call reset() before step()")
         if actions.keys() != self._live_set:
             self._explain_keys(actions)
-        if self._role_level:
+        if self._layered:
             buf = np.array([actions[a] for a in self.possible_agents])[None]
             if buf.shape != self._actions.shape:
                 raise ValueError(f"role actions must be one integer per agent, got shape {buf.shape[1:]}")
-            return self._finish(*self.vec._advance(self.vec._check_roles(buf)))
+            return self._finish(*self.vec.step(buf))
         try:
             buf = np.array([actions[a] for a in self.possible_agents], dtype=np.float64)[None]
         except (ValueError, TypeError):
@@ -114,7 +115,7 @@ class SoccerParallelEnv(ParallelEnv):
         if not np.isfinite(buf.sum()):  # one cheap check; a huge finite sum is checked in full
             if not np.isfinite(buf).all():
                 self._explain_values(actions)
-        return self._finish(*self.vec._advance(buf))
+        return self._finish(*self.vec.step(buf))
 
     def _finish(self, obs: np.ndarray, rew: np.ndarray, term: np.ndarray, trunc: np.ndarray,
                 info: dict) -> tuple[dict, dict, dict, dict, dict]:

@@ -7,7 +7,7 @@ from typing import Any, Callable
 
 import numpy as np
 
-from agents.base import TeamPolicy, make_team
+from soccer_env.teams import TeamPolicy, make_team
 from soccer_env.referee import EVENTS
 from soccer_env.vector import SoccerVectorEnv
 

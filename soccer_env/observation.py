@@ -184,7 +184,7 @@ class ObservationBuilder:
         self.state_low, self.state_high = bounds(self.state_layout)
         self.mates = tuple(np.array([[m for m in mem if m != i] for i in mem]).reshape(len(mem), len(mem) - 1)
                            for mem in self.members)
-        self._slices = (slice(0, nb), slice(nb, N))
+        self.slices = (slice(0, nb), slice(nb, N))
         self._eye = np.eye(len(PHASES))
         self._live = np.array([p not in (PLAY, DROPPED_BALL) for p in range(len(PHASES))], dtype=float)
         # Source offsets.

@@ -274,7 +274,7 @@ class TeamPerception:
 
         tp = TeamPerception(SensorSpec(fov=120, occlusion=True), seed=0)
         seen = tp.perceive(pos, yaw, vel, ball_pos, ball_vel, opp_pos, dt=0.04)
-        seen = tp.perceive_view(view)   # from a `agents.base.TeamView`; resets started fields
+        seen = tp.perceive_view(view)   # from a `soccer_env.teams.TeamView`; resets started fields
 
     Each robot knows its own pose and velocity exactly and always "sees" itself (the
     diagonal of ``mates``). Objects are the ball, the teammates and the opponents;

@@ -19,17 +19,20 @@ cycle on the robot's field, as in `SoccerVectorEnv`.
 * Action, ``action_level="motion"``: Box(-1, 1, (6,)) float32 (`soccer_env.actions`:
   robot-frame velocity, kick, lob, dribbler); out-of-range values are clipped, NaN/inf raise.
   ``action_level="role"``: Discrete(8), a CAMBADA role (`agents.cambada.ROLES`) executed by
-  CAMBADA's world model and behaviours for this robot: with ``teammates="cambada"`` the same
-  CAMBADA team drives everybody (the teammates keep CAMBADA's own roles), otherwise a
-  CAMBADA team of its own drives only the learner. A role is held for ``role_period``
-  control cycles (one step, rewards summed); `action_masks()` and ``info["action_mask"]``
-  give the roles available now (`SoccerVectorEnv.role_masks`).
+  CAMBADA's world model and behaviours for this robot, through the role layer every front
+  end uses (`agents.cambada.role_layer.RoleLayer`, built from the env's action-layer
+  registry): with ``teammates="cambada"`` the layer's CAMBADA team drives everybody (the
+  teammates keep CAMBADA's own roles), otherwise it drives only the learner. A role is held
+  for ``role_period`` control cycles (one step, rewards summed); ``role_auto=True`` adds
+  action 8 ("auto": CAMBADA's own choice) and ``cambada={...}`` sets the options of the
+  executing CAMBADA (`RoleSpec`); `action_masks()` and ``info["action_mask"]`` give the
+  roles available now (`agents.cambada.role_layer.role_masks`).
 * Reward: this robot's reward (`RewardSpec`; by default +1 / -1 per goal for / against).
 * Episode end: truncated at ``duration`` s, terminated at the first goal with
   ``end_on_goal=True``.
 * ``info``: ``score`` [blue, yellow], ``phase`` (name), ``clock`` (s), ``events`` (name ->
   [blue, yellow] counts over the step), ``reward_terms`` (this robot's, summed over the
-  step), and ``action_mask`` (int8, 8) at the role level.
+  step), and ``action_mask`` (int8, 8 or 9) at the role level.
 """
 
 from __future__ import annotations
@@ -39,13 +42,15 @@ from typing import Any
 import gymnasium
 import numpy as np
 
-from agents.base import TeamPolicy, make_team
+import dataclasses
+
 from soccer_env.actions import ACT_DIM
-from soccer_env.config import TEAMS
+from soccer_env.config import TEAMS, RoleSpec
 from soccer_env.referee import EVENTS, PHASES
+from soccer_env.teams import ActionLayer, TeamPolicy, make_action_layer, make_team
 from soccer_env.vector import SoccerVectorEnv
 
-_OWN_OPTIONS = ("controlled", "action_level", "role_period")
+_OWN_OPTIONS = ("controlled", "action_level", "role")
 
 
 class SingleRobotEnv(gymnasium.Env):
@@ -58,6 +63,8 @@ class SingleRobotEnv(gymnasium.Env):
         teammates: TeamPolicy or name for the learner's teammates.
         action_level: "motion" or "role".
         role_period: control cycles a role is held (role level only).
+        role_auto: add the "auto" action (8: CAMBADA's own choice; role level only).
+        cambada: options of the CAMBADA team executing the roles (role level only).
         **options: other `EnvConfig` options (team_size, opponent, duration, end_on_goal,
             reward, rules, ...); ``controlled`` is set by ``team``.
     """
@@ -66,24 +73,20 @@ class SingleRobotEnv(gymnasium.Env):
 
     def __init__(self, render_mode: str | None = None, team: str = "blue", robot: int | None = None,
                  teammates: str | TeamPolicy = "cambada", action_level: str = "motion", role_period: int = 1,
-                 **options: Any) -> None:
+                 role_auto: bool = False, cambada: dict | None = None, **options: Any) -> None:
         if render_mode not in (None, *self.metadata["render_modes"]):
             raise ValueError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
         if team not in TEAMS:
             raise ValueError(f"team must be 'blue' or 'yellow', got {team!r}")
         clash = [k for k in _OWN_OPTIONS if k in options]
         if clash:
-            raise TypeError(f"SingleRobotEnv sets {clash} itself (use team=, action_level=, role_period=)")
-        unsupported = [k for k in ("role_auto", "cambada") if k in options]
-        if unsupported:
-            raise TypeError(f"SingleRobotEnv does not support {unsupported} (its role layer is a default "
-                            "CambadaTeam); use SoccerVectorEnv / SoccerSB3VecEnv for them")
+            raise TypeError(f"SingleRobotEnv sets {clash} itself (use team=, action_level=, role_period=, "
+                            "role_auto=, cambada=)")
         if action_level not in ("motion", "role"):
             raise ValueError(f"action_level must be 'motion' or 'role', got {action_level!r}")
-        if isinstance(role_period, bool) or not isinstance(role_period, (int, np.integer)) or role_period < 1:
-            raise ValueError(f"role_period must be an int >= 1 (control cycles), got {role_period!r}")
-        if role_period != 1 and action_level != "role":
-            raise ValueError(f"role_period={role_period} applies to action_level='role' only")
+        spec = RoleSpec(period=role_period, auto=role_auto, cambada=dict(cambada or {}))
+        if action_level != "role" and spec != RoleSpec():
+            raise ValueError(f"role_period, role_auto and cambada apply to action_level='role' only, got {spec}")
         self.render_mode = render_mode
         self.vec = SoccerVectorEnv(num_fields=1, autoreset=False, controlled=team, action_level="motion", **options)
         self.config = self.vec.config
@@ -96,23 +99,17 @@ class SingleRobotEnv(gymnasium.Env):
         self.robot = int(robot)
         self.agent = f"{team}_{self.robot}"
         self.role_level = action_level == "role"
-        self.role_period = int(role_period)
-        if teammates == "cambada":  # with this env's robot limits, as the role level's own CAMBADA
-            from agents.cambada import CambadaTeam
-
-            self.teammates: TeamPolicy = CambadaTeam(robot=self.config.robot)
-        else:
-            self.teammates = make_team(teammates)
-        self._learner_team = None
+        self.role_period = spec.period
+        # The role layer executes the learner's roles; with teammates="cambada" its CAMBADA
+        # (with this env's robot limits) also plays the teammates, at either level.
+        self.layer: ActionLayer | None = None
+        if self.role_level or teammates == "cambada":
+            self.layer = make_action_layer("role", dataclasses.replace(self.config, action_level="role", role=spec))
+        self._layer_plays_mates = teammates == "cambada"
+        self.teammates: TeamPolicy | None = None if self._layer_plays_mates else make_team(teammates)
+        self._keep = np.arange(n) != self.robot
         if self.role_level:
-            from agents.cambada import ROLES, CambadaTeam
-
-            self._roles = ROLES
-            if isinstance(self.teammates, CambadaTeam):
-                self._learner_team = self.teammates
-            else:
-                self._learner_team = CambadaTeam(robot=self.config.robot)
-            self.action_space = gymnasium.spaces.Discrete(len(ROLES))
+            self.action_space = self.layer.action_space
         else:
             self.action_space = gymnasium.spaces.Box(-1.0, 1.0, (ACT_DIM,), dtype=np.float32)
         obs = self.vec.observer
@@ -130,9 +127,10 @@ class SingleRobotEnv(gymnasium.Env):
         obs, _ = self.vec.reset(seed=seed)
         sizes = (self.vec.sizes[self.team], self.vec.sizes[1 - self.team])
         team_seeds = self.np_random.integers(2**31, size=2)
-        self.teammates.reset(int(team_seeds[0]), TEAMS[self.team], sizes, 1)
-        if self._learner_team is not None and self._learner_team is not self.teammates:
-            self._learner_team.reset(int(team_seeds[1]), TEAMS[self.team], sizes, 1)
+        if self.teammates is not None:
+            self.teammates.reset(int(team_seeds[0]), TEAMS[self.team], sizes, 1)
+        if self.layer is not None:
+            self.layer.reset(int(team_seeds[0 if self._layer_plays_mates else 1]), TEAMS[self.team], sizes, 1)
         self._running = True
         return obs[0, self.robot], self._info(self.vec.last_events[:, 0], {})  # the opening kickoff
 
@@ -141,6 +139,8 @@ class SingleRobotEnv(gymnasium.Env):
             raise RuntimeError("the episode has ended (or reset() was not called): call reset() before step()")
         own = self._check(action)
         cycles = self.role_period if self.role_level else 1
+        if self.role_level:
+            self.layer.decide(np.full((1, len(self._keep)), own), keep=self._keep)
         reward = 0.0
         events = np.zeros((len(EVENTS), 2), dtype=np.int64)
         terms: dict[str, float] = {}
@@ -160,7 +160,7 @@ class SingleRobotEnv(gymnasium.Env):
         """(8,) bool: roles available to the learner now (role level only; for MaskablePPO)."""
         if not self.role_level:
             raise AttributeError("action_masks: only at action_level='role' (the motion level is a Box)")
-        return self.vec.role_masks(self.team)[0, self.robot]
+        return self.layer.action_mask(self.vec.team_view(self.team))[0, self.robot]
 
     def render(self) -> np.ndarray | None:
         """Top-down RGB image (H, W, 3) uint8 of the field, or None without render_mode."""
@@ -177,10 +177,7 @@ class SingleRobotEnv(gymnasium.Env):
             a = np.asarray(action)
             if a.shape not in ((), (1,)) or not np.issubdtype(a.dtype, np.integer):
                 raise ValueError(f"role action of {self.agent!r} must be one integer, got {action!r}")
-            r = int(a.reshape(()))
-            if not 0 <= r < len(self._roles):
-                raise ValueError(f"role action of {self.agent!r} must be in [0, {len(self._roles)}), got {r}")
-            return r
+            return int(self.layer.check(a.reshape(1, 1), [self.agent])[0, 0])
         a = np.asarray(action, dtype=np.float64)
         if a.shape != (ACT_DIM,):
             raise ValueError(f"action of {self.agent!r} must have shape ({ACT_DIM},), got {a.shape}")
@@ -189,25 +186,22 @@ class SingleRobotEnv(gymnasium.Env):
         return a
 
     def _team_actions(self, own: Any) -> np.ndarray:
-        """(1, n, 6) motion actions of the learner's team for this cycle."""
-        vec, k = self.vec, self.robot
-        if self.role_level and self._learner_team is self.teammates:
-            roles = np.full((1, vec.sizes[self.team]), -1)
-            roles[0, k] = own
-            acts = np.array(self.teammates.act(vec.team_view(self.team), roles=roles), dtype=np.float64)
+        """(1, n, 6) motion actions of the learner's team for this cycle: the teammates'
+        (the role layer's CAMBADA or the ``teammates`` team), the learner's own (motion level)
+        or the role layer's for the learner (role level)."""
+        view, k = self.vec.team_view(self.team), self.robot
+        if self._layer_plays_mates:
+            acts = np.array(self.layer.act(view), dtype=np.float64)
         else:
-            acts = np.array(self.teammates.act(vec.team_view(self.team)), dtype=np.float64)
-        want = (1, vec.sizes[self.team], ACT_DIM)
+            acts = np.array(self.teammates.act(view), dtype=np.float64)
+        want = (1, self.vec.sizes[self.team], ACT_DIM)
         if acts.shape != want:
             raise ValueError(f"teammates {type(self.teammates).__name__}.act returned shape {acts.shape}, "
                              f"expected {want}")
-        if self.role_level:
-            if self._learner_team is not self.teammates:
-                roles = np.full((1, vec.sizes[self.team]), -1)
-                roles[0, k] = own
-                acts[0, k] = self._learner_team.act(vec.team_view(self.team), roles=roles)[0, k]
-        else:
+        if not self.role_level:
             acts[0, k] = own
+        elif not self._layer_plays_mates:
+            acts[0, k] = self.layer.act(view)[0, k]
         return acts
 
     def _info(self, events: np.ndarray, terms: dict[str, float]) -> dict:

@@ -16,14 +16,19 @@ the kickoff that starts the new episode is not counted.
 
 ``info`` per step: ``events`` (dict event name -> (B, 2) int counts for blue, yellow this
 step), ``score`` (B, 2), ``phase`` (B,) index into `PHASES`, ``clock`` (B,) s,
-``reward_terms`` (dict name -> (B, A)). At the role level also ``action_mask`` (B, A, R)
-bool: the roles available for the *returned* observations (after an autoreset, the new
-episode's), see `SoccerVectorEnv.role_masks`; also given by `reset`.
+``reward_terms`` (dict name -> (B, A)). At an action level with masks (the role level)
+also ``action_mask`` (B, A, K) bool: the actions available for the *returned* observations
+(after an autoreset, the new episode's), see `SoccerVectorEnv.action_masks`; also given by
+`reset`.
 
-Role level: ``act`` is (B, A) role indices. With ``role_period = k > 1`` one step runs k
-control cycles with the same roles (CAMBADA's behaviours and the opponent act every cycle)
-and returns the rewards, reward terms and events summed over them; a field whose episode
-ends inside the period reports the cycle it ended in (see `SoccerVectorEnv._held`).
+**Action layers.** ``action_level="motion"``: ``act`` is (B, A, 6) motion actions. Any other
+level is an `soccer_env.teams.ActionLayer`, one per controlled team, built by name from the
+registry (``"role"``: CAMBADA's role layer, `agents.cambada.role_layer.RoleLayer`, options
+in ``config.role``): ``act`` is (B, A) actions of the layer, which turns them into motion
+actions every control cycle. With ``period = k > 1`` one step runs k control cycles with the
+same decision (the layer and the opponent act every cycle) and returns the rewards, reward
+terms and events summed over them; a field whose episode ends inside the period reports
+the cycle it ended in (see `SoccerVectorEnv._held`).
 
 Both teams' observations have the same length (25 + 7 * total robots), also when the
 team sizes differ.
@@ -36,25 +41,13 @@ from typing import Any
 import gymnasium
 import numpy as np
 
-from agents.base import TeamPolicy, TeamView, make_team
-from agents.cambada.roles import auto_to_keep, with_auto
 from soccer_env.actions import ACT_DIM, decode
 from soccer_env.config import TEAMS, EnvConfig
 from soccer_env.observation import ObservationBuilder
 from soccer_env.physics import Physics
-from soccer_env.referee import DROPPED_BALL, EVENTS, PHASES, PLAY, Referee
+from soccer_env.referee import EVENTS, PHASES, Referee
 from soccer_env.reward import Reward
-
-
-def make_role_team(cfg: EnvConfig) -> Any:
-    """The `CambadaTeam` that executes role actions: ``cfg.cambada`` options, ``cfg.robot``.
-    Raises ValueError naming the bad option."""
-    from agents.cambada import CambadaTeam
-
-    try:
-        return CambadaTeam(robot=cfg.robot, **cfg.cambada)
-    except TypeError as e:
-        raise ValueError(f"cambada options {sorted(cfg.cambada)}: {e}") from None
+from soccer_env.teams import VIEW_FIELDS, ActionLayer, TeamPolicy, TeamView, make_action_layer, make_team
 
 
 class SoccerVectorEnv:
@@ -93,22 +86,27 @@ class SoccerVectorEnv:
         low[: self.observer.dims[t0]] = self.observer.lows[t0]
         high[: self.observer.dims[t0]] = self.observer.highs[t0]
         self.single_observation_space = gymnasium.spaces.Box(low, high, dtype=np.float32)
-        self.role_level = cfg.action_level == "role"
-        if self.role_level:
-            from agents.cambada.roles import ROLES
-
-            self.roles = ROLES + ("auto",) if cfg.role_auto else ROLES
-            self._role_teams = {t: make_role_team(cfg) for t in self.controlled_teams}
-            self.single_action_space = gymnasium.spaces.Discrete(len(self.roles))
+        self._view_sources = [self._sources(t) for t in (0, 1)]
+        self.action_layers: dict[int, ActionLayer] = {}
+        """Team index -> its `ActionLayer` (controlled teams, levels other than "motion")."""
+        self.action_names: tuple[str, ...] | None = None
+        """Names of the discrete actions of the action layer (the role level: `ROLES`, then
+        "auto"), None at the motion level."""
+        if cfg.action_level != "motion":
+            self.action_layers = {t: make_action_layer(cfg.action_level, cfg) for t in self.controlled_teams}
+            first = self.action_layers[self.controlled_teams[0]]
+            self.single_action_space = first.action_space
+            self.action_names = getattr(first, "actions", None)
+            self._hold = int(first.period)
         else:
             self.single_action_space = gymnasium.spaces.Box(-1.0, 1.0, (ACT_DIM,), dtype=np.float32)
+            self._hold = 1
         self.state_space = gymnasium.spaces.Box(self.observer.state_low, self.observer.state_high, dtype=np.float32)
         self._rng = np.random.default_rng()
         self._episode_start = np.ones(self.num_fields, dtype=bool)
         self._done = np.zeros(self.num_fields, dtype=bool)
         self._has_reset = False
         self._full = np.zeros((self.num_fields, self.physics.num_robots, ACT_DIM))
-        self._hold = cfg.role_period if self.role_level else 1
 
     # ------------------------------------------------------------------ API
     def reset(self, seed: int | None = None) -> tuple[np.ndarray, dict]:
@@ -119,10 +117,9 @@ class SoccerVectorEnv:
         fields = np.arange(self.num_fields)
         self.referee.begin_step()
         self._reset_fields(fields)
-        if self.role_level:
-            for t, team in self._role_teams.items():
-                team.reset(int(self._rng.integers(2**31)), TEAMS[t], (self.sizes[t], self.sizes[1 - t]),
-                           self.num_fields)
+        for t, layer in self.action_layers.items():
+            layer.reset(int(self._rng.integers(2**31)), TEAMS[t], (self.sizes[t], self.sizes[1 - t]),
+                        self.num_fields)
         if self.opponent is not None:
             self.opponent.reset(int(self._rng.integers(2**31)), TEAMS[self.opponent_team],
                                 (self.sizes[self.opponent_team], self.sizes[1 - self.opponent_team]),
@@ -131,8 +128,7 @@ class SoccerVectorEnv:
         self._done[:] = False
         self.last_events = self.referee.events.copy()
         info = self._info(self.last_events, {})
-        if self.role_level:
-            info["action_mask"] = self.role_masks()
+        self._add_masks(info)
         return self._observe(), info
 
     def step(self, actions: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict]:
@@ -142,10 +138,9 @@ class SoccerVectorEnv:
         if np.count_nonzero(self._done):
             raise RuntimeError(f"fields {np.flatnonzero(self._done).tolist()} have ended (autoreset=False); "
                                "call reset()")
-        return self._advance(self._check_actions(actions))
-
-    def _advance(self, acts: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict]:
-        """`step` on validated actions: (B, A, 6) motion or (B, A) role indices."""
+        acts = self._check_actions(actions)
+        for t, layer in self.action_layers.items():
+            layer.decide(acts[:, self._team_columns(t)])
         if self._hold > 1:
             obs, reward, terminated, truncated, info = self._held(acts)
         else:
@@ -161,19 +156,15 @@ class SoccerVectorEnv:
                 obs = self._observe()
             else:
                 self._done |= done
-        if self.role_level:
-            info["action_mask"] = self.role_masks()
+        self._add_masks(info)
         return obs, reward, terminated, truncated, info
 
     def _cycle(self, acts: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict]:
         """One control cycle on every field (no autoreset): observations, rewards, ends, info."""
         full = self._full
-        if self.role_level:
-            for t, team in self._role_teams.items():
-                roles = acts[:, self.observer._slices[t].start - self._agent_slice.start:][:, : self.sizes[t]]
-                if self.config.role_auto:  # "auto" keeps CAMBADA's own choice
-                    roles = auto_to_keep(roles)
-                full[:, self.observer._slices[t]] = team.act(self.team_view(t), roles=roles)
+        if self.action_layers:
+            for t, layer in self.action_layers.items():
+                full[:, self.observer.slices[t]] = layer.act(self.team_view(t))
         else:
             full[:, self._agent_slice] = acts
         if self.opponent is not None:
@@ -183,7 +174,7 @@ class SoccerVectorEnv:
             if opp.shape != want:
                 raise ValueError(f"opponent {type(self.opponent).__name__}.act returned shape {opp.shape}, "
                                  f"expected {want}")
-            full[:, self.observer._slices[t]] = opp
+            full[:, self.observer.slices[t]] = opp
         command, kick, lob, dribble = decode(full, self.config.robot)
         ref = self.referee
         ref.begin_step()
@@ -205,7 +196,7 @@ class SoccerVectorEnv:
         return obs, reward, terminated, truncated, info
 
     def _held(self, acts: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict]:
-        """``role_period`` control cycles with the same role actions, summed (no autoreset).
+        """The layer's ``period`` control cycles with the same decision, summed (no autoreset).
 
         A field whose episode ends inside the period reports the observation, score, phase
         and clock of the cycle it ended in, and only the rewards and events up to then; it
@@ -238,63 +229,23 @@ class SoccerVectorEnv:
                 "clock": clock, "reward_terms": terms}
         return obs, reward, terminated, truncated, info
 
-    def role_masks(self, team: int | str | None = None) -> np.ndarray:
-        """The action masks: which role actions (`roles`) are available to each robot now,
-        (B, A, R) bool for the controlled agents (``team=None``) or (B, n, R) for one team
-        ("blue"/"yellow"/0/1). With ``role_auto`` the last column ("auto", keep CAMBADA's
-        choice) is always True; the others follow `cambada_role_masks`."""
+    def action_masks(self, team: int | str | None = None) -> np.ndarray | None:
+        """The action layer's masks: which actions are available to each robot now, (B, A, K)
+        bool for the controlled agents (``team=None``) or (B, n, K) for one controlled team
+        ("blue"/"yellow"/0/1); None at the motion level or for a layer without masks. The role
+        level's rules: `agents.cambada.role_layer.role_masks` (with ``role.auto`` the last
+        column, "auto", is always True)."""
         if team is None:
-            parts = [self.role_masks(t) for t in self.controlled_teams]
+            parts = [self.action_masks(t) for t in self.controlled_teams]
+            if any(p is None for p in parts):
+                return None
             return parts[0] if len(parts) == 1 else np.concatenate(parts, axis=1)
-        mask = self.cambada_role_masks(team)
-        return with_auto(mask) if self.role_level and self.config.role_auto else mask
-
-    def cambada_role_masks(self, team: int | str) -> np.ndarray:
-        """Which CAMBADA roles (`agents.cambada.ROLES`) are available to each robot of ``team``
-        ("blue"/"yellow"/0/1) now, (B, n, 8) bool (also `TeamView.role_mask`).
-
-        Rules, from the team's point of view (the keeper is robot 0 of a team of two or more,
-        as in CAMBADA; the others are field players):
-
-        * goalie: the keeper, and only the goalie role for it;
-        * supporter: field players, always (so every robot has at least one role);
-        * striker: field players in open play (phase ``play`` or ``dropped_ball``);
-        * passer: a field player holding the ball in open play, with another field player to
-          pass to;
-        * receiver: field players in open play when another field player of the team touched
-          the ball last (a pass can only come from one);
-        * toucher: field players at our set pieces (kickoff, free kick, goal kick, throw-in,
-          corner awarded to us, before the ball is in play);
-        * replacer: as toucher, when the team has two or more field players;
-        * barrier: field players at the opponent's set pieces.
-
-        The mask is advisory: a masked role is still executed (CAMBADA's behaviour for it).
-        """
-        from agents.cambada.roles import R, ROLES
-
         t = TEAMS.index(team) if isinstance(team, str) else int(team)
-        ref, n = self.referee, self.sizes[t]
-        mem = self.observer.members[t]
-        keeper = 0 if n >= 2 else -1
-        field = np.arange(n) != keeper
-        fp = int(field.sum())
-        setpiece = (ref.phase != PLAY) & (ref.phase != DROPPED_BALL)
-        open_play = (~setpiece)[:, None] & field
-        ours = (setpiece & (ref.restart_team == t))[:, None] & field
-        theirs = (setpiece & (ref.restart_team == 1 - t))[:, None] & field
-        last = ref.last_touch[:, None]
-        mate_field = mem[field] if fp else np.zeros(0, dtype=int)
-        by_mate = ((last == mate_field[None, :]).any(1)[:, None]) & (last != mem[None, :])
-        mask = np.zeros((self.num_fields, n, len(ROLES)), dtype=bool)
-        mask[:, ~field, R["goalie"]] = True
-        mask[:, field, R["supporter"]] = True
-        mask[..., R["striker"]] = open_play
-        mask[..., R["passer"]] = open_play & self.physics.holding[:, mem] & (fp >= 2)
-        mask[..., R["receiver"]] = open_play & by_mate
-        mask[..., R["toucher"]] = ours
-        mask[..., R["replacer"]] = ours & (fp >= 2)
-        mask[..., R["barrier"]] = theirs
-        return mask
+        if t not in self.action_layers:
+            if self.action_layers:
+                raise ValueError(f"team {TEAMS[t]!r} is not controlled: it has no action layer")
+            return None
+        return self.action_layers[t].action_mask(self.team_view(t))
 
     def state(self) -> np.ndarray:
         """(B, state_dim) global state, world frame (see `state_features`)."""
@@ -304,37 +255,46 @@ class SoccerVectorEnv:
         """What team ``t`` ("blue"/"yellow" or 0/1) knows, in its own frame (full information)."""
         t = TEAMS.index(t) if isinstance(t, str) else t
         return TeamView(TEAMS[t], self.num_fields, self.sizes[t], self.sizes[1 - t], self.config.field,
-                        self.config.control_period, lambda name: self._view_item(t, name))
+                        self.config.control_period, self._view_sources[t])
 
-    def _view_item(self, t: int, name: str) -> np.ndarray:
-        """One TeamView attribute of team ``t`` (team frame), computed from the current state."""
-        phys, ref = self.physics, self.referee
+    def _sources(self, t: int) -> dict:
+        """The `TeamView` arrays of team ``t`` (`soccer_env.teams.VIEW_FIELDS`), each a function
+        of the current state in the team's frame."""
+        phys, ref, obs = self.physics, self.referee, self.observer
         sign = 1.0 if t == 0 else -1.0
-        mem = self.observer.members[t] if not name.startswith("opp") else self.observer.members[1 - t]
-        if name == "obs":
-            return self.observer.team(t)
-        if name in ("pos", "opp_pos"):
-            return sign * phys.robot_pose()[:, mem, :2]
-        if name in ("yaw", "opp_yaw"):
-            yaw = phys.robot_pose()[:, mem, 2]
-            return yaw if t == 0 else yaw + np.pi
-        if name == "vel":
-            return phys.robot_vel()[:, mem] * np.array([sign, sign, 1.0])
-        if name == "holding":
-            return phys.holding[:, mem].copy()
-        if name in ("ball_pos", "ball_vel"):
-            src = phys.ball_pos() if name == "ball_pos" else phys.ball_vel()
-            return src * np.array([sign, sign, 1.0])
-        if name == "phase":
-            return ref.phase.copy()
-        if name == "restart_ours":
+        flip = np.array([sign, sign, 1.0])
+        own, opp = obs.members[t], obs.members[1 - t]
+        first = int(own[0])
+
+        def yaw(mem: np.ndarray) -> np.ndarray:
+            y = phys.robot_pose()[:, mem, 2]
+            return y if t == 0 else y + np.pi
+
+        def restart_ours() -> np.ndarray:
             live = (ref.phase != 0) & (ref.restart_team >= 0)
             return np.where(live, np.where(ref.restart_team == t, 1, -1), 0)
-        if name == "episode_start":
-            return self._episode_start.copy()
-        if name == "role_mask":
-            return self.cambada_role_masks(t)
-        raise AttributeError(name)
+
+        def last_touch() -> np.ndarray:
+            lt = ref.last_touch
+            return np.where((lt >= first) & (lt < first + len(own)), lt - first, -1)
+
+        sources = {
+            "obs": lambda: obs.team(t),
+            "pos": lambda: sign * phys.robot_pose()[:, own, :2],
+            "yaw": lambda: yaw(own),
+            "vel": lambda: phys.robot_vel()[:, own] * flip,
+            "holding": lambda: phys.holding[:, own].copy(),
+            "opp_pos": lambda: sign * phys.robot_pose()[:, opp, :2],
+            "opp_yaw": lambda: yaw(opp),
+            "ball_pos": lambda: phys.ball_pos() * flip,
+            "ball_vel": lambda: phys.ball_vel() * flip,
+            "phase": lambda: ref.phase.copy(),
+            "restart_ours": restart_ours,
+            "last_touch": last_touch,
+            "episode_start": lambda: self._episode_start.copy(),
+        }
+        assert sources.keys() == VIEW_FIELDS.keys()
+        return sources
 
     def render(self, field: int = 0) -> np.ndarray:
         """Top-down RGB image (H, W, 3) uint8 of one field; no OpenGL needed."""
@@ -379,34 +339,33 @@ class SoccerVectorEnv:
             "reward_terms": terms,
         }
 
+    def _team_columns(self, t: int) -> slice:
+        """Columns of team ``t``'s robots in the (B, A, ...) arrays of the controlled agents."""
+        s = self.observer.slices[t]
+        return slice(s.start - self._agent_slice.start, s.stop - self._agent_slice.start)
+
+    def _add_masks(self, info: dict) -> None:
+        if self.action_layers:
+            mask = self.action_masks()
+            if mask is not None:
+                info["action_mask"] = mask
+
     def _check_actions(self, actions: Any) -> np.ndarray:
-        if self.role_level:
-            return self._check_roles(actions)
+        if self.action_layers:
+            want = (self.num_fields, len(self.agents))
+            a = np.asarray(actions)
+            if a.shape != want:
+                raise ValueError(f"actions must have shape (fields, agents) = {want}, got {a.shape}")
+            parts = [layer.check(a[:, self._team_columns(t)], self.agents[self._team_columns(t)])
+                     for t, layer in self.action_layers.items()]
+            return parts[0] if len(parts) == 1 else np.concatenate(parts, axis=1)
         a = np.asarray(actions, dtype=np.float64)
         want = (self.num_fields, len(self.agents), ACT_DIM)
         if a.shape != want:
             raise ValueError(f"actions must have shape (fields, agents, {ACT_DIM}) = {want}, got {a.shape}")
-        if not np.isfinite(a).all():
+        if not np.isfinite(a.sum()) and not np.isfinite(a).all():
             f, k, _ = np.argwhere(~np.isfinite(a))[0]
             raise ValueError(f"action of agent {self.agents[k]!r} on field {f} is not finite: {a[f, k].tolist()}")
-        return a
-
-
-    def _check_roles(self, actions: Any) -> np.ndarray:
-        a = np.asarray(actions)
-        want = (self.num_fields, len(self.agents))
-        if a.shape != want:
-            raise ValueError(f"role actions must have shape (fields, agents) = {want}, got {a.shape}")
-        if not np.issubdtype(a.dtype, np.integer):
-            if not (np.isfinite(a).all() and (a == np.round(a)).all()):
-                f, k = np.argwhere(~np.isfinite(a) | (a != np.round(a)))[0]
-                raise ValueError(f"role action of agent {self.agents[k]!r} on field {f} is not an integer: {a[f, k]}")
-            a = a.astype(np.int64)
-        bad = (a < 0) | (a >= len(self.roles))
-        if bad.any():
-            f, k = np.argwhere(bad)[0]
-            raise ValueError(f"role action of agent {self.agents[k]!r} on field {f} must be in [0, {len(self.roles)}), "
-                             f"got {a[f, k]}")
         return a
 
 

@@ -70,7 +70,7 @@ def test_reset_with_a_seed_after_play_replays_a_fresh_env(opts):
     the trajectory of a fresh env (the last touch used to survive the reset)."""
     def roll(pre):
         env = soccer_env.vector_env(num_fields=4, team_size=3, **opts)
-        act = (lambda r: r.integers(0, 8, (4, 3))) if env.role_level else (lambda r: r.uniform(-1, 1, (4, 3, 6)))
+        act = (lambda r: r.integers(0, 8, (4, 3))) if env.action_layers else (lambda r: r.uniform(-1, 1, (4, 3, 6)))
         if pre:
             env.reset(seed=0)
             warm = np.random.default_rng(9)

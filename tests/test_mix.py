@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from agents.base import make_team
+from soccer_env.teams import make_team
 from agents.mix import MixTeam
 from soccer_env.vector import SoccerVectorEnv
 

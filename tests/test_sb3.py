@@ -8,6 +8,7 @@ import pytest
 from stable_baselines3.common.monitor import Monitor
 
 import soccer_env
+from agents.cambada.role_layer import RoleLayer
 from agents.cambada.roles import R
 from soccer_env.scenario import place
 from soccer_env.single import ENV_ID, SingleRobotEnv
@@ -52,12 +53,12 @@ def test_role_masks_follow_the_game_state():
     assert set(np.flatnonzero(m[4])) == {R["supporter"], R["barrier"]}
     # Open play, blue_1 touched last: striker for all field players, receiver for blue_2 only.
     place(vec, ball=(0.0, 3.0), last_touch="blue_1")
-    m = vec.role_masks()[0]
+    m = vec.action_masks()[0]
     assert m[1, R["striker"]] and m[4, R["striker"]] and not m[1, R["toucher"]] and not m[4, R["barrier"]]
     assert m[2, R["receiver"]] and not m[1, R["receiver"]] and not m[5, R["receiver"]]
     assert not m[:, R["passer"]].any()                               # nobody holds the ball
     vec.physics.holding[0, 1] = True
-    assert vec.role_masks("blue")[0, 1, R["passer"]] and not vec.role_masks("blue")[0, 2, R["passer"]]
+    assert vec.action_masks("blue")[0, 1, R["passer"]] and not vec.action_masks("blue")[0, 2, R["passer"]]
     # One robot per side: no goalie, the robot is a field player.
     one = soccer_env.vector_env(num_fields=1, team_size=1, action_level="role")
     _, info = one.reset(seed=0)
@@ -125,7 +126,7 @@ def test_vec_env_masks_and_methods_at_role_level():
     assert masks.shape == (12, 8) and masks.dtype == bool and masks.any(1).all()
     assert np.array_equal(np.stack(venv.env_method("action_masks")), masks)
     assert venv.has_attr("action_masks") and np.array_equal(venv.get_attr("action_masks", [4])[0](), masks[4])
-    assert venv.env_method("role_masks", indices=[0, 1])[0].shape == (2, 6, 8)   # called once on the vector env
+    assert venv.env_method("action_masks", indices=[0, 1])[0].shape == (8,)      # one row per slot
     obs, rew, done, infos = venv.step(np.argmax(masks, axis=1))
     assert obs.shape == (12, venv.observation_space.shape[0])
     motion = SoccerSB3VecEnv(num_fields=1, team_size=2, opponent="static")
@@ -202,18 +203,22 @@ def test_auto_action_plays_cambadas_own_choice_with_the_given_options():
     vec = soccer_env.vector_env(num_fields=3, team_size=3, opponent="chase", action_level="role", role_auto=True,
                                 cambada={"protect_volley": True, "formation": "defensive"})
     obs, info = vec.reset(seed=4)
-    assert vec.single_action_space.n == 9 and vec.roles == ROLES + ("auto",)
+    assert vec.single_action_space.n == 9 and vec.action_names == ROLES + ("auto",)
     assert info["action_mask"].shape == (3, 3, 9) and info["action_mask"][..., 8].all()
-    assert vec.team_view(0).role_mask.shape == (3, 3, 8)           # what a TeamPolicy sees: CAMBADA's roles
-    inner = vec._role_teams[0]
+    layer = vec.action_layers[0]
+    assert isinstance(layer, RoleLayer)
+    inner = layer.executor
     assert inner.protect_volley and inner.formation_name == "defensive"
     twin = copy.deepcopy(inner)
-    blue = vec.observer._slices[0]
     for _ in range(60):
         want = twin.act(vec.team_view(0))
+        got = []
+        act = layer.act
+        layer.act = lambda view: got.append(act(view)) or got[-1]   # record what the layer played
         vec.step(np.full((3, 3), 8))
-        np.testing.assert_array_equal(vec._full[:, blue], want)
-        assert vec.role_masks()[..., 8].all()
+        layer.act = act
+        np.testing.assert_array_equal(got[0], want)
+        assert vec.action_masks()[..., 8].all()
     # Without role_auto index 8 is out of range; the options need the role level; bad options name themselves.
     plain = soccer_env.vector_env(num_fields=1, team_size=2, action_level="role", opponent="static")
     plain.reset(seed=0)
@@ -303,8 +308,8 @@ def test_single_robot_env_bad_arguments():
         SingleRobotEnv(team_size=2, robot=2)
     with pytest.raises(TypeError, match="sets"):
         SingleRobotEnv(controlled="both")
-    with pytest.raises(TypeError, match=r"does not support \['role_auto'\]"):
-        SingleRobotEnv(action_level="role", role_auto=True)
+    with pytest.raises(ValueError, match="apply to action_level='role' only"):
+        SingleRobotEnv(role_auto=True)
     with pytest.raises(ValueError, match="unknown team"):
         SingleRobotEnv(teammates="brazil")
     with pytest.raises(ValueError, match="role_period"):

@@ -15,7 +15,7 @@ import torch
 import yaml
 
 import soccer_env
-from agents.base import make_team
+from soccer_env.teams import make_team
 from agents.learned import LearnedTeam, PolicyMeta, load_meta, save_policy
 from soccer_env.cli import main as cli_main
 from soccer_env.match import play_match
@@ -255,7 +255,7 @@ def test_self_play_draws_opponents_from_a_pool_of_past_checkpoints(tmp_path):
 
 def test_shipped_policy_plays_and_rejects_other_sizes():
     import soccer_env
-    from agents.base import make_team
+    from soccer_env.teams import make_team
     from agents.learned import shipped_policy
 
     assert shipped_policy().stat().st_size < 5_000_000  # a few MB at most
@@ -270,5 +270,5 @@ def test_shipped_policy_plays_and_rejects_other_sizes():
     five = make_team("shipped")
     assert five.auto and five.meta.env_options["cambada"] == {"protect_volley": True}
     soccer_env.play_match(five, "chase", team_size=5, duration=4.0, seed=0, fields=2)
-    assert five._cambada.protect_volley and len(five.decisions) == 9
+    assert five.layer.executor.protect_volley and len(five.decisions) == 9
     assert 0 < five.decisions[8] < five.decisions.sum()

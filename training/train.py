@@ -399,7 +399,7 @@ def _merge(a: dict, b: dict) -> dict:
 # ---------------------------------------------------------------------- pieces
 def _opponent(spec: str, meta: Any, path: pathlib.Path | None, deterministic: bool) -> Any:
     """A TeamPolicy for a name, or a `LearnedTeam` on a pool checkpoint for "self"."""
-    from agents.base import make_team
+    from soccer_env.teams import make_team
     from agents.learned import LearnedTeam
 
     if spec != "self":
@@ -450,8 +450,8 @@ def raw_bench(vec: Any, seconds: float, seed: int) -> dict[str, float]:
     B, A = vec.num_fields, len(vec.agents)
 
     def step() -> None:
-        if vec.role_level:
-            act = np.argmax(rng.random((B, A, len(vec.roles))) * vec.role_masks(), axis=-1)
+        if vec.action_layers:
+            act = np.argmax(rng.random((B, A, len(vec.action_names))) * vec.action_masks(), axis=-1)
         else:
             act = rng.uniform(-1.0, 1.0, (B, A, 6))
         vec.step(act)
@@ -614,7 +614,7 @@ class Trainer:
 
     def reference(self) -> None:
         """Evaluate ``eval_reference`` once in the evaluation matches: ``reference.json``."""
-        from agents.base import make_team
+        from soccer_env.teams import make_team
 
         cfg = self.cfg
         spec = cfg.eval_opponent or cfg.opponent
@@ -668,7 +668,7 @@ class Trainer:
             label = f"self:{name}"
             opp = lambda: _opponent("self", self.meta, self.ckpt_dir / name, True)  # noqa: E731
         else:
-            from agents.base import make_team
+            from soccer_env.teams import make_team
 
             label = spec
             opp = lambda: make_team(spec)  # noqa: E731

@@ -29,7 +29,7 @@ Episode ends (the vector env autoresets each field): all slots of an ended field
   ``env_is_wrapped(Monitor)`` answers True).
 
 Role level: `action_masks()` gives the (num_envs, 8) bool mask of available roles for the
-current observations (rules in `SoccerVectorEnv.role_masks`) for sb3-contrib's
+current observations (rules in `agents.cambada.role_layer.role_masks`) for sb3-contrib's
 MaskablePPO; ``env_method("action_masks")`` gives the same, one row per slot.
 
 Speed: use ``torch.set_num_threads(1)`` for small MLP policies; torch's and MuJoCo's thread
@@ -89,7 +89,7 @@ class SoccerSB3VecEnv(VecEnv):
         self._render_mode = render_mode
         B, A = venv.num_fields, len(venv.agents)
         self.num_fields, self.num_agents = B, A
-        self.role_level = venv.role_level
+        self.role_level = bool(venv.action_layers)
         self.slot_field = np.repeat(np.arange(B), A)
         """(num_envs,) field of each slot."""
         self.slot_agent = np.tile(np.arange(A), B)
@@ -154,7 +154,7 @@ class SoccerSB3VecEnv(VecEnv):
         """(num_envs, 8) bool: roles available to each slot now (role level only)."""
         if not self.role_level:
             raise AttributeError("action_masks: only at action_level='role' (the motion level is a Box)")
-        return self.venv.role_masks().reshape(self.num_envs, -1)
+        return self.venv.action_masks().reshape(self.num_envs, -1)
 
     def seed(self, seed: int | None = None) -> Sequence[int | None]:
         """Seed the next `reset` with ``seed`` (the whole vector env; see module docstring).

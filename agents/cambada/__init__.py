@@ -7,10 +7,7 @@ assignment), `prediction` (time to the ball), `roles` (implicit coordination),
 `team` (the TeamPolicy).
 """
 
-from agents.base import register_team
 from agents.cambada.roles import ROLES
 from agents.cambada.team import CambadaTeam
-
-register_team("cambada", CambadaTeam)
 
 __all__ = ["CambadaTeam", "ROLES"]

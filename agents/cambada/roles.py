@@ -22,18 +22,6 @@ import numpy as np
 
 ROLES: tuple[str, ...] = ("goalie", "striker", "supporter", "passer", "receiver", "toucher", "replacer", "barrier")
 R = {name: i for i, name in enumerate(ROLES)}
-AUTO = len(ROLES)
-"""The extra role action of ``role_auto`` ("auto", index 8): keep CAMBADA's own choice."""
-
-
-def with_auto(mask: np.ndarray) -> np.ndarray:
-    """(..., 8) role mask -> (..., 9) with the always-available "auto" column appended."""
-    return np.concatenate([mask, np.ones(mask.shape[:-1] + (1,), dtype=bool)], axis=-1)
-
-
-def auto_to_keep(actions: np.ndarray) -> np.ndarray:
-    """Role actions with "auto" (`AUTO`) -> -1, what ``CambadaTeam.act(roles=...)`` keeps."""
-    return np.where(actions == AUTO, -1, actions)
 
 
 def believed_fastest(times: np.ndarray, eligible: np.ndarray, last_striker: np.ndarray,

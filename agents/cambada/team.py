@@ -28,7 +28,7 @@ import numpy as np
 
 from agents.cambada.geometry import norm2
 
-from agents.base import TeamView
+from soccer_env.teams import TeamView
 from agents.cambada import behaviours as bh
 from agents.cambada.coordination import check_strategy, knowledge
 from agents.cambada.formation import Formation
