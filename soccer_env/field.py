@@ -24,9 +24,11 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, ClassVar
 
 import mujoco
+
+from soccer_env.checks import Bound, check_bounds, positive, require
 
 if TYPE_CHECKING:
     from soccer_env.config import BallSpec, RobotSpec
@@ -42,6 +44,11 @@ _CHASSIS = 16
 BALL_BODY = "ball"
 BALL_GEOM = "ball"
 FLOOR_GEOM = "floor"
+
+#: The flat front of a robot's chassis (what the ball collides with) lies this far behind
+#: the mouth point (`RobotSpec.mouth_distance`), m: a ball of the default radius held in the
+#: mouth touches it. It does not follow `BallSpec.radius`.
+CHASSIS_SETBACK = 0.11
 
 
 def robot_body_name(team: str, index: int) -> str:
@@ -88,18 +95,46 @@ class FieldSpec:
     fence_height: float = 1.0
     """Height of the fence around the border, m."""
 
+    BOUNDS: ClassVar[dict[str, Bound]] = {
+        "length": positive("m"),
+        "width": positive("m"),
+        "line_width": positive("m"),
+        "border": positive("m"),
+        "penalty_area_width": positive("m"),
+        "penalty_area_depth": positive("m"),
+        "goal_area_width": positive("m"),
+        "goal_area_depth": positive("m"),
+        "centre_circle_radius": positive("m"),
+        "corner_arc_radius": positive("m"),
+        "penalty_mark": positive("m"),
+        "goal_width": positive("m"),
+        "goal_height": positive("m"),
+        "goal_depth": positive("m"),
+        "fence_height": positive("m"),
+    }
+    """Allowed range of each size (see `soccer_env.checks`); relations are checked in ``__post_init__``."""
+
     def __post_init__(self) -> None:
-        positive = [f.name for f in dataclasses.fields(self) if getattr(self, f.name) <= 0]
-        if positive:
-            raise ValueError(f"FieldSpec: these sizes must be > 0: {positive}")
-        if self.penalty_area_width >= self.width or self.goal_width >= self.penalty_area_width:
-            raise ValueError("FieldSpec: need goal_width < penalty_area_width < width")
-        if self.goal_area_width > self.penalty_area_width or self.goal_area_depth > self.penalty_area_depth:
-            raise ValueError("FieldSpec: the goal area must fit in the penalty area")
-        if 2 * self.penalty_area_depth >= self.length:
-            raise ValueError("FieldSpec: penalty areas overlap; length is too small")
-        if self.goal_depth >= self.border:
-            raise ValueError("FieldSpec: goal_depth must be smaller than border (the goal sits inside the fence)")
+        check_bounds(self, "field", self.BOUNDS)
+
+        def less(a: str, b: str, strict: bool = True, scale: float = 1.0, what: str = "") -> None:
+            x, y = getattr(self, a), scale * getattr(self, b)
+            ok = x < y if strict else x <= y
+            rhs = f"{'' if scale == 1 else f'{scale:g} * '}field.{b}"
+            require(ok, f"field.{a} must be {'<' if strict else '<='} {rhs}{what}: "
+                        f"got {a}={x:g} m, {b}={getattr(self, b):g} m")
+
+        less("goal_width", "width", what=" (the goal fits in the goal line)")
+        less("goal_width", "penalty_area_width", what=" (the penalty area spans the goal)")
+        less("penalty_area_width", "width", what=" (the penalty area is inside the field)")
+        less("goal_area_width", "penalty_area_width", strict=False, what=" (the goal area fits in the penalty area)")
+        less("goal_area_depth", "penalty_area_depth", strict=False, what=" (the goal area fits in the penalty area)")
+        less("penalty_area_depth", "length", scale=0.5, what=" (the two penalty areas must not overlap)")
+        less("penalty_mark", "length", scale=0.5, what=" (the penalty mark is in its half)")
+        less("centre_circle_radius", "width", scale=0.5, what=" (the centre circle is inside the field)")
+        less("centre_circle_radius", "length", scale=0.5, what=" (the centre circle is inside the field)")
+        less("corner_arc_radius", "width", scale=0.5, what=" (the corner arcs do not meet)")
+        less("goal_depth", "border", what=" (the goal sits inside the fence)")
 
     @classmethod
     def legacy(cls) -> FieldSpec:
@@ -273,7 +308,7 @@ def _add_robot(spec: mujoco.MjSpec, world: mujoco.MjsBody, robot: RobotSpec, nam
     hull.contype, hull.conaffinity, hull.rgba = _ROBOT, _ROBOT | _STATIC, rgba
     hull.mass = 0.0
     # Flat-fronted chassis the ball collides with: front face where a held ball touches.
-    front = robot.mouth_distance - 0.11
+    front = robot.mouth_distance - CHASSIS_SETBACK
     back = -robot.radius
     chassis = body.add_geom(
         name=f"{name}_chassis",
