@@ -8,9 +8,11 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from typing import Any, Literal
+from typing import Any, ClassVar, Literal
 
-from soccer_env.field import FieldSpec
+from soccer_env.checks import (Bound, check_bool, check_bounds, check_choice, check_number, check_type, finite, fmt,
+                               non_negative, open_interval, positive, require)
+from soccer_env.field import CHASSIS_SETBACK, FieldSpec
 
 Team = Literal["blue", "yellow"]
 TEAMS: tuple[str, str] = ("blue", "yellow")
@@ -67,6 +69,53 @@ class RobotSpec:
     kick_cooldown: float = 0.4
     """Time the kicker needs to recharge between kicks, s."""
 
+    BOUNDS: ClassVar[dict[str, Bound]] = {
+        "radius": positive("m"),
+        "height": positive("m"),
+        "mass": positive("kg"),
+        "max_speed": positive("m/s"),
+        "max_turn_rate": positive("rad/s"),
+        "max_accel": positive("m/s^2"),
+        "max_turn_accel": positive("rad/s^2"),
+        "ball_max_speed": positive("m/s"),
+        "ball_max_turn_rate": positive("rad/s"),
+        "ball_max_turn_accel": positive("rad/s^2"),
+        "velocity_time_constant": positive("s"),
+        "traction_force": positive("N"),
+        "traction_torque": positive("N m"),
+        "mouth_distance": positive("m"),
+        "grab_angle": open_interval(0.0, math.pi / 2, "rad"),
+        "grab_distance": positive("m"),
+        "grab_height": positive("m"),
+        "hold_break_distance": positive("m"),
+        "flat_kick_speed": positive("m/s"),
+        "lob_kick_speed": positive("m/s"),
+        "lob_angle": open_interval(0.0, math.pi / 2, "rad"),
+        "min_kick_speed": non_negative("m/s"),
+        "kick_cooldown": non_negative("s"),
+    }
+    """Allowed range of each option (see `soccer_env.checks`); relations are checked in ``__post_init__``."""
+
+    def __post_init__(self) -> None:
+        check_bounds(self, "robot", self.BOUNDS)
+        for held, free, unit in (("ball_max_speed", "max_speed", "m/s"), ("ball_max_turn_rate", "max_turn_rate", "rad/s"),
+                                 ("ball_max_turn_accel", "max_turn_accel", "rad/s^2")):
+            require(getattr(self, held) <= getattr(self, free),
+                    f"robot.{held} must be <= robot.{free} (holding the ball does not make a robot faster): "
+                    f"got {fmt(held, getattr(self, held), unit)}, {fmt(free, getattr(self, free), unit)}")
+        require(self.min_kick_speed <= self.flat_kick_speed,
+                f"robot.min_kick_speed must be <= robot.flat_kick_speed (the weakest kick is not faster than a full "
+                f"one): got {self.min_kick_speed:g} m/s > {self.flat_kick_speed:g} m/s")
+        require(self.min_kick_speed < self.lob_kick_speed,
+                f"robot.min_kick_speed must be < robot.lob_kick_speed (lob power scales between them): "
+                f"got {self.min_kick_speed:g} m/s >= {self.lob_kick_speed:g} m/s")
+        require(self.mouth_distance <= self.grab_distance,
+                f"robot.mouth_distance must be <= robot.grab_distance (a held ball is in the dribbler zone): "
+                f"got {self.mouth_distance:g} m > {self.grab_distance:g} m")
+        require(self.mouth_distance - CHASSIS_SETBACK > -self.radius,
+                f"robot.mouth_distance must be > {CHASSIS_SETBACK:g} m - robot.radius (the chassis front, "
+                f"{CHASSIS_SETBACK:g} m behind the mouth, is in front of the robot's back): "
+                f"got mouth_distance={self.mouth_distance:g} m, radius={self.radius:g} m")
 
 @dataclasses.dataclass(frozen=True)
 class BallSpec:
@@ -82,6 +131,19 @@ class BallSpec:
     sliding_friction: float = 0.8
     """Sliding friction coefficient of the ball against floor and robots."""
 
+    BOUNDS: ClassVar[dict[str, Bound]] = {
+        "radius": positive("m"),
+        "mass": positive("kg"),
+        "rolling_friction": non_negative("m"),
+        "sliding_friction": non_negative(),
+    }
+    """Allowed range of each option (see `soccer_env.checks`)."""
+
+    def __post_init__(self) -> None:
+        check_bounds(self, "ball", self.BOUNDS)
+        require(self.rolling_friction < self.radius,
+                f"ball.rolling_friction must be < ball.radius (it is the lever arm of the rolling resistance, "
+                f"inside the contact patch): got {self.rolling_friction:g} m >= {self.radius:g} m")
 
 @dataclasses.dataclass(frozen=True)
 class RulesSpec:
@@ -130,6 +192,30 @@ class RulesSpec:
     start_noise: float = 0.1
     """Uniform noise on the kickoff placement of robots, m (seeded)."""
 
+    BOUNDS: ClassVar[dict[str, Bound]] = {
+        "duration": positive("s"),
+        "setpiece_distance": positive("m"),
+        "setpiece_grace": non_negative("s"),
+        "dropped_ball_distance": positive("m"),
+        "setpiece_time": positive("s"),
+        "in_play_distance": positive("m"),
+        "free_kick_goal_line_margin": non_negative("m"),
+        "stuck_time": positive("s"),
+        "stuck_radius": positive("m"),
+        "touch_distance": positive("m"),
+        "push_speed": non_negative("m/s"),
+        "push_time": non_negative("s"),
+        "start_noise": non_negative("m"),
+    }
+    """Allowed range of each numeric option (see `soccer_env.checks`)."""
+    FLAGS: ClassVar[tuple[str, ...]] = ("end_on_goal", "double_touch_free_kick", "pushing_fouls")
+    KICKOFF_TEAMS: ClassVar[tuple[str, ...]] = ("blue", "yellow", "random")
+
+    def __post_init__(self) -> None:
+        check_bounds(self, "rules", self.BOUNDS)
+        for name in self.FLAGS:
+            check_bool(f"rules.{name}", getattr(self, name))
+        check_choice("rules.kickoff_team", self.kickoff_team, self.KICKOFF_TEAMS)
 
 @dataclasses.dataclass(frozen=True)
 class RewardSpec:
@@ -148,6 +234,14 @@ class RewardSpec:
     """Weight of +1 per step while the team has last touched the ball, -1 if the opponent has, times dt."""
     violation: float = 0.0
     """Weight of -1 per set-piece-distance violation by this robot."""
+
+    BOUNDS: ClassVar[dict[str, Bound]] = {
+        "goal": finite(), "ball_progress": finite(), "approach": finite(), "possession": finite(), "violation": finite(),
+    }
+    """Any finite weight, either sign (a negative weight penalises the term)."""
+
+    def __post_init__(self) -> None:
+        check_bounds(self, "reward", self.BOUNDS)
 
     @property
     def names(self) -> tuple[str, ...]:
@@ -200,6 +294,7 @@ class EnvConfig:
     """Reward weights."""
 
     def __post_init__(self) -> None:
+        self._check_physical()  # first: the control_period / physics_step ratio below needs finite numbers
         sizes = self.sizes
         for s in sizes:
             if not isinstance(s, int) or not 1 <= s <= 5:
@@ -249,6 +344,64 @@ class EnvConfig:
     def substeps(self) -> int:
         """Physics steps per control step."""
         return int(round(self.control_period / self.physics_step))
+
+    # ---------------------------------------------------------------- physical checks
+    # Kept apart from the other checks of `__post_init__` (which calls this first).
+    SECTIONS: ClassVar[dict[str, type]] = {"field": FieldSpec, "robot": RobotSpec, "ball": BallSpec,
+                                           "rules": RulesSpec, "reward": RewardSpec}
+    BOUNDS: ClassVar[dict[str, Bound]] = {"control_period": positive("s"), "physics_step": positive("s")}
+    """Allowed range of the env's own physical options (see `soccer_env.checks`)."""
+
+    def _check_physical(self) -> None:
+        """Section types, timing, and the relations between sections (each section checks itself)."""
+        for name, cls in self.SECTIONS.items():
+            check_type(name, getattr(self, name), cls)
+        for name, bound in self.BOUNDS.items():
+            check_number(name, getattr(self, name), bound)
+        require(self.physics_step <= self.control_period,
+                f"physics_step must be <= control_period: got {self.physics_step:g} s > {self.control_period:g} s")
+        f, r, b, rules = self.field, self.robot, self.ball, self.rules
+        require(rules.duration >= self.control_period,
+                f"rules.duration must be >= control_period (at least one step): "
+                f"got {rules.duration:g} s < {self.control_period:g} s")
+        # The ball.
+        for side in ("goal_width", "goal_height"):
+            require(2 * b.radius < getattr(f, side),
+                    f"ball.radius is too large for the goal: 2 * ball.radius must be < field.{side}: "
+                    f"got {fmt('ball.radius', b.radius, 'm')}, {fmt('field.' + side, getattr(f, side), 'm')}")
+        require(b.radius <= r.grab_height,
+                f"ball.radius must be <= robot.grab_height (a ball on the floor can be dribbled and kicked): "
+                f"got {fmt('ball.radius', b.radius, 'm')}, {fmt('robot.grab_height', r.grab_height, 'm')}")
+        require(b.radius < r.height,
+                f"ball.radius must be < robot.height (a robot touches a ball on the floor): "
+                f"got {fmt('ball.radius', b.radius, 'm')}, {fmt('robot.height', r.height, 'm')}")
+        # The ball in the robot's mouth.
+        require(r.radius - b.radius < r.mouth_distance <= r.radius + b.radius,
+                f"robot.mouth_distance must be within robot.radius +- ball.radius (a held ball sits at the front "
+                f"of the hull, neither inside it nor in front of it): got {fmt('robot.mouth_distance', r.mouth_distance, 'm')}, "
+                f"{fmt('robot.radius', r.radius, 'm')}, {fmt('ball.radius', b.radius, 'm')}")
+        front = r.mouth_distance - CHASSIS_SETBACK + b.radius
+        require(front <= r.grab_distance,
+                f"robot.grab_distance must reach a ball resting against the robot's front (robot.mouth_distance - "
+                f"{CHASSIS_SETBACK:g} m + ball.radius = {front:g} m): got {fmt('robot.grab_distance', r.grab_distance, 'm')}")
+        require(rules.touch_distance > r.mouth_distance,
+                f"rules.touch_distance must be > robot.mouth_distance (a held ball touches its robot): "
+                f"got {fmt('rules.touch_distance', rules.touch_distance, 'm')}, "
+                f"{fmt('robot.mouth_distance', r.mouth_distance, 'm')}")
+        # Rules on this field.
+        half = min(f.half_length, f.half_width)
+        for name in ("setpiece_distance", "dropped_ball_distance"):
+            require(getattr(rules, name) < half,
+                    f"rules.{name} must be < half the field's width and length ({half:g} m; the circle fits in the "
+                    f"field): got {getattr(rules, name):g} m")
+        require(rules.free_kick_goal_line_margin < f.half_length,
+                f"rules.free_kick_goal_line_margin must be < half of field.length ({f.half_length:g} m): "
+                f"got {rules.free_kick_goal_line_margin:g} m")
+        noise_max = 0.5 + f.border - r.radius  # the goalkeeper's kickoff spot is 0.5 m inside the goal line
+        require(rules.start_noise < noise_max,
+                f"rules.start_noise must be < 0.5 m + field.border - robot.radius ({noise_max:g} m; kickoff spots "
+                f"stay inside the fence): got {rules.start_noise:g} m")
+    # ---------------------------------------------------------------- end of physical checks
 
     @classmethod
     def from_dict(cls, options: dict[str, Any]) -> EnvConfig:
