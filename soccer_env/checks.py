@@ -18,6 +18,8 @@ import numbers
 from collections.abc import Iterable, Mapping
 from typing import Any
 
+import numpy as np
+
 
 @dataclasses.dataclass(frozen=True)
 class Bound:
@@ -96,7 +98,7 @@ def check_bounds(obj: Any, section: str, bounds: Mapping[str, Bound]) -> None:
 
 def check_bool(name: str, value: Any) -> None:
     """Raise TypeError unless ``value`` is a bool (numpy's included)."""
-    if not isinstance(value, bool) and type(value).__name__ != "bool_":
+    if not isinstance(value, (bool, np.bool_)):
         raise TypeError(f"{name} must be a bool (True or False), got {value!r} ({type(value).__name__})")
 
 
