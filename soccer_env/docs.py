@@ -1,10 +1,13 @@
-"""Generated documentation tables (options, observation, state, events) for the README.
+"""Generated documentation tables (options, observation, state, events) for docs/api.md.
 
     python -m soccer_env.docs          # print the tables
-    python -m soccer_env.docs --write  # rewrite the generated blocks of README.md
+    python -m soccer_env.docs --write  # rewrite the generated blocks of docs/api.md
 
-The tables come from the code (dataclass fields and their docstrings, the observation
-feature lists), and a test checks that README.md holds the current ones.
+The tables come from the code: the option table from the config dataclasses (every field
+of `EnvConfig` and, recursively, of each nested section, with the attribute docstrings as
+meanings), the observation and state tables from the feature lists. A test checks that
+docs/api.md holds the current ones. A generated block is the text between
+``<!-- BEGIN name -->`` and ``<!-- END name -->``.
 """
 
 from __future__ import annotations
@@ -15,9 +18,10 @@ import inspect
 import pathlib
 import re
 import sys
+import textwrap
+import typing
 
-from soccer_env.config import BallSpec, EnvConfig, RewardSpec, RobotSpec, RulesSpec
-from soccer_env.field import FieldSpec
+from soccer_env.config import EnvConfig
 from soccer_env.observation import observation_features, state_features
 
 EVENT_DOCS = {
@@ -41,58 +45,104 @@ EVENT_DOCS = {
 
 
 def field_docs(cls: type) -> dict[str, str]:
-    """Attribute docstrings of a dataclass (the string literal after each field)."""
-    tree = ast.parse(inspect.getsource(cls))
-    body = tree.body[0].body  # type: ignore[attr-defined]
+    """Attribute docstrings of a dataclass (the string literal after each field), base classes
+    included; an empty dict when the source is not available."""
     docs: dict[str, str] = {}
-    for node, nxt in zip(body, body[1:]):
-        if isinstance(node, ast.AnnAssign) and isinstance(node.target, ast.Name):
-            if isinstance(nxt, ast.Expr) and isinstance(nxt.value, ast.Constant) and isinstance(nxt.value.value, str):
-                docs[node.target.id] = " ".join(nxt.value.value.split())
+    for klass in reversed(cls.__mro__):
+        if klass is object or not dataclasses.is_dataclass(klass):
+            continue
+        try:
+            tree = ast.parse(textwrap.dedent(inspect.getsource(klass)))
+        except (OSError, TypeError, SyntaxError):
+            continue
+        body = next((n.body for n in tree.body if isinstance(n, ast.ClassDef)), [])
+        for node, nxt in zip(body, body[1:]):
+            if isinstance(node, ast.AnnAssign) and isinstance(node.target, ast.Name):
+                if isinstance(nxt, ast.Expr) and isinstance(nxt.value, ast.Constant) and isinstance(nxt.value.value, str):
+                    docs[node.target.id] = " ".join(nxt.value.value.split())
     return docs
 
 
 def _default(f: dataclasses.Field) -> str:
     if f.default is not dataclasses.MISSING:
         value = f.default
+        if dataclasses.is_dataclass(value):
+            return f"`{type(value).__name__}()`"
         return f"`{value:.4g}`" if isinstance(value, float) else f"`{value!r}`"
-    if f.default_factory is not dataclasses.MISSING:  # type: ignore[misc]
-        return f"`{f.default_factory.__name__}()`"  # type: ignore[misc]
+    factory = f.default_factory  # type: ignore[misc]
+    if factory is not dataclasses.MISSING:
+        if isinstance(factory, type):
+            return f"`{factory.__name__}()`"
+        try:
+            return f"`{factory()!r}`"
+        except Exception:  # a factory that needs context: say so rather than fail
+            return "computed"
     return "required"
+
+
+def _section_class(owner: type, f: dataclasses.Field) -> type | None:
+    """The dataclass of a nested config section (a field whose value is a spec object), else None."""
+    factory = f.default_factory  # type: ignore[misc]
+    if factory is not dataclasses.MISSING and isinstance(factory, type) and dataclasses.is_dataclass(factory):
+        return factory
+    if f.default is not dataclasses.MISSING and dataclasses.is_dataclass(f.default):
+        return type(f.default)
+    try:
+        hint = typing.get_type_hints(owner).get(f.name)
+    except Exception:
+        hint = None
+    if isinstance(hint, type) and dataclasses.is_dataclass(hint):
+        return hint
+    return None
+
+
+def option_rows(cls: type, prefix: str = "") -> list[str]:
+    """Table rows of a config dataclass: its own fields first, then every nested section
+    (a field holding a dataclass) under ``prefix + name + "."``, recursively. Generic over
+    the dataclasses: a field added, removed or moved into a section shows up on the next run."""
+    docs = field_docs(cls)
+    rows: list[str] = []
+    nested: list[tuple[str, type]] = []
+    for f in dataclasses.fields(cls):
+        if not f.init or f.name.startswith("_"):
+            continue
+        text = docs.get(f.name, "").replace("|", "\\|")
+        rows.append(f"| `{prefix}{f.name}` | {_default(f)} | {text} |")
+        sub = _section_class(cls, f)
+        if sub is not None:
+            nested.append((f"{prefix}{f.name}.", sub))
+    for sub_prefix, sub in nested:
+        rows += option_rows(sub, sub_prefix)
+    return rows
 
 
 def options_table() -> str:
     """Markdown table of every option: env options, then each nested section."""
-    rows = ["| option | default | meaning |", "|---|---|---|"]
-    sections = [("", EnvConfig), ("field.", FieldSpec), ("robot.", RobotSpec), ("ball.", BallSpec),
-                ("rules.", RulesSpec), ("reward.", RewardSpec)]
-    for prefix, cls in sections:
-        docs = field_docs(cls)
-        for f in dataclasses.fields(cls):
-            text = docs.get(f.name, "").replace("|", "\\|")
-            rows.append(f"| `{prefix}{f.name}` | {_default(f)} | {text} |")
-    return "\n".join(rows)
+    return "\n".join(["| option | default | meaning |", "|---|---|---|", *option_rows(EnvConfig)])
 
 
 def observation_table() -> str:
     """Markdown table of the per-robot observation (n robots per team, m opponents)."""
     cfg = EnvConfig()
     feats = observation_features(cfg.field, cfg.rules, 2, 1)
+    names = [f.name for f in feats]
+    mate0 = names.index(next(n for n in names if n.startswith("mate0_")))
+    width = sum(n.startswith("mate0_") for n in names)
+    opp0 = mate0 + width
+    tail = opp0 + sum(n.startswith("opp0_") for n in names)
     rows = ["| index | name | frame | unit | range | meaning |", "|---|---|---|---|---|---|"]
-    index = 0
-    for f in feats:
+    for index, f in enumerate(feats):
         name = re.sub(r"^mate0_", "mate{k}_", re.sub(r"^opp0_", "opp{k}_", f.name))
         desc = f.description.replace("teammate slot 0", "teammate slot k").replace("opponent 0", "opponent k")
         if f.name.startswith("mate0_"):
-            where = f"19 + 7k + {index - 19}, k < n-1"
+            where = f"{mate0} + {width}k + {index - mate0}, k < n-1"
         elif f.name.startswith("opp0_"):
-            where = f"19 + 7(n-1) + 7k + {index - 26}, k < m"
-        elif index >= 33:
-            where = f"19 + 7(n-1) + 7m + {index - 33}"
+            where = f"{mate0} + {width}(n-1) + {width}k + {index - opp0}, k < m"
+        elif index >= tail:
+            where = f"{mate0} + {width}(n-1) + {width}m + {index - tail}"
         else:
             where = str(index)
         rows.append(f"| {where} | `{name}` | {f.frame} | {f.unit} | [{_num(f.low)}, {_num(f.high)}] | {desc} |")
-        index += 1
     return "\n".join(rows)
 
 
@@ -119,22 +169,28 @@ def _num(x: float) -> str:
 BLOCKS = {"options": options_table, "observation": observation_table, "state": state_table, "events": events_table}
 
 
-def render_readme(text: str) -> str:
+API_DOC = pathlib.Path(__file__).resolve().parent.parent / "docs" / "api.md"
+"""The file that holds the generated blocks."""
+
+
+def render(text: str) -> str:
     """``text`` with every generated block replaced by its current content."""
     for name, fn in BLOCKS.items():
         pattern = re.compile(rf"(<!-- BEGIN {name} -->\n)(?:.*?\n)?(<!-- END {name} -->)", re.S)
         if not pattern.search(text):
-            raise ValueError(f"README has no generated block {name!r}")
+            raise ValueError(f"{API_DOC.name} has no generated block {name!r}")
         text = pattern.sub(lambda m, fn=fn: m.group(1) + fn() + "\n" + m.group(2), text)
     return text
 
 
+render_readme = render  # the former name, when the blocks lived in README.md
+
+
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else argv
-    readme = pathlib.Path(__file__).resolve().parent.parent / "README.md"
     if "--write" in argv:
-        readme.write_text(render_readme(readme.read_text()))
-        print(f"updated {readme}")
+        API_DOC.write_text(render(API_DOC.read_text()))
+        print(f"updated {API_DOC}")
     else:
         for name, fn in BLOCKS.items():
             print(f"## {name}\n\n{fn()}\n")

@@ -118,10 +118,8 @@ def test_legacy_and_custom_fields():
     assert env.observation_space("blue_0").contains(obs["blue_0"])
 
 
-def test_readme_tables_are_current():
-    import pathlib
+def test_api_doc_tables_are_current():
+    from soccer_env.docs import API_DOC, render
 
-    from soccer_env.docs import render_readme
-
-    readme = (pathlib.Path(__file__).parent.parent / "README.md").read_text()
-    assert render_readme(readme) == readme, "README tables are stale: run python -m soccer_env.docs --write"
+    text = API_DOC.read_text()
+    assert render(text) == text, "docs/api.md tables are stale: run python -m soccer_env.docs --write"
