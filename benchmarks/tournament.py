@@ -43,7 +43,7 @@ its own perspective, whichever side it played.
   with none of the team's robots holding the ball (CAMBADA's definition), and it succeeds
   when exactly one robot of the team goes for the ball. It reads robots, not intentions:
   CAMBADA's supporters moving up with the ball count, a Striker turning behind the ball does
-  not, so for CAMBADA it is far below its own figure (README); use it to compare teams;
+  not, so for CAMBADA it is far below its own figure (docs/results.md); use it to compare teams;
 * ``goals_by_origin``: the team's goals per match by the last restart before them
   (`ORIGINS`: ``own_throw_in`` = after a throw-in the team took, ``their_kickoff`` = after
   the other team's kickoff, ..., ``dropped_ball``); ``goals_deflected_per_match``: its goals

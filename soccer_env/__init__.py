@@ -28,7 +28,7 @@ def parallel_env(render_mode: str | None = None, **options: Any) -> SoccerParall
             camera; falls back to top-down when no GL is available).
         **options: `EnvConfig` options: team_size, controlled, opponent, action_level,
             control_period, physics_step, duration, end_on_goal, field, robot, ball,
-            rules, reward (sections as spec objects or dicts). See the README table.
+            rules, reward (sections as spec objects or dicts). See docs/api.md.
 
     Returns:
         A `SoccerParallelEnv`.

@@ -287,7 +287,7 @@ Controlled = Literal["blue", "yellow", "both"]
 
 @dataclasses.dataclass(frozen=True)
 class EnvConfig:
-    """Everything that defines a game. See the README's option table."""
+    """Everything that defines a game (the option table of docs/api.md is generated from these fields)."""
 
     team_size: int | tuple[int, int] = 5
     """Robots per side (1-5); a pair (blue, yellow) for uneven sides."""

@@ -36,7 +36,7 @@ class SoccerParallelEnv(ParallelEnv):
 
     ## Observation Space
     Box float32 per robot, in the team's attacking frame; every feature is listed in the
-    README table (generated from `soccer_env.observation.observation_features`).
+    docs/api.md table (generated from `soccer_env.observation.observation_features`).
     ``state()`` gives the global state (world frame, `state_features`).
 
     ## Rewards
@@ -52,7 +52,7 @@ class SoccerParallelEnv(ParallelEnv):
     ``end_on_goal=True``. Stepping an ended episode raises RuntimeError.
 
     ## Arguments
-    See `soccer_env.parallel_env` and the README option table (`EnvConfig`).
+    See `soccer_env.parallel_env` and the option table of docs/api.md (`EnvConfig`).
     """
 
     metadata = {"render_modes": ["rgb_array", "rgb_array_3d"], "name": "soccer_msl_v0", "render_fps": 25,

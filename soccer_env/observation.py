@@ -6,7 +6,7 @@ and one policy plays either side. The **robot frame** has x along the robot's he
 (its kicker) and y to its left. Units: m, m/s, rad/s, s.
 
 `observation_features` / `state_features` are the single source of the layouts: the
-README table is generated from them, the spaces' bounds come from them, and tests check
+docs/api.md table is generated from them, the spaces' bounds come from them, and tests check
 the vectors against them. Values are clipped to the bounds (documented per feature).
 """
 

@@ -14,7 +14,7 @@ of one). Its teammates are driven by the ``teammates`` TeamPolicy ("cambada", "c
 "static", "random" or an object), the other team by ``opponent``; both act every control
 cycle on the robot's field, as in `SoccerVectorEnv`.
 
-* Observation: the robot's own observation vector (its team's attacking frame; the README
+* Observation: the robot's own observation vector (its team's attacking frame; the docs/api.md
   observation table), float32, bounds from that table.
 * Action, ``action_level="motion"``: Box(-1, 1, (6,)) float32 (`soccer_env.actions`:
   robot-frame velocity, kick, lob, dribbler); out-of-range values are clipped, NaN/inf raise.

@@ -29,7 +29,7 @@ import gymnasium
 import numpy as np
 
 VIEW_FIELDS: dict[str, str] = {
-    "obs": "(B, n, obs_dim) float32: the robots' observation vectors (README observation table).",
+    "obs": "(B, n, obs_dim) float32: the robots' observation vectors (docs/api.md observation table).",
     "pos": "(B, n, 2) m: own robots' positions.",
     "yaw": "(B, n) rad: own robots' headings.",
     "vel": "(B, n, 3) (m/s, m/s, rad/s): own robots' velocities (vx, vy, omega).",

@@ -326,3 +326,27 @@ def test_single_robot_env_bad_arguments():
     role.reset(seed=0)
     with pytest.raises(ValueError, match="must be in"):
         role.step(8)
+
+
+def test_single_robot_env_supports_every_role_option_through_the_shared_role_layer():
+    """SingleRobotEnv at the role level with role_auto and cambada options: the same
+    RoleLayer as the vector env; "auto" on the learner is CAMBADA's own play (the same
+    trajectory as the vector env with every robot on "auto")."""
+    single = SingleRobotEnv(team_size=3, opponent="chase", action_level="role", role_period=2, role_auto=True,
+                            cambada={"protect_volley": True}, duration=6.0)
+    assert isinstance(single.layer, RoleLayer) and single.action_space.n == 9
+    assert single.layer.executor.protect_volley and single.layer.period == 2
+    vec = soccer_env.vector_env(num_fields=1, team_size=3, opponent="chase", action_level="role", role_period=2,
+                                role_auto=True, cambada={"protect_volley": True}, duration=6.0)
+    obs, info = single.reset(seed=5)
+    vobs, _ = vec.reset(seed=5)
+    assert info["action_mask"].shape == (9,) and info["action_mask"][8] == 1
+    np.testing.assert_array_equal(obs, vobs[0, single.robot])
+    for _ in range(40):
+        obs, rew, term, trunc, info = single.step(8)
+        vobs, vrew, *_ = vec.step(np.full((1, 3), 8))
+        np.testing.assert_array_equal(obs, vobs[0, single.robot])
+        assert rew == vrew[0, single.robot] and info["action_mask"][8] == 1
+    assert single.layer.decisions[8] == 40                    # the learner's decisions only
+    with pytest.raises(ValueError, match=r"must be in \[0, 9\)"):
+        single.step(9)

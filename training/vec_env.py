@@ -8,7 +8,7 @@
 
 Parameter sharing: every controlled robot on every field is one SB3 environment slot, so
 one policy drives all of them, each from its own observation (its team's attacking frame,
-see the README observation table). Slot ``i`` is field ``i // A``, agent ``i % A`` of the
+see the observation table of docs/api.md). Slot ``i`` is field ``i // A``, agent ``i % A`` of the
 vector env (``A = len(agents)``, blue before yellow; `slot_field`, `slot_agent`). The
 uncontrolled team is the ``opponent`` TeamPolicy, run inside the vector env as usual;
 ``controlled="both"`` gives self-play with one shared policy for both teams.
@@ -33,7 +33,7 @@ current observations (rules in `agents.cambada.role_layer.role_masks`) for sb3-c
 MaskablePPO; ``env_method("action_masks")`` gives the same, one row per slot.
 
 Speed: use ``torch.set_num_threads(1)`` for small MLP policies; torch's and MuJoCo's thread
-pools compete for the cores (see the README's Training section for figures).
+pools compete for the cores (see docs/training.md for figures).
 
 Seeding: `seed(s)` (SB3's convention, applied at the next `reset`) seeds the whole vector
 env with ``s``: one seed fixes physics, referee, opponents and the CAMBADA layer of every
