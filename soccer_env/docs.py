@@ -183,7 +183,6 @@ def render(text: str) -> str:
     return text
 
 
-render_readme = render  # the former name, when the blocks lived in README.md
 
 
 def main(argv: list[str] | None = None) -> int:
