@@ -383,7 +383,15 @@ def _from_spec(path: str = "") -> LearnedTeam:
     return LearnedTeam(path)
 
 
+def shipped_team(name: str = "role_5v5_vs_chase") -> LearnedTeam:
+    """``make_team("shipped")`` / ``make_team("shipped:role_3v3_vs_chase")``."""
+    return LearnedTeam(shipped_policy(name or "role_5v5_vs_chase"))
+
+
+team_from_spec = _from_spec
+"""The factory `soccer_env.teams.TEAMS_BUILTIN` names for ``"learned:path"``."""
+
 register_team("learned", _from_spec)
-register_team("shipped", lambda name="role_5v5_vs_chase": LearnedTeam(shipped_policy(name or "role_5v5_vs_chase")))
+register_team("shipped", shipped_team)
 
 __all__ = ["LearnedTeam", "shipped_policy", "SHIPPED", "PolicyMeta", "save_policy", "load_meta", "atomic_write", "OBS_VERSION"]

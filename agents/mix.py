@@ -52,6 +52,9 @@ def _from_spec(argument: str) -> MixTeam:
     return MixTeam(members)
 
 
+team_from_spec = _from_spec
+"""The factory `soccer_env.teams.TEAMS_BUILTIN` names for ``"mix:a+b"``."""
+
 register_team("mix", _from_spec)
 
 __all__ = ["MixTeam"]

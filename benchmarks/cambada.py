@@ -10,22 +10,19 @@
   kicks) and completed, set pieces per match by type, set-piece violations by CAMBADA,
   and coordination success (fraction of free-ball decision cycles with exactly one robot
   approaching the ball, `CambadaTeam.coordination_success`). Matches and statistics come
-  from `benchmarks.tournament` (`play_pairing`, `interval95`).
+  from `soccer_env.evaluation` (`play_pairing`, `interval95`).
 * **speed**: CAMBADA vs CAMBADA on B = 64 fields, 5v5, in field-steps/s, against the raw
-  vector env (random actions, no team policy) of the same size in the same run.
+  vector env (random actions, no team policy) of the same size in the same run
+  (`soccer_env.evaluation.teams_vs_raw`).
 """
 
 from __future__ import annotations
 
 import argparse
 import json
-import time
 
-import numpy as np
-
-import soccer_env
 from agents.cambada import CambadaTeam
-from benchmarks.tournament import Entrant, interval95, play_pairing
+from soccer_env.evaluation import Entrant, interval95, play_pairing, teams_vs_raw
 
 __all__ = ["SET_PIECES", "evaluate", "interval95", "main", "speed"]
 
@@ -35,7 +32,7 @@ SET_PIECES = ("kickoff", "throw_in", "goal_kick", "corner", "free_kick", "droppe
 def evaluate(opponent: str, team_size: int, matches: int, duration: float, seed: int = 0,
              pushing_fouls: bool = False) -> dict:
     """CAMBADA against ``opponent`` over ``matches`` (half as blue, half as yellow), from
-    CAMBADA's perspective; the matches and statistics are `benchmarks.tournament`'s
+    CAMBADA's perspective; the matches and statistics are `soccer_env.evaluation`'s
     (`play_pairing`, `interval95`), all matches of a side on one env. ``pushing_fouls``
     plays with `RulesSpec.pushing_fouls` on."""
     half = max(1, matches // 2)
@@ -66,33 +63,10 @@ def evaluate(opponent: str, team_size: int, matches: int, duration: float, seed:
 
 def speed(fields: int = 64, threads: int = 2, seconds: float = 5.0) -> dict:
     """CAMBADA vs CAMBADA against the raw vector env, field-steps/s, same run."""
-    def run(env, act) -> float:
-        for _ in range(10):
-            env.step(act())
-        n, t0 = 0, time.perf_counter()
-        while time.perf_counter() - t0 < seconds:
-            env.step(act())
-            n += 1
-        return n * fields / (time.perf_counter() - t0)
-
-    blue = CambadaTeam()
-    env = soccer_env.vector_env(num_fields=fields, nthread=threads, team_size=5, opponent=CambadaTeam())
-    env.reset(seed=0)
-    blue.reset(1, "blue", (5, 5), fields)
-    cambada = run(env, lambda: blue.act(env.team_view(0)))
-    raw_env = soccer_env.vector_env(num_fields=fields, nthread=threads, team_size=5, opponent="static")
-    raw_env.reset(seed=0)
-    rng = np.random.default_rng(0)
-    pool = rng.uniform(-1, 1, (16, fields, 5, 6))
-    i = [0]
-
-    def random_actions() -> np.ndarray:
-        i[0] += 1
-        return pool[i[0] % len(pool)]
-
-    raw = run(raw_env, random_actions)
-    return {"fields": fields, "threads": threads, "cambada_steps_per_s": cambada, "raw_env_steps_per_s": raw,
-            "ratio": cambada / raw, "target": 0.3}
+    r = teams_vs_raw(CambadaTeam(), CambadaTeam(), fields=fields, team_size=5, nthread=threads, seconds=seconds,
+                     warmup=10, seed=0)
+    return {"fields": fields, "threads": threads, "cambada_steps_per_s": r["team_steps_per_s"],
+            "raw_env_steps_per_s": r["raw_steps_per_s"], "ratio": r["ratio"], "target": 0.3}
 
 
 def main(argv: list[str] | None = None) -> int:

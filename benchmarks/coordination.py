@@ -47,6 +47,7 @@ import csv
 import json
 import pathlib
 import time
+from typing import Any, Callable
 
 import numpy as np
 
@@ -239,40 +240,56 @@ def dynamic(fields: int = 32, duration: float = 120.0, team_size: int = 5, seed:
     Returns {"dt": (N,), "ok": (N,) bool, "success": rate, "tree": `fit_tree` output, ...}.
     """
     from agents.cambada import CambadaTeam
-    from soccer_env.referee import PLAY
-    from soccer_env.vector import SoccerVectorEnv
+    from soccer_env.config import EnvConfig
+    from soccer_env.match import play_match
 
     model = make_predictor(predictor)
     sensor = SensorSpec(noise_base=noise_base, noise_per_m=noise_per_m)
     team = CambadaTeam(predictor=model, sensor=sensor)
     opp = CambadaTeam(predictor=model, sensor=sensor) if opponent == "cambada" else opponent
-    env = SoccerVectorEnv(num_fields=fields, team_size=team_size, controlled="blue", opponent=opp,
-                          autoreset=False, duration=duration)
-    env.reset(seed=seed)
-    team.reset(seed + 1, "blue", env.sizes, fields)
-    players = team.field_player
-    dts, oks = [], []
-    steps = int(round(duration / env.config.control_period))
     start = time.perf_counter()
     with _progress(progress) as bar:
+        steps = int(round(duration / EnvConfig().control_period))
         task = bar.add_task("dynamic play", total=steps) if bar else None
-        for _ in range(steps):
-            view = env.team_view(0)
-            actions = team.act(view)
-            free = (view.phase == PLAY) & ~view.holding.any(1) & ~env.physics.holding.any(1)
-            if free.any():
-                own = np.diagonal(team.last_times, axis1=1, axis2=2)[free][:, players]
-                two = np.sort(own, axis=1)[:, :2]
-                strikers = team.approaching[free][:, players].sum(1)
-                dts.append(two[:, 1] - two[:, 0])
-                oks.append(strikers == 1)
-            env.step(actions)
-            if bar:
-                bar.advance(task)
-    dt, ok = np.concatenate(dts), np.concatenate(oks)
+        log = DecisionLog(team, None if bar is None else lambda: bar.advance(task))
+        play_match(team, opp, team_size=team_size, duration=duration, seed=seed, fields=fields, on_step=log,
+                   team_seed=seed + 1)
+    dt, ok = np.concatenate(log.dts), np.concatenate(log.oks)
     return {"dt": dt, "ok": ok, "success": float(ok.mean()), "decisions": int(len(ok)),
             "seconds": time.perf_counter() - start, "tree": fit_tree(dt, ok), "fields": fields,
             "duration": duration, "team_size": team_size, "opponent": opponent, "predictor": type(model).__name__}
+
+
+class DecisionLog:
+    """``on_step`` hook of `play_match` for `dynamic`: logs the blue CAMBADA team's
+    free-ball decisions (dt of its field players' two smallest own times, and whether
+    exactly one of them is ``approaching``).
+
+    A decision is the team's ``act`` on the state before a step; the hook runs after the
+    step, so it judges "ball free" on the state the next ``act`` will see and pairs it with
+    that act's records one step later. The state before the first step (a kickoff, never
+    in play) holds no decision.
+    """
+
+    def __init__(self, team: Any, advance: Callable[[], None] | None = None) -> None:
+        self.team, self.advance = team, advance
+        self.dts: list[np.ndarray] = []
+        self.oks: list[np.ndarray] = []
+        self._free: np.ndarray | None = None  # ball free in the state the team decided on
+
+    def __call__(self, env: Any) -> None:
+        from soccer_env.referee import PLAY
+
+        team, free = self.team, self._free
+        if free is not None and free.any():
+            players = team.field_player
+            own = np.diagonal(team.last_times, axis1=1, axis2=2)[free][:, players]
+            two = np.sort(own, axis=1)[:, :2]
+            self.dts.append(two[:, 1] - two[:, 0])
+            self.oks.append(team.approaching[free][:, players].sum(1) == 1)
+        self._free = (env.referee.phase == PLAY) & ~env.physics.holding.any(1)
+        if self.advance is not None:
+            self.advance()
 
 
 def fit_tree(dt: np.ndarray, ok: np.ndarray, depth: int = 2, min_leaf: float = 0.02) -> dict:

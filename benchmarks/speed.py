@@ -10,33 +10,20 @@ the yellow team by the built-in random TeamPolicy):
 * ``vector``: `SoccerVectorEnv.step` with B fields on T threads, in field-steps/s, against
   ``mujoco.batch.Batch(model, B, T).step(nstep=substeps)`` with random controls.
 
-The ratio env / raw is the figure of merit (targets: >= 0.5 and >= 0.7).
+The ratio env / raw is the figure of merit (targets: >= 0.5 and >= 0.7). Rates are
+`soccer_env.evaluation.throughput` (calls/s after a warm-up).
 """
 
 from __future__ import annotations
 
 import argparse
 import json
-import time
 
 import mujoco
 import numpy as np
 
 import soccer_env
-
-
-def _timed(fn, seconds: float, warmup: int = 20) -> float:
-    """Calls per second of ``fn`` over about ``seconds``."""
-    for _ in range(warmup):
-        fn()
-    n, start = 0, time.perf_counter()
-    while True:
-        for _ in range(50):
-            fn()
-        n += 50
-        elapsed = time.perf_counter() - start
-        if elapsed >= seconds:
-            return n / elapsed
+from soccer_env.evaluation import env_throughput, random_actions, throughput
 
 
 def bench_parallel(seconds: float, team_size: int = 5) -> dict:
@@ -54,7 +41,7 @@ def bench_parallel(seconds: float, team_size: int = 5) -> dict:
         i[0] += 1
         env.step({name: a[k] for k, name in enumerate(agents)})
 
-    env_rate = _timed(env_step, seconds)
+    env_rate = throughput(env_step, seconds, warmup=20)
     phys = env.vec.physics
     model = phys.model
     data = mujoco.MjData(model)
@@ -67,7 +54,7 @@ def bench_parallel(seconds: float, team_size: int = 5) -> dict:
         j[0] += 1
         mujoco.mj_step(model, data, nstep=phys.substeps)
 
-    raw_rate = _timed(raw_step, seconds)
+    raw_rate = throughput(raw_step, seconds, warmup=20)
     return {"name": "parallel (B=1)", "env_steps_per_s": env_rate, "raw_steps_per_s": raw_rate,
             "ratio": env_rate / raw_rate, "target": 0.5}
 
@@ -79,14 +66,7 @@ def bench_vector(seconds: float, fields: int, threads: int, team_size: int = 5) 
                                 opponent="random")
     env.reset(seed=0)
     rng = np.random.default_rng(0)
-    pool = rng.uniform(-1, 1, (17, fields, team_size, 6))
-    i = [0]
-
-    def env_step() -> None:
-        env.step(pool[i[0] % len(pool)])
-        i[0] += 1
-
-    env_rate = _timed(env_step, seconds, warmup=3) * fields
+    env_rate = env_throughput(env, random_actions(env, rng, pool=17), seconds, warmup=3)
     phys = env.physics
     raw = mjbatch.Batch(phys.model, fields, threads)
     raw.bind("qpos")[:] = phys.qpos
@@ -99,7 +79,7 @@ def bench_vector(seconds: float, fields: int, threads: int, team_size: int = 5) 
         j[0] += 1
         raw.step(nstep=phys.substeps)
 
-    raw_rate = _timed(raw_step, seconds, warmup=3) * fields
+    raw_rate = throughput(raw_step, seconds, warmup=3) * fields
     return {"name": f"vector (B={fields}, {threads} threads)", "env_steps_per_s": env_rate,
             "raw_steps_per_s": raw_rate, "ratio": env_rate / raw_rate, "target": 0.7}
 

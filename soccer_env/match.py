@@ -7,8 +7,8 @@ from typing import Any, Callable
 
 import numpy as np
 
-from agents.base import TeamPolicy, make_team
 from soccer_env.referee import EVENTS
+from soccer_env.teams import TeamPolicy, make_team
 from soccer_env.vector import SoccerVectorEnv
 
 
@@ -38,7 +38,8 @@ class MatchResult:
 
 def play_match(blue: str | TeamPolicy, yellow: str | TeamPolicy, team_size: int | tuple[int, int] = 5,
                duration: float = 180.0, seed: int = 0, fields: int = 1, nthread: int = 0,
-               on_step: Callable[[SoccerVectorEnv], None] | None = None, **options: Any) -> MatchResult:
+               on_step: Callable[[SoccerVectorEnv], None] | None = None, team_seed: int | None = None,
+               **options: Any) -> MatchResult:
     """Play ``fields`` matches of ``blue`` against ``yellow`` at once.
 
     Args:
@@ -49,6 +50,8 @@ def play_match(blue: str | TeamPolicy, yellow: str | TeamPolicy, team_size: int 
         fields: number of matches played in parallel on a `SoccerVectorEnv`.
         nthread: physics threads (0: all cores).
         on_step: called with the env after every step (e.g. to grab video frames).
+        team_seed: seed of the blue team's reset (default ``seed + 1_000_003``; the yellow
+            team is reset by the env from its generator).
         **options: further `EnvConfig` options (field, rules, robot, ...).
 
     Returns:
@@ -58,7 +61,7 @@ def play_match(blue: str | TeamPolicy, yellow: str | TeamPolicy, team_size: int 
     env = SoccerVectorEnv(num_fields=fields, nthread=nthread, autoreset=False, team_size=team_size,
                           controlled="blue", opponent=make_team(yellow), duration=duration, **options)
     env.reset(seed=seed)
-    blue_team.reset(seed + 1_000_003, "blue", env.sizes, fields)
+    blue_team.reset(seed + 1_000_003 if team_seed is None else team_seed, "blue", env.sizes, fields)
     totals = {name: np.zeros((fields, 2), dtype=np.int64) for name in EVENTS}
     for i, counts in enumerate(env.referee.events):  # the opening kickoff
         totals[EVENTS[i]] += counts
