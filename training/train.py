@@ -415,55 +415,32 @@ def _opponent(spec: str, meta: Any, path: pathlib.Path | None, deterministic: bo
 def evaluate(team: Any, opponent: Any, sizes: tuple[int, int], cfg: TrainConfig, label: str) -> dict[str, Any]:
     """``cfg.eval_matches`` matches of ``team`` against ``opponent`` (factories of fresh
     TeamPolicies), ``team`` blue in the first half, yellow in the rest; ``sizes`` = (team's,
-    opponent's) robots; fixed seeds (the same matches every time). Returns counts and rates
+    opponent's) robots; fixed seeds (the same matches every time: both sides' batches seeded
+    ``cfg.seed + 7777``). A `soccer_env.evaluation.play_pairing`; returns counts and rates
     from ``team``'s point of view."""
-    from soccer_env.match import play_match
+    from soccer_env.evaluation import Entrant, play_pairing
 
-    n, m = sizes
-    blue_fields = (cfg.eval_matches + 1) // 2
-    diffs, gf, ga = [], 0, 0
-    t0 = time.perf_counter()
-    for side, fields in (("blue", blue_fields), ("yellow", cfg.eval_matches - blue_fields)):
-        if fields == 0:
-            continue
-        me, opp = team(), opponent()
-        blue, yellow = (me, opp) if side == "blue" else (opp, me)
-        sizes = (n, m) if side == "blue" else (m, n)
-        res = play_match(blue, yellow, team_size=sizes, duration=cfg.eval_duration, seed=cfg.seed + 7_777,
-                         fields=fields, nthread=cfg.nthread, **cfg.eval_options)
-        goals = res.goals if side == "blue" else res.goals[:, ::-1]
-        diffs.append(goals[:, 0] - goals[:, 1])
-        gf, ga = gf + int(goals[:, 0].sum()), ga + int(goals[:, 1].sum())
-    d = np.concatenate(diffs)
+    r = play_pairing(Entrant("learner", team), Entrant(label, opponent), matches=cfg.eval_matches,
+                     duration=cfg.eval_duration, team_size=sizes, fields=(cfg.eval_matches + 1) // 2,
+                     seed=cfg.seed + 7_777, seed_step=0, nthread=cfg.nthread, **cfg.eval_options)
+    d = r.goal_difference
     return {"opponent": label, "matches": len(d), "wins": int((d > 0).sum()), "draws": int((d == 0).sum()),
             "losses": int((d < 0).sum()), "win_rate": float((d > 0).mean()), "goal_diff": float(d.mean()),
-            "goals_for": gf, "goals_against": ga, "eval_seconds": round(time.perf_counter() - t0, 2)}
+            "goals_for": int(r.goals[:, 0].sum()), "goals_against": int(r.goals[:, 1].sum()),
+            "eval_seconds": round(r.wall_time, 2)}
 
 
 def raw_bench(vec: Any, seconds: float, seed: int) -> dict[str, float]:
     """Step the `SoccerVectorEnv` ``vec`` with random (valid) actions for ``seconds``:
-    field-steps/s and robot-steps/s (SB3 timesteps/s) of the bare env."""
+    field-steps/s and robot-steps/s (SB3 timesteps/s) of the bare env
+    (`soccer_env.evaluation.env_throughput`)."""
     if seconds <= 0:
         return {}
-    rng = np.random.default_rng(seed)
+    from soccer_env.evaluation import env_throughput, random_actions
+
     vec.reset(seed=seed)
-    B, A = vec.num_fields, len(vec.agents)
-
-    def step() -> None:
-        if vec.role_level:
-            act = np.argmax(rng.random((B, A, len(vec.roles))) * vec.role_masks(), axis=-1)
-        else:
-            act = rng.uniform(-1.0, 1.0, (B, A, 6))
-        vec.step(act)
-
-    for _ in range(5):  # warm-up (first calls compile and allocate)
-        step()
-    steps, t0 = 0, time.perf_counter()
-    while time.perf_counter() - t0 < seconds:
-        step()
-        steps += 1
-    dt = time.perf_counter() - t0
-    return {"raw_field_steps_per_s": steps * B / dt, "raw_robot_steps_per_s": steps * B * A / dt}
+    rate = env_throughput(vec, random_actions(vec, seed), seconds, warmup=5)
+    return {"raw_field_steps_per_s": rate, "raw_robot_steps_per_s": rate * len(vec.agents)}
 
 
 def _csv_append(path: pathlib.Path, row: dict[str, Any]) -> None:
