@@ -69,6 +69,34 @@ def speed(fields: int = 64, threads: int = 2, seconds: float = 5.0) -> dict:
             "raw_env_steps_per_s": r["raw_steps_per_s"], "ratio": r["ratio"], "target": 0.3}
 
 
+PAIRINGS: tuple[tuple[str, int, bool], ...] = (("chase", 5, False), ("chase", 3, False), ("chase", 1, False),
+                                               ("cambada", 5, False), ("chase", 5, True))
+"""(opponent, team size, pushing fouls) of the benchmark's pairings."""
+
+
+def run(matches: int = 100, duration: float = 180.0, speed_seconds: float | None = 5.0,
+        progress: bool = False) -> dict:
+    """Every pairing of `PAIRINGS` (`evaluate`), and `speed` unless ``speed_seconds`` is None:
+    ``{"matches": [...], "speed": {...}}``."""
+    import contextlib
+
+    results = []
+    if progress:
+        from rich.progress import Progress
+
+        bar = Progress(transient=True)
+    with bar if progress else contextlib.nullcontext():
+        task = bar.add_task("matches", total=len(PAIRINGS)) if progress else None
+        for opp, n, fouls in PAIRINGS:
+            results.append(evaluate(opp, n, matches, duration, pushing_fouls=fouls))
+            if progress:
+                bar.advance(task)
+    out: dict = {"matches": results}
+    if speed_seconds is not None:
+        out["speed"] = speed(seconds=speed_seconds)
+    return out
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--matches", type=int, default=100)
@@ -79,19 +107,9 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     if args.quick:
         args.matches, args.duration = 4, 30.0
-    pairings = [("chase", 5, False), ("chase", 3, False), ("chase", 1, False), ("cambada", 5, False),
-                ("chase", 5, True)]  # the last with pushing fouls called
-    results = []
-    from rich.progress import Progress
-
-    with Progress(transient=True) as progress:
-        task = progress.add_task("matches", total=len(pairings))
-        for opp, n, fouls in pairings:
-            results.append(evaluate(opp, n, args.matches, args.duration, pushing_fouls=fouls))
-            progress.advance(task)
-    out = {"matches": results}
-    if not args.no_speed:
-        out["speed"] = speed(seconds=1.0 if args.quick else 5.0)
+    out = run(args.matches, args.duration, None if args.no_speed else (1.0 if args.quick else 5.0),
+              progress=not args.json)
+    results = out["matches"]
     if args.json:
         print(json.dumps(out, indent=2))
         return 0

@@ -84,6 +84,12 @@ def bench_vector(seconds: float, fields: int, threads: int, team_size: int = 5) 
             "raw_steps_per_s": raw_rate, "ratio": env_rate / raw_rate, "target": 0.7}
 
 
+def run(seconds: float = 3.0, fields: int = 256, threads: int = 2, team_size: int = 5) -> dict:
+    """Both rows: ``{"team_size", "rows": [parallel, vector]}``."""
+    return {"team_size": team_size, "rows": [bench_parallel(seconds, team_size),
+                                             bench_vector(seconds, fields, threads, team_size)]}
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--fields", type=int, default=256)
@@ -93,8 +99,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--json", action="store_true", help="print JSON instead of a table")
     parser.add_argument("--check", action="store_true", help="exit with status 1 if a ratio misses its target")
     args = parser.parse_args(argv)
-    rows = [bench_parallel(args.seconds, args.team_size),
-            bench_vector(args.seconds, args.fields, args.threads, args.team_size)]
+    rows = run(args.seconds, args.fields, args.threads, args.team_size)["rows"]
     failed = args.check and any(r["ratio"] < r["target"] for r in rows)
     if args.json:
         print(json.dumps({"team_size": args.team_size, "rows": rows}, indent=2))

@@ -1,0 +1,196 @@
+"""docs/results.md from stored benchmark JSON: run a benchmark, keep its figures, render the tables.
+
+    python -m benchmarks.results run cambada [shipped_5v5 speed ...]   # measure, write docs/results/NAME.json
+    python -m benchmarks.results render                                # rewrite the tables of docs/results.md
+    python -m benchmarks.results list
+
+Each record ``docs/results/NAME.json`` holds ``{"name", "date", "command", "seconds",
+"machine", "data"}``: ``data`` is what the benchmark returned (`benchmarks.cambada.run`,
+`benchmarks.tournament.tournament(...).to_dict()`, `benchmarks.speed.run`). The tables of
+``docs/results.md`` between ``<!-- BEGIN results:NAME -->`` and ``<!-- END results:NAME -->``
+are rendered from those records only, so a table always says when and how it was measured;
+a test checks they are current.
+"""
+
+from __future__ import annotations
+
+import argparse
+import datetime
+import json
+import os
+import pathlib
+import platform
+import re
+import time
+from typing import Any, Callable
+
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+RECORDS = ROOT / "docs" / "results"
+PAGE = ROOT / "docs" / "results.md"
+
+
+# ---------------------------------------------------------------------- measuring
+def _cambada() -> dict[str, Any]:
+    from benchmarks.cambada import run
+
+    return run(matches=100, duration=180.0, speed_seconds=5.0)
+
+
+def _shipped(team_size: int, policy: str) -> Callable[[], dict[str, Any]]:
+    def measure() -> dict[str, Any]:
+        from benchmarks.tournament import tournament
+
+        teams = {"learned": f"shipped:{policy}", "cambada": "cambada"}
+        return tournament(teams, ["chase", "cambada"], matches=100, duration=180.0, team_size=team_size).to_dict()
+
+    return measure
+
+
+def _speed() -> dict[str, Any]:
+    from benchmarks.speed import run
+
+    return run(seconds=3.0, fields=256, threads=2, team_size=5)
+
+
+BENCHMARKS: dict[str, tuple[str, Callable[[], dict[str, Any]]]] = {
+    "cambada": ("python -m benchmarks.cambada --json", _cambada),
+    "shipped_5v5": ("soccer-env bench tournament learned=shipped:role_5v5_vs_chase cambada --vs chase cambada "
+                    "--matches 100 --duration 180 --team-size 5", _shipped(5, "role_5v5_vs_chase")),
+    "shipped_3v3": ("soccer-env bench tournament learned=shipped:role_3v3_vs_chase cambada --vs chase cambada "
+                    "--matches 100 --duration 180 --team-size 3", _shipped(3, "role_3v3_vs_chase")),
+    "speed": ("python -m benchmarks.speed --json", _speed),
+}
+"""Record name -> (the equivalent command, the measurement)."""
+
+
+def measure(name: str, out: pathlib.Path = RECORDS) -> pathlib.Path:
+    """Run benchmark ``name`` and store its record; returns the JSON path."""
+    if name not in BENCHMARKS:
+        raise ValueError(f"unknown benchmark {name!r}; known: {sorted(BENCHMARKS)}")
+    command, fn = BENCHMARKS[name]
+    t0 = time.perf_counter()
+    data = fn()
+    record = {"name": name, "date": datetime.date.today().isoformat(), "command": command,
+              "seconds": round(time.perf_counter() - t0, 1),
+              "machine": f"{platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}",
+              "data": data}
+    out.mkdir(parents=True, exist_ok=True)
+    path = out / f"{name}.json"
+    path.write_text(json.dumps(record, indent=1, default=float) + "\n")
+    return path
+
+
+def load(name: str, records: pathlib.Path = RECORDS) -> dict[str, Any]:
+    """The stored record ``name``."""
+    return json.loads((records / f"{name}.json").read_text())
+
+
+# ---------------------------------------------------------------------- rendering
+def _gd(x: float, ci: list[float]) -> str:
+    return f"{x:+.2f} [{ci[0]:+.2f}, {ci[1]:+.2f}]".replace("-", "−")
+
+
+def _wdl(f: dict[str, Any]) -> str:
+    return f"{f['wins']}-{f['draws']}-{f['losses']}"
+
+
+def _pct(x: float | None, digits: int = 0) -> str:
+    return "n/a" if x is None else f"{100 * x:.{digits}f} %"
+
+
+def _source(rec: dict[str, Any]) -> str:
+    return (f"Measured {rec['date']} with `{rec['command']}` ({rec['machine']}; {rec['seconds']:.0f} s; "
+            f"record `docs/results/{rec['name']}.json`).")
+
+
+def render_cambada(rec: dict[str, Any]) -> str:
+    rows = ["| pairing | W-D-L | goal diff [95 % CI] | goals for | passes done / tried | set-piece violations "
+            "| coordination |", "|---|---|---|---|---|---|---|"]
+    for r in rec["data"]["matches"]:
+        opp = "CAMBADA" if r["opponent"] == "cambada" else r["opponent"]
+        name = f"CAMBADA vs {opp} {r['team_size']}v{r['team_size']}" + (", pushing fouls" if r["pushing_fouls"] else "")
+        rows.append(f"| {name} | {_wdl(r)} | {_gd(r['goal_difference'], r['gd_ci95'])} | "
+                    f"{r['goals_for_per_match']:.2f} | {r['passes_completed_per_match']:.1f} / "
+                    f"{r['passes_attempted_per_match']:.1f} | {r['setpiece_violations_per_match']:.2f} | "
+                    f"{_pct(r['coordination_success'], 2)} |")
+    text = _source(rec) + " " + (f"{rec['data']['matches'][0]['matches']} matches of "
+                                 f"{rec['data']['matches'][0]['duration']:.0f} s per pairing, CAMBADA blue in half "
+                                 "of them; per match, CAMBADA's own counts.\n\n") + "\n".join(rows)
+    sp = rec["data"]["matches"][0]["setpieces_per_match"]
+    text += ("\n\nSet pieces per match, first row: " + ", ".join(f"{k.replace('_', ' ')} {v:.1f}"
+                                                                for k, v in sp.items()) + ".")
+    if "speed" in rec["data"]:
+        s = rec["data"]["speed"]
+        text += (f"\n\nSpeed, same run: CAMBADA vs CAMBADA on {s['fields']} fields, "
+                 f"{s['cambada_steps_per_s']:,.0f} field-steps/s, {s['ratio']:.2f} of the raw vector env "
+                 f"({s['raw_env_steps_per_s']:,.0f}) in the same run (target ≥ {s['target']}).")
+    return text
+
+
+def render_tournament(rec: dict[str, Any]) -> str:
+    rows = ["| A vs B | A's W-D-L | goal diff [95 % CI] | goals A / B | shots A | passes done / non-shot kicks A "
+            "| possession A |", "|---|---|---|---|---|---|---|"]
+    for f in rec["data"]["pairings"]:
+        a, b = f["a"], f["b"]
+        rows.append(f"| {a['team']} vs {b['team']} | {_wdl(f)} | {_gd(f['goal_difference'], f['gd_ci95'])} | "
+                    f"{a['goals_per_match']:.2f} / {b['goals_per_match']:.2f} | {a['shots_per_match']:.1f} | "
+                    f"{a['passes_completed_per_match']:.1f} / {a['passes_attempted_per_match']:.1f} | "
+                    f"{_pct(a['possession'])} |")
+    cfg = rec["data"]["config"]
+    return (_source(rec) + f" {cfg['matches']} matches of {cfg['duration']:.0f} s per pairing, sides swapped, "
+            "the same seeds for every pairing; `learned` is the shipped policy.\n\n" + "\n".join(rows))
+
+
+def render_speed(rec: dict[str, Any]) -> str:
+    rows = ["| benchmark | env steps/s | raw MuJoCo steps/s | env / raw | target |", "|---|---|---|---|---|"]
+    for r in rec["data"]["rows"]:
+        rows.append(f"| {r['name']} | {r['env_steps_per_s']:,.0f} | {r['raw_steps_per_s']:,.0f} | "
+                    f"{r['ratio']:.2f} | ≥ {r['target']} |")
+    return _source(rec) + " 5v5, random motion actions, env and raw MuJoCo on the same model in one run.\n\n" + \
+        "\n".join(rows)
+
+
+RENDERERS: dict[str, Callable[[dict[str, Any]], str]] = {
+    "cambada": render_cambada, "shipped_5v5": render_tournament, "shipped_3v3": render_tournament,
+    "speed": render_speed,
+}
+
+_BLOCK = re.compile(r"(<!-- BEGIN results:(\w+) -->\n).*?(\n<!-- END results:\2 -->)", re.S)
+
+
+def render(page: str, records: pathlib.Path = RECORDS) -> str:
+    """``page`` with every ``results:NAME`` block re-rendered from its stored record."""
+    def block(m: re.Match) -> str:
+        name = m.group(2)
+        if name not in RENDERERS:
+            raise ValueError(f"docs/results.md has a block {name!r} with no renderer; known: {sorted(RENDERERS)}")
+        return m.group(1) + RENDERERS[name](load(name, records)) + m.group(3)
+
+    return _BLOCK.sub(block, page)
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(prog="benchmarks.results", description=__doc__.splitlines()[0])
+    sub = p.add_subparsers(dest="cmd", required=True)
+    run = sub.add_parser("run", help="measure and store records")
+    run.add_argument("names", nargs="+", choices=sorted(BENCHMARKS))
+    sub.add_parser("render", help="rewrite the generated tables of docs/results.md")
+    sub.add_parser("list", help="the stored records")
+    a = p.parse_args(argv)
+    if a.cmd == "run":
+        for name in a.names:
+            print(f"{name}: {BENCHMARKS[name][0]} ...", flush=True)
+            print(f"  wrote {measure(name)}", flush=True)
+        a.cmd = "render"
+    if a.cmd == "render":
+        PAGE.write_text(render(PAGE.read_text()))
+        print(f"rendered {PAGE}")
+    if a.cmd == "list":
+        for path in sorted(RECORDS.glob("*.json")):
+            rec = json.loads(path.read_text())
+            print(f"{rec['name']:12s} {rec['date']}  {rec['command']}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
