@@ -49,11 +49,11 @@ from soccer_env.reward import Reward
 def make_role_team(cfg: EnvConfig) -> Any:
     """The `CambadaTeam` that executes role actions: ``cfg.cambada`` options, ``cfg.robot``.
     Raises ValueError naming the bad option."""
-    from agents.cambada import CambadaTeam
+    from agents.cambada import CambadaParams, CambadaTeam
 
     try:
-        return CambadaTeam(robot=cfg.robot, **cfg.cambada)
-    except TypeError as e:
+        return CambadaTeam(CambadaParams.from_dict(cfg.cambada), robot=cfg.robot)
+    except (TypeError, ValueError) as e:
         raise ValueError(f"cambada options {sorted(cfg.cambada)}: {e}") from None
 
 

@@ -8,9 +8,10 @@ assignment), `prediction` (time to the ball), `roles` (implicit coordination),
 """
 
 from agents.base import register_team
+from agents.cambada.params import CambadaParams
 from agents.cambada.roles import ROLES
 from agents.cambada.team import CambadaTeam
 
 register_team("cambada", CambadaTeam)
 
-__all__ = ["CambadaTeam", "ROLES"]
+__all__ = ["CambadaParams", "CambadaTeam", "ROLES"]

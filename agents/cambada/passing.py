@@ -12,6 +12,11 @@ ball has been moving for ``flight_time`` without being caught.
 A receiving spot is good when it is ``min_distance``-``max_distance`` from the ball, its
 line from the ball passes opponents at ``clearance`` or more, and it lies further
 towards the opponent goal than the passer (facing the goal).
+
+The protocol's state (`PassProtocol` ``flag``, ``target``, ``clock``, ``origin``) changes
+only through its methods: `PassProtocol.start` (the Striker chose a pass),
+`PassProtocol.update_passers` (kick, abort, done) and `PassProtocol.update_receivers`
+(READY). The behaviours `passer` and `receiver` compute the robots' commands and call them.
 """
 
 from __future__ import annotations
@@ -20,10 +25,21 @@ import numpy as np
 
 from agents.cambada.geometry import norm2
 
+from agents.cambada import behaviours as bh
 from agents.cambada.behaviours import path_clear
+from agents.cambada.roles import R
+from agents.cambada.worldmodel import MSG
 
 NONE, READY, TRYING, PASSED = 0, 1, 2, 3
 FLAGS = ("none", "ready", "trying_to_pass", "ball_passed")
+
+
+def kick_power(distance: np.ndarray, min_speed: float, max_speed: float, arrive: float | np.ndarray = 1.5,
+               decel: float = 0.4) -> np.ndarray:
+    """Kick power in (0, 1] so a flat pass over ``distance`` m arrives at about ``arrive`` m/s
+    (the ball decelerating at ``decel`` m/s^2; kick speeds ``min_speed``-``max_speed`` m/s)."""
+    v0 = np.sqrt(arrive**2 + 2 * decel * distance) + 0.8
+    return np.clip((v0 - min_speed) / (max_speed - min_speed), 0.02, 1.0)
 
 
 class PassProtocol:
@@ -40,9 +56,49 @@ class PassProtocol:
         self.origin = np.zeros((num_fields, n, 2))
 
     def reset(self, fields: np.ndarray) -> None:
+        """Forget every pass on ``fields`` (a new episode)."""
         self.flag[fields] = NONE
         self.target[fields] = -1
         self.clock[fields] = 0.0
+
+    def start(self, start: np.ndarray, receiver: np.ndarray) -> None:
+        """Robots ``start`` (B, n) bool begin a pass to teammate ``receiver`` (B, n): TRYING,
+        aligning from now on."""
+        self.flag = np.where(start, TRYING, self.flag)
+        self.target = np.where(start, receiver, self.target)
+        self.clock = np.where(start, 0.0, self.clock)
+
+    def update_passers(self, dt: float, kick: np.ndarray, pos: np.ndarray, holding: np.ndarray, ball: np.ndarray,
+                       receiver_pos: np.ndarray, receiver_holds: np.ndarray) -> np.ndarray:
+        """One cycle of every passer's state after ``dt`` s: a TRYING robot whose kick
+        command fires (``kick`` (B, n) power > 0) becomes PASSED, from ``pos`` (B, n, 2);
+        a pass ends (NONE, no target) when the passer lost the ball while aligning
+        (``holding`` (B, n)), took longer than ``align_time``, or after the kick when the
+        ``ball`` (B, n, 2) left the corridor to ``receiver_pos`` (B, n, 2), the receiver
+        caught it (``receiver_holds`` (B, n)) or it flew longer than ``flight_time``.
+        Returns (B, n) bool, the robots that were TRYING this cycle."""
+        self.clock += dt
+        trying = self.flag == TRYING
+        fire = trying & (kick > 0)
+        self.origin = np.where(fire[..., None], pos, self.origin)
+        lost = trying & ~holding
+        slow = trying & (self.clock > self.align_time)
+        passed = self.flag == PASSED
+        off = passed & self.off_corridor(ball, receiver_pos)
+        caught = passed & receiver_holds
+        late = passed & (self.clock > self.flight_time)
+        done = lost | slow | off | caught | late
+        self.flag = np.where(fire, PASSED, np.where(done, NONE, self.flag))
+        self.clock = np.where(fire, 0.0, self.clock)
+        self.target = np.where(self.flag == NONE, -1, self.target)
+        return trying
+
+    def update_receivers(self, incoming: np.ndarray, passed: np.ndarray, aligned: np.ndarray) -> None:
+        """READY for a robot with a pass ``incoming`` (B, n) (the passer's index, -1 none)
+        not yet kicked (``passed`` (B, n) bool) once ``aligned`` (B, n) to its passer; a READY
+        robot nobody passes to any more goes back to NONE."""
+        self.flag = np.where((incoming >= 0) & ~passed & aligned & (self.flag == NONE), READY,
+                             np.where((incoming < 0) & (self.flag == READY), NONE, self.flag))
 
     def choose_receiver(self, pos: np.ndarray, mates: np.ndarray, mate_ok: np.ndarray, opps: np.ndarray,
                         opp_ok: np.ndarray, eligible: np.ndarray) -> np.ndarray:
@@ -76,9 +132,8 @@ class PassProtocol:
 
     def kick_power(self, distance: np.ndarray, min_speed: float, max_speed: float, arrive: float = 1.5,
                    decel: float = 0.4) -> np.ndarray:
-        """Kick power in (0, 1] so a flat pass over ``distance`` m arrives at about ``arrive`` m/s."""
-        v0 = np.sqrt(arrive**2 + 2 * decel * distance) + 0.8
-        return np.clip((v0 - min_speed) / (max_speed - min_speed), 0.02, 1.0)
+        """`kick_power` (the module function)."""
+        return kick_power(distance, min_speed, max_speed, arrive, decel)
 
     def off_corridor(self, ball: np.ndarray, receiver_pos: np.ndarray) -> np.ndarray:
         """(B, n) bool: for each passer, the ball (B, n, 2) left the corridor around the
@@ -91,3 +146,60 @@ class PassProtocol:
         t = (rel * u).sum(-1)
         lateral = np.abs(rel[..., 0] * u[..., 1] - rel[..., 1] * u[..., 0])
         return (lateral > self.corridor) | (t < -self.corridor) | (t > L + 2 * self.corridor)
+
+
+def _of_teammate(x: np.ndarray, who: np.ndarray) -> np.ndarray:
+    """(B, n, ...) robot i's entry for teammate ``who[b, i]`` of ``x`` (B, n, n, ...)."""
+    return np.take_along_axis(x, who[..., None], axis=2)[..., 0]
+
+
+def passer(c, p: PassProtocol, robot, role_is_passer: np.ndarray, cmd: bh.Command) -> bh.Command:
+    """The Passer (`Cycle` ``c``): align to the receiver and kick once its READY arrives over
+    the radio; `PassProtocol.update_passers` then moves every pass on. ``cmd`` (B, n) stays
+    for every robot but the Passers still TRYING."""
+    view, wm = c.view, c.wm
+    pos, yaw, hold = view.pos, view.yaw, view.holding
+    tgt = np.maximum(p.target, 0)
+    rpos = np.take_along_axis(wm.mates, tgt[..., None, None].repeat(2, -1), axis=2)[:, :, 0]
+    # The receiver's READY flag as heard over the radio.
+    rflag = _of_teammate(c.inbox[..., MSG["pass_flag"]], tgt)
+    rfresh = _of_teammate(c.age, tgt) <= wm.staleness
+    ready = rfresh & (np.round(rflag) == READY)
+    power = p.kick_power(norm2(rpos - pos), robot.min_kick_speed, robot.flat_kick_speed)
+    k = bh.kick_at(pos, yaw, rpos, hold & ready, power, c.obstacles, c.obstacle_ok, robot,
+                   tolerance=np.radians(6), vel=view.vel[..., :2])
+    trying = p.update_passers(view.dt, k.kick, pos, hold, wm.ball, rpos, np.take_along_axis(view.holding, tgt, axis=1))
+    return cmd.where(role_is_passer & trying, k)
+
+
+def receiver(c, p: PassProtocol, robot, incoming: np.ndarray, aim: np.ndarray) -> tuple[bh.Command, np.ndarray]:
+    """The Receiver (`Cycle` ``c``), computed for every robot: with a pass ``incoming``
+    (B, n) (the passer's index) wait facing the passer, READY once aligned
+    (`PassProtocol.update_receivers`); once the passer announces the kick, catch the ball
+    (dribbler on) facing ``aim`` (B, n, 2). Returns the Command and (B, n) bool, the robots
+    catching a pass under way."""
+    view, wm = c.view, c.wm
+    pos, yaw = view.pos, view.yaw
+    src = np.maximum(incoming, 0)
+    ppos = np.take_along_axis(wm.mates, src[..., None, None].repeat(2, -1), axis=2)[:, :, 0]
+    passed = np.round(_of_teammate(c.inbox[..., MSG["pass_flag"]], src)) == PASSED
+    catching = (incoming >= 0) & passed
+    wait = bh.move(pos, yaw, pos, bh.heading_to(pos, ppos), c.obstacles, c.obstacle_ok, robot)
+    waiting = bh.Command.moving(wait, True)
+    catch = bh.approach_and_catch(pos, yaw, wm.ball, wm.ball_vel, aim, c.obstacles, c.obstacle_ok, robot, behind=0.0)
+    catch.dribble[:] = True
+    aligned = np.abs(bh.wrap(bh.heading_to(pos, ppos) - yaw)) < np.radians(15)
+    p.update_receivers(incoming, passed, aligned)
+    return waiting.where(passed, catch), catching
+
+
+def pass_roles(p: PassProtocol, role: np.ndarray, inbox: np.ndarray, fresh: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``role`` (B, n) with the pass protocol's roles: a robot whose own flag is TRYING or
+    PASSED is the Passer; one a teammate aims a pass at (as heard over the radio, ``inbox``
+    (B, n, n, MSG_SIZE), ``fresh`` (B, n, n)) is the Receiver. Also returns (B, n) the
+    index of the teammate passing to each robot (-1 none)."""
+    passing = (p.flag == TRYING) | (p.flag == PASSED)
+    incoming = p.incoming(inbox[..., MSG["pass_flag"]], inbox[..., MSG["pass_target"]], fresh)
+    role = np.where(passing, R["passer"], role)
+    role = np.where((incoming >= 0) & ~passing, R["receiver"], role)
+    return role, incoming

@@ -3,14 +3,17 @@
 Inputs: positioning targets in priority order, the ball, the active field players (the
 goalkeeper is excluded). The positioning closest to the ball goes first (its robot
 usually becomes the Striker), then the others in the formation's order; each is given to
-the closest free robot; assignment stops when no robot is free.
+the closest free robot; assignment stops when no robot is free. `Coach` runs it
+periodically for the team.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+from agents.cambada.formation import Formation
 from agents.cambada.geometry import norm2
+from soccer_env.field import FieldSpec
 
 
 def priority_order(targets: np.ndarray, ball: np.ndarray) -> np.ndarray:
@@ -47,3 +50,44 @@ def assign(targets: np.ndarray, robots: np.ndarray, active: np.ndarray, order: n
         out[rows[ok], who[ok]] = pos[ok]
         free[rows[ok], who[ok]] = False
     return out
+
+
+class Coach:
+    """The coach: every ``period`` s, per field, the formation's positionings (`formation`)
+    assigned to the field players by `assign` in `priority_order`. ``positioning`` (B, n)
+    is each robot's current positioning index (-1: none yet, or the goalkeeper)."""
+
+    def __init__(self, formation: str, period: float) -> None:
+        self.formation_name, self.period = formation, period
+
+    def reset(self, B: int, n: int, field_player: np.ndarray) -> None:
+        """New team of n robots on B fields; the formation is scaled at the first `update`."""
+        self.field_player = field_player
+        self.positioning = np.full((B, n), -1)
+        self.clock = np.full(B, np.inf)  # s since the last assignment (inf: assign at once)
+        self.formation: Formation | None = None
+
+    def reset_fields(self, fields: np.ndarray) -> None:
+        self.positioning[fields] = -1
+        self.clock[fields] = np.inf
+
+    def load(self, field: FieldSpec) -> Formation:
+        """The formation scaled to ``field`` (loaded once)."""
+        if self.formation is None:
+            self.formation = Formation(self.formation_name, field)
+        return self.formation
+
+    def update(self, view) -> None:
+        """Advance the clocks by the view's ``dt`` and assign the fields that are due."""
+        self.clock += view.dt
+        due = self.clock >= self.period
+        if not due.any():
+            return
+        k = int(self.field_player.sum())
+        ball = view.ball_pos[:, :2]
+        targets = self.formation.targets(ball, k)
+        order = priority_order(targets, ball)
+        active = np.broadcast_to(self.field_player, view.pos.shape[:2])
+        new = assign(targets, view.pos, active, order)
+        self.positioning = np.where(due[:, None], new, self.positioning)
+        self.clock[due] = 0.0

@@ -6,23 +6,25 @@ All positions in the team frame (x towards the goal attacked), metres.
   `replacer_spot`, ``REPLACER_DISTANCE`` from the ball towards the attacked side; the
   Toucher pushes the ball to it and withdraws; the Replacer engages the ball and shoots.
   At a corner kick the Replacer waits at the near post's side of the penalty area. Deep in
-  our half (CambadaTeam ``open_setplays``, ball x below ``clear_x`` of the half length) the
+  our half (``open_setplays``, ball x below ``setplay.CLEAR_X`` of the half length) the
   spot is `open_spot` instead, the most open line 8 m away, and the Toucher kicks the ball
-  there at full power (a clearance).
+  there at full power (a clearance). The state machine that plays them is `setplay.SetPlay`.
 * **Barrier** (opponent set pieces), the four placement rules of DOMAIN.md: (1) on the
   line from the ball to our goal, as close to the ball as allowed; (3) near the ball at
   45 degrees from that line; (2) two near our penalty area on either side of that line;
   (4) blocking the ball's progression along the nearest side line. Every spot keeps
   ``BARRIER_DISTANCE`` from the ball (3.5 m: CAMBADA used 3.2 m over the 3 m rule; more
-  here, as robots brake from speed) and lies inside the field.
+  here, as robots brake from speed) and lies inside the field; `respect_their_circle`
+  keeps every robot's command out of that circle.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+from agents.cambada import behaviours as bh
 from agents.cambada.geometry import norm2
-
+from soccer_env.config import RobotSpec
 from soccer_env.field import FieldSpec
 
 REPLACER_DISTANCE = 2.0
@@ -146,3 +148,22 @@ def keep_away(p: np.ndarray, ball: np.ndarray, distance: float, field: FieldSpec
     inward = np.stack([-np.sign(ball[:, 0]) + 1e-9, -np.sign(ball[:, 1]) + 1e-9], -1)[:, None, :]
     inward = inward / norm2(inward)[..., None]
     return np.where(n2 < distance - 1e-6, _inside(ball[:, None, :] + inward * (distance + 0.1), field, 0.3), out)
+
+
+def respect_their_circle(pos: np.ndarray, yaw: np.ndarray, vel: np.ndarray, actual: np.ndarray, ball: np.ndarray,
+                         robot: RobotSpec) -> np.ndarray:
+    """Last filter at their set pieces, whatever the behaviour (the goalie's included): the
+    velocity commands ``vel`` (F, n, 3) (normalised, robot frame) of robots at ``pos``
+    (F, n, 2) heading ``yaw`` (F, n) rad, moving at ``actual`` (F, n, 2) m/s, with no
+    component into the ``BARRIER_DISTANCE`` circle round ``ball`` (F, 2)
+    (`behaviours.respect_circle`); angular velocity kept."""
+    c, s = np.cos(yaw), np.sin(yaw)
+    world = np.stack([c * vel[..., 0] - s * vel[..., 1], s * vel[..., 0] + c * vel[..., 1]], -1)
+    world = bh.respect_circle(pos, world, np.broadcast_to(ball[:, None, :], world.shape), BARRIER_DISTANCE, robot,
+                              actual)
+    scale = np.maximum(np.hypot(world[..., 0], world[..., 1]), 1.0)  # stays a normalised command
+    world = world / scale[..., None]
+    out = vel.copy()
+    out[..., 0] = c * world[..., 0] + s * world[..., 1]
+    out[..., 1] = -s * world[..., 0] + c * world[..., 1]
+    return out

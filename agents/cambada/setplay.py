@@ -1,0 +1,291 @@
+"""Our set plays as one state machine (`SetPlay`): Toucher-Replacer, the clearance deep in
+our half, the lay-off-and-volley play, and the double-touch rule. The spots' geometry is in
+`setplays`. Team frame (x towards the goal attacked), metres, seconds.
+
+Per field, every cycle (`SetPlay.update`):
+
+1. **Double touch**: when our set piece goes into play, its Toucher is ``blocked`` (may
+   not take the ball) until another robot touches the ball or `DOUBLE_TOUCH_TIME` passes.
+2. **Live volley**: a volley set play going into play makes its Replacer the volleying
+   robot (``volley_robot``); the volley ends once the ball moves away from it, stops short
+   of it, an opponent reaches the ball, play stops or `VOLLEY_TIME` passes.
+3. **A set piece of ours is called** (a new phase, or one that turned ours): its clock
+   ``sp_clock`` restarts; with ``open_setplays`` the open spot (`setplays.open_spot`) is
+   chosen, and deep in our half (ball x below `CLEAR_X` of the half length, not a corner or
+   kickoff) the Toucher will clear the ball there (``clearing``); with ``volley``, a free
+   kick or throw-in with the goal unguarded and a `setplays.volley_spot` is played as a
+   lay-off and volley (``volley_sp``).
+4. The Replacer's spot (``replacer_spot``): `setplays.replacer_spot`, the open spot when
+   clearing, the volley spot for a volley.
+
+`SetPlay.assign_roles` then names the Toucher (fastest) and the Replacer (closest to its
+spot) by each robot's belief, `SetPlay.override_roles` keeps a live volley's roles, and
+`SetPlay.command` plays Toucher and Replacer.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from agents.cambada import behaviours as bh
+from agents.cambada.cycle import Cycle
+from agents.cambada.geometry import norm2
+from agents.cambada.params import SetPlayParams
+from agents.cambada.passing import kick_power
+from agents.cambada.prediction import AnalyticTimeToBall
+from agents.cambada.roles import R, fastest_two
+from agents.cambada.setplays import open_spot, replacer_spot, toucher_spot, volley_point, volley_spot
+from soccer_env.config import RobotSpec
+from soccer_env.referee import CORNER, FREE_KICK, KICKOFF, PLAY, THROW_IN
+
+CLEAR_X = -0.4
+"""With ``open_setplays``, our throw-ins, goal kicks and free kicks with the ball x below
+this fraction of the half length are cleared to the open spot."""
+VOLLEY_TIME = 2.5
+"""Longest live part of a volley set play (nobody else goes for the ball meanwhile), s."""
+DOUBLE_TOUCH_TIME = 4.0
+"""The Toucher may take the ball again this long after its set piece went into play, s."""
+TOUCH_DISTANCE = 0.45
+"""A robot this close to the ball (centre to centre) touches it, m."""
+REPLACER_READY = 0.8
+"""The Toucher pushes once the Replacer is this close to its spot, m."""
+TOUCHER_PREFERENCE = 1.0
+"""Credit of last cycle's Toucher in the Toucher choice (it keeps the role), s."""
+
+
+class SetPlay:
+    """The set-play state machine of a team on B fields (see module doc)."""
+
+    def __init__(self, params: SetPlayParams, robot: RobotSpec, time_model: AnalyticTimeToBall) -> None:
+        self.p, self.robot = params, robot
+        self.time_model = time_model
+        """Time to a still ball for the Toucher choice (the Toucher walks to a still ball)."""
+
+    def reset(self, B: int, n: int, k: int) -> None:
+        """New team: n robots, k of them field players, on B fields."""
+        self.B, self.n, self.k = B, n, k
+        self.prev_phase = np.full(B, KICKOFF)  # the referee phase of the last cycle
+        self.prev_ours = np.zeros(B)           # its restart side (> 0 ours)
+        self.blocked = np.full(B, -1)          # toucher barred from touching again (double touch), -1 none
+        self.block_clock = np.zeros(B)         # s since the set piece went into play
+        self.sp_clock = np.zeros(B)            # s since our set piece was called
+        self.open_spot = np.zeros((B, 2))
+        self.clearing = np.zeros(B, bool)      # the Toucher clears the ball to the open spot
+        self.volley_sp = np.zeros(B, bool)     # our set piece is played as a lay-off and volley
+        self.volley_spot = np.zeros((B, 2))
+        self.volley_robot = np.full(B, -1)     # the volleying Replacer once the ball is live, -1 none
+        self.volley_clock = np.zeros(B)        # s since the volley went live
+        self.replacer_spot = np.zeros((B, 2))  # where the Replacer waits (this cycle)
+        self.alone = np.zeros((B, n), bool)    # per observer: nobody to push the ball to
+
+    def reset_fields(self, fields: np.ndarray) -> None:
+        """New episodes on ``fields``: the first phase counts as a new one."""
+        self.blocked[fields] = -1
+        self.prev_phase[fields] = -1
+        self.prev_ours[fields] = 0
+        self.sp_clock[fields] = 0.0
+        self.clearing[fields] = False
+        self.volley_sp[fields] = False
+        self.volley_robot[fields] = -1
+
+    @property
+    def volley_live(self) -> np.ndarray:
+        """(B,) bool: a volley set play is in play (its Replacer waits for the lay-off)."""
+        return self.volley_robot >= 0
+
+    # ------------------------------------------------------------------ state machine
+    def update(self, c: Cycle, prev_role: np.ndarray) -> None:
+        """Steps 1-4 of the module doc for this cycle; ``prev_role`` (B, n) last cycle's roles."""
+        view = c.view
+        went_live = (self.prev_phase != PLAY) & (view.phase == PLAY)
+        started = c.own_sp & ((self.prev_phase != view.phase) | (self.prev_ours <= 0))
+        self._double_touch(c, prev_role, went_live)
+        self._live_volley(c, prev_role, went_live)
+        self._call(c, started)
+        self.prev_phase = view.phase.copy()
+        self.prev_ours = view.restart_ours.copy()
+
+    def _double_touch(self, c: Cycle, prev_role: np.ndarray, went_live: np.ndarray) -> None:
+        view = c.view
+        was_toucher = prev_role == R["toucher"]
+        toucher_prev = np.argmax(was_toucher, axis=1)
+        had_toucher = was_toucher.any(1)
+        self.blocked = np.where(went_live & had_toucher, toucher_prev, self.blocked)
+        self.block_clock = np.where(went_live & had_toucher, 0.0, self.block_clock + view.dt)
+        # Anyone else touching the ball lifts the restriction.
+        ball = view.ball_pos[:, None, :2]
+        mate_touch = norm2(view.pos - ball) < TOUCH_DISTANCE
+        mate_touch[np.arange(c.B), np.maximum(self.blocked, 0)] = False
+        other_touch = mate_touch.any(1) | (norm2(view.opp_pos - ball) < TOUCH_DISTANCE).any(1)
+        self.blocked = np.where((self.block_clock > DOUBLE_TOUCH_TIME) | other_touch, -1, self.blocked)
+
+    def _live_volley(self, c: Cycle, prev_role: np.ndarray, went_live: np.ndarray) -> None:
+        view = c.view
+        rep = prev_role == R["replacer"]
+        start = went_live & self.volley_sp & rep.any(1)  # volley_sp: still last cycle's
+        self.volley_robot = np.where(start, np.argmax(rep, axis=1), self.volley_robot)
+        self.volley_clock = np.where(start, 0.0, self.volley_clock + view.dt)
+        live = self.volley_robot >= 0
+        if not live.any():
+            return
+        r = np.maximum(self.volley_robot, 0)
+        me = view.pos[np.arange(c.B), r]
+        ball, bvel = view.ball_pos[:, :2], view.ball_vel[:, :2]
+        rel = ball - me
+        away = ((rel * bvel).sum(-1) > 0) & (norm2(rel) > 0.6)
+        stopped = (norm2(bvel) < 0.3) & (norm2(rel) > self.robot.grab_distance)  # the lay-off fell short
+        theirs = (norm2(view.opp_pos - ball[:, None]) < TOUCH_DISTANCE).any(1)
+        end = away | stopped | theirs | (view.phase != PLAY) | (self.volley_clock > VOLLEY_TIME)
+        self.volley_robot = np.where(live & end, -1, self.volley_robot)
+
+    def _call(self, c: Cycle, started: np.ndarray) -> None:
+        """Our set pieces: their clock, the open spot, clearing, the volley, the Replacer's spot."""
+        view, own_sp = c.view, c.own_sp
+        phase, ball = view.phase, view.ball_pos[:, :2]
+        spot = replacer_spot(ball, phase == CORNER, view.field)
+        self.sp_clock = np.where(started, 0.0, self.sp_clock + view.dt)
+        if self.p.open_setplays and started.any():
+            self.open_spot[started] = open_spot(ball[started], view.opp_pos[started], view.field,
+                                                self.p.open_spot_distance)
+        # Deep in our half the Toucher clears the ball long through the most open line.
+        self.clearing = own_sp & (ball[:, 0] < CLEAR_X * view.field.half_length) & (phase != CORNER) & (
+            phase != KICKOFF) & self.p.open_setplays
+        spot = np.where(self.clearing[:, None], self.open_spot, spot)
+        if self.p.volley:
+            # An unguarded goal: the Toucher lays the ball back to the Replacer, which lobs it
+            # first time over the players round the ball (decided when the set piece is called).
+            st = np.flatnonzero(started)
+            if len(st):
+                vspot, inside = volley_spot(ball[st], view.field)
+                kind = (phase[st] == FREE_KICK) | (phase[st] == THROW_IN)
+                can = inside & c.goal_open[st] & kind & ~self.clearing[st]
+                self.volley_sp[st] = can & (self.k >= 2)  # a Toucher and a Replacer
+                self.volley_spot[st] = vspot
+            self.volley_sp &= own_sp
+            spot = np.where((self.volley_sp | self.volley_live)[:, None], self.volley_spot, spot)
+        self.replacer_spot = spot
+        self.alone = np.broadcast_to(self.k < 2, (self.B, self.n))
+
+    # ------------------------------------------------------------------ roles
+    def assign_roles(self, c: Cycle, role: np.ndarray, times: np.ndarray | None, eligible: np.ndarray,
+                     was_toucher: np.ndarray) -> np.ndarray:
+        """``role`` (B, n) with Toucher and Replacer on the fields of our set pieces, by each
+        robot's belief: Toucher the eligible teammate fastest to the ball (``times`` (B, n, n)
+        s, or None to predict them with ``time_model``; last cycle's Toucher ``was_toucher``
+        (B, n, n) gets `TOUCHER_PREFERENCE`), Replacer the one of the others closest to the
+        Replacer's spot; everybody else supports."""
+        own_sp = c.own_sp
+        if not own_sp.any():
+            return role
+        wm = c.wm
+        d_spot = norm2(wm.mates - self.replacer_spot[:, None, None, :])
+        if times is None:
+            times = self.time_model.predict(wm.mates, wm.mate_yaw, wm.mate_vel, wm.ball[:, :, None, :],
+                                            wm.ball_vel[:, :, None, :])
+        toucher, replacer = fastest_two(times - TOUCHER_PREFERENCE * was_toucher, eligible, d_spot)
+        self.alone = np.where(own_sp[:, None], replacer < 0, self.alone)
+        mine = np.arange(c.n)[None, :]
+        sp_role = np.where(toucher == mine, R["toucher"], np.where(replacer == mine, R["replacer"], R["supporter"]))
+        return np.where(own_sp[:, None], sp_role, role)
+
+    def override_roles(self, role: np.ndarray) -> np.ndarray:
+        """A live volley: its Replacer keeps the role and waits for the laid-off ball; nobody
+        else goes for it (Strikers support)."""
+        live = self.volley_live
+        if not live.any():
+            return role
+        role = np.where(live[:, None] & (role == R["striker"]), R["supporter"], role)
+        f = np.flatnonzero(live)
+        role[f, self.volley_robot[f]] = R["replacer"]
+        return role
+
+    # ------------------------------------------------------------------ behaviours
+    def command(self, c: Cycle, role: np.ndarray, cmd: bh.Command) -> bh.Command:
+        """``cmd`` (B, n) with the Toucher's and Replacer's commands, computed on the fields
+        that have one: the Toucher pushes the ball to the Replacer (once it is ready) and
+        withdraws; the Replacer waits at its spot, then plays (or volleys)."""
+        view = c.view
+        f = np.flatnonzero(((role == R["toucher"]) | (role == R["replacer"])).any(1))
+        sub = bh.Command(cmd.vel[f], cmd.kick[f], cmd.lob[f], cmd.dribble[f])
+        rep = role[f] == R["replacer"]
+        rep_d = np.where(rep, norm2(view.pos[f] - self.replacer_spot[f, None, :]), np.inf).min(1)
+        volley = self.volley_sp[f] | (self.volley_robot[f] >= 0)
+        goal = np.array([view.field.half_length + 0.3, 0.0])
+        if volley.any():  # the volleying Replacer stands still, facing the goal, on its spot
+            err = np.abs(bh.wrap(bh.heading_to(view.pos[f], goal) - view.yaw[f]))
+            steady = (err < np.radians(2.0)) & (norm2(view.vel[f, :, :2]) < 0.3)
+            rep_d = np.where(volley & (~(rep & steady).any(1) | (rep_d > 0.3)), np.inf, rep_d)
+        ready = (rep_d < REPLACER_READY) | ~rep.any(1) | (self.sp_clock[f] > self.p.replacer_wait) | self.clearing[f]
+        part = toucher_replacer(sub, self.robot, view.pos[f], view.yaw[f], view.ball_pos[f, :2], self.alone[f, 0],
+                                self.replacer_spot[f], role[f], c.obstacles[f], c.obstacle_ok[f], view.field,
+                                ready, self.clearing[f], volley, self.volley_robot[f] >= 0, goal)
+        out = bh.Command(cmd.vel.copy(), cmd.kick.copy(), cmd.lob.copy(), cmd.dribble.copy())
+        out.vel[f], out.kick[f], out.lob[f], out.dribble[f] = part.vel, part.kick, part.lob, part.dribble
+        return out
+
+
+def toucher_replacer(cmd: bh.Command, robot: RobotSpec, pos: np.ndarray, yaw: np.ndarray, ball: np.ndarray,
+                     alone: np.ndarray, replacer_spot: np.ndarray, role: np.ndarray, obstacles: np.ndarray,
+                     obstacle_ok: np.ndarray, field, ready: np.ndarray, clearing: np.ndarray, volley: np.ndarray,
+                     live: np.ndarray, goal: np.ndarray) -> bh.Command:
+    """Toucher and Replacer on F fields (every argument has that leading dimension): ``cmd``
+    (F, n) with their commands. ``alone`` (F,) the Toucher has nobody to push to (it plays
+    at the goal); ``ready`` (F,) it may push; ``clearing`` (F,) it kicks at full power;
+    ``volley`` (F,) the lay-off-and-volley play (the Replacer lobs first time at ``goal``
+    (2,)), ``live`` (F,) its ball is in play (the Replacer's lob is armed only then)."""
+    rb = robot
+    # Without a Replacer the Toucher plays the ball at the goal itself.
+    spot = np.where(alone[:, None], np.array([field.half_length, 0.0]), replacer_spot)
+    lay_off = volley & ~alone
+    push_at = spot  # where the Toucher sends the ball
+    if lay_off.any():  # just in front of the volleying Replacer's mouth, where it stands
+        is_rep = role == R["replacer"]
+        at = np.where(is_rep.any(1)[:, None], pos[np.arange(len(pos)), np.argmax(is_rep, 1)], spot)
+        push_at = np.where(lay_off[:, None], volley_point(at, goal), spot)
+    tspot = toucher_spot(ball, push_at, field)
+    # Toucher: to its spot behind the ball (going round it), face the replacer, then
+    # step in and push when aligned.
+    rel = ball[:, None, :] - pos
+    dist = norm2(rel)
+    to_rep = push_at - ball
+    to_rep = to_rep / np.maximum(norm2(to_rep)[..., None], 1e-9)
+    b = (rel * to_rep[:, None, :]).sum(-1)  # how far behind the ball along the push, m
+    behind = (b > 0.93 * dist) & (dist < 0.9)
+    at_ball = behind | ((dist < 0.4) & (b > 0.7 * dist))  # not from aside
+    # Not yet behind the ball: first to its side (a waypoint 0.85 m beside it, on the
+    # robot's side), so the Toucher never runs through the ball to reach its spot.
+    perp = np.stack([-to_rep[:, 1], to_rep[:, 0]], -1)[:, None, :]
+    side = np.where(((pos - ball[:, None, :]) * perp).sum(-1) >= 0, 1.0, -1.0)[..., None]
+    waypoint = ball[:, None, :] + 0.85 * side * perp - 0.5 * to_rep[:, None, :]  # b = 0.5 there
+    lim = np.array([field.half_length + field.border - 0.3, field.half_width + field.border - 0.3])
+    waypoint = np.clip(waypoint, -lim, lim)
+    around = (b < 0.35) & (dist < 2.5) & ~at_ball
+    target = np.where(around[..., None], waypoint, tspot[:, None, :])
+    go = bh.move(pos, yaw, np.where((at_ball & ready[:, None])[..., None], ball[:, None, :], target),
+                 bh.heading_to(pos, push_at[:, None, :]), obstacles, obstacle_ok, rb,
+                 ball=np.where(at_ball[..., None], np.full_like(pos, 1e6), np.broadcast_to(ball[:, None], pos.shape)),
+                 ball_radius=0.75, brake=3.0, max_speed=np.where(at_ball, 0.35, 1.0))
+    push_d = norm2(push_at - ball)[:, None]
+    arrive = np.where(lay_off, 2.5, 1.0)[:, None]  # a firmer lay-off: the volley needs no catch
+    power = kick_power(np.broadcast_to(push_d, dist.shape), rb.min_kick_speed, rb.flat_kick_speed, arrive=arrive)
+    power = np.where(((alone | clearing) & ~lay_off)[:, None], 1.0, power)
+    tolerance = np.where(lay_off, np.radians(3.0), np.radians(8.0))[:, None]  # the volley needs a precise lay-off
+    aligned = np.abs(bh.wrap(bh.heading_to(pos, push_at[:, None, :]) - yaw)) < tolerance
+    in_zone = at_ball & aligned & ready[:, None]
+    toucher = bh.Command.moving(go)
+    toucher.kick = np.where(in_zone, power, -1.0)
+    cmd = cmd.where(role == R["toucher"], toucher)
+    # Replacer: wait at the spot facing the ball, dribbler ready, keeping clear of the ball.
+    # Volleying, it faces the goal; once the ball is live it stands its ground (no ball
+    # avoidance), dribbler off, its lob armed.
+    v = volley[:, None]
+    face = np.where(v, bh.heading_to(pos, goal), bh.heading_to(pos, ball[:, None, :]))
+    avoid = np.where((volley & live)[:, None, None], np.full_like(pos, 1e6), np.broadcast_to(ball[:, None], pos.shape))
+    wait = bh.move(pos, yaw, np.broadcast_to(spot[:, None, :], pos.shape), face, obstacles, obstacle_ok, rb,
+                   ball=avoid, ball_radius=0.8)
+    replacer = bh.Command.moving(wait, ~np.broadcast_to(v, face.shape))
+    if volley.any():
+        lob = np.where((volley & live)[:, None], bh.lob_power(norm2(goal - pos) - 1.0, rb), -1.0)
+        replacer.kick = np.where(v, lob, replacer.kick)
+        replacer.lob = np.broadcast_to(v, face.shape).copy()
+    return cmd.where(role == R["replacer"], replacer)

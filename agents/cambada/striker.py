@@ -1,0 +1,187 @@
+"""The Striker: shot aim, shoot > pass > clear > dribble > catch, lob, poke and fight kicks,
+and the tackle. Positions in the team frame (x towards the goal attacked), metres.
+
+* **Aim** (`shot_aim`): the side of the goal away from the opponent closest to its centre.
+* **Behaviours by priority with commitment** (`behaviours.arbitrate`): shoot (held ball,
+  aim within ``shot_range`` with a clear path), pass (a good receiver, `passing`), clear
+  (under pressure: kick towards the open direction), dribble (carry towards the goal),
+  catch (approach the free ball); a lob at the goal beyond 4.8 m, up to ``empty_goal_lob``
+  m when the goal is unguarded, 12.5 m otherwise.
+* **Poke** (`poke`): a loose ball in the kick zone with the aim point within
+  ``poke_angle`` of the heading and a clear path is kicked at once; in a fight for the ball
+  (an opponent within `FIGHT_DISTANCE` of it) it is kicked at once when the heading lies
+  within `FIGHT_KICK_ANGLE` of the attacking direction.
+* **Tackle**: a ball an opponent holds is approached straight, facing it, so a side-on
+  contact puts it in our kick zone, which breaks the hold (and the fight kick sends it away).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from agents.cambada import behaviours as bh
+from agents.cambada.cycle import Cycle
+from agents.cambada.geometry import norm2
+from agents.cambada.params import StrikerParams
+from agents.cambada.passing import NONE, PassProtocol
+from soccer_env.config import RobotSpec
+
+FIGHT_KICK_ANGLE = np.radians(90.0)
+"""A fought-for loose ball in the kick zone is kicked at once when the heading lies within
+this angle of the attacking direction (+x), rad."""
+FIGHT_DISTANCE = 0.7
+"""An opponent this close to the ball makes it a fight for the ball, m."""
+GUARDED_LOB = 12.5
+"""Longest lob at a guarded goal, m (it lands about a metre before the goal line)."""
+SHOOT, PASS, CLEAR, DRIBBLE, CATCH, LOB = range(6)
+"""The Striker's behaviours, in priority order (`behaviours.arbitrate`)."""
+
+
+def shot_aim(c: Cycle) -> np.ndarray:
+    """(B, n, 2) shot target: 0.3 m behind the goal line, 60 % of the half goal width to the
+    side away from the opponent closest to the goal's centre."""
+    fs, B, n = c.view.field, c.B, c.n
+    gx = fs.half_length
+    opp = c.view.opp_pos
+    d = norm2(opp - np.array([gx, 0.0]))
+    keeper_y = np.take_along_axis(opp[..., 1], np.argmin(d, axis=1)[:, None], 1)[:, 0]
+    y = np.where(keeper_y > 0, -0.6, 0.6) * fs.goal_width / 2
+    return np.broadcast_to(np.stack([np.full(B, gx + 0.3), y], -1)[:, None, :], (B, n, 2))
+
+
+def on_fields(f: np.ndarray, B: int, n: int, fn, *args, **kwargs) -> bh.Command:
+    """``fn`` (a behaviour returning a Command) evaluated on fields ``f`` only; elsewhere a
+    Command that stands still without kicking. Array arguments with a leading field
+    dimension ``B`` are sliced."""
+    def cut(x):
+        return x[f] if isinstance(x, np.ndarray) and x.ndim and x.shape[0] == B else x
+
+    part = fn(*[cut(a) for a in args], **{k: cut(v) for k, v in kwargs.items()})
+    out = bh.Command.zeros(B, n)
+    out.vel[f], out.kick[f], out.lob[f], out.dribble[f] = part.vel, part.kick, part.lob, part.dribble
+    return out
+
+
+class Striker:
+    """The Striker behaviour with its commitment state (the running behaviour per robot)."""
+
+    def __init__(self, params: StrikerParams, robot: RobotSpec) -> None:
+        self.p, self.robot = params, robot
+        self.poke_angle = np.radians(params.poke_angle)
+
+    def reset(self, B: int, n: int) -> None:
+        """New team of n robots on B fields."""
+        self.behaviour = np.full((B, n), -1)  # the running behaviour (SHOOT..LOB), -1 none
+
+    def reset_fields(self, fields: np.ndarray) -> None:
+        self.behaviour[fields] = -1
+
+    def command(self, c: Cycle, passes: PassProtocol, aim: np.ndarray, mask: np.ndarray,
+                was_striker: np.ndarray) -> tuple[bh.Command, np.ndarray, np.ndarray]:
+        """Commands of the robots in ``mask`` (B, n) playing as Striker, towards ``aim``
+        (B, n, 2); ``was_striker`` (B, n) had the role last cycle (its behaviour commitment
+        carries over). Returns the Command, the robots that start a pass this cycle (B, n)
+        bool and their receivers (B, n) (to `PassProtocol.start`)."""
+        rb, wm, view = self.robot, c.wm, c.view
+        B, n, m = c.B, c.n, c.m
+        pos, yaw, hold = view.pos, view.yaw, view.holding
+        obstacles, obstacle_ok = c.obstacles, c.obstacle_ok
+        goal = np.array([view.field.half_length, 0.0])
+        opp = np.broadcast_to(view.opp_pos[:, None], (B, n, m, 2))
+        opp_ok = np.ones(opp.shape[:-1], bool)
+        goal_dist = norm2(aim - pos)
+        # Shot, pass and clearance choices matter only on fields where a Striker holds the ball.
+        f = np.flatnonzero((hold & mask).any(1))
+        shot_clear = np.zeros((B, n), bool)
+        receiver = np.full((B, n), -1)
+        escape = yaw.copy()
+        if len(f):
+            shot_clear[f] = bh.path_clear(pos[f], aim[f], opp[f], opp_ok[f], clearance=self.p.shot_clearance)
+            receiver[f] = passes.choose_receiver(pos[f], wm.mates[f], wm.mate_ok[f], wm.opps[f],
+                                                 np.ones((len(f), n, m), bool),
+                                                 np.broadcast_to(c.field_player, (len(f), n)))
+            escape[f] = bh.open_direction(pos[f], yaw[f], opp[f], opp_ok[f], prefer=bh.heading_to(pos[f], aim[f]),
+                                          turn_cost=0.6)
+        choice = self._choose(c, hold, goal_dist, shot_clear, receiver, opp, was_striker)
+        catch = self._catch(c, aim, mask)
+        no_pass = np.zeros((B, n), bool)
+        if not hold.any():  # nobody has the ball: only the approach matters
+            return self.poke(c, catch, aim, goal_dist, opp, opp_ok), no_pass, receiver
+        vel2 = view.vel[..., :2]
+        shoot = on_fields(f, B, n, bh.kick_at, pos, yaw, aim, hold, np.ones(yaw.shape), obstacles, obstacle_ok, rb,
+                          vel=vel2)
+        out_point = pos + 5.0 * np.stack([np.cos(escape), np.sin(escape)], -1)
+        clear = on_fields(f, B, n, bh.kick_at, pos, yaw, out_point, hold, np.full(yaw.shape, 0.8), obstacles,
+                          obstacle_ok, rb, tolerance=np.radians(15), vel=vel2, clear_length=0.6)
+        # Until the kick is possible, carry the ball out of the crowd towards the open side.
+        escape_run = bh.dribble(pos, yaw, out_point, escape, obstacles, obstacle_ok, rb, speed=0.8,
+                                mask=mask & hold)
+        clear.vel[..., :2] = np.where((clear.kick > 0)[..., None], clear.vel[..., :2], escape_run.vel[..., :2])
+        carry = bh.dribble(pos, yaw, np.broadcast_to(goal, pos.shape), bh.heading_to(pos, aim), obstacles,
+                           obstacle_ok, rb, speed=0.6, mask=mask & hold)
+        lob = on_fields(f, B, n, bh.kick_at, pos, yaw, aim, hold, bh.lob_power(goal_dist - 1.0, rb), obstacles,
+                        obstacle_ok, rb, vel=vel2, lob=True, clear_length=0.4)
+        cmd = catch.where(choice == DRIBBLE, carry).where(choice == CLEAR, clear).where(choice == SHOOT, shoot)
+        cmd = cmd.where(choice == LOB, lob)
+        cmd = self.poke(c, cmd, aim, goal_dist, opp, opp_ok)
+        # Start a pass: the protocol takes over from the next cycle (role Passer); meanwhile carry.
+        start = (choice == PASS) & (passes.flag == NONE)
+        if start.any():
+            cmd = cmd.where(start, carry)
+        return cmd, start, receiver
+
+    def _choose(self, c: Cycle, hold: np.ndarray, goal_dist: np.ndarray, shot_clear: np.ndarray,
+                receiver: np.ndarray, opp: np.ndarray, was_striker: np.ndarray) -> np.ndarray:
+        """(B, n) the behaviour (SHOOT..LOB) by priority with commitment; updates the
+        commitment state of last cycle's Strikers."""
+        pos, rng = c.view.pos, self.p.shot_range
+        can_shoot = hold & (goal_dist < rng) & shot_clear
+        lob_max = np.where(c.goal_open, self.p.empty_goal_lob, GUARDED_LOB)[:, None]
+        can_lob = hold & ~can_shoot & (goal_dist > 4.8) & (goal_dist < lob_max)
+        can_pass = hold & (receiver >= 0) & ~can_shoot & ~can_lob
+        near_opp = norm2(opp - pos[..., None, :]).min(-1) < 1.0
+        pressured = hold & near_opp & ~can_shoot & ~can_pass
+        inv = np.stack([can_shoot, can_pass, pressured, hold, ~hold, can_lob], -1)
+        inv[..., 2:5] &= ~can_lob[..., None]
+        com = np.stack([hold & shot_clear & (goal_dist < rng + 1), can_pass, hold & near_opp, hold, ~hold,
+                        hold & (goal_dist > 4.0) & (goal_dist < lob_max + 0.5)], -1)
+        running = np.where(was_striker, self.behaviour, -1)
+        choice = bh.arbitrate(running, com, inv)
+        self.behaviour = np.where(was_striker, choice, self.behaviour)
+        return choice
+
+    def _catch(self, c: Cycle, aim: np.ndarray, mask: np.ndarray) -> bh.Command:
+        """Approach and catch the free ball: straight for a contested one (an opponent within
+        1.5 m), else from 0.5 m behind it; a ball an opponent holds (within 0.42 m) is
+        tackled, facing it (``tackle``)."""
+        wm, view = c.wm, c.view
+        pos, hold = view.pos, view.holding
+        contested = norm2(wm.opps - wm.ball[..., None, :]).min(-1) < 1.5
+        catch_aim = aim
+        if self.p.tackle:
+            to_ball = wm.ball - pos
+            to_ball = to_ball / np.maximum(norm2(to_ball), 1e-9)[..., None]
+            theirs = (norm2(wm.opps - wm.ball[..., None, :]).min(-1) < 0.42) & ~hold.any(1)[:, None]
+            catch_aim = np.where(theirs[..., None], pos + 10.0 * to_ball, aim)
+        return bh.approach_and_catch(pos, view.yaw, wm.ball, wm.ball_vel, catch_aim, c.obstacles, c.obstacle_ok,
+                                     self.robot, behind=np.where(contested, 0.0, 0.5)[..., None], mask=mask & ~hold)
+
+    def poke(self, c: Cycle, cmd: bh.Command, aim: np.ndarray, goal_dist: np.ndarray, opp: np.ndarray,
+             opp_ok: np.ndarray) -> bh.Command:
+        """Full-power kick of a loose ball in the kick zone: towards ``aim`` with a clear path
+        (within ``poke_angle``, ``goal_dist`` < ``shot_range`` + 4 m), or forwards in a fight."""
+        rb, wm, view = self.robot, c.wm, c.view
+        pos, yaw, hold = view.pos, view.yaw, view.holding
+        rel = wm.ball - pos
+        fwd = np.cos(yaw) * rel[..., 0] + np.sin(yaw) * rel[..., 1]
+        side = -np.sin(yaw) * rel[..., 0] + np.cos(yaw) * rel[..., 1]
+        in_zone = (fwd > 0) & (np.hypot(fwd, side) < rb.grab_distance) & (np.abs(side) < fwd * np.tan(rb.grab_angle))
+        toward = np.abs(bh.wrap(bh.heading_to(pos, aim) - yaw)) < self.poke_angle
+        poke = ~hold & in_zone & toward & (goal_dist < self.p.shot_range + 4)
+        if poke.any():
+            poke &= bh.path_clear(pos, aim, opp, opp_ok, clearance=0.3)
+        fight = norm2(opp - wm.ball[..., None, :]).min(-1) < FIGHT_DISTANCE
+        poke |= in_zone & fight & (np.abs(bh.wrap(yaw)) < FIGHT_KICK_ANGLE) & ~hold
+        if poke.any():
+            cmd.kick = np.where(poke, 1.0, cmd.kick)
+        return cmd
