@@ -303,7 +303,7 @@ def test_set_piece_clock_restarts_with_every_episode():
         starting = view.episode_start.copy()
         a = team.act(view)
         if starting.any():
-            at_start.append(team._sp_clock[starting].max())
+            at_start.append(team.setplay.sp_clock[starting].max())
         env.step(a)
     assert len(at_start) >= 3 and max(at_start) < 0.05
 
@@ -500,7 +500,7 @@ def test_free_kick_at_an_unguarded_goal_is_laid_off_and_volleyed_in():
         if env.referee.phase[0] == FREE_KICK and len(rep):
             replacer_x.append(env.physics.robot_pose()[0, rep[0], 0])
         live = env.referee.phase[0] == PLAY
-        volleyed |= bool(live and team._volley_robot[0] >= 0)
+        volleyed |= bool(live and team.setplay.volley_robot[0] >= 0)
         _, _, _, _, info = env.step(a)
         held |= bool(live and env.physics.holding[0].any())
         top = max(top, float(env.physics.ball_pos()[0, 2]))
@@ -511,7 +511,7 @@ def test_free_kick_at_an_unguarded_goal_is_laid_off_and_volleyed_in():
     assert volleyed and not held  # met first time: nobody caught the lay-off
     assert goals == 1 and top > 1.0  # a lob over the wall went in
     team.act(env.team_view(0))
-    assert team._volley_robot[0] == -1  # the volley is over
+    assert team.setplay.volley_robot[0] == -1  # the volley is over
 
 
 def test_free_kick_against_a_keeper_is_the_usual_toucher_replacer_play():
@@ -561,7 +561,7 @@ def test_striker_tackles_a_dribbler_side_on():
             env.reset(seed=0)
             place(env, robots={"yellow_0": (3.0, 0.0, np.pi), "blue_0": (-10.5, 0.0, 0.0), "blue_1": (2.0, dy, 0.0)},
                   ball=(2.73, 0.0))
-            team = CambadaTeam(tackle=tackle)
+            team = CambadaTeam({"tackle": tackle})
             team.reset(0, "blue", (2, 1), 1)
             for t in range(25):
                 env.step(team.act(env.team_view(0)))
@@ -575,7 +575,7 @@ def test_striker_tackles_a_dribbler_side_on():
 
 def test_protected_volley_ignores_role_overrides_while_live():
     env, team = _free_kick_env(keeper=False)
-    team = CambadaTeam(protect_volley=True)
+    team = CambadaTeam({"setplays": {"protect_volley": True}})
     team.reset(0, "blue", (3, 3), 1)
     override = np.array([[-1, R["supporter"], R["supporter"]]])
     kept = False
@@ -583,8 +583,8 @@ def test_protected_volley_ignores_role_overrides_while_live():
         # Our set piece: let CAMBADA pick Toucher and Replacer; in play, override everybody.
         live = env.referee.phase[0] == PLAY
         a = team.act(env.team_view(0), roles=override if live else None)
-        if live and team._volley_robot[0] >= 0:
-            assert team.role[0, team._volley_robot[0]] == R["replacer"]
+        if live and team.setplay.volley_live[0]:
+            assert team.role[0, team.setplay.volley_robot[0]] == R["replacer"]
             kept = True
         _, _, _, _, info = env.step(a)
         if info["events"]["goal"][0, 0]:

@@ -54,17 +54,18 @@ def test_unknown_strategy_is_a_clear_error():
     with pytest.raises(ValueError, match="implicit"):
         knowledge("telepathy", OWN)
     with pytest.raises(ValueError, match="strategy"):
-        CambadaTeam(coordination="telepathy")
+        CambadaTeam({"coordination": {"strategy": "telepathy"}})
 
 
-def _strikers(**kw):
-    """Striker count after a few cycles: three field players around a free ball."""
+def _strikers(sensor=None, **params):
+    """Striker count after a few cycles: three field players around a free ball (``params``
+    for `CambadaParams.from_dict`)."""
     env = SoccerVectorEnv(num_fields=1, team_size=4, controlled="blue", opponent="static", autoreset=False)
     env.reset(seed=0)
     # All three face the ball (so a narrow view still sees it) and none faces another.
     place(env, ball=(2.0, 0.0), robots={"blue_1": (0.0, 3.0, -0.98), "blue_2": (0.5, -5.0, 1.28),
                                         "blue_3": (4.5, 0.5, 2.94)})
-    team = CambadaTeam(**kw)
+    team = CambadaTeam(params, sensor=sensor)
     team.reset(0, "blue", env.sizes, 1)
     for _ in range(4):
         env.step(team.act(env.team_view(0)))
@@ -74,14 +75,14 @@ def _strikers(**kw):
 def test_team_strategies_with_and_without_information():
     assert _strikers() == 1
     for s in STRATEGIES:
-        assert _strikers(coordination=s) == 1
+        assert _strikers(strategy=s) == 1
     # No radio: explicit robots hear nothing and all go; implicit is unaffected.
-    assert _strikers(coordination="explicit", radio_quality=0.0) == 3
-    assert _strikers(coordination="implicit", radio_quality=0.0) == 1
+    assert _strikers(strategy="explicit", radio={"quality": 0.0}) == 3
+    assert _strikers(strategy="implicit", radio_quality=0.0) == 1
     # Tunnel vision (the ball, no teammate): implicit robots all go; belief uses the radio.
     blind = SensorSpec(fov=30.0)
-    assert _strikers(coordination="implicit", sensor=blind) == 3
-    assert _strikers(coordination="implicit+belief", sensor=blind) == 1
+    assert _strikers(strategy="implicit", sensor=blind) == 3
+    assert _strikers(strategy="implicit+belief", sensor=blind) == 1
 
 
 def test_static_experiment_has_the_seeds_shape():

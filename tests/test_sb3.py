@@ -206,7 +206,7 @@ def test_auto_action_plays_cambadas_own_choice_with_the_given_options():
     assert info["action_mask"].shape == (3, 3, 9) and info["action_mask"][..., 8].all()
     assert vec.team_view(0).role_mask.shape == (3, 3, 8)           # what a TeamPolicy sees: CAMBADA's roles
     inner = vec._role_teams[0]
-    assert inner.protect_volley and inner.formation_name == "defensive"
+    assert inner.params.setplays.protect_volley and inner.params.formation == "defensive"
     twin = copy.deepcopy(inner)
     blue = vec.observer._slices[0]
     for _ in range(60):

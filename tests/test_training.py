@@ -270,5 +270,5 @@ def test_shipped_policy_plays_and_rejects_other_sizes():
     five = make_team("shipped")
     assert five.auto and five.meta.env_options["cambada"] == {"protect_volley": True}
     soccer_env.play_match(five, "chase", team_size=5, duration=4.0, seed=0, fields=2)
-    assert five._cambada.protect_volley and len(five.decisions) == 9
+    assert five._cambada.params.setplays.protect_volley and len(five.decisions) == 9
     assert 0 < five.decisions[8] < five.decisions.sum()
