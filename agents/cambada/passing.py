@@ -27,8 +27,10 @@ from agents.cambada.geometry import norm2
 
 from agents.cambada import behaviours as bh
 from agents.cambada.behaviours import path_clear
+from agents.cambada.cycle import Cycle
 from agents.cambada.roles import R
 from agents.cambada.worldmodel import MSG
+from soccer_env.config import RobotSpec
 
 NONE, READY, TRYING, PASSED = 0, 1, 2, 3
 FLAGS = ("none", "ready", "trying_to_pass", "ball_passed")
@@ -153,7 +155,7 @@ def _of_teammate(x: np.ndarray, who: np.ndarray) -> np.ndarray:
     return np.take_along_axis(x, who[..., None], axis=2)[..., 0]
 
 
-def passer(c, p: PassProtocol, robot, role_is_passer: np.ndarray, cmd: bh.Command) -> bh.Command:
+def passer(c: Cycle, p: PassProtocol, robot: RobotSpec, role_is_passer: np.ndarray, cmd: bh.Command) -> bh.Command:
     """The Passer (`Cycle` ``c``): align to the receiver and kick once its READY arrives over
     the radio; `PassProtocol.update_passers` then moves every pass on. ``cmd`` (B, n) stays
     for every robot but the Passers still TRYING."""
@@ -172,7 +174,8 @@ def passer(c, p: PassProtocol, robot, role_is_passer: np.ndarray, cmd: bh.Comman
     return cmd.where(role_is_passer & trying, k)
 
 
-def receiver(c, p: PassProtocol, robot, incoming: np.ndarray, aim: np.ndarray) -> tuple[bh.Command, np.ndarray]:
+def receiver(c: Cycle, p: PassProtocol, robot: RobotSpec, incoming: np.ndarray,
+             aim: np.ndarray) -> tuple[bh.Command, np.ndarray]:
     """The Receiver (`Cycle` ``c``), computed for every robot: with a pass ``incoming``
     (B, n) (the passer's index) wait facing the passer, READY once aligned
     (`PassProtocol.update_receivers`); once the passer announces the kick, catch the ball
@@ -193,7 +196,8 @@ def receiver(c, p: PassProtocol, robot, incoming: np.ndarray, aim: np.ndarray) -
     return waiting.where(passed, catch), catching
 
 
-def pass_roles(p: PassProtocol, role: np.ndarray, inbox: np.ndarray, fresh: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def pass_roles(p: PassProtocol, role: np.ndarray, inbox: np.ndarray,
+               fresh: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """``role`` (B, n) with the pass protocol's roles: a robot whose own flag is TRYING or
     PASSED is the Passer; one a teammate aims a pass at (as heard over the radio, ``inbox``
     (B, n, n, MSG_SIZE), ``fresh`` (B, n, n)) is the Receiver. Also returns (B, n) the
