@@ -208,7 +208,7 @@ def test_auto_action_plays_cambadas_own_choice_with_the_given_options():
     layer = vec.action_layers[0]
     assert isinstance(layer, RoleLayer)
     inner = layer.executor
-    assert inner.protect_volley and inner.formation_name == "defensive"
+    assert inner.params.setplays.protect_volley and inner.params.formation == "defensive"
     twin = copy.deepcopy(inner)
     for _ in range(60):
         want = twin.act(vec.team_view(0))
@@ -335,7 +335,7 @@ def test_single_robot_env_supports_every_role_option_through_the_shared_role_lay
     single = SingleRobotEnv(team_size=3, opponent="chase", action_level="role", role_period=2, role_auto=True,
                             cambada={"protect_volley": True}, duration=6.0)
     assert isinstance(single.layer, RoleLayer) and single.action_space.n == 9
-    assert single.layer.executor.protect_volley and single.layer.period == 2
+    assert single.layer.executor.params.setplays.protect_volley and single.layer.period == 2
     vec = soccer_env.vector_env(num_fields=1, team_size=3, opponent="chase", action_level="role", role_period=2,
                                 role_auto=True, cambada={"protect_volley": True}, duration=6.0)
     obs, info = single.reset(seed=5)

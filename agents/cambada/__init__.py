@@ -7,7 +7,8 @@ assignment), `prediction` (time to the ball), `roles` (implicit coordination),
 `team` (the TeamPolicy).
 """
 
+from agents.cambada.params import CambadaParams
 from agents.cambada.roles import ROLES
 from agents.cambada.team import CambadaTeam
 
-__all__ = ["CambadaTeam", "ROLES"]
+__all__ = ["CambadaParams", "CambadaTeam", "ROLES"]

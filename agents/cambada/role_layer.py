@@ -85,11 +85,12 @@ def role_masks(view: TeamView) -> np.ndarray:
 def make_executor(robot: RobotSpec, options: dict) -> Any:
     """The `CambadaTeam` that executes role decisions, with CAMBADA ``options`` (see
     `RoleSpec.cambada`). Raises ValueError naming a bad option."""
+    from agents.cambada.params import CambadaParams
     from agents.cambada.team import CambadaTeam
 
     try:
-        return CambadaTeam(robot=robot, **options)
-    except TypeError as e:
+        return CambadaTeam(CambadaParams.from_dict(options), robot=robot)
+    except (TypeError, ValueError) as e:
         raise ValueError(f"cambada options {sorted(options)}: {e}") from None
 
 
