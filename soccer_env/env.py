@@ -112,10 +112,7 @@ class SoccerParallelEnv(ParallelEnv):
             buf = None
         if buf is None or buf.shape != self._actions.shape:
             self._explain_values(actions)
-        if not np.isfinite(buf.sum()):  # one cheap check; a huge finite sum is checked in full
-            if not np.isfinite(buf).all():
-                self._explain_values(actions)
-        return self._finish(*self.vec.step(buf))
+        return self._finish(*self.vec.step(buf))  # the vector env checks finiteness, naming the agent
 
     def _finish(self, obs: np.ndarray, rew: np.ndarray, term: np.ndarray, trunc: np.ndarray,
                 info: dict) -> tuple[dict, dict, dict, dict, dict]:

@@ -59,17 +59,23 @@ class TeamView:
 
     def __init__(self, team: str, num_fields: int, n: int, m: int, field: Any, dt: float,
                  sources: Mapping[str, Callable[[], np.ndarray]]) -> None:
-        if set(sources) != set(VIEW_FIELDS):
-            raise ValueError(f"TeamView sources {sorted(sources)} != VIEW_FIELDS {sorted(VIEW_FIELDS)}")
         self.team, self.num_fields, self.n, self.m, self.field, self.dt = team, num_fields, n, m, field, dt
         self._sources = sources
+
+    @staticmethod
+    def check_sources(sources: Mapping[str, Callable[[], np.ndarray]]) -> None:
+        """Raise ValueError unless ``sources`` provides exactly the arrays of `VIEW_FIELDS`
+        (call it once where the sources are built, not per view)."""
+        if sources.keys() != VIEW_FIELDS.keys():
+            missing, extra = sorted(VIEW_FIELDS.keys() - sources.keys()), sorted(sources.keys() - VIEW_FIELDS.keys())
+            raise ValueError(f"TeamView sources: missing {missing}, unknown {extra}")
 
     def __getattr__(self, name: str) -> np.ndarray:
         if name in VIEW_FIELDS:
             value = self.__dict__["_sources"][name]()
             setattr(self, name, value)
             return value
-        raise AttributeError(name)
+        raise AttributeError(f"TeamView has no {name!r}; its arrays: {list(VIEW_FIELDS)}")
 
 
 @runtime_checkable

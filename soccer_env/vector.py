@@ -47,7 +47,7 @@ from soccer_env.observation import ObservationBuilder
 from soccer_env.physics import Physics
 from soccer_env.referee import EVENTS, PHASES, Referee
 from soccer_env.reward import Reward
-from soccer_env.teams import VIEW_FIELDS, ActionLayer, TeamPolicy, TeamView, make_action_layer, make_team
+from soccer_env.teams import ActionLayer, TeamPolicy, TeamView, make_action_layer, make_team
 
 
 class SoccerVectorEnv:
@@ -293,7 +293,7 @@ class SoccerVectorEnv:
             "last_touch": last_touch,
             "episode_start": lambda: self._episode_start.copy(),
         }
-        assert sources.keys() == VIEW_FIELDS.keys()
+        TeamView.check_sources(sources)
         return sources
 
     def render(self, field: int = 0) -> np.ndarray:
