@@ -1,4 +1,4 @@
-"""The seed's implicit-coordination experiments (DOMAIN.md section 4), reproduced.
+"""The seed's implicit-coordination experiments (docs/domain.md §4), reproduced.
 
     python -m benchmarks.coordination [static|dynamic|all] [--quick] [--out out/coordination]
     soccer-env bench coordination ...

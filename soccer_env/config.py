@@ -20,7 +20,7 @@ TEAMS: tuple[str, str] = ("blue", "yellow")
 
 @dataclasses.dataclass(frozen=True)
 class RobotSpec:
-    """A CAMBADA-like holonomic robot (DOMAIN.md section 2)."""
+    """A CAMBADA-like holonomic robot (docs/domain.md §2)."""
 
     radius: float = 0.24
     """Hull radius, m."""
@@ -147,7 +147,7 @@ class BallSpec:
 
 @dataclasses.dataclass(frozen=True)
 class RulesSpec:
-    """The MSL rules as the referee applies them (DOMAIN.md section 1)."""
+    """The MSL rules as the referee applies them (docs/domain.md §1)."""
 
     duration: float = 180.0
     """Match (episode) duration in simulated seconds (an MSL half is 900 s)."""

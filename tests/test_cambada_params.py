@@ -132,3 +132,10 @@ def test_setplay_bars_the_toucher_until_another_robot_touches_the_ball():
     env.reset(seed=1)
     team.act(env.team_view(0))
     assert team.setplay.blocked[0] == -1 and not team.setplay.volley_live[0]
+
+
+def test_cambada_options_table_in_docs_is_current():
+    from agents.cambada.params import DOC, render_doc
+
+    text = DOC.read_text()
+    assert render_doc(text) == text, "docs/cambada.md is stale: run python -m agents.cambada.params --write"

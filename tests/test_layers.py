@@ -98,3 +98,20 @@ def test_team_names_resolve_lazily_and_registered_names_work():
         teams.make_action_layer("telepathy", None)
     with pytest.raises(ValueError, match="without ':'"):
         teams.register_team("a:b", lambda: None)
+
+
+def test_domain_citations_point_into_the_repository():
+    """Code cites the project's own docs/domain.md (never a file outside the repository), and
+    every cited section exists there."""
+    import re
+
+    headings = set(re.findall(r"^#+ (§[\d.]+)", (ROOT / "docs" / "domain.md").read_text(), re.M))
+    bad = []
+    for package in LAYER:
+        for path in sorted((ROOT / package).rglob("*.py")):
+            text = path.read_text()
+            rel = path.relative_to(ROOT).as_posix()
+            if "DOMAIN.md" in text:
+                bad.append(f"{rel} cites DOMAIN.md")
+            bad += [f"{rel} cites {s}" for s in re.findall(r"docs/domain\.md (§[\d.]*\d)", text) if s not in headings]
+    assert bad == []

@@ -1,4 +1,4 @@
-"""Learn CAMBADA's time-to-ball model from simulated approaches (DOMAIN.md section 4).
+"""Learn CAMBADA's time-to-ball model from simulated approaches (docs/domain.md §4).
 
     python -m training.time_model [--episodes N] [--fields B] [--out PATH] [--seed S]
 

@@ -1,4 +1,4 @@
-"""CAMBADA behaviours as batched motion primitives (DOMAIN.md section 3).
+"""CAMBADA behaviours as batched motion primitives (docs/domain.md §3.4).
 
 Every function works on (B, n) arrays in the team frame (x towards the goal attacked) and
 returns motion commands in the env's normalised units: a `Command` of velocity

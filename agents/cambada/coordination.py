@@ -1,4 +1,4 @@
-"""Who goes for the ball: the three coordination strategies (DOMAIN.md section 4).
+"""Who goes for the ball: the three coordination strategies (docs/domain.md §4).
 
 All three end in the same rule (`roles.implicit_striker`): robot i goes for the ball
 when its own predicted time is the smallest of the times it *knows* for its teammates.

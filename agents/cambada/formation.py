@@ -1,7 +1,7 @@
 """Strategic positioning: formations as data files (``formations/*.json``).
 
 A positioning has a home position, a region it may move in and ball-attraction factors
-(DOMAIN.md section 3): ``target = home + (attx * ball_x, atty * ball_y)``, clamped to the
+(docs/domain.md §3.6): ``target = home + (attx * ball_x, atty * ball_y)``, clamped to the
 region, then pushed out of both penalty areas enlarged by 0.5 m. Files give positions as
 fractions of the half length (x) and half width (y) in the team frame (x towards the goal
 attacked), so one file serves every field size. Positionings are listed in priority order

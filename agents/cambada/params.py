@@ -15,6 +15,8 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import pathlib
+import re
 from typing import Any
 
 from agents.cambada.coordination import check_strategy
@@ -268,4 +270,34 @@ def _put(section: dict, leaf: str, value: Any, given_as: str) -> None:
     section[leaf] = value
 
 
-__all__ = ["CambadaParams", "CoordinationParams", "RadioParams", "SetPlayParams", "StrikerParams", "SupportParams"]
+DOC = pathlib.Path(__file__).resolve().parents[2] / "docs" / "cambada.md"
+"""The page whose ``cambada_options`` block is generated from `CambadaParams`."""
+
+
+def options_table() -> str:
+    """Markdown table of every CAMBADA option (name, default, meaning), from the dataclasses."""
+    from soccer_env.docs import option_rows
+
+    return "\n".join(["| option | default | meaning |", "|---|---|---|", *option_rows(CambadaParams)])
+
+
+def render_doc(text: str) -> str:
+    """``text`` (docs/cambada.md) with its ``cambada_options`` block regenerated."""
+    pattern = re.compile(r"(<!-- BEGIN cambada_options -->\n)(?:.*?\n)?(<!-- END cambada_options -->)", re.S)
+    if not pattern.search(text):
+        raise ValueError(f"{DOC.name} has no generated block 'cambada_options'")
+    return pattern.sub(lambda m: m.group(1) + options_table() + "\n" + m.group(2), text)
+
+
+__all__ = ["CambadaParams", "CoordinationParams", "RadioParams", "SetPlayParams", "StrikerParams", "SupportParams",
+           "options_table", "render_doc"]
+
+
+if __name__ == "__main__":  # python -m agents.cambada.params --write
+    import sys
+
+    if "--write" in sys.argv[1:]:
+        DOC.write_text(render_doc(DOC.read_text()))
+        print(f"updated {DOC}")
+    else:
+        print(options_table())

@@ -1,4 +1,4 @@
-"""The pass protocol over the team radio (DOMAIN.md section 3).
+"""The pass protocol over the team radio (docs/domain.md §3.8).
 
 Pass flags per robot (`FLAGS`): READY (receiver aligned and waiting), TRYING_TO_PASS
 (passer aligning to its receiver), BALL_PASSED (kick made). The Passer sets

@@ -1,4 +1,4 @@
-"""Positioning assignment by the coach (DOMAIN.md section 3), batched over fields.
+"""Positioning assignment by the coach (docs/domain.md §3.7), batched over fields.
 
 Inputs: positioning targets in priority order, the ball, the active field players (the
 goalkeeper is excluded). The positioning closest to the ball goes first (its robot

@@ -3,7 +3,7 @@
 `TimeToBall` is the interface; `AnalyticTimeToBall` is the first, analytic model: turn to
 face the ball at the robot's turn rate while accelerating at the linear limit towards it,
 with the ball's motion taken into account by fixed-point iteration on the meeting time.
-`LearnedTimeToBall` is the model learned offline from experience (DOMAIN.md section 4): a
+`LearnedTimeToBall` is the model learned offline from experience (docs/domain.md §4): a
 small MLP on robot-relative features (`time_features`), trained by `training.time_model` on
 simulated runs of the Striker's approach (`behaviours.approach_and_catch`) and shipped as
 ``data/time_to_ball.npz``; it is evaluated in pure numpy.

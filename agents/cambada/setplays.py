@@ -9,7 +9,7 @@ All positions in the team frame (x towards the goal attacked), metres.
   our half (``open_setplays``, ball x below ``setplay.CLEAR_X`` of the half length) the
   spot is `open_spot` instead, the most open line 8 m away, and the Toucher kicks the ball
   there at full power (a clearance). The state machine that plays them is `setplay.SetPlay`.
-* **Barrier** (opponent set pieces), the four placement rules of DOMAIN.md: (1) on the
+* **Barrier** (opponent set pieces), the four placement rules of docs/domain.md §3.10: (1) on the
   line from the ball to our goal, as close to the ball as allowed; (3) near the ball at
   45 degrees from that line; (2) two near our penalty area on either side of that line;
   (4) blocking the ball's progression along the nearest side line. Every spot keeps

@@ -1,6 +1,6 @@
 """The CAMBADA team as a TeamPolicy over any number of fields.
 
-Layers per control cycle (DOMAIN.md section 3), all numpy over fields (loops only over
+Layers per control cycle (docs/domain.md §3), all numpy over fields (loops only over
 the <= 5 robots where it reads better):
 
 1. perception -> world model (`worldmodel`): each robot's own belief, fused with the

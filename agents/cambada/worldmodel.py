@@ -5,7 +5,7 @@ is): ``ball`` (B, n, 2), ``mates`` (B, n, n, 2) (observer, teammate), and so on.
 built from the robot's own perception and from its teammates' radio reports
 (`soccer_env.comms.TeamRadio`):
 
-* **Ball integration** (DOMAIN.md section 3): a robot that does not see the ball takes its
+* **Ball integration** (docs/domain.md §3.5): a robot that does not see the ball takes its
   teammates' reports no older than ``staleness`` s, computes their mean and standard
   deviation, discards outliers (farther than max(2 std, 0.5 m) from the mean) and uses the
   report of the remaining teammate closest to the ball; the goalie's report is used only
