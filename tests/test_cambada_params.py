@@ -55,7 +55,7 @@ def test_params_unknown_or_ambiguous_names_are_errors_listing_the_valid_ones():
     ({"strategy": "telepathy"}, "strategy"), ({"formation": "wall"}, "formation"),
 ])
 def test_params_bad_values_name_the_option(options, name):
-    with pytest.raises(ValueError, match=name):
+    with pytest.raises((TypeError, ValueError), match=name):   # TypeError for a wrong type, as the env's options
         CambadaParams.from_dict(options)
     with pytest.raises(ValueError, match=name):
         soccer_env.vector_env(team_size=2, action_level="role", cambada=options)

@@ -20,25 +20,21 @@ import re
 from typing import Any
 
 from agents.cambada.coordination import check_strategy
+from soccer_env.checks import Bound, check_bool, check_number
 
 
 def _number(owner: str, name: str, value: Any, low: float = -math.inf, high: float = math.inf,
             low_open: bool = False) -> float:
-    """``value`` as a finite float in [low, high] (or (low, high] with ``low_open``);
-    ValueError naming ``owner.name`` otherwise."""
-    if isinstance(value, bool) or not isinstance(value, (int, float)) and not hasattr(value, "__float__"):
-        raise ValueError(f"cambada option {owner}.{name} must be a number, got {value!r}")
-    x = float(value)
-    bad_low = x <= low if low_open else x < low
-    if not math.isfinite(x) or bad_low or x > high:
-        lo = "(" if low_open else "["
-        raise ValueError(f"cambada option {owner}.{name} must be finite and in {lo}{low}, {high}], got {value!r}")
-    return x
+    """``value`` as a float in [low, high] (or (low, high] with ``low_open``), checked as the
+    env checks its own options (`soccer_env.checks`): TypeError for a non-number, ValueError
+    for a value not finite or out of range, naming ``owner.name``."""
+    bound = Bound(None if low == -math.inf else low, None if high == math.inf else high, lo_closed=not low_open)
+    check_number(f"cambada option {owner}.{name}", value, bound)
+    return float(value)
 
 
 def _flag(owner: str, name: str, value: Any) -> bool:
-    if not isinstance(value, bool) and type(value).__name__ != "bool_":
-        raise ValueError(f"cambada option {owner}.{name} must be a bool, got {value!r}")
+    check_bool(f"cambada option {owner}.{name}", value)
     return bool(value)
 
 
