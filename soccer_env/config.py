@@ -10,6 +10,8 @@ import dataclasses
 import math
 from typing import Any, ClassVar, Literal
 
+import numpy as np
+
 from soccer_env.checks import (Bound, check_bool, check_bounds, check_choice, check_number, check_type, finite, fmt,
                                non_negative, open_interval, positive, require)
 from soccer_env.field import CHASSIS_SETBACK, FieldSpec
@@ -268,12 +270,14 @@ class RoleSpec:
     it learned."""
 
     def __post_init__(self) -> None:
-        if isinstance(self.period, bool) or not isinstance(self.period, int) or self.period < 1:
-            raise ValueError(f"role_period (role.period) must be an int >= 1 (control cycles), got {self.period!r}")
-        if not isinstance(self.auto, bool):
-            raise ValueError(f"role_auto (role.auto) must be a bool, got {self.auto!r}")
+        if isinstance(self.period, bool) or not isinstance(self.period, (int, np.integer)):
+            raise TypeError(f"role.period (role_period) must be an int (control cycles), got {self.period!r}")
+        check_number("role.period (role_period)", self.period, Bound(1, None, "control cycles", lo_closed=True))
+        object.__setattr__(self, "period", int(self.period))
+        check_bool("role.auto (role_auto)", self.auto)
+        object.__setattr__(self, "auto", bool(self.auto))
         if not isinstance(self.cambada, dict):
-            raise ValueError(f"role.cambada must be a dict of CAMBADA options, got {self.cambada!r}")
+            raise TypeError(f"role.cambada must be a dict of CAMBADA options, got {self.cambada!r}")
         if "robot" in self.cambada:
             raise ValueError("role.cambada must not set 'robot' (the role layer uses this env's robot)")
 
@@ -320,10 +324,10 @@ class EnvConfig:
 
     def __post_init__(self) -> None:
         self._check_physical()  # first: the control_period / physics_step ratio below needs finite numbers
-        sizes = self.sizes
-        for s in sizes:
-            if not isinstance(s, int) or not 1 <= s <= 5:
-                raise ValueError(f"team_size must be an int 1-5 or a pair of them, got {self.team_size!r}")
+        sizes = self.team_size if isinstance(self.team_size, (tuple, list)) else (self.team_size,)
+        if len(sizes) not in (1, 2) or not all(isinstance(s, (int, np.integer)) and not isinstance(s, bool)
+                                               and 1 <= s <= 5 for s in sizes):
+            raise ValueError(f"team_size must be an int 1-5 or a pair of them, got {self.team_size!r}")
         if self.controlled not in ("blue", "yellow", "both"):
             raise ValueError(f"controlled must be 'blue', 'yellow' or 'both', got {self.controlled!r}")
         from soccer_env.teams import action_levels
@@ -337,14 +341,10 @@ class EnvConfig:
                        if getattr(self.role, name) != getattr(RoleSpec(), name)]
             raise ValueError(f"{', '.join(changed)} applies to action_level='role' only (the role section; "
                              "action_level is 'motion')")
-        if self.physics_step <= 0 or self.control_period <= 0:
-            raise ValueError("control_period and physics_step must be > 0")
         ratio = self.control_period / self.physics_step
         if abs(ratio - round(ratio)) > 1e-6 or round(ratio) < 1:
             raise ValueError(
                 f"control_period ({self.control_period}) must be a multiple of physics_step ({self.physics_step})")
-        if self.rules.duration <= 0:
-            raise ValueError("rules.duration must be > 0")
 
     @property
     def sizes(self) -> tuple[int, int]:
@@ -357,7 +357,8 @@ class EnvConfig:
 
     @property
     def step_period(self) -> float:
-        """Simulated time of one env step, s: control_period, times role_period at the role level."""
+        """Simulated time of one env step at the built-in levels, s: control_period, times
+        role.period at the role level (`SoccerVectorEnv.step_period` for any layer)."""
         return self.control_period * (self.role.period if self.action_level != "motion" else 1)
 
     @property
@@ -434,6 +435,10 @@ class EnvConfig:
         options = dict(options)
         rules_over = {k: options.pop(k) for k in ("duration", "end_on_goal") if k in options}
         role_over = {name: options.pop(flat) for flat, name in ROLE_SHORTCUTS.items() if flat in options}
+        raw = options.get("role")
+        given_role = set(raw) if isinstance(raw, dict) else {  # what the role section itself sets
+            f.name for f in dataclasses.fields(RoleSpec) if isinstance(raw, RoleSpec)
+            and getattr(raw, f.name) != getattr(RoleSpec(), f.name)}
         names = {f.name for f in dataclasses.fields(cls)}
         unknown = sorted(set(options) - names)
         if unknown:
@@ -453,9 +458,14 @@ class EnvConfig:
         if rules_over:
             options["rules"] = dataclasses.replace(options.get("rules", RulesSpec()), **rules_over)
         if role_over:
-            if not isinstance(options.get("role", RoleSpec()), RoleSpec):
-                raise TypeError(f"role must be a RoleSpec or a dict, got {type(options['role']).__name__}")
-            options["role"] = dataclasses.replace(options.get("role", RoleSpec()), **role_over)
+            section = options.get("role", RoleSpec())
+            if not isinstance(section, RoleSpec):
+                raise TypeError(f"role must be a RoleSpec or a dict, got {type(section).__name__}")
+            twice = [f"{flat} and role.{name}" for flat, name in ROLE_SHORTCUTS.items()
+                     if name in role_over and name in given_role]
+            if twice:
+                raise ValueError(f"role option given twice: {', '.join(twice)}; give one of them")
+            options["role"] = dataclasses.replace(section, **role_over)
         return cls(**options)
 
 

@@ -76,7 +76,7 @@ class SoccerParallelEnv(ParallelEnv):
         self._act_space = self.vec.single_action_space
         self._layered = bool(self.vec.action_layers)
         self.state_space = self.vec.state_space
-        self.metadata = dict(self.metadata, render_fps=max(1, int(round(1.0 / self.config.step_period))))
+        self.metadata = dict(self.metadata, render_fps=max(1, int(round(1.0 / self.vec.step_period))))
         shape = (1, len(self.possible_agents)) + (() if self._layered else (ACT_DIM,))
         self._actions = np.zeros(shape)
         self._live_set = set(self.possible_agents)

@@ -39,6 +39,8 @@ from typing import Any
 
 import numpy as np
 
+from soccer_env.checks import Bound, check_bool, check_number, is_number, non_negative, positive
+
 OCCLUDER_RADIUS = 0.26
 """Default radius of the disc a robot hides things behind, m (0.24 m hull plus a margin)."""
 
@@ -63,12 +65,13 @@ class SensorSpec:
     """Radius of an occluding robot disc, m (> 0)."""
 
     def __post_init__(self) -> None:
-        _check_fov(self.fov)
-        _check_range(self.range)
-        if not (self.noise_base >= 0 and self.noise_per_m >= 0):
-            raise ValueError(f"noise_base and noise_per_m must be >= 0 m, got {self.noise_base}, {self.noise_per_m}")
-        if not self.occluder_radius > 0:
-            raise ValueError(f"occluder_radius must be > 0 m, got {self.occluder_radius}")
+        check_number("fov", self.fov, Bound(0.0, 360.0, "degrees", lo_closed=True))
+        if not (is_number(self.range) and self.range == math.inf):  # inf: no range limit
+            check_number("range", self.range, non_negative("m"))
+        check_number("noise_base", self.noise_base, non_negative("m"))
+        check_number("noise_per_m", self.noise_per_m, non_negative("m/m"))
+        check_bool("occlusion", self.occlusion)
+        check_number("occluder_radius", self.occluder_radius, positive("m"))
 
     @property
     def noisy(self) -> bool:

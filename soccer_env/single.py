@@ -45,12 +45,12 @@ import numpy as np
 import dataclasses
 
 from soccer_env.actions import ACT_DIM
-from soccer_env.config import TEAMS, RoleSpec
+from soccer_env.config import ROLE_SHORTCUTS, TEAMS, EnvConfig, RoleSpec
 from soccer_env.referee import EVENTS, PHASES
 from soccer_env.teams import ActionLayer, TeamPolicy, make_action_layer, make_team
 from soccer_env.vector import SoccerVectorEnv
 
-_OWN_OPTIONS = ("controlled", "action_level", "role")
+_OWN_OPTIONS = ("controlled", "action_level")
 
 
 class SingleRobotEnv(gymnasium.Env):
@@ -60,11 +60,13 @@ class SingleRobotEnv(gymnasium.Env):
         render_mode: None or "rgb_array" (top-down view, no OpenGL).
         team: "blue" or "yellow", the learner's team.
         robot: index of the learner in its team (None: see module docstring).
-        teammates: TeamPolicy or name for the learner's teammates.
+        teammates: TeamPolicy or name for the learner's teammates. At the role level a team
+            the role layer can execute roles with (a `CambadaTeam`, or "cambada") plays the
+            teammates and the learner's roles alike (one team, one radio).
         action_level: "motion" or "role".
-        role_period: control cycles a role is held (role level only).
-        role_auto: add the "auto" action (8: CAMBADA's own choice; role level only).
-        cambada: options of the CAMBADA team executing the roles (role level only).
+        role: the role level's options (`RoleSpec` or a dict: period, auto, cambada), or
+            the flat shortcuts ``role_period``, ``role_auto`` and ``cambada``, exactly as in
+            `EnvConfig` (role level only).
         **options: other `EnvConfig` options (team_size, opponent, duration, end_on_goal,
             reward, rules, ...); ``controlled`` is set by ``team``.
     """
@@ -72,21 +74,24 @@ class SingleRobotEnv(gymnasium.Env):
     metadata = {"render_modes": ["rgb_array"], "render_fps": 25}
 
     def __init__(self, render_mode: str | None = None, team: str = "blue", robot: int | None = None,
-                 teammates: str | TeamPolicy = "cambada", action_level: str = "motion", role_period: int = 1,
-                 role_auto: bool = False, cambada: dict | None = None, **options: Any) -> None:
+                 teammates: str | TeamPolicy = "cambada", action_level: str = "motion",
+                 role: RoleSpec | dict | None = None, **options: Any) -> None:
         if render_mode not in (None, *self.metadata["render_modes"]):
             raise ValueError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
         if team not in TEAMS:
             raise ValueError(f"team must be 'blue' or 'yellow', got {team!r}")
         clash = [k for k in _OWN_OPTIONS if k in options]
         if clash:
-            raise TypeError(f"SingleRobotEnv sets {clash} itself (use team=, action_level=, role_period=, "
-                            "role_auto=, cambada=)")
+            raise TypeError(f"SingleRobotEnv sets {clash} itself (use team= and action_level=)")
         if action_level not in ("motion", "role"):
             raise ValueError(f"action_level must be 'motion' or 'role', got {action_level!r}")
-        spec = RoleSpec(period=role_period, auto=role_auto, cambada=dict(cambada or {}))
-        if action_level != "role" and spec != RoleSpec():
-            raise ValueError(f"role_period, role_auto and cambada apply to action_level='role' only, got {spec}")
+        # The role options, validated as the env validates them; the vector env itself runs
+        # at the motion level (the learner's role is executed here, for one robot).
+        role_options = {k: options.pop(k) for k in ROLE_SHORTCUTS if k in options}
+        if role is not None:
+            role_options["role"] = role
+        role_cfg = EnvConfig.from_dict({"action_level": action_level, **role_options})
+        spec = role_cfg.role
         self.render_mode = render_mode
         self.vec = SoccerVectorEnv(num_fields=1, autoreset=False, controlled=team, action_level="motion", **options)
         self.config = self.vec.config
@@ -101,12 +106,16 @@ class SingleRobotEnv(gymnasium.Env):
         self.role_level = action_level == "role"
         self.role_period = spec.period
         # The role layer executes the learner's roles; with teammates="cambada" its CAMBADA
-        # (with this env's robot limits) also plays the teammates, at either level.
+        # (with this env's robot limits) also plays the teammates, at either level; a team
+        # the layer can execute roles with plays both at the role level.
         self.layer: ActionLayer | None = None
         if self.role_level or teammates == "cambada":
             self.layer = make_action_layer("role", dataclasses.replace(self.config, action_level="role", role=spec))
         self._layer_plays_mates = teammates == "cambada"
         self.teammates: TeamPolicy | None = None if self._layer_plays_mates else make_team(teammates)
+        if self.role_level and self.teammates is not None and getattr(self.layer, "adopt", None) is not None:
+            if self.layer.adopt(self.teammates):
+                self._layer_plays_mates, self.teammates = True, None
         self._keep = np.arange(n) != self.robot
         if self.role_level:
             self.action_space = self.layer.action_space
@@ -157,7 +166,8 @@ class SingleRobotEnv(gymnasium.Env):
         return obs[0, self.robot], reward, terminated, truncated, self._info(events, terms)
 
     def action_masks(self) -> np.ndarray:
-        """(8,) bool: roles available to the learner now (role level only; for MaskablePPO)."""
+        """(8,) bool, (9,) with role_auto: roles available to the learner now (role level
+        only; for MaskablePPO)."""
         if not self.role_level:
             raise AttributeError("action_masks: only at action_level='role' (the motion level is a Box)")
         return self.layer.action_mask(self.vec.team_view(self.team))[0, self.robot]
@@ -196,7 +206,8 @@ class SingleRobotEnv(gymnasium.Env):
             acts = np.array(self.teammates.act(view), dtype=np.float64)
         want = (1, self.vec.sizes[self.team], ACT_DIM)
         if acts.shape != want:
-            raise ValueError(f"teammates {type(self.teammates).__name__}.act returned shape {acts.shape}, "
+            who = type(self.teammates if self.teammates is not None else self.layer).__name__
+            raise ValueError(f"teammates {who}.act returned shape {acts.shape}, "
                              f"expected {want}")
         if not self.role_level:
             acts[0, k] = own

@@ -108,6 +108,12 @@ class SoccerVectorEnv:
         self._has_reset = False
         self._full = np.zeros((self.num_fields, self.physics.num_robots, ACT_DIM))
 
+    @property
+    def step_period(self) -> float:
+        """Simulated time of one env step, s: the control period times the action layer's
+        ``period`` (1 at the motion level)."""
+        return self.config.control_period * self._hold
+
     # ------------------------------------------------------------------ API
     def reset(self, seed: int | None = None) -> tuple[np.ndarray, dict]:
         """Start a match on every field. Returns observations (B, A, obs_dim) and info."""

@@ -11,6 +11,8 @@ import pytest
 import soccer_env
 from soccer_env.config import BallSpec, EnvConfig, RewardSpec, RobotSpec, RulesSpec
 from soccer_env.field import FieldSpec
+from soccer_env.perception import SensorSpec
+from soccer_env.wrappers import Communication, FieldOfView
 
 NAN, INF = float("nan"), float("inf")
 
@@ -307,3 +309,35 @@ def test_valid_edge_config_runs():
                                   robot={"min_kick_speed": 0.0}, rules={"kickoff_team": "yellow"})
     env.reset(seed=0)
     env.step({a: np.zeros(6) for a in env.agents})
+
+
+@pytest.mark.parametrize("make, exc, match", [
+    (lambda: soccer_env.parallel_env(team_size=(3.5, 2)), ValueError, "team_size"),
+    (lambda: soccer_env.parallel_env(team_size=True), ValueError, "team_size"),
+    (lambda: soccer_env.parallel_env(action_level="role", role_period=0), ValueError, "role.period"),
+    (lambda: soccer_env.parallel_env(action_level="role", role_period=2.5), TypeError, "role.period"),
+    (lambda: soccer_env.parallel_env(action_level="role", role_auto=1), TypeError, "role.auto"),
+    (lambda: soccer_env.parallel_env(action_level="role", role={"period": 2}, role_period=3), ValueError, "twice"),
+    (lambda: soccer_env.parallel_env(action_level="role", cambada={"hysteresis": float("nan")}), ValueError,
+     "hysteresis"),
+    (lambda: SensorSpec(noise_base=float("inf")), ValueError, "noise_base"),
+    (lambda: SensorSpec(occluder_radius=float("inf")), ValueError, "occluder_radius"),
+    (lambda: SensorSpec(fov=True), TypeError, "fov"),
+    (lambda: SensorSpec(range=-1.0), ValueError, "range"),
+    (lambda: Communication(soccer_env.parallel_env(team_size=2), period=float("inf")), ValueError, "period"),
+    (lambda: Communication(soccer_env.parallel_env(team_size=2), quality=True), TypeError, "quality"),
+    (lambda: Communication(soccer_env.parallel_env(team_size=2), latency=float("inf")), ValueError, "latency"),
+    (lambda: FieldOfView(soccer_env.parallel_env(team_size=2), max_age=float("inf")), ValueError, "max_age"),
+    (lambda: FieldOfView(soccer_env.parallel_env(team_size=2), noise_base=float("nan")), ValueError, "noise_base"),
+])
+def test_role_sensing_and_radio_options_are_validated(make, exc, match):
+    with pytest.raises(exc, match=match):
+        make()
+
+
+def test_an_unlimited_sensor_range_and_numpy_numbers_are_accepted():
+    import numpy as np
+
+    assert SensorSpec(range=float("inf")).range == float("inf")
+    cfg = soccer_env.EnvConfig.from_dict({"action_level": "role", "role_period": np.int64(3), "team_size": np.int64(2)})
+    assert cfg.role.period == 3 and type(cfg.role.period) is int and cfg.sizes == (2, 2)

@@ -115,9 +115,17 @@ def test_random_and_team_actions_are_valid_for_the_env():
 
 
 def test_play_match_team_seed_defaults_to_the_documented_seed():
-    a = play_match("random", "random", team_size=1, duration=0.4, seed=3)
-    b = play_match("random", "random", team_size=1, duration=0.4, seed=3, team_seed=3 + 1_000_003)
-    assert np.array_equal(a.goals, b.goals) and all(np.array_equal(a.events[k], b.events[k]) for k in a.events)
+    """The blue team is reset with ``team_seed`` (default ``seed + 1_000_003``): the random
+    team's trajectory is the same with that seed given explicitly, and another one changes it."""
+    def states(**kw) -> np.ndarray:
+        seen = []
+        play_match("random", "static", team_size=2, duration=1.0, seed=3, on_step=lambda env: seen.append(env.state()),
+                   **kw)
+        return np.stack(seen)
+
+    default = states()
+    assert np.array_equal(default, states(team_seed=3 + 1_000_003))
+    assert not np.array_equal(default, states(team_seed=4))
 
 
 def test_evaluation_module_imports_no_team_code():

@@ -115,3 +115,85 @@ def test_domain_citations_point_into_the_repository():
                 bad.append(f"{rel} cites DOMAIN.md")
             bad += [f"{rel} cites {s}" for s in re.findall(r"docs/domain\.md (§[\d.]*\d)", text) if s not in headings]
     assert bad == []
+
+
+class _Nudge:
+    """A toy action layer: Discrete(2) per robot (0 stand still, 1 drive forward at half
+    speed), decisions held 2 cycles, no masks. Counts its calls."""
+
+    def __init__(self, config) -> None:
+        import gymnasium
+
+        self.action_space = gymnasium.spaces.Discrete(2)
+        self.period = 2
+        self.calls = {"reset": 0, "decide": 0, "act": 0}
+
+    def reset(self, seed, team, sizes, num_fields) -> None:
+        self.calls["reset"] += 1
+        self.n, self.B = sizes[0], num_fields
+
+    def check(self, actions, agents):
+        import numpy as np
+
+        a = np.asarray(actions)
+        if not np.isin(a, (0, 1)).all():
+            raise ValueError(f"nudge actions of {agents} must be 0 or 1")
+        return a
+
+    def decide(self, actions) -> None:
+        self.calls["decide"] += 1
+        self.actions = actions
+
+    def act(self, view):
+        import numpy as np
+
+        self.calls["act"] += 1
+        out = np.zeros((view.num_fields, view.n, 6))
+        out[..., 0] = 0.5 * self.actions
+        return out
+
+    def action_mask(self, view):
+        return None
+
+
+def test_a_registered_action_layer_plugs_into_every_front_end(monkeypatch):
+    """The env's action-layer hook is generic: a layer registered by name runs in the vector
+    env (period, no masks), the PettingZoo env and the SB3 adapter, and a team registered by
+    name plays."""
+    import numpy as np
+
+    import soccer_env
+    import soccer_env.teams as teams
+    from training.vec_env import SoccerSB3VecEnv
+
+    monkeypatch.setattr(teams, "_LAYERS", dict(teams._LAYERS))
+    monkeypatch.setattr(teams, "_TEAMS", dict(teams._TEAMS))
+    made = []
+    teams.register_action_layer("nudge", lambda cfg: made.append(_Nudge(cfg)) or made[-1])
+    teams.register_team("statue", "agents.simple:StaticTeam")
+    assert "nudge" in teams.action_levels() and "statue" in teams.team_names()
+
+    vec = soccer_env.vector_env(num_fields=2, team_size=2, opponent="statue", action_level="nudge", duration=1.0)
+    obs, info = vec.reset(seed=0)
+    assert "action_mask" not in info and vec.action_masks() is None
+    assert vec.step_period == 0.08 and vec.single_action_space.n == 2
+    x0 = vec.team_view(0).pos[..., 0].copy()
+    for _ in range(5):
+        obs, rew, term, trunc, info = vec.step(np.ones((2, 2), dtype=int))
+    layer = made[-1]
+    assert layer.calls == {"reset": 1, "decide": 5, "act": 10}            # 2 cycles per decision
+    assert np.allclose(info["clock"], 0.4) and "action_mask" not in info
+    assert (vec.team_view(0).pos[..., 0] != x0).any()                     # the robots moved
+    with pytest.raises(ValueError, match="nudge actions"):
+        vec.step(np.full((2, 2), 3))
+
+    env = soccer_env.parallel_env(team_size=1, opponent="static", action_level="nudge", duration=0.4)
+    env.reset(seed=1)
+    assert env.action_space("blue_0").n == 2 and env.metadata["render_fps"] == 12
+    while env.agents:
+        env.step({"blue_0": 1})
+
+    venv = SoccerSB3VecEnv(num_fields=1, team_size=1, opponent="static", action_level="nudge", duration=0.4)
+    venv.reset()
+    with pytest.raises(AttributeError, match="no action masks"):
+        venv.action_masks()

@@ -308,8 +308,10 @@ def test_single_robot_env_bad_arguments():
         SingleRobotEnv(team_size=2, robot=2)
     with pytest.raises(TypeError, match="sets"):
         SingleRobotEnv(controlled="both")
-    with pytest.raises(ValueError, match="apply to action_level='role' only"):
+    with pytest.raises(ValueError, match="role_auto applies to action_level='role' only"):
         SingleRobotEnv(role_auto=True)
+    with pytest.raises(ValueError, match="given twice"):
+        SingleRobotEnv(action_level="role", role={"period": 2}, role_period=3)
     with pytest.raises(ValueError, match="unknown team"):
         SingleRobotEnv(teammates="brazil")
     with pytest.raises(ValueError, match="role_period"):
@@ -350,3 +352,21 @@ def test_single_robot_env_supports_every_role_option_through_the_shared_role_lay
     assert single.layer.decisions[8] == 40                    # the learner's decisions only
     with pytest.raises(ValueError, match=r"must be in \[0, 9\)"):
         single.step(9)
+
+
+def test_single_robot_env_role_section_and_a_cambada_team_as_teammates():
+    """``role=`` works as in EnvConfig; a CambadaTeam passed as teammates also executes the
+    learner's roles (one team, one radio, its own params), as "cambada" does."""
+    from agents.cambada import CambadaTeam
+
+    env = SingleRobotEnv(team_size=2, opponent="static", action_level="role", role={"period": 2, "auto": True},
+                         duration=0.4)
+    assert env.role_period == 2 and env.action_space.n == 9
+    mates = CambadaTeam({"formation": "defensive", "protect_volley": True})
+    env = SingleRobotEnv(team_size=3, opponent="chase", action_level="role", teammates=mates, duration=0.4)
+    assert env.layer.executor is mates and env.teammates is None
+    env.reset(seed=0)
+    env.step(R["striker"])
+    assert mates.role[0, env.robot] == R["striker"]                 # the team played the learner's role
+    with pytest.raises(ValueError, match="params instead"):
+        SingleRobotEnv(team_size=3, action_level="role", teammates=CambadaTeam(), cambada={"tackle": False})

@@ -178,6 +178,8 @@ class TrainConfig:
         if not isinstance(self.env, dict):
             raise ConfigError(f"env must be a mapping of EnvConfig options, got {self.env!r}")
         clash = sorted(set(self.env) & set(TOP_LEVEL_ENV))
+        if isinstance(self.env.get("role"), dict) and "period" in self.env["role"]:
+            clash.append("role_period (env.role.period)")
         if clash:
             raise ConfigError(f"set {clash} as top-level options, not under env")
         for key in ("total_steps", "num_fields", "n_steps", "batch_size", "n_epochs", "eval_matches", "pool_size",
@@ -186,11 +188,8 @@ class TrainConfig:
                 raise ConfigError(f"{key} must be >= 1, got {getattr(self, key)}")
         if self.eval_opponent == "self" and self.opponent != "self":
             raise ConfigError("eval_opponent='self' needs opponent='self' (the pool of past checkpoints)")
-        if self.auto_prior is not None:
-            if not self.env.get("role_auto", False):
-                raise ConfigError("auto_prior needs env: {role_auto: true} (the auto action)")
-            if not 0.0 < self.auto_prior < 1.0:
-                raise ConfigError(f"auto_prior must be a probability in (0, 1), got {self.auto_prior}")
+        if self.auto_prior is not None and not 0.0 < self.auto_prior < 1.0:
+            raise ConfigError(f"auto_prior must be a probability in (0, 1), got {self.auto_prior}")
         if self.eval_every < 0 or self.checkpoint_every < 1:
             raise ConfigError("eval_every must be >= 0 and checkpoint_every >= 1")
         # A mix of k teams needs k fields wherever it plays: training fields, and evaluation
@@ -206,9 +205,11 @@ class TrainConfig:
         from soccer_env.config import EnvConfig
 
         try:
-            EnvConfig.from_dict({k: v for k, v in self.env_options.items() if k != "opponent"})
+            env_cfg = EnvConfig.from_dict({k: v for k, v in self.env_options.items() if k != "opponent"})
         except (TypeError, ValueError) as e:
             raise ConfigError(f"env options: {e}") from None
+        if self.auto_prior is not None and not env_cfg.role.auto:
+            raise ConfigError("auto_prior needs env: {role_auto: true} (or env: {role: {auto: true}}; the auto action)")
 
     # ------------------------------------------------------------------ derived
     @property

@@ -28,7 +28,7 @@ Episode ends (the vector env autoresets each field): all slots of an ended field
   as SB3's ``Monitor`` writes it (so ``ep_rew_mean`` / ``ep_len_mean`` are logged and
   ``env_is_wrapped(Monitor)`` answers True).
 
-Role level: `action_masks()` gives the (num_envs, 8) bool mask of available roles for the
+Role level: `action_masks()` gives the (num_envs, 8 or 9) bool mask of available roles for the
 current observations (rules in `agents.cambada.role_layer.role_masks`) for sb3-contrib's
 MaskablePPO; ``env_method("action_masks")`` gives the same, one row per slot.
 
@@ -151,10 +151,13 @@ class SoccerSB3VecEnv(VecEnv):
         return obs.reshape(N, -1), rewards, dones, infos
 
     def action_masks(self) -> np.ndarray:
-        """(num_envs, 8) bool: roles available to each slot now (role level only)."""
-        if not self.role_level:
-            raise AttributeError("action_masks: only at action_level='role' (the motion level is a Box)")
-        return self.venv.action_masks().reshape(self.num_envs, -1)
+        """(num_envs, K) bool: actions available to each slot now (K = 8 roles, 9 with
+        role_auto; levels with masks only)."""
+        masks = self.venv.action_masks() if self.role_level else None
+        if masks is None:
+            raise AttributeError(f"action_masks: action_level={self.venv.config.action_level!r} has no action masks "
+                                 "(the role level has)")
+        return masks.reshape(self.num_envs, -1)
 
     def seed(self, seed: int | None = None) -> Sequence[int | None]:
         """Seed the next `reset` with ``seed`` (the whole vector env; see module docstring).

@@ -123,6 +123,21 @@ class RoleLayer:
         """The env's factory (``action_level="role"``): ``config.role`` and ``config.robot``."""
         return cls(config.role, config.robot)
 
+    def adopt(self, team: Any) -> bool:
+        """Execute roles with ``team`` if it is a `CambadaTeam` (then it plays the robots
+        the caller does not control too: one team, one radio, its own params); returns
+        whether it was adopted. Raises ValueError if this layer was given CAMBADA options
+        as well (they would be ignored)."""
+        from agents.cambada.team import CambadaTeam
+
+        if not isinstance(team, CambadaTeam):
+            return False
+        if self.spec.cambada:
+            raise ValueError(f"CAMBADA options {sorted(self.spec.cambada)} given for a layer that executes roles with "
+                             "a CambadaTeam of its own: set them in that team's params instead")
+        self.executor = team
+        return True
+
     # ------------------------------------------------------------------ ActionLayer
     def reset(self, seed: int | None, team: str, sizes: tuple[int, int], num_fields: int) -> None:
         """New match: reset the executing CAMBADA team; no decision is held."""

@@ -53,7 +53,7 @@ class SoccerWrapper(BaseParallelWrapper):
         super().__init__(env)
         self.metadata = env.metadata
         self._base_seed = seed
-        self.dt = float(base.config.step_period)  # simulated time of one env step, s
+        self.dt = float(base.vec.step_period)  # simulated time of one env step, s
         self._features: dict[str, list[Feature]] = {}
         self._spaces: dict[str, gymnasium.spaces.Box] = {}
         for a in env.possible_agents:

@@ -38,6 +38,7 @@ from typing import Any
 
 import numpy as np
 
+from soccer_env.checks import Bound, check_number, non_negative, positive
 from soccer_env.comms import TeamRadio
 from soccer_env.config import TEAMS
 from soccer_env.observation import Feature
@@ -69,18 +70,15 @@ class Communication(SoccerWrapper):
 
     def __init__(self, env: Any, period: float = 0.1, quality: float = 1.0, latency: float = 0.0,
                  seed: int | None = None, max_age: float = 10.0) -> None:
-        for name, value in (("period", period), ("latency", latency)):
-            if not float(value) >= 0:
-                raise ValueError(f"{name} must be >= 0 s, got {value!r}")
-        if not 0.0 <= float(quality) <= 1.0:
-            raise ValueError(f"quality must be in [0, 1] (fraction of packets that arrive), got {quality!r}")
-        if not float(max_age) > 0:
-            raise ValueError(f"max_age must be > 0 s, got {max_age!r}")
+        check_number("period", period, non_negative("s"))
+        check_number("latency", latency, non_negative("s"))
+        check_number("quality", quality, Bound(0.0, 1.0, "fraction of packets that arrive", lo_closed=True))
+        check_number("max_age", max_age, positive("s"))
         self.period, self.quality, self.latency = float(period), float(quality), float(latency)
         self.max_age = float(max_age)
         super().__init__(env, seed)
         base = env.unwrapped
-        self._role_level = base.config.action_level == "role"
+        self._role_level = bool(base.vec.action_layers)
         agents = self.possible_agents
         self._teams = []  # (agent rows, senders of each receiver's mate slots) per controlled team
         for team in TEAMS:

@@ -41,6 +41,7 @@ from typing import Any
 
 import numpy as np
 
+from soccer_env.checks import check_number, positive
 from soccer_env.observation import Feature
 from soccer_env.perception import OCCLUDER_RADIUS, PerceptionModel, SensorSpec
 from soccer_env.wrappers.base import SoccerWrapper, column, feature_layout
@@ -83,11 +84,9 @@ class FieldOfView(SoccerWrapper):
     def __init__(self, env: Any, fov: float = 360.0, range: float = math.inf,  # noqa: A002 (the documented name)
                  noise_base: float = 0.0, noise_per_m: float = 0.0, occlusion: bool = False, seed: int | None = None,
                  max_age: float = 10.0, occluder_radius: float = OCCLUDER_RADIUS) -> None:
-        if not float(max_age) > 0:
-            raise ValueError(f"max_age must be > 0 s, got {max_age!r}")
-        self.sensor = SensorSpec(fov=float(fov), range=float(range), noise_base=float(noise_base),
-                                 noise_per_m=float(noise_per_m), occlusion=bool(occlusion),
-                                 occluder_radius=float(occluder_radius))
+        check_number("max_age", max_age, positive("s"))
+        self.sensor = SensorSpec(fov=fov, range=range, noise_base=noise_base, noise_per_m=noise_per_m,
+                                 occlusion=occlusion, occluder_radius=occluder_radius)
         self.max_age = float(max_age)
         super().__init__(env, seed)
         self.model = PerceptionModel(self.sensor, seed)
