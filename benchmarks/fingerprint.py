@@ -16,6 +16,13 @@ Cases:
   option set), blue controlled by a seeded random role sequence, vs CAMBADA.
 * ``single_role``: `SingleRobotEnv` at the role level (3v3, teammates CAMBADA), a seeded
   random role sequence for the learner, vs chase.
+* ``both_role``: both teams controlled at the role level, uneven sides (2v3), role_auto,
+  role_period 2, seeded random roles.
+* ``single_chase_mates``: `SingleRobotEnv` at the role level with chase teammates (the
+  learner alone is played by CAMBADA), vs CAMBADA.
+* ``cambada_variants``: non-default CAMBADA teams against each other: a lossy, late radio
+  with limited, noisy perception and pure implicit coordination (blue) against explicit
+  coordination with the volley, guards and open set plays off (yellow), 3v3.
 """
 
 from __future__ import annotations
@@ -89,11 +96,71 @@ def single_role_case(steps: int, seed: int = 0) -> str:
     return h.hexdigest()
 
 
+def both_role_case(steps: int, fields: int, seed: int = 0) -> str:
+    """Digest of both teams at the role level (2v3, auto, period 2), seeded random roles."""
+    env = soccer_env.vector_env(num_fields=fields, nthread=1, team_size=(2, 3), controlled="both",
+                                action_level="role", role_auto=True, role_period=2, duration=steps * 0.04)
+    rng = np.random.default_rng(seed)
+    env.reset(seed=seed)
+    h = _Hasher()
+    for _ in range(steps // 2):
+        _, rew, _, _, info = env.step(rng.integers(0, 9, (fields, len(env.agents))))
+        _hash_env(h, env)
+        h.add(rew, info["action_mask"])
+    return h.hexdigest()
+
+
+def single_chase_mates_case(steps: int, seed: int = 0) -> str:
+    """Digest of `SingleRobotEnv` at the role level with chase teammates, vs CAMBADA."""
+    env = soccer_env.SingleRobotEnv(team_size=3, teammates="chase", opponent="cambada", action_level="role",
+                                    duration=steps * 0.04)
+    rng = np.random.default_rng(seed)
+    env.reset(seed=seed)
+    h = _Hasher()
+    for _ in range(steps):
+        obs, rew, term, trunc, info = env.step(int(rng.integers(0, env.action_space.n)))
+        h.add(obs, np.array([rew]))
+        _hash_env(h, env.vec)
+        if term or trunc:
+            env.reset()
+    return h.hexdigest()
+
+
+def _cambada(options: dict, sensor=None):
+    """A CambadaTeam with flat ``options`` (``strategy`` for the coordination strategy), on
+    either side of the change to `CambadaParams` (so digests compare across it)."""
+    from agents.cambada import CambadaTeam
+
+    try:
+        from agents.cambada import CambadaParams
+    except ImportError:  # the keyword constructor of before CambadaParams
+        old = {("coordination" if k == "strategy" else k): v for k, v in options.items()}
+        return CambadaTeam(sensor=sensor, **old)
+    return CambadaTeam(CambadaParams.from_dict(options), sensor=sensor)
+
+
+def cambada_variants_case(steps: int, fields: int, seed: int = 0) -> str:
+    """Digest of two non-default CAMBADA teams (see module doc), 3v3."""
+    from soccer_env.perception import SensorSpec
+
+    blue = _cambada({"radio_quality": 0.6, "radio_latency": 0.08, "strategy": "implicit", "hysteresis": 0.5},
+                    sensor=SensorSpec(fov=120.0, range=9.0, noise_base=0.05, noise_per_m=0.02, occlusion=True))
+    yellow = _cambada({"strategy": "explicit", "volley": False, "guards": False, "open_setplays": False,
+                       "radio_quality": 0.8})
+    h = _Hasher()
+    soccer_env.play_match(blue, yellow, team_size=3, duration=steps * 0.04, seed=seed, fields=fields, nthread=1,
+                          on_step=lambda env: _hash_env(h, env))
+    return h.hexdigest()
+
+
 CASES: dict[str, Callable[[int, int], str]] = {
     "cambada_vs_chase": lambda steps, fields: match_case("cambada", "chase", steps, fields),
     "shipped_vs_chase": lambda steps, fields: match_case("shipped", "chase", steps, fields),
     "role_level": lambda steps, fields: role_level_case(steps, fields),
     "single_role": lambda steps, fields: single_role_case(steps),
+    "both_role": lambda steps, fields: both_role_case(steps, fields),
+    "single_chase_mates": lambda steps, fields: single_chase_mates_case(steps),
+    "cambada_variants": lambda steps, fields: cambada_variants_case(steps, fields),
 }
 
 
