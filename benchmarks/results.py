@@ -155,7 +155,7 @@ RENDERERS: dict[str, Callable[[dict[str, Any]], str]] = {
     "speed": render_speed,
 }
 
-_BLOCK = re.compile(r"(<!-- BEGIN results:(\w+) -->\n).*?(\n<!-- END results:\2 -->)", re.S)
+_BLOCK = re.compile(r"(<!-- BEGIN results:(\w+) -->\n)(?:.*?\n)?(<!-- END results:\2 -->)", re.S)
 
 
 def render(page: str, records: pathlib.Path = RECORDS) -> str:
@@ -164,7 +164,7 @@ def render(page: str, records: pathlib.Path = RECORDS) -> str:
         name = m.group(2)
         if name not in RENDERERS:
             raise ValueError(f"docs/results.md has a block {name!r} with no renderer; known: {sorted(RENDERERS)}")
-        return m.group(1) + RENDERERS[name](load(name, records)) + m.group(3)
+        return m.group(1) + RENDERERS[name](load(name, records)) + "\n" + m.group(3)
 
     return _BLOCK.sub(block, page)
 
