@@ -46,25 +46,14 @@ def _demo(args: argparse.Namespace) -> int:
     return 0
 
 
+BENCHMARKS = ("speed", "cambada", "coordination", "tournament", "fingerprint", "results")
+"""``soccer-env bench NAME ...`` runs ``benchmarks.NAME.main(...)`` (imported on use)."""
+
+
 def _bench(args: argparse.Namespace) -> int:
-    if args.which == "speed":
-        from benchmarks import speed
+    import importlib
 
-        return speed.main(args.rest)
-    if args.which == "cambada":
-        from benchmarks import cambada
-
-        return cambada.main(args.rest)
-    if args.which == "coordination":
-        from benchmarks import coordination
-
-        return coordination.main(args.rest)
-    if args.which == "tournament":
-        from benchmarks import tournament
-
-        return tournament.main(args.rest)
-    print(f"unknown benchmark {args.which!r}", file=sys.stderr)
-    return 2
+    return importlib.import_module(f"benchmarks.{args.which}").main(args.rest)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -79,7 +68,7 @@ def main(argv: list[str] | None = None) -> int:
     demo.add_argument("--frame-every", type=int, default=2, help="record every k-th control step")
     demo.add_argument("--out", default="out")
     bench = sub.add_parser("bench", help="run a benchmark")
-    bench.add_argument("which", choices=["speed", "cambada", "coordination", "tournament"])
+    bench.add_argument("which", choices=BENCHMARKS)
     bench.add_argument("rest", nargs=argparse.REMAINDER)
     sub.add_parser("train", add_help=False, help="train a policy (PPO / MaskablePPO); train --help for options")
     argv = sys.argv[1:] if argv is None else list(argv)
