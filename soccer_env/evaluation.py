@@ -133,15 +133,9 @@ class GoingForBall:
     least ``speed`` with the velocity within ``cone`` of the ball direction (running at it).
     In the plane, on the state after a control step; the ball's own motion is ignored.
 
-    Measured against CAMBADA's role-level `approaching` (`agents.cambada.CambadaTeam`), the
-    "exactly one robot" verdicts agree in 27 % (5v5 vs chase), 37 % (3v3 vs chase), 44 %
-    (CAMBADA vs CAMBADA 5v5) and 29 % (2v2 vs chase) of its free-ball cycles. Variants
-    tried (0.5-1.5 m/s, cones 30-180 deg, no radius, velocity relative to the ball, no speed
-    condition on the ball) agreed at most about 10 points more, and only by counting a
-    robot that stands at the ball: a static robot that chase pushes into the ball then
-    "went for it" in 45 % of the cycles (about 1 % with ``near_speed``). Motion does not
-    reveal intent when several robots move near the ball; the figure compares teams on one
-    scale, it does not reproduce a team's own.
+    Motion does not reveal intent when several robots move near the ball: the figure
+    compares teams on one scale, it does not reproduce a team's own decision-level figure
+    (how far the two agree for CAMBADA: docs/experiments.md, "Kinematic coordination").
     """
 
     reach: float = 0.5
