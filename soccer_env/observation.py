@@ -205,7 +205,13 @@ class ObservationBuilder:
         B = physics.num_fields
         self._src = np.zeros((B, self.source_dim))
         self._game_version = -1
+        self._make_views()
+
+    def _make_views(self) -> None:
+        """Views of the source buffer, one per block (also after unpickling, which would
+        turn views into separate arrays)."""
         src = self._src
+        B, N = src.shape[0], sum(self.sizes)
         self._views = (
             src[:, : self._o_ball].reshape(B, N, len(_ROBOT_SRC)),
             src[:, self._o_ball:self._o_rel],
@@ -215,6 +221,13 @@ class ObservationBuilder:
         )
         if not all(np.shares_memory(v, src) for v in self._views):
             raise RuntimeError("source views must share the buffer")
+
+    def __getstate__(self) -> dict:
+        return {k: v for k, v in self.__dict__.items() if k != "_views"}
+
+    def __setstate__(self, state: dict) -> None:
+        self.__dict__.update(state)
+        self._make_views()
 
     # ------------------------------------------------------------------ tables
     def _robot(self, g: int, name: str) -> int:

@@ -89,8 +89,29 @@ class Physics:
         self.num_fields = num_fields
         self.substeps = substeps
         self.control_period = physics_step * substeps
-        self.model = build_model(field, n_blue, n_yellow, robot, ball, physics_step)
-        m = self.model
+        self.physics_step = physics_step
+        self.nthread = nthread
+        n = self.num_robots
+        # Memory of the drive: velocity target (world frame) and kicker recharge.
+        self.target = np.zeros((num_fields, n, 3))
+        self.kick_timer = np.zeros((num_fields, n))
+        self.holding = np.zeros((num_fields, n), dtype=bool)
+        self._fields = np.arange(num_fields)
+        self._attach()
+        self._tan_grab = float(np.tan(robot.grab_angle))
+        shape = (num_fields, n)
+        self.cos_yaw, self.sin_yaw = np.zeros(shape), np.zeros(shape)
+        self.geometry = BallGeometry(np.zeros(shape), np.zeros(shape), np.zeros(shape), np.zeros(shape, dtype=bool))
+        """Ball relative to each robot, as of the last `update_geometry` call."""
+        self._no_kick = np.zeros((num_fields, n), dtype=bool)
+        self._no_kick.flags.writeable = False
+
+    # ------------------------------------------------------------------ MuJoCo state
+    def _attach(self) -> None:
+        """Build the model and the simulation (MjData or Batch) and make the live views of
+        its state (at construction, and again after unpickling: the views cannot be pickled)."""
+        self.model = build_model(self.field, self.n_blue, self.n_yellow, self.robot, self.ball, self.physics_step)
+        m, num_fields, n = self.model, self.num_fields, self.num_robots
         if num_fields == 1:
             self._data = mujoco.MjData(m)
             self._batch = None
@@ -102,12 +123,11 @@ class Physics:
             from mujoco import batch as mjbatch
 
             self._data = None
-            self._batch = mjbatch.Batch(m, num_fields, nthread)
+            self._batch = mjbatch.Batch(m, num_fields, self.nthread)
             self.qpos = self._batch.bind("qpos")
             self.qvel = self._batch.bind("qvel")
             self.ctrl = self._batch.bind("ctrl")
             self.eq_active = self._batch.bind("eq_active")
-        n = self.num_robots
         ball_jnt = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, BALL_BODY)
         self.ball_qpos = int(m.jnt_qposadr[ball_jnt])
         self.ball_dof = int(m.jnt_dofadr[ball_jnt])
@@ -116,11 +136,6 @@ class Physics:
         self._bq = slice(self.ball_qpos, self.ball_qpos + 3)
         self._bv = slice(self.ball_dof, self.ball_dof + 3)
         self._bw = slice(self.ball_dof + 3, self.ball_dof + 6)
-        # Memory of the drive: velocity target (world frame) and kicker recharge.
-        self.target = np.zeros((num_fields, n, 3))
-        self.kick_timer = np.zeros((num_fields, n))
-        self.holding = np.zeros((num_fields, n), dtype=bool)
-        self._fields = np.arange(num_fields)
         # Live views of the state, made once (the buffers never move).
         self._pose = self.qpos[:, : 3 * n].reshape(num_fields, n, 3)
         self._vel = self.qvel[:, : 3 * n].reshape(num_fields, n, 3)
@@ -128,12 +143,48 @@ class Physics:
         self._ball_vel = self.qvel[:, self._bv]
         if not (np.shares_memory(self._pose, self.qpos) and np.shares_memory(self._vel, self.qvel)):
             raise RuntimeError("state views are not live")
-        self._tan_grab = float(np.tan(robot.grab_angle))
-        shape = (num_fields, n)
-        self.cos_yaw, self.sin_yaw = np.zeros(shape), np.zeros(shape)
-        self.geometry = BallGeometry(np.zeros(shape), np.zeros(shape), np.zeros(shape), np.zeros(shape, dtype=bool))
-        """Ball relative to each robot, as of the last `update_geometry` call."""
-        self._no_kick = np.zeros((num_fields, n), dtype=bool)
+
+    _SIM = ("model", "_data", "_batch", "qpos", "qvel", "ctrl", "eq_active", "_pose", "_vel", "_ball_pos",
+            "_ball_vel")
+    """Attributes made by `_attach`: the simulation and views of it, never pickled."""
+
+    def get_state(self) -> np.ndarray:
+        """(B, S) copy of MuJoCo's whole integration state (``mjSTATE_INTEGRATION``: time,
+        qpos, qvel, act, warm start, ctrl, applied forces, eq_active, mocap, ...) per field:
+        everything the next `step` depends on besides the model."""
+        if self._batch is not None:
+            return self._batch.state.copy()
+        spec = mujoco.mjtState.mjSTATE_INTEGRATION
+        out = np.empty((1, mujoco.mj_stateSize(self.model, spec)))
+        mujoco.mj_getState(self.model, self._data, out[0], spec)
+        return out
+
+    def set_state(self, state: np.ndarray) -> None:
+        """Restore a `get_state` array (same model and number of fields)."""
+        state = np.asarray(state, dtype=np.float64)
+        spec = mujoco.mjtState.mjSTATE_INTEGRATION
+        want = (self.num_fields, mujoco.mj_stateSize(self.model, spec))
+        if state.shape != want:
+            raise ValueError(f"physics state must have shape {want}, got {state.shape}")
+        if self._batch is not None:
+            self._batch.state[:] = state
+        else:
+            mujoco.mj_setState(self.model, self._data, state[0], spec)
+
+    def __getstate__(self) -> dict:
+        """Pickle (and deep-copy) support: the specs and the memory of the drive as they
+        are, MuJoCo's state as a `get_state` array; the model, the simulation and the views
+        are rebuilt by `__setstate__` (a copy steps bit-identically to the original)."""
+        state = {k: v for k, v in self.__dict__.items() if k not in self._SIM}
+        state["_mj_state"] = self.get_state()
+        return state
+
+    def __setstate__(self, state: dict) -> None:
+        state = dict(state)
+        mj_state = state.pop("_mj_state")
+        self.__dict__.update(state)
+        self._attach()
+        self.set_state(mj_state)
         self._no_kick.flags.writeable = False
 
     # ------------------------------------------------------------------ state views

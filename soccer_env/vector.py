@@ -302,6 +302,17 @@ class SoccerVectorEnv:
         TeamView.check_sources(sources)
         return sources
 
+    def __getstate__(self) -> dict:
+        """Pickle (and deep-copy) support: everything but the renderer and the `TeamView`
+        sources (closures over this env's objects), which `__setstate__` rebuilds; the
+        physics pickles its MuJoCo state (`Physics.__getstate__`). A copy steps exactly as
+        the original would and is independent of it."""
+        return {k: v for k, v in self.__dict__.items() if k not in ("_view_sources", "_renderer")}
+
+    def __setstate__(self, state: dict) -> None:
+        self.__dict__.update(state)
+        self._view_sources = [self._sources(t) for t in (0, 1)]
+
     def render(self, field: int = 0) -> np.ndarray:
         """Top-down RGB image (H, W, 3) uint8 of one field; no OpenGL needed."""
         from soccer_env.render.topdown import TopDownRenderer
