@@ -20,12 +20,14 @@ from soccer_env.vector import SoccerVectorEnv
 __version__ = "0.1.0"
 
 
-def parallel_env(render_mode: str | None = None, **options: Any) -> SoccerParallelEnv:
+def parallel_env(render_mode: str | None = None, max_cycles: int | None = None, **options: Any) -> SoccerParallelEnv:
     """Make the PettingZoo parallel env.
 
     Args:
-        render_mode: None, "rgb_array" (top-down, no OpenGL) or "rgb_array_3d" (MuJoCo
-            camera; falls back to top-down when no GL is available).
+        render_mode: None, "rgb_array" (top-down, no OpenGL), "rgb_array_3d" (MuJoCo
+            camera; falls back to top-down when no GL is available) or "human" (the
+            top-down view in a matplotlib window; warns and does nothing without a display).
+        max_cycles: None or an int >= 1: every agent is truncated after that many env steps.
         **options: `EnvConfig` options: team_size, controlled, opponent, action_level,
             control_period, physics_step, duration, end_on_goal, field, robot, ball,
             rules, reward (sections as spec objects or dicts). See docs/api.md.
@@ -36,7 +38,16 @@ def parallel_env(render_mode: str | None = None, **options: Any) -> SoccerParall
     Raises:
         TypeError: an unknown option. ValueError: an invalid value.
     """
-    return SoccerParallelEnv(render_mode=render_mode, **options)
+    return SoccerParallelEnv(render_mode=render_mode, max_cycles=max_cycles, **options)
+
+
+def env(render_mode: str | None = None, **options: Any) -> Any:
+    """The same game as a PettingZoo AEC env (agents act in turn; `parallel_env` wrapped by
+    `pettingzoo.utils.parallel_to_aec`, same arguments). The module thus has PettingZoo's
+    ``env`` / ``parallel_env`` pair (``pettingzoo.test.max_cycles_test(soccer_env)``)."""
+    from pettingzoo.utils import parallel_to_aec
+
+    return parallel_to_aec(parallel_env(render_mode=render_mode, **options))
 
 
 def vector_env(num_fields: int = 1, nthread: int = 0, autoreset: bool = True, **options: Any) -> SoccerVectorEnv:
@@ -44,6 +55,6 @@ def vector_env(num_fields: int = 1, nthread: int = 0, autoreset: bool = True, **
     return SoccerVectorEnv(num_fields=num_fields, nthread=nthread, autoreset=autoreset, **options)
 
 
-__all__ = ["parallel_env", "vector_env", "play_match", "MatchResult", "SoccerParallelEnv", "SoccerVectorEnv",
+__all__ = ["parallel_env", "env", "vector_env", "play_match", "MatchResult", "SoccerParallelEnv", "SoccerVectorEnv",
            "SingleRobotEnv", "EnvConfig", "FieldSpec", "RobotSpec", "BallSpec", "RulesSpec", "RewardSpec", "EVENTS",
            "PHASES"]

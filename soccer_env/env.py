@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import copy
 from typing import Any
 
 import gymnasium
@@ -48,20 +49,28 @@ class SoccerParallelEnv(ParallelEnv):
     ball on the centre spot; the kicking team is drawn from the seed unless set.
 
     ## Episode End
-    Truncated when the match clock reaches ``duration``; terminated at the first goal with
-    ``end_on_goal=True``. Stepping an ended episode raises RuntimeError.
+    Truncated when the match clock reaches ``duration`` or, with ``max_cycles=k``, after k
+    env steps; terminated at the first goal with ``end_on_goal=True``. Stepping an ended
+    episode raises RuntimeError.
 
     ## Arguments
     See `soccer_env.parallel_env` and the option table of docs/api.md (`EnvConfig`).
     """
 
-    metadata = {"render_modes": ["rgb_array", "rgb_array_3d"], "name": "soccer_msl_v0", "render_fps": 25,
+    metadata = {"render_modes": ["rgb_array", "rgb_array_3d", "human"], "name": "soccer_msl_v0", "render_fps": 25,
                 "is_parallelizable": True}
 
-    def __init__(self, render_mode: str | None = None, config: EnvConfig | None = None, **options: Any) -> None:
+    def __init__(self, render_mode: str | None = None, config: EnvConfig | None = None,
+                 max_cycles: int | None = None, **options: Any) -> None:
         if render_mode not in (None, *self.metadata["render_modes"]):
             raise ValueError(f"render_mode must be one of {self.metadata['render_modes']} or None, got {render_mode!r}")
+        if max_cycles is not None and (isinstance(max_cycles, bool) or not isinstance(max_cycles, (int, np.integer))
+                                       or max_cycles < 1):
+            raise ValueError(f"max_cycles must be None or an int >= 1 (env steps per episode), got {max_cycles!r}")
         self.render_mode = render_mode
+        self.max_cycles = None if max_cycles is None else int(max_cycles)
+        """Env steps after which every agent is truncated (None: only the match clock ends it)."""
+        self._cycles = 0
         self.vec = SoccerVectorEnv(num_fields=1, autoreset=False, config=config, **options)
         self.config = self.vec.config
         self.possible_agents = list(self.vec.agents)
@@ -73,7 +82,8 @@ class SoccerParallelEnv(ParallelEnv):
         for a in self.possible_agents:
             t = TEAMS.index(a.split("_")[0])
             self._obs_spaces[a] = gymnasium.spaces.Box(obs.lows[t], obs.highs[t], dtype=np.float32)
-        self._act_space = self.vec.single_action_space
+        # One space object per agent (seeding one agent's space must not seed the others').
+        self._act_spaces = {a: copy.deepcopy(self.vec.single_action_space) for a in self.possible_agents}
         self._layered = bool(self.vec.action_layers)
         self.state_space = self.vec.state_space
         self.metadata = dict(self.metadata, render_fps=max(1, int(round(1.0 / self.vec.step_period))))
@@ -81,19 +91,21 @@ class SoccerParallelEnv(ParallelEnv):
         self._actions = np.zeros(shape)
         self._live_set = set(self.possible_agents)
         self._viewer3d = None
+        self._human = None
 
     def observation_space(self, agent: str) -> gymnasium.spaces.Box:
         """Box of ``agent``'s observation (the same object every call)."""
         return self._obs_spaces[self._known(agent)]
 
     def action_space(self, agent: str) -> gymnasium.spaces.Space:
-        """Box(-1, 1, (6,)) motion action or Discrete(8) role (9 with role_auto) (the same object every call)."""
-        self._known(agent)
-        return self._act_space
+        """Box(-1, 1, (6,)) motion action or Discrete(8) role (9 with role_auto): ``agent``'s own
+        object, the same every call."""
+        return self._act_spaces[self._known(agent)]
 
     def reset(self, seed: int | None = None, options: dict | None = None) -> tuple[dict, dict]:
         obs, info = self.vec.reset(seed=seed)
         self.agents = list(self.possible_agents)
+        self._cycles = 0
         return self._split(obs[0]), self._infos(info, {})
 
     def step(self, actions: dict[str, Any]) -> tuple[dict, dict, dict, dict, dict]:
@@ -119,9 +131,12 @@ class SoccerParallelEnv(ParallelEnv):
         observations = self._split(obs[0])
         rewards = dict(zip(self.possible_agents, rew[0].tolist()))
         terminations = dict.fromkeys(self.possible_agents, bool(term[0]))
-        truncations = dict.fromkeys(self.possible_agents, bool(trunc[0]))
+        self._cycles += 1
+        truncated = bool(trunc[0]) or (self.max_cycles is not None and self._cycles >= self.max_cycles
+                                       and not term[0])
+        truncations = dict.fromkeys(self.possible_agents, truncated)
         infos = self._infos(info, info["reward_terms"])
-        if term[0] or trunc[0]:
+        if term[0] or truncated:
             self.agents = []
         return observations, rewards, terminations, truncations, infos
 
@@ -129,9 +144,28 @@ class SoccerParallelEnv(ParallelEnv):
         """Global state (world frame), shape ``state_space.shape``."""
         return self.vec.state()[0]
 
-    def render(self) -> np.ndarray | None:
+    def render(self, mode: str | None = None) -> np.ndarray | None:
+        """The frame of the current state: (H, W, 3) uint8 for "rgb_array" (top-down) and
+        "rgb_array_3d" (MuJoCo camera, top-down without OpenGL); for "human" it is shown in a
+        matplotlib window (updated at every call, paced to ``metadata["render_fps"]``) and None
+        is returned; without a display "human" warns once and does nothing.
+
+        ``mode`` is accepted for wrappers that pass one (RLlib's ``render(self.render_mode)``):
+        None or the env's ``render_mode``; another value is ignored with a warning (the mode
+        is fixed at construction).
+        """
+        if mode is not None and mode != self.render_mode:
+            gymnasium.logger.warn(f"render({mode!r}) ignored: this env renders render_mode={self.render_mode!r} "
+                                  "(set at construction)")
         if self.render_mode is None:
             gymnasium.logger.warn("render() called without render_mode; pass render_mode='rgb_array'")
+            return None
+        if self.render_mode == "human":
+            if self._human is None:
+                from soccer_env.render.human import HumanWindow
+
+                self._human = HumanWindow(f"soccer_env {self.metadata['name']}", self.metadata["render_fps"])
+            self._human.show(self.vec.render(0))
             return None
         if self.render_mode == "rgb_array_3d":
             from soccer_env.render.camera import render_3d
@@ -146,6 +180,21 @@ class SoccerParallelEnv(ParallelEnv):
         if self._viewer3d is not None:
             self._viewer3d.close()
             self._viewer3d = None
+        if self._human is not None:
+            self._human.close()
+            self._human = None
+
+    _UNPICKLED = ("_viewer3d", "_data3d", "_human")
+    """Render resources (an OpenGL renderer, its MjData, a window): not copied, remade on use."""
+
+    def __getstate__(self) -> dict:
+        """Pickle and deep-copy support: the copy steps exactly as the original would (see
+        `SoccerVectorEnv.__getstate__`); render resources are left behind (remade on use)."""
+        return {k: v for k, v in self.__dict__.items() if k not in self._UNPICKLED}
+
+    def __setstate__(self, state: dict) -> None:
+        self.__dict__.update(state)
+        self._viewer3d = self._human = None
 
     # ------------------------------------------------------------------ helpers
     def _known(self, agent: str) -> str:
