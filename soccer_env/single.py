@@ -6,7 +6,9 @@
     obs, reward, terminated, truncated, info = env.step(env.action_space.sample())
 
 or ``gymnasium.make("soccer_env/SingleRobot-v0", team_size=3)`` (registered on ``import
-soccer_env``).
+soccer_env``; in a process that has not imported it, ``gymnasium.make(
+"soccer_env:soccer_env/SingleRobot-v0")``: Gymnasium >= 1.0 loads no plugin entry points).
+Instances pickle and deep-copy (the copy steps exactly like the original).
 
 The learning robot is robot ``robot`` of team ``team`` (default: robot 1 of a team of two
 or more, the first field player, since CAMBADA's robot 0 is the goalie; robot 0 of a team
