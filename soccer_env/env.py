@@ -10,6 +10,7 @@ from pettingzoo import ParallelEnv
 
 from soccer_env.actions import ACT_DIM
 from soccer_env.config import TEAMS, EnvConfig
+from soccer_env.infos import check_formats, numeric_common, numeric_rewards, reward_matrix
 from soccer_env.referee import EVENTS, PHASES
 from soccer_env.vector import SoccerVectorEnv
 
@@ -37,11 +38,20 @@ class SoccerParallelEnv(ParallelEnv):
     ## Observation Space
     Box float32 per robot, in the team's attacking frame; every feature is listed in the
     docs/api.md table (generated from `soccer_env.observation.observation_features`).
-    ``state()`` gives the global state (world frame, `state_features`).
+    ``state()`` gives the global state (world frame, `state_features`). With
+    ``observation_format="dict"`` (role level only) each observation is
+    ``{"observation": <the Box vector>, "action_mask": <int8 (K,)>}`` in a Dict space.
 
     ## Rewards
     Sum of weighted named terms (`RewardSpec`): by default +1 per goal scored and -1 per
-    goal conceded, for every robot of the team. Terms are in ``infos[a]["reward_terms"]``.
+    goal conceded, for every robot of the team. Terms are in ``infos[a]["reward_<term>"]``.
+
+    ## Infos
+    ``info_format="numeric"`` (default): flat dicts of numpy arrays with fixed keys, shapes
+    and dtypes from ``reset()`` on: ``score``, ``phase``, ``clock``, ``event_<name>``,
+    ``reward_<term>`` and ``action_mask`` at the role level (`soccer_env.infos.INFO_KEYS`,
+    the docs/api.md infos table). ``info_format="rich"``: ``events`` (list of dicts),
+    ``score``, ``phase`` (name), ``clock``, ``reward_terms`` (dict), ``action_mask``.
 
     ## Starting State
     A kickoff: robots in their own half with ``start_noise`` uniform noise (seeded),
@@ -52,13 +62,16 @@ class SoccerParallelEnv(ParallelEnv):
     ``end_on_goal=True``. Stepping an ended episode raises RuntimeError.
 
     ## Arguments
-    See `soccer_env.parallel_env` and the option table of docs/api.md (`EnvConfig`).
+    ``info_format`` ("numeric" or "rich") and ``observation_format`` ("box" or "dict"), the
+    front end's own; every other option is an `EnvConfig` option (see `soccer_env.parallel_env`
+    and the option table of docs/api.md).
     """
 
     metadata = {"render_modes": ["rgb_array", "rgb_array_3d"], "name": "soccer_msl_v0", "render_fps": 25,
                 "is_parallelizable": True}
 
-    def __init__(self, render_mode: str | None = None, config: EnvConfig | None = None, **options: Any) -> None:
+    def __init__(self, render_mode: str | None = None, config: EnvConfig | None = None,
+                 info_format: str = "numeric", observation_format: str = "box", **options: Any) -> None:
         if render_mode not in (None, *self.metadata["render_modes"]):
             raise ValueError(f"render_mode must be one of {self.metadata['render_modes']} or None, got {render_mode!r}")
         self.render_mode = render_mode
@@ -75,6 +88,7 @@ class SoccerParallelEnv(ParallelEnv):
             self._obs_spaces[a] = gymnasium.spaces.Box(obs.lows[t], obs.highs[t], dtype=np.float32)
         self._act_space = self.vec.single_action_space
         self._layered = bool(self.vec.action_layers)
+        self._formats(info_format, observation_format)
         self.state_space = self.vec.state_space
         self.metadata = dict(self.metadata, render_fps=max(1, int(round(1.0 / self.vec.step_period))))
         shape = (1, len(self.possible_agents)) + (() if self._layered else (ACT_DIM,))
@@ -82,8 +96,9 @@ class SoccerParallelEnv(ParallelEnv):
         self._live_set = set(self.possible_agents)
         self._viewer3d = None
 
-    def observation_space(self, agent: str) -> gymnasium.spaces.Box:
-        """Box of ``agent``'s observation (the same object every call)."""
+    def observation_space(self, agent: str) -> gymnasium.spaces.Box | gymnasium.spaces.Dict:
+        """Box of ``agent``'s observation, or the Dict of ``observation_format="dict"`` (the
+        same object every call)."""
         return self._obs_spaces[self._known(agent)]
 
     def action_space(self, agent: str) -> gymnasium.spaces.Space:
@@ -94,7 +109,7 @@ class SoccerParallelEnv(ParallelEnv):
     def reset(self, seed: int | None = None, options: dict | None = None) -> tuple[dict, dict]:
         obs, info = self.vec.reset(seed=seed)
         self.agents = list(self.possible_agents)
-        return self._split(obs[0]), self._infos(info, {})
+        return self._split(obs[0], info), self._infos(info, {})
 
     def step(self, actions: dict[str, Any]) -> tuple[dict, dict, dict, dict, dict]:
         if not self.agents:
@@ -116,7 +131,7 @@ class SoccerParallelEnv(ParallelEnv):
 
     def _finish(self, obs: np.ndarray, rew: np.ndarray, term: np.ndarray, trunc: np.ndarray,
                 info: dict) -> tuple[dict, dict, dict, dict, dict]:
-        observations = self._split(obs[0])
+        observations = self._split(obs[0], info)
         rewards = dict(zip(self.possible_agents, rew[0].tolist()))
         terminations = dict.fromkeys(self.possible_agents, bool(term[0]))
         truncations = dict.fromkeys(self.possible_agents, bool(trunc[0]))
@@ -153,8 +168,34 @@ class SoccerParallelEnv(ParallelEnv):
             raise KeyError(f"unknown agent {agent!r}; agents: {self.possible_agents}")
         return agent
 
-    def _split(self, obs: np.ndarray) -> dict[str, np.ndarray]:
+    def _formats(self, info_format: str, observation_format: str) -> None:
+        """Validate the info and observation formats; wrap the observation spaces in Dicts
+        for ``observation_format="dict"``."""
+        check_formats(info_format, observation_format, isinstance(self._act_space, gymnasium.spaces.Discrete))
+        self.info_format, self.observation_format = info_format, observation_format
+        self._dict_obs = observation_format == "dict"
+        if self._dict_obs:
+            mask = gymnasium.spaces.Box(0, 1, (self._act_space.n,), dtype=np.int8)
+            self._obs_spaces = {a: gymnasium.spaces.Dict({"observation": box, "action_mask": mask})
+                                for a, box in self._obs_spaces.items()}
+
+    def _split(self, obs: np.ndarray, info: dict) -> dict[str, Any]:
+        if self._dict_obs:
+            mask = self._mask(info)
+            return {a: {"observation": obs[i, : self._dims[a]], "action_mask": mask[i]}
+                    for i, a in enumerate(self.possible_agents)}
         return {a: obs[i, : self._dims[a]] for i, a in enumerate(self.possible_agents)}
+
+    @staticmethod
+    def _mask(info: dict) -> np.ndarray:
+        """(A, K) int8 action masks of field 0 (cached in ``info``: the observations and the
+        infos share the arrays)."""
+        mask = info.get("_mask_int8")
+        if mask is None:
+            if "action_mask" not in info:
+                raise RuntimeError("observation_format='dict' needs an action layer that reports masks")
+            mask = info["_mask_int8"] = info["action_mask"][0].astype(np.int8)
+        return mask
 
     def _explain_keys(self, actions: dict[str, Any]) -> None:
         unknown = [a for a in actions if a not in self._index]
@@ -173,18 +214,23 @@ class SoccerParallelEnv(ParallelEnv):
         raise ValueError("malformed actions")  # pragma: no cover
 
     def _infos(self, info: dict, terms: dict) -> dict[str, dict]:
+        """Per-agent infos from the vector env's info (field 0), in ``self.info_format``."""
         ev = self.vec.last_events[:, 0]
-        events = [{"event": EVENTS[e], "team": TEAMS[t], "count": int(ev[e, t])} for e, t in zip(*np.nonzero(ev))]
-        common = {"events": events, "score": info["score"][0].tolist(), "phase": PHASES[int(info["phase"][0])],
-                  "clock": float(info["clock"][0])}
-        values = {k: v[0].tolist() for k, v in terms.items()}
-        infos = {a: dict(common, reward_terms={k: v[i] for k, v in values.items()})
-                 for i, a in enumerate(self.possible_agents)}
+        agents = self.possible_agents
+        if self.info_format == "rich":
+            events = [{"event": EVENTS[e], "team": TEAMS[t], "count": int(ev[e, t])} for e, t in zip(*np.nonzero(ev))]
+            common = {"events": events, "score": info["score"][0].tolist(), "phase": PHASES[int(info["phase"][0])],
+                      "clock": float(info["clock"][0])}
+            values = {k: v[0].tolist() for k, v in terms.items()}
+            infos = {a: dict(common, reward_terms={k: v[i] for k, v in values.items()}) for i, a in enumerate(agents)}
+        else:
+            common = numeric_common(info["score"][0], info["phase"][0], info["clock"][0], ev)
+            rewards = reward_matrix({k: v[0] for k, v in terms.items()}, len(agents))
+            infos = {a: {**common, **numeric_rewards(rewards, i)} for i, a in enumerate(agents)}
         if "action_mask" in info:
-            mask = info["action_mask"][0].astype(np.int8)
-            for i, a in enumerate(self.possible_agents):
+            mask = self._mask(info)
+            for i, a in enumerate(agents):
                 infos[a]["action_mask"] = mask[i]
         return infos
-
 
 __all__ = ["SoccerParallelEnv", "EVENTS"]

@@ -30,9 +30,15 @@ cycle on the robot's field, as in `SoccerVectorEnv`.
 * Reward: this robot's reward (`RewardSpec`; by default +1 / -1 per goal for / against).
 * Episode end: truncated at ``duration`` s, terminated at the first goal with
   ``end_on_goal=True``.
-* ``info``: ``score`` [blue, yellow], ``phase`` (name), ``clock`` (s), ``events`` (name ->
-  [blue, yellow] counts over the step), ``reward_terms`` (this robot's, summed over the
-  step), and ``action_mask`` (int8, 8 or 9) at the role level.
+* ``info`` (``info_format="numeric"``, the default): flat numpy arrays under fixed keys from
+  ``reset()`` on, as in the PettingZoo env (`soccer_env.infos.INFO_KEYS`): ``score`` int64 (2,)
+  [blue, yellow], ``phase`` int64 () (index into `PHASES`), ``clock`` float64 () s,
+  ``event_<name>`` int64 (2,) counts over the step, ``reward_<term>`` float64 () this robot's
+  terms summed over the step, and ``action_mask`` int8 (8 or 9,) at the role level.
+  ``info_format="rich"``: ``score`` (list), ``phase`` (name), ``clock``, ``events`` (name ->
+  [blue, yellow]), ``reward_terms`` (the computed terms) and ``action_mask``.
+* ``observation_format="dict"`` (role level only): the observation is
+  ``{"observation": <the vector>, "action_mask": <int8 (K,)>}`` in a Dict space.
 """
 
 from __future__ import annotations
@@ -46,6 +52,7 @@ import dataclasses
 
 from soccer_env.actions import ACT_DIM
 from soccer_env.config import ROLE_SHORTCUTS, TEAMS, EnvConfig, RoleSpec
+from soccer_env.infos import check_formats, numeric_common, numeric_rewards, reward_matrix
 from soccer_env.referee import EVENTS, PHASES
 from soccer_env.teams import ActionLayer, TeamPolicy, make_action_layer, make_team
 from soccer_env.vector import SoccerVectorEnv
@@ -64,6 +71,8 @@ class SingleRobotEnv(gymnasium.Env):
             the role layer can execute roles with (a `CambadaTeam`, or "cambada") plays the
             teammates and the learner's roles alike (one team, one radio).
         action_level: "motion" or "role".
+        info_format: "numeric" (flat arrays, fixed keys) or "rich" (see module docstring).
+        observation_format: "box" or, at the role level, "dict" (observation + action_mask).
         role: the role level's options (`RoleSpec` or a dict: period, auto, cambada), or
             the flat shortcuts ``role_period``, ``role_auto`` and ``cambada``, exactly as in
             `EnvConfig` (role level only).
@@ -75,7 +84,8 @@ class SingleRobotEnv(gymnasium.Env):
 
     def __init__(self, render_mode: str | None = None, team: str = "blue", robot: int | None = None,
                  teammates: str | TeamPolicy = "cambada", action_level: str = "motion",
-                 role: RoleSpec | dict | None = None, **options: Any) -> None:
+                 role: RoleSpec | dict | None = None, info_format: str = "numeric",
+                 observation_format: str = "box", **options: Any) -> None:
         if render_mode not in (None, *self.metadata["render_modes"]):
             raise ValueError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
         if team not in TEAMS:
@@ -85,6 +95,8 @@ class SingleRobotEnv(gymnasium.Env):
             raise TypeError(f"SingleRobotEnv sets {clash} itself (use team= and action_level=)")
         if action_level not in ("motion", "role"):
             raise ValueError(f"action_level must be 'motion' or 'role', got {action_level!r}")
+        check_formats(info_format, observation_format, action_level == "role")
+        self.info_format, self.observation_format = info_format, observation_format
         # The role options, validated as the env validates them; the vector env itself runs
         # at the motion level (the learner's role is executed here, for one robot).
         role_options = {k: options.pop(k) for k in ROLE_SHORTCUTS if k in options}
@@ -123,6 +135,10 @@ class SingleRobotEnv(gymnasium.Env):
             self.action_space = gymnasium.spaces.Box(-1.0, 1.0, (ACT_DIM,), dtype=np.float32)
         obs = self.vec.observer
         self.observation_space = gymnasium.spaces.Box(obs.lows[self.team], obs.highs[self.team], dtype=np.float32)
+        if observation_format == "dict":
+            mask = gymnasium.spaces.Box(0, 1, (self.action_space.n,), dtype=np.int8)
+            self.observation_space = gymnasium.spaces.Dict({"observation": self.observation_space,
+                                                            "action_mask": mask})
         self.metadata = dict(self.metadata, render_fps=max(1, int(round(1.0 / (self.config.control_period
                                                                                 * self.role_period)))))
         self._running = False
@@ -141,7 +157,8 @@ class SingleRobotEnv(gymnasium.Env):
         if self.layer is not None:
             self.layer.reset(int(team_seeds[0 if self._layer_plays_mates else 1]), TEAMS[self.team], sizes, 1)
         self._running = True
-        return obs[0, self.robot], self._info(self.vec.last_events[:, 0], {})  # the opening kickoff
+        info = self._info(self.vec.last_events[:, 0], {})  # the opening kickoff
+        return self._observe(obs[0, self.robot], info), info
 
     def step(self, action: Any) -> tuple[np.ndarray, float, bool, bool, dict]:
         if not self._running:
@@ -163,7 +180,8 @@ class SingleRobotEnv(gymnasium.Env):
             if terminated or truncated:
                 self._running = False
                 break
-        return obs[0, self.robot], reward, terminated, truncated, self._info(events, terms)
+        info = self._info(events, terms)
+        return self._observe(obs[0, self.robot], info), reward, terminated, truncated, info
 
     def action_masks(self) -> np.ndarray:
         """(8,) bool, (9,) with role_auto: roles available to the learner now (role level
@@ -216,12 +234,23 @@ class SingleRobotEnv(gymnasium.Env):
         return acts
 
     def _info(self, events: np.ndarray, terms: dict[str, float]) -> dict:
+        """The step's info in ``self.info_format`` (events (len(EVENTS), 2) and terms summed
+        over the step)."""
         ref = self.vec.referee
-        info = {"score": ref.score[0].tolist(), "phase": PHASES[int(ref.phase[0])], "clock": float(ref.clock[0]),
-                "events": {e: events[i].tolist() for i, e in enumerate(EVENTS)}, "reward_terms": terms}
+        if self.info_format == "rich":
+            info = {"score": ref.score[0].tolist(), "phase": PHASES[int(ref.phase[0])], "clock": float(ref.clock[0]),
+                    "events": {e: events[i].tolist() for i, e in enumerate(EVENTS)}, "reward_terms": terms}
+        else:
+            info = numeric_common(ref.score[0], ref.phase[0], ref.clock[0], events)
+            info.update(numeric_rewards(reward_matrix(terms, 1), 0))
         if self.role_level:
             info["action_mask"] = self.action_masks().astype(np.int8)
         return info
+
+    def _observe(self, obs: np.ndarray, info: dict) -> np.ndarray | dict:
+        if self.observation_format == "dict":
+            return {"observation": obs, "action_mask": info["action_mask"]}
+        return obs
 
 
 ENV_ID = "soccer_env/SingleRobot-v0"

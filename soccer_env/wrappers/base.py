@@ -48,6 +48,10 @@ class SoccerWrapper(BaseParallelWrapper):
         if not hasattr(base, "config") or not hasattr(base, "vec"):
             raise TypeError(f"{type(self).__name__} wraps a soccer_env.parallel_env(...) (or a wrapper of one), "
                             f"got {type(env).__name__}")
+        if any(isinstance(env.observation_space(a), gymnasium.spaces.Dict) for a in env.possible_agents):
+            raise TypeError(f"{type(self).__name__} works on array observations; the env has dict observations "
+                            "(observation_format='dict'): wrap the env made with the default "
+                            "observation_format='box' (the action masks are in infos[agent]['action_mask'])")
         if seed is not None and (not isinstance(seed, (int, np.integer)) or seed < 0):
             raise ValueError(f"seed must be a non-negative int or None, got {seed!r}")
         super().__init__(env)
