@@ -223,7 +223,8 @@ class RulesSpec:
 class RewardSpec:
     """Reward = sum of weighted named terms, each from the robot's team perspective.
 
-    Each term is reported in ``infos[agent]["reward_terms"]`` before weighting.
+    Each term is reported in ``infos[agent]["reward_<term>"]`` before weighting (``["reward_terms"]`` with
+    ``info_format="rich"``).
     """
 
     goal: float = 1.0

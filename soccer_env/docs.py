@@ -1,4 +1,4 @@
-"""Generated documentation tables (options, observation, state, events) for docs/api.md.
+"""Generated documentation tables (options, observation, state, events, infos) for docs/api.md.
 
     python -m soccer_env.docs          # print the tables
     python -m soccer_env.docs --write  # rewrite the generated blocks of docs/api.md
@@ -21,7 +21,11 @@ import sys
 import textwrap
 import typing
 
+import numpy as np
+
 from soccer_env.config import EnvConfig
+from soccer_env.infos import EVENT_KEYS, INFO_KEYS
+from soccer_env.referee import EVENTS
 from soccer_env.observation import observation_features, state_features
 
 EVENT_DOCS = {
@@ -162,11 +166,25 @@ def events_table() -> str:
     return "\n".join(rows)
 
 
+def infos_table() -> str:
+    """Markdown table of the numeric info keys (`soccer_env.infos.INFO_KEYS`), the events'
+    meanings from `EVENT_DOCS`."""
+    event_of = dict(zip(EVENT_KEYS, EVENTS))
+    rows = ["| key | dtype | shape | meaning |", "|---|---|---|---|"]
+    for k in INFO_KEYS:
+        meaning = k.meaning
+        if k.name in event_of:
+            meaning = f"count this step, [blue, yellow]: {EVENT_DOCS.get(event_of[k.name], event_of[k.name])}"
+        rows.append(f"| `{k.name}` | {np.dtype(k.dtype).name} | {k.shape} | {meaning} |")
+    return "\n".join(rows)
+
+
 def _num(x: float) -> str:
     return f"{x:.4g}"
 
 
-BLOCKS = {"options": options_table, "observation": observation_table, "state": state_table, "events": events_table}
+BLOCKS = {"options": options_table, "observation": observation_table, "state": state_table, "events": events_table,
+          "infos": infos_table}
 
 
 API_DOC = pathlib.Path(__file__).resolve().parent.parent / "docs" / "api.md"

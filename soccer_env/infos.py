@@ -11,7 +11,8 @@ envs) take them as they are:
 * ``reward_<term>`` float64 () for every term of `soccer_env.RewardSpec`;
 * ``action_mask`` int8 (K,) at the role level.
 
-`INFO_KEYS` describes each one (the docs/api.md table is generated from it).
+`INFO_KEYS` describes each one (the docs/api.md table is generated from it,
+`soccer_env.docs.infos_table`).
 ``info_format="rich"`` keeps the readable form: ``events`` (a list of
 ``{"event", "team", "count"}``; a dict name -> [blue, yellow] in `SingleRobotEnv`),
 ``score`` (a list), ``phase`` (the name), ``clock`` (a float), ``reward_terms`` (a dict of the
@@ -50,7 +51,7 @@ class InfoKey:
 
 
 def _event_meaning(name: str) -> str:
-    return f"`{name}` events this step, [blue, yellow] (see the events table)"
+    return f"`{name}` events this step, [blue, yellow]"
 
 
 INFO_KEYS: tuple[InfoKey, ...] = (
@@ -108,12 +109,5 @@ def numeric_rewards(matrix: np.ndarray, agent: int) -> dict[str, np.ndarray]:
     return {key: matrix[t, agent, ...] for t, key in enumerate(REWARD_KEYS)}
 
 
-def info_table() -> str:
-    """Markdown table of the numeric info keys (for docs/api.md)."""
-    rows = ["| key | dtype | shape | meaning |", "|---|---|---|---|"]
-    rows += [f"| `{k.name}` | {np.dtype(k.dtype).name} | {k.shape} | {k.meaning} |" for k in INFO_KEYS]
-    return "\n".join(rows)
-
-
 __all__ = ["INFO_FORMATS", "OBSERVATION_FORMATS", "INFO_KEYS", "InfoKey", "REWARD_TERMS", "EVENT_KEYS",
-           "REWARD_KEYS", "check_formats", "numeric_common", "reward_matrix", "numeric_rewards", "info_table"]
+           "REWARD_KEYS", "check_formats", "numeric_common", "reward_matrix", "numeric_rewards"]

@@ -300,7 +300,8 @@ def test_single_robot_env_registered_and_scripts_a_goal():
         _, rew, term, trunc, info = env.step(np.zeros(6, np.float32))
         if term or trunc:
             break
-    assert term and not trunc and rew == 1.0 and info["score"] == [1, 0]
+    assert term and not trunc and rew == 1.0
+    assert info["score"].tolist() == [1, 0] and info["event_goal"].tolist() == [1, 0]
 
 
 def test_single_robot_env_bad_arguments():
