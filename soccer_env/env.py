@@ -10,7 +10,7 @@ from pettingzoo import ParallelEnv
 
 from soccer_env.actions import ACT_DIM
 from soccer_env.config import TEAMS, EnvConfig
-from soccer_env.infos import check_formats, numeric_common, numeric_rewards, reward_matrix
+from soccer_env.infos import check_formats, numeric_common, numeric_infos, reward_matrix
 from soccer_env.referee import EVENTS, PHASES
 from soccer_env.vector import SoccerVectorEnv
 
@@ -47,8 +47,8 @@ class SoccerParallelEnv(ParallelEnv):
     goal conceded, for every robot of the team. Terms are in ``infos[a]["reward_<term>"]``.
 
     ## Infos
-    ``info_format="numeric"`` (default): flat dicts of numpy arrays with fixed keys, shapes
-    and dtypes from ``reset()`` on: ``score``, ``phase``, ``clock``, ``event_<name>``,
+    ``info_format="numeric"`` (default): flat dicts of numpy arrays and scalars with fixed
+    keys, shapes and dtypes from ``reset()`` on: ``score``, ``phase``, ``clock``, ``event_<name>``,
     ``reward_<term>`` and ``action_mask`` at the role level (`soccer_env.infos.INFO_KEYS`,
     the docs/api.md infos table). ``info_format="rich"``: ``events`` (list of dicts),
     ``score``, ``phase`` (name), ``clock``, ``reward_terms`` (dict), ``action_mask``.
@@ -226,7 +226,7 @@ class SoccerParallelEnv(ParallelEnv):
         else:
             common = numeric_common(info["score"][0], info["phase"][0], info["clock"][0], ev)
             rewards = reward_matrix({k: v[0] for k, v in terms.items()}, len(agents))
-            infos = {a: {**common, **numeric_rewards(rewards, i)} for i, a in enumerate(agents)}
+            infos = dict(zip(agents, numeric_infos(common, rewards)))
         if "action_mask" in info:
             mask = self._mask(info)
             for i, a in enumerate(agents):

@@ -1,7 +1,8 @@
 """The info dicts of `SoccerParallelEnv` and `SingleRobotEnv`: numeric (default) or rich.
 
-``info_format="numeric"`` (the default) gives flat dicts whose values are numpy arrays of
-a fixed shape and dtype under a fixed set of keys, the same at ``reset()`` and at every
+``info_format="numeric"`` (the default) gives flat dicts whose values are numpy arrays
+(shape (2,) or (K,)) or numpy scalars (``np.int64``, ``np.float64``: shape ()) of a fixed
+shape and dtype under a fixed set of keys, the same at ``reset()`` and at every
 step, so that libraries which turn infos into tensors or specs (TorchRL's
 ``PettingZooWrapper`` and BenchMARL on it, Tianshou's ``Collector``, Gymnasium's vector
 envs) take them as they are:
@@ -22,6 +23,7 @@ computed terms) and ``action_mask``.
 from __future__ import annotations
 
 import dataclasses
+from typing import Any
 
 import numpy as np
 
@@ -79,35 +81,38 @@ def check_formats(info_format: str, observation_format: str, role_level: bool) -
                          "the motion level has no action mask")
 
 
-def numeric_common(score: np.ndarray, phase: int, clock: float, events: np.ndarray) -> dict[str, np.ndarray]:
-    """The keys every robot shares: score, phase, clock and the ``event_*`` counts.
+def numeric_common(score: np.ndarray, phase: int, clock: float, events: np.ndarray) -> dict[str, Any]:
+    """The keys every robot shares: score, phase, clock and the ``event_*`` counts (fresh
+    arrays; the scalars are numpy scalars).
 
     Args:
         score: (2,) goals [blue, yellow]. phase: index into `PHASES`. clock: s.
         events: (len(EVENTS), 2) counts this step.
     """
-    ev = np.array(events, dtype=np.int64)
-    out = {"score": np.array(score, dtype=np.int64), "phase": np.array(phase, dtype=np.int64),
-           "clock": np.array(clock, dtype=np.float64)}
-    for i, key in enumerate(EVENT_KEYS):
-        out[key] = ev[i]
+    out = {"score": np.array(score, dtype=np.int64), "phase": np.int64(phase), "clock": np.float64(clock)}
+    out.update(zip(EVENT_KEYS, np.array(events, dtype=np.int64)))
     return out
 
 
 def reward_matrix(terms: dict, agents: int) -> np.ndarray:
-    """(len(REWARD_TERMS), agents) float64 of the computed terms (``name -> (agents,)``),
+    """(agents, len(REWARD_TERMS)) float64 of the computed terms (``name -> (agents,)``),
     0 for the terms that were not computed."""
     out = np.zeros((len(REWARD_TERMS), agents))
     for t, name in enumerate(REWARD_TERMS):
         if name in terms:
             out[t] = terms[name]
+    return out.T
+
+
+def numeric_infos(common: dict[str, Any], rewards: np.ndarray) -> list[dict[str, Any]]:
+    """One info per row of a `reward_matrix`: ``common`` and that agent's ``reward_*`` keys."""
+    out = []
+    for row in rewards:
+        info = common.copy()
+        info.update(zip(REWARD_KEYS, row))
+        out.append(info)
     return out
 
 
-def numeric_rewards(matrix: np.ndarray, agent: int) -> dict[str, np.ndarray]:
-    """The ``reward_*`` keys of agent column ``agent`` of a `reward_matrix` (0-d arrays)."""
-    return {key: matrix[t, agent, ...] for t, key in enumerate(REWARD_KEYS)}
-
-
 __all__ = ["INFO_FORMATS", "OBSERVATION_FORMATS", "INFO_KEYS", "InfoKey", "REWARD_TERMS", "EVENT_KEYS",
-           "REWARD_KEYS", "check_formats", "numeric_common", "reward_matrix", "numeric_rewards"]
+           "REWARD_KEYS", "check_formats", "numeric_common", "reward_matrix", "numeric_infos"]

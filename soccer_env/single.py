@@ -52,7 +52,7 @@ import dataclasses
 
 from soccer_env.actions import ACT_DIM
 from soccer_env.config import ROLE_SHORTCUTS, TEAMS, EnvConfig, RoleSpec
-from soccer_env.infos import check_formats, numeric_common, numeric_rewards, reward_matrix
+from soccer_env.infos import check_formats, numeric_common, numeric_infos, reward_matrix
 from soccer_env.referee import EVENTS, PHASES
 from soccer_env.teams import ActionLayer, TeamPolicy, make_action_layer, make_team
 from soccer_env.vector import SoccerVectorEnv
@@ -241,8 +241,8 @@ class SingleRobotEnv(gymnasium.Env):
             info = {"score": ref.score[0].tolist(), "phase": PHASES[int(ref.phase[0])], "clock": float(ref.clock[0]),
                     "events": {e: events[i].tolist() for i, e in enumerate(EVENTS)}, "reward_terms": terms}
         else:
-            info = numeric_common(ref.score[0], ref.phase[0], ref.clock[0], events)
-            info.update(numeric_rewards(reward_matrix(terms, 1), 0))
+            info = numeric_infos(numeric_common(ref.score[0], ref.phase[0], ref.clock[0], events),
+                                 reward_matrix(terms, 1))[0]
         if self.role_level:
             info["action_mask"] = self.action_masks().astype(np.int8)
         return info

@@ -29,8 +29,8 @@ def _expected(role: bool, k: int | None = None) -> dict:
             if role:
                 out[key.name] = (np.ndarray, np.dtype(key.dtype), (k,))
             continue
-        shape = {"()": (), "(2,)": (2,)}[key.shape]
-        out[key.name] = (np.ndarray, np.dtype(key.dtype), shape)
+        shape = {"()": (), "(2,)": (2,)}[key.shape]  # () are numpy scalars, the others arrays
+        out[key.name] = (np.ndarray if shape else np.dtype(key.dtype).type, np.dtype(key.dtype), shape)
     return out
 
 
