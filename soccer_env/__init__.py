@@ -26,7 +26,11 @@ def parallel_env(render_mode: str | None = None, **options: Any) -> SoccerParall
     Args:
         render_mode: None, "rgb_array" (top-down, no OpenGL) or "rgb_array_3d" (MuJoCo
             camera; falls back to top-down when no GL is available).
-        **options: `EnvConfig` options: team_size, controlled, opponent, action_level,
+        **options: ``info_format`` ("numeric", the default: flat numpy infos with fixed
+            keys; "rich": readable events, reward_terms and phase name) and
+            ``observation_format`` ("box"; "dict" at the role level: observation and
+            action_mask), see docs/api.md; and the
+            `EnvConfig` options: team_size, controlled, opponent, action_level,
             control_period, physics_step, duration, end_on_goal, field, robot, ball,
             rules, reward (sections as spec objects or dicts). See docs/api.md.
 
