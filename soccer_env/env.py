@@ -233,4 +233,5 @@ class SoccerParallelEnv(ParallelEnv):
                 infos[a]["action_mask"] = mask[i]
         return infos
 
+
 __all__ = ["SoccerParallelEnv", "EVENTS"]

@@ -30,7 +30,7 @@ cycle on the robot's field, as in `SoccerVectorEnv`.
 * Reward: this robot's reward (`RewardSpec`; by default +1 / -1 per goal for / against).
 * Episode end: truncated at ``duration`` s, terminated at the first goal with
   ``end_on_goal=True``.
-* ``info`` (``info_format="numeric"``, the default): flat numpy arrays under fixed keys from
+* ``info`` (``info_format="numeric"``, the default): flat numpy values under fixed keys from
   ``reset()`` on, as in the PettingZoo env (`soccer_env.infos.INFO_KEYS`): ``score`` int64 (2,)
   [blue, yellow], ``phase`` int64 () (index into `PHASES`), ``clock`` float64 () s,
   ``event_<name>`` int64 (2,) counts over the step, ``reward_<term>`` float64 () this robot's
