@@ -28,7 +28,11 @@ def parallel_env(render_mode: str | None = None, max_cycles: int | None = None, 
             camera; falls back to top-down when no GL is available) or "human" (the
             top-down view in a matplotlib window; warns and does nothing without a display).
         max_cycles: None or an int >= 1: every agent is truncated after that many env steps.
-        **options: `EnvConfig` options: team_size, controlled, opponent, action_level,
+        **options: ``info_format`` ("numeric", the default: flat numpy infos with fixed
+            keys; "rich": readable events, reward_terms and phase name) and
+            ``observation_format`` ("box"; "dict" at the role level: observation and
+            action_mask), see docs/api.md; and the
+            `EnvConfig` options: team_size, controlled, opponent, action_level,
             control_period, physics_step, duration, end_on_goal, field, robot, ball,
             rules, reward (sections as spec objects or dicts). See docs/api.md.
 
