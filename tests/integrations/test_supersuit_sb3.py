@@ -18,10 +18,6 @@ def test_ppo_learns_a_few_hundred_steps():
     assert model.num_timesteps >= 256
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="concat_vec_envs_v1 deep-copies the env (cloudpickle) and today a copied SoccerParallelEnv silently "
-           "stops simulating (robots and ball frozen); fixed by the pickling/deepcopy branch")
 def test_robots_move_in_the_copied_envs():
     ns = run_example("supersuit-sb3")
     env = ns["env"]

@@ -10,11 +10,6 @@ from tests.integrations.conftest import run_example  # noqa: E402
 pytestmark = pytest.mark.integrations
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="needs dict_observations=True ({'observation', 'action_mask'} per agent, the Tianshou/RLlib masking "
-           "convention), merging from the infos branch; today parallel_env rejects the option (TypeError) and "
-           "Tianshou's PettingZooEnv sees no mask (all actions allowed)")
 def test_collector_honours_role_masks():
     ns = run_example("tianshou")
     stats, buffer = ns["stats"], ns["buffer"]

@@ -11,15 +11,6 @@ from tests.integrations.conftest import run_example  # noqa: E402
 
 pytestmark = pytest.mark.integrations
 
-# TorchRL builds an info spec from the reset infos with torch.as_tensor on every value: today's
-# infos hold lists of dicts (events) and dicts (reward_terms) -> "Could not infer dtype of dict".
-NUMERIC_INFOS = pytest.mark.xfail(
-    strict=True,
-    reason="needs the flat numeric PettingZoo infos (score/phase/clock/event_*/reward_*), merging from the infos "
-           "branch; today's rich infos make PettingZooWrapper fail with 'Could not infer dtype of dict'")
-
-
-@NUMERIC_INFOS
 def test_wrapper_specs_and_rollout():
     ns = run_example("torchrl")
     td = ns["td"]
@@ -32,7 +23,6 @@ def test_wrapper_specs_and_rollout():
     assert ("next", "blue", "info", "score") in td.keys(True)
 
 
-@NUMERIC_INFOS
 def test_mappo_style_collection_two_iterations():
     ns = run_example("torchrl", "torchrl-mappo")
     assert ns["iterations"] == 2
