@@ -89,7 +89,7 @@ class View3D:
         f, cam = self._field, self._camera
         if self.view == "full":
             cam.lookat[:] = (0.0, -0.06 * f.width, 0.0)
-            cam.distance = 0.92 * f.length + 0.4 * f.width
+            cam.distance = 0.88 * f.length + 0.4 * f.width
             cam.elevation = -52.0
             cam.azimuth = 90.0
             return
@@ -113,7 +113,7 @@ class View3D:
         """(height, width, 3) uint8 image of field ``field`` of ``env`` now."""
         import mujoco
 
-        from soccer_env.render.decor import add_geom, robot_marks
+        from soccer_env.render.decor import add_geom, ball_marks, robot_marks
 
         if self._renderer is None:
             raise RuntimeError("render() called after close()")
@@ -135,6 +135,8 @@ class View3D:
             for mark in robot_marks(pose[k, :2], float(pose[k, 2]), team, self._robot.radius,
                                     self._robot.height, bool(holding[k])):
                 add_geom(scene, mark)
+        for mark in ball_marks(ball, float(phys.ball.radius)):
+            add_geom(scene, mark)
         img = r.render()
         if self.overlay:
             img = _score_line(img, ref, field)

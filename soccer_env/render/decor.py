@@ -23,7 +23,7 @@ SKY_TOP = (0.45, 0.62, 0.86)
 SKY_HORIZON = (0.86, 0.91, 0.97)
 GRASS_LIGHT = (0.21, 0.50, 0.24)
 GRASS_DARK = (0.18, 0.45, 0.21)
-VENUE = (0.42, 0.43, 0.45, 1.0)
+VENUE = (0.34, 0.36, 0.40, 1.0)
 """Hall floor outside the carpet."""
 LINE = (0.96, 0.96, 0.96, 1.0)
 TEAM = ((0.10, 0.35, 1.0, 1.0), (1.0, 0.82, 0.05, 1.0))
@@ -140,16 +140,24 @@ def robot_marks(pos: np.ndarray, yaw: float, team: int, radius: float, height: f
     arrow = np.array([x + 0.45 * radius * c, y + 0.45 * radius * s, height + 0.026])
     marks.append(Mark(mujoco.mjtGeom.mjGEOM_BOX, np.array([0.45 * radius, 0.035, 0.004]), arrow, rot,
                       np.array([1.0, 1.0, 1.0, 1.0])))
-    if holding:
+    if holding:  # a white ring round the hull
         marks.append(Mark(cyl, np.array([radius * 1.06, 0.02, 0.0]), np.array([x, y, 0.2 * height]),
                           _EYE.copy(), np.array([1.0, 1.0, 1.0, 1.0])))
     return marks
+
+
+def ball_marks(pos: np.ndarray, radius: float) -> list[Mark]:
+    """A faint light disc on the floor under the ball, so a small ball stays easy to find."""
+    return [Mark(mujoco.mjtGeom.mjGEOM_CYLINDER, np.array([2.2 * radius, 0.001, 0.0]),
+                 np.array([float(pos[0]), float(pos[1]), _LINE_Z + 0.001]), _EYE.copy(),
+                 np.array([1.0, 1.0, 1.0, 0.35]))]
 
 
 def _grass_texture(px_per_stripe: int = 32, rows: int = 8) -> bytes:
     """Two mown stripes (light, dark) with a faint grain, RGB bytes of (rows, 2 * px) pixels."""
     rng = np.random.default_rng(7)
     col = np.concatenate([np.tile(GRASS_LIGHT, (px_per_stripe, 1)), np.tile(GRASS_DARK, (px_per_stripe, 1))])
+    col = np.roll(col, px_per_stripe // 2, axis=0)  # a stripe centred on texture coordinate 0
     img = np.tile(col[None], (rows, 1, 1))
     img = img * (1.0 + 0.04 * rng.standard_normal(img.shape[:2])[..., None])
     return (np.clip(img, 0, 1) * 255).astype(np.uint8).tobytes()
@@ -167,7 +175,7 @@ def build_render_model(physics: Any, width: int, height: int) -> mujoco.MjModel:
     vis = spec.visual
     vis.global_.offwidth = max(int(width), 640)
     vis.global_.offheight = max(int(height), 480)
-    vis.quality.shadowsize = 4096
+    vis.quality.shadowsize = 2048
     vis.quality.offsamples = 4
     vis.headlight.ambient = [0.35, 0.35, 0.35]
     vis.headlight.diffuse = [0.35, 0.35, 0.35]
@@ -190,7 +198,7 @@ def build_render_model(physics: Any, width: int, height: int) -> mujoco.MjModel:
 
     world = spec.worldbody
     world.add_light(name="sun", type=mujoco.mjtLightType.mjLIGHT_DIRECTIONAL, dir=[0.25, 0.45, -1.0],
-                    pos=[0, 0, 20], diffuse=[0.65, 0.65, 0.62], specular=[0.2, 0.2, 0.2], ambient=[0.1, 0.1, 0.1],
+                    pos=[0, 0, 10], diffuse=[0.65, 0.65, 0.62], specular=[0.2, 0.2, 0.2], ambient=[0.1, 0.1, 0.1],
                     castshadow=True)
 
     for g in spec.geoms:
@@ -214,7 +222,7 @@ def build_render_model(physics: Any, width: int, height: int) -> mujoco.MjModel:
         elif name.endswith("_back"):
             g.rgba = [0.92, 0.92, 0.92, 0.6]
     hall = world.add_geom(name="hall_floor", type=mujoco.mjtGeom.mjGEOM_PLANE, pos=[0, 0, -0.01],
-                          size=[6 * field.x_limit, 6 * field.y_limit, 0.1], rgba=list(VENUE))
+                          size=[field.x_limit + 4.0, field.y_limit + 4.0, 0.1], rgba=list(VENUE))
     hall.contype = hall.conaffinity = 0
     model = spec.compile()
     if model.nq != physics.model.nq or model.nbody != physics.model.nbody:
