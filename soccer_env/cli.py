@@ -20,16 +20,35 @@ def _demo(args: argparse.Namespace) -> int:
     out.mkdir(parents=True, exist_ok=True)
     frames = []
     steps = int(round(args.duration / 0.04))
+    views: dict = {}
+
+    def frame(env):
+        if args.three_d and views.get("3d", True) is not None:
+            try:  # the follow camera; without an OpenGL backend, the top-down view (one warning)
+                from soccer_env.render.camera import View3D
+
+                if "3d" not in views:
+                    views["3d"] = View3D(env)
+                return views["3d"].render(env, 0)
+            except Exception as exc:
+                import warnings
+
+                warnings.warn(f"3D rendering unavailable ({exc!s}); recording the top-down view", stacklevel=2)
+                views["3d"] = None
+        return env.render(0)
+
     with Progress(transient=True) as progress:
         task = progress.add_task(f"{args.blue} vs {args.yellow}, {args.team_size}v{args.team_size}", total=steps)
 
         def grab(env) -> None:
             progress.advance(task)
             if len(frames) < steps and progress.tasks[0].completed % args.frame_every == 0:
-                frames.append(env.render(0))
+                frames.append(frame(env))
 
         result = play_match(args.blue, args.yellow, team_size=args.team_size, duration=args.duration,
                             seed=args.seed, fields=1, on_step=grab)
+    if views.get("3d") is not None:
+        views["3d"].close()
     video = write_video(out / "demo.mp4", frames, fps=25.0 / args.frame_every)
     summary = result.summary()
     (out / "result.json").write_text(json.dumps(summary, indent=2))
@@ -67,6 +86,9 @@ def main(argv: list[str] | None = None) -> int:
     demo.add_argument("--seed", type=int, default=0)
     demo.add_argument("--frame-every", type=int, default=2, help="record every k-th control step")
     demo.add_argument("--out", default="out")
+    demo.add_argument("--3d", dest="three_d", action="store_true",
+                      help="record the MuJoCo 3D follow camera (needs MUJOCO_GL=egl or osmesa; "
+                           "falls back to the top-down view)")
     bench = sub.add_parser("bench", help="run a benchmark")
     bench.add_argument("which", choices=BENCHMARKS)
     bench.add_argument("rest", nargs=argparse.REMAINDER)
