@@ -46,6 +46,35 @@ def _shipped(team_size: int, policy: str) -> Callable[[], dict[str, Any]]:
     return measure
 
 
+def _tournament() -> dict[str, Any]:
+    from benchmarks.tournament import tournament
+
+    pairings, config = [], None
+    for a, b in (("chase", "static"), ("chase", "random"), ("cambada", "chase")):
+        data = tournament([a], [b], matches=20, duration=180.0, team_size=5).to_dict()
+        pairings += data["pairings"]
+        config = config or data["config"]
+    return {"pairings": pairings, "config": config}
+
+
+def _coordination() -> dict[str, Any]:
+    import contextlib
+    import io
+    import tempfile
+
+    from benchmarks.coordination import main
+
+    out = io.StringIO()
+    with tempfile.TemporaryDirectory() as tmp, contextlib.redirect_stdout(out):
+        status = main(["all", "--json", "--out", tmp])
+    text = out.getvalue()
+    data, _ = json.JSONDecoder().raw_decode(text[text.index("{"):])
+    for part in data.values():
+        part.pop("files", None)
+    data["shape_met"] = status == 0
+    return data
+
+
 def _speed() -> dict[str, Any]:
     from benchmarks.speed import run
 
@@ -59,6 +88,9 @@ BENCHMARKS: dict[str, tuple[str, Callable[[], dict[str, Any]]]] = {
     "shipped_3v3": ("soccer-env bench tournament learned=shipped:role_3v3_vs_chase cambada --vs chase cambada "
                     "--matches 100 --duration 180 --team-size 3", _shipped(3, "role_3v3_vs_chase")),
     "speed": ("python -m benchmarks.speed --json", _speed),
+    "tournament": ("soccer-env bench tournament A --vs B --matches 20 --duration 180 --team-size 5, for (A, B) = "
+                   "(chase, static), (chase, random), (cambada, chase)", _tournament),
+    "coordination": ("python -m benchmarks.coordination all --json", _coordination),
 }
 """Record name -> (the equivalent command, the measurement)."""
 
@@ -137,8 +169,10 @@ def render_tournament(rec: dict[str, Any]) -> str:
                     f"{a['passes_completed_per_match']:.1f} / {a['passes_attempted_per_match']:.1f} | "
                     f"{_pct(a['possession'])} |")
     cfg = rec["data"]["config"]
+    learned = any(f["a"]["team"] == "learned" for f in rec["data"]["pairings"])
     return (_source(rec) + f" {cfg['matches']} matches of {cfg['duration']:.0f} s per pairing, sides swapped, "
-            "the same seeds for every pairing; `learned` is the shipped policy.\n\n" + "\n".join(rows))
+            "the same seeds for every pairing" + ("; `learned` is the shipped policy" if learned else "") + ".\n\n"
+            + "\n".join(rows))
 
 
 def render_speed(rec: dict[str, Any]) -> str:
@@ -150,9 +184,29 @@ def render_speed(rec: dict[str, Any]) -> str:
         "\n".join(rows)
 
 
+def render_coordination(rec: dict[str, Any]) -> str:
+    st, dy = rec["data"]["static"], rec["data"]["dynamic"]
+    ref = dy["seed_reference"]
+    rows = ["| experiment | measured | the seed |", "|---|---|---|",
+            f"| static: explicit | success tracks radio quality (r = {st['explicit_r_quality']:.3f}); spread over "
+            f"field of view {st['explicit_fov_spread']:.1f} points | tracks communication, independent of field of "
+            "view |",
+            f"| static: implicit | success tracks field of view (r = {st['implicit_r_fov']:.3f}); spread over quality "
+            f"{st['implicit_quality_spread']:.1f} points | rises with field of view |",
+            f"| static: implicit+belief | at least the better of the two at every grid point (minimum margin "
+            f"{st['belief_margin_min']:.1f} points) | combines both |",
+            f"| dynamic: success | {100 * dy['success']:.1f} % of {dy['decisions']:,} decisions | "
+            f"{100 * ref['success']:.0f} % |",
+            f"| dynamic: tree on dt | thresholds {', '.join(f'{t:.2f}' for t in dy['thresholds'])} s | failure "
+            f"below {ref['fail_below']} s, success above {ref['success_above']} s |"]
+    met = "met" if rec["data"]["shape_met"] else "NOT met"
+    return (_source(rec) + f" {st['trials']} static trials per grid point, {st['robots']} robots, predictor "
+            f"{st['predictor']}; the seed's figure-2 shape is {met}.\n\n" + "\n".join(rows))
+
+
 RENDERERS: dict[str, Callable[[dict[str, Any]], str]] = {
     "cambada": render_cambada, "shipped_5v5": render_tournament, "shipped_3v3": render_tournament,
-    "speed": render_speed,
+    "speed": render_speed, "tournament": render_tournament, "coordination": render_coordination,
 }
 
 _BLOCK = re.compile(r"(<!-- BEGIN results:(\w+) -->\n)(?:.*?\n)?(<!-- END results:\2 -->)", re.S)
