@@ -10,7 +10,7 @@ from __future__ import annotations
 from typing import Any
 
 from soccer_env.config import BallSpec, EnvConfig, RewardSpec, RobotSpec, RulesSpec
-from soccer_env.env import SoccerParallelEnv
+from soccer_env.parallel import SoccerParallelEnv
 from soccer_env.field import FieldSpec
 from soccer_env.match import MatchResult, play_match
 from soccer_env.referee import EVENTS, PHASES

@@ -119,6 +119,12 @@ class Referee:
         self._rival = self.team_of[:, None] != self.team_of[None, :]
 
     # ------------------------------------------------------------------ queries
+    def __setstate__(self, state: dict) -> None:
+        """Unpickling: the arrays returned to callers unchanged stay read-only."""
+        self.__dict__.update(state)
+        self._no_goals.flags.writeable = False
+        self._never.flags.writeable = False
+
     @property
     def last_touch_team(self) -> np.ndarray:
         """(B,) team (0 blue, 1 yellow) of the last robot to touch the ball, -1 if none."""

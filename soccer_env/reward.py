@@ -28,6 +28,11 @@ class Reward:
         self._zeros.flags.writeable = False
         self._prev_dist = np.zeros((physics.num_fields, physics.num_robots))
 
+    def __setstate__(self, state: dict) -> None:
+        """Unpickling: the shared zero array stays read-only (a copy made it writeable)."""
+        self.__dict__.update(state)
+        self._zeros.flags.writeable = False
+
     def _dist(self) -> np.ndarray:
         d = self.phys.robot_pose()[..., :2] - self.phys.ball_pos()[:, None, :2]
         return np.sqrt((d**2).sum(-1))

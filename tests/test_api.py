@@ -250,8 +250,13 @@ def test_human_window_draws_with_a_matplotlib_backend(monkeypatch):
     assert np.array_equal(win._image.get_array(), env.vec.render(0))
     clone = pickle.loads(pickle.dumps(env))
     assert clone._human is None
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)
+        clone.render()                                      # a copy mid-render opens a window of its own
+    assert clone._human._fig.number != win._fig.number and plt.fignum_exists(win._fig.number)
     number = win._fig.number
     env.close()
+    clone.close()
     assert not plt.fignum_exists(number)
 
 
@@ -263,10 +268,12 @@ def test_human_mode_warns_on_a_non_interactive_backend(monkeypatch):
     matplotlib.use("Agg")
     monkeypatch.setattr(human, "display_available", lambda: True)
     env = soccer_env.parallel_env(team_size=1, render_mode="human")
-    env.reset(seed=0)
     with pytest.warns(RuntimeWarning, match="backend 'agg'"):
-        assert env.render() is None
-    assert env.render() is None  # warned once, then quiet
+        env.reset(seed=0)          # human mode draws at reset and every step by itself
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert env.render() is None  # warned once, then quiet
+        env.step({a: np.zeros(6) for a in env.agents})
 
 
 def test_gymnasium_make_in_a_fresh_process():

@@ -163,3 +163,23 @@ def test_physics_state_round_trip():
     same(saved, phys.get_state())
     with pytest.raises(ValueError, match="shape"):
         phys.set_state(saved[:1])
+
+
+def test_copies_keep_the_shared_arrays_read_only():
+    """The arrays an env returns without copying (no goals, never terminated, zero reward
+    terms) stay read-only in a copy: writing into a returned array cannot corrupt later steps."""
+    env = soccer_env.vector_env(num_fields=2, opponent="static", duration=2.0)
+    env.reset(seed=0)
+    for e in (env, pickle.loads(pickle.dumps(env)), copy.deepcopy(env)):
+        _, _, term, _, info = e.step(np.zeros((2, len(e.agents), 6)))
+        with pytest.raises(ValueError, match="read-only"):
+            term[0] = True
+        with pytest.raises(ValueError, match="read-only"):
+            info["reward_terms"]["goal"][0] += 5
+
+
+def test_dict_observation_spaces_are_per_agent():
+    env = soccer_env.parallel_env(team_size=2, action_level="role", observation_format="dict")
+    a, b = env.possible_agents[:2]
+    assert env.observation_space(a)["action_mask"] is not env.observation_space(b)["action_mask"]
+    assert env.observation_space(a) is env.observation_space(a)

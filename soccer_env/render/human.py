@@ -44,7 +44,10 @@ class HumanWindow:
         if backend in _NON_INTERACTIVE or backend.startswith("module://matplotlib_inline"):
             return self._disable(f"matplotlib backend {backend!r} cannot open a window")
         plt.ion()
-        self._fig, ax = plt.subplots(num=self.title, figsize=(frame.shape[1] / 100, frame.shape[0] / 100))
+        # A figure of its own (no shared ``num``): several envs, or a copy, each get a window.
+        self._fig, ax = plt.subplots(figsize=(frame.shape[1] / 100, frame.shape[0] / 100))
+        if self._fig.canvas.manager is not None:
+            self._fig.canvas.manager.set_window_title(self.title)
         ax.set_axis_off()
         self._fig.subplots_adjust(0, 0, 1, 1)
         self._image = ax.imshow(frame)

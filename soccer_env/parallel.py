@@ -121,6 +121,8 @@ class SoccerParallelEnv(ParallelEnv):
         obs, info = self.vec.reset(seed=seed)
         self.agents = list(self.possible_agents)
         self._cycles = 0
+        if self.render_mode == "human":  # human mode draws by itself, as PettingZoo defines it
+            self.render()
         return self._split(obs[0], info), self._infos(info, {})
 
     def step(self, actions: dict[str, Any]) -> tuple[dict, dict, dict, dict, dict]:
@@ -153,6 +155,8 @@ class SoccerParallelEnv(ParallelEnv):
         infos = self._infos(info, info["reward_terms"])
         if term[0] or truncated:
             self.agents = []
+        if self.render_mode == "human":
+            self.render()
         return observations, rewards, terminations, truncations, infos
 
     def state(self) -> np.ndarray:
@@ -224,8 +228,9 @@ class SoccerParallelEnv(ParallelEnv):
         self.info_format, self.observation_format = info_format, observation_format
         self._dict_obs = observation_format == "dict"
         if self._dict_obs:
-            mask = gymnasium.spaces.Box(0, 1, (self.vec.single_action_space.n,), dtype=np.int8)
-            self._obs_spaces = {a: gymnasium.spaces.Dict({"observation": box, "action_mask": mask})
+            k = self.vec.single_action_space.n
+            self._obs_spaces = {a: gymnasium.spaces.Dict({"observation": box,  # a mask space per agent, too
+                                                          "action_mask": gymnasium.spaces.Box(0, 1, (k,), np.int8)})
                                 for a, box in self._obs_spaces.items()}
 
     def _split(self, obs: np.ndarray, info: dict) -> dict[str, Any]:
