@@ -436,10 +436,12 @@ class EnvConfig:
         options = dict(options)
         rules_over = {k: options.pop(k) for k in ("duration", "end_on_goal") if k in options}
         role_over = {name: options.pop(flat) for flat, name in ROLE_SHORTCUTS.items() if flat in options}
-        raw = options.get("role")
-        given_role = set(raw) if isinstance(raw, dict) else {  # what the role section itself sets
-            f.name for f in dataclasses.fields(RoleSpec) if isinstance(raw, RoleSpec)
-            and getattr(raw, f.name) != getattr(RoleSpec(), f.name)}
+        raw = options.get("role")  # what the role section itself sets (to refuse a shortcut on top)
+        if isinstance(raw, RoleSpec):
+            default = RoleSpec()
+            given_role = {f.name for f in dataclasses.fields(RoleSpec) if getattr(raw, f.name) != getattr(default, f.name)}
+        else:
+            given_role = set(raw) if isinstance(raw, dict) else set()
         names = {f.name for f in dataclasses.fields(cls)}
         unknown = sorted(set(options) - names)
         if unknown:

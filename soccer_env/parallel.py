@@ -123,7 +123,8 @@ class SoccerParallelEnv(ParallelEnv):
         self._cycles = 0
         if self.render_mode == "human":  # human mode draws by itself, as PettingZoo defines it
             self.render()
-        return self._split(obs[0], info), self._infos(info, {})
+        mask = self._mask(info)
+        return self._split(obs[0], mask), self._infos(info, {}, mask)
 
     def step(self, actions: dict[str, Any]) -> tuple[dict, dict, dict, dict, dict]:
         if not self.agents:
@@ -145,14 +146,15 @@ class SoccerParallelEnv(ParallelEnv):
 
     def _finish(self, obs: np.ndarray, rew: np.ndarray, term: np.ndarray, trunc: np.ndarray,
                 info: dict) -> tuple[dict, dict, dict, dict, dict]:
-        observations = self._split(obs[0], info)
+        mask = self._mask(info)
+        observations = self._split(obs[0], mask)
         rewards = dict(zip(self.possible_agents, rew[0].tolist()))
         terminations = dict.fromkeys(self.possible_agents, bool(term[0]))
         self._cycles += 1
         truncated = bool(trunc[0]) or (self.max_cycles is not None and self._cycles >= self.max_cycles
                                        and not term[0])
         truncations = dict.fromkeys(self.possible_agents, truncated)
-        infos = self._infos(info, info["reward_terms"])
+        infos = self._infos(info, info["reward_terms"], mask)
         if term[0] or truncated:
             self.agents = []
         if self.render_mode == "human":
@@ -203,8 +205,8 @@ class SoccerParallelEnv(ParallelEnv):
             self._human.close()
             self._human = None
 
-    _UNPICKLED = ("_viewer3d", "_data3d", "_human")
-    """Render resources (an OpenGL renderer, its MjData, a window): not copied, remade on use."""
+    _UNPICKLED = ("_viewer3d", "_human")
+    """Render resources (the 3D view, a window): not copied, remade on use."""
 
     def __getstate__(self) -> dict:
         """Pickle and deep-copy support: the copy steps exactly as the original would (see
@@ -233,23 +235,19 @@ class SoccerParallelEnv(ParallelEnv):
                                                           "action_mask": gymnasium.spaces.Box(0, 1, (k,), np.int8)})
                                 for a, box in self._obs_spaces.items()}
 
-    def _split(self, obs: np.ndarray, info: dict) -> dict[str, Any]:
+    def _split(self, obs: np.ndarray, mask: np.ndarray | None) -> dict[str, Any]:
         if self._dict_obs:
-            mask = self._mask(info)
+            if mask is None:
+                raise RuntimeError("observation_format='dict' needs an action layer that reports masks")
             return {a: {"observation": obs[i, : self._dims[a]], "action_mask": mask[i]}
                     for i, a in enumerate(self.possible_agents)}
         return {a: obs[i, : self._dims[a]] for i, a in enumerate(self.possible_agents)}
 
     @staticmethod
-    def _mask(info: dict) -> np.ndarray:
-        """(A, K) int8 action masks of field 0 (cached in ``info``: the observations and the
-        infos share the arrays)."""
-        mask = info.get("_mask_int8")
-        if mask is None:
-            if "action_mask" not in info:
-                raise RuntimeError("observation_format='dict' needs an action layer that reports masks")
-            mask = info["_mask_int8"] = info["action_mask"][0].astype(np.int8)
-        return mask
+    def _mask(info: dict) -> np.ndarray | None:
+        """(A, K) int8 action masks of field 0, or None without masks (made once per step:
+        the observations and the infos share the arrays)."""
+        return info["action_mask"][0].astype(np.int8) if "action_mask" in info else None
 
     def _explain_keys(self, actions: dict[str, Any]) -> None:
         unknown = [a for a in actions if a not in self._index]
@@ -267,7 +265,7 @@ class SoccerParallelEnv(ParallelEnv):
                 raise ValueError(f"action of agent {agent!r} is not finite: {a.tolist()}")
         raise ValueError("malformed actions")  # pragma: no cover
 
-    def _infos(self, info: dict, terms: dict) -> dict[str, dict]:
+    def _infos(self, info: dict, terms: dict, mask: np.ndarray | None) -> dict[str, dict]:
         """Per-agent infos from the vector env's info (field 0), in ``self.info_format``."""
         ev = self.vec.last_events[:, 0]
         agents = self.possible_agents
@@ -281,8 +279,7 @@ class SoccerParallelEnv(ParallelEnv):
             common = numeric_common(info["score"][0], info["phase"][0], info["clock"][0], ev)
             rewards = reward_matrix({k: v[0] for k, v in terms.items()}, len(agents))
             infos = dict(zip(agents, numeric_infos(common, rewards)))
-        if "action_mask" in info:
-            mask = self._mask(info)
+        if mask is not None:
             for i, a in enumerate(agents):
                 infos[a]["action_mask"] = mask[i]
         return infos

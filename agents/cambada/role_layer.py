@@ -181,12 +181,9 @@ class RoleLayer:
             roles = np.where(keep, KEEP, roles)
         taken = np.asarray(actions) if keep is None else np.asarray(actions)[..., ~np.asarray(keep)]
         self.decisions += np.bincount(taken.ravel(), minlength=len(self.actions))
-        if fields is None:
-            self._roles[:] = roles
-            self._held[:] = 0
-        else:
-            self._roles[fields] = roles
-            self._held[fields] = 0
+        where = slice(None) if fields is None else fields
+        self._roles[where] = roles
+        self._held[where] = 0
 
     def due(self, view: TeamView) -> np.ndarray:
         """(B,) bool: fields that need a new decision this cycle (episode start, or the
