@@ -439,7 +439,8 @@ class EnvConfig:
         raw = options.get("role")  # what the role section itself sets (to refuse a shortcut on top)
         if isinstance(raw, RoleSpec):
             default = RoleSpec()
-            given_role = {f.name for f in dataclasses.fields(RoleSpec) if getattr(raw, f.name) != getattr(default, f.name)}
+            given_role = {f.name for f in dataclasses.fields(RoleSpec)
+                          if getattr(raw, f.name) != getattr(default, f.name)}
         else:
             given_role = set(raw) if isinstance(raw, dict) else set()
         names = {f.name for f in dataclasses.fields(cls)}

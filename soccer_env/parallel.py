@@ -226,7 +226,8 @@ class SoccerParallelEnv(ParallelEnv):
     def _formats(self, info_format: str, observation_format: str) -> None:
         """Validate the info and observation formats; wrap the observation spaces in Dicts
         for ``observation_format="dict"``."""
-        check_formats(info_format, observation_format, isinstance(self.vec.single_action_space, gymnasium.spaces.Discrete))
+        discrete = isinstance(self.vec.single_action_space, gymnasium.spaces.Discrete)
+        check_formats(info_format, observation_format, discrete)
         self.info_format, self.observation_format = info_format, observation_format
         self._dict_obs = observation_format == "dict"
         if self._dict_obs:
