@@ -114,7 +114,7 @@ class PolicyMeta:
         t = venv.controlled_teams[0]
         cfg = venv.config
         return cls(algo=check_algo(algo, cfg.action_level), action_level=cfg.action_level,
-                   team_size=(venv.sizes[t], venv.sizes[1 - t]), role_period=cfg.role.period if cfg.action_level != "motion" else 1,
+                   team_size=(venv.sizes[t], venv.sizes[1 - t]), role_period=cfg.role.period,
                    obs_dim=venv.observer.dims[t], obs_features=tuple(f.name for f in venv.observer.features[t]),
                    control_period=cfg.control_period, env_options=dict(env_options or {}),
                    num_timesteps=int(num_timesteps))
@@ -293,8 +293,10 @@ class LearnedTeam:
     def _check_same(self, meta: PolicyMeta, source: str) -> None:
         keys = ("algo", "action_level", "team_size", "role_period", "obs_dim", "obs_features", "obs_version")
         diff = [k for k in keys if getattr(meta, k) != getattr(self.meta, k)]
-        if self.role_level and role_spec(meta) != role_spec(self.meta):
-            diff.append(f"role options ({role_spec(meta)} vs {role_spec(self.meta)})")
+        if self.role_level:
+            theirs, ours = role_spec(meta), role_spec(self.meta)
+            if theirs != ours:
+                diff.append(f"role options ({theirs} vs {ours})")
         if diff:
             raise ValueError(f"{source}: differs from the loaded policy in {diff}")
 
@@ -309,8 +311,12 @@ class LearnedTeam:
         self.layer: RoleLayer | None = None
         if self.role_level:
             cfg = _role_config(m)
-            self.layer = RoleLayer(role_spec(m), cfg.robot)
-        self.auto = bool(self.layer is not None and self.layer.auto)
+            self.layer = RoleLayer(dataclasses.replace(cfg.role, period=int(m.role_period)), cfg.robot)
+
+    @property
+    def auto(self) -> bool:
+        """The policy has the "auto" action (keep CAMBADA's own choice)."""
+        return self.layer is not None and self.layer.auto
 
     @property
     def decisions(self) -> np.ndarray:

@@ -7,6 +7,7 @@ the goal attacked), metres.
 from __future__ import annotations
 
 import dataclasses
+import functools
 
 import numpy as np
 
@@ -58,6 +59,13 @@ class Cycle:
         return cls(view, wm, inbox, age, age <= wm.staleness, field_player, obstacles, obstacle_ok,
                    setpiece & (view.restart_ours > 0), setpiece & (view.restart_ours < 0),
                    (norm2(view.opp_pos - goal) > GOAL_GUARD_RADIUS).all(1))
+
+    @functools.cached_property
+    def their_circle(self) -> np.ndarray:
+        """(B, n, 2) the ball as believed at their set pieces (the centre Supporters and
+        Barriers keep out of), far away otherwise."""
+        ball = self.wm.ball
+        return np.where(self.opp_sp[:, None, None], ball, np.full_like(ball, 1e6))
 
     @property
     def B(self) -> int:

@@ -132,11 +132,6 @@ class PassProtocol:
         who = np.argmax(aimed, axis=-1)
         return np.where(aimed.any(-1), who, -1)
 
-    def kick_power(self, distance: np.ndarray, min_speed: float, max_speed: float, arrive: float = 1.5,
-                   decel: float = 0.4) -> np.ndarray:
-        """`kick_power` (the module function)."""
-        return kick_power(distance, min_speed, max_speed, arrive, decel)
-
     def off_corridor(self, ball: np.ndarray, receiver_pos: np.ndarray) -> np.ndarray:
         """(B, n) bool: for each passer, the ball (B, n, 2) left the corridor around the
         line from where it kicked (``origin``) to its receiver (B, n, 2)."""
@@ -165,9 +160,9 @@ def passer(c: Cycle, p: PassProtocol, robot: RobotSpec, role_is_passer: np.ndarr
     rpos = np.take_along_axis(wm.mates, tgt[..., None, None].repeat(2, -1), axis=2)[:, :, 0]
     # The receiver's READY flag as heard over the radio.
     rflag = _of_teammate(c.inbox[..., MSG["pass_flag"]], tgt)
-    rfresh = _of_teammate(c.age, tgt) <= wm.staleness
+    rfresh = _of_teammate(c.fresh, tgt)
     ready = rfresh & (np.round(rflag) == READY)
-    power = p.kick_power(norm2(rpos - pos), robot.min_kick_speed, robot.flat_kick_speed)
+    power = kick_power(norm2(rpos - pos), robot.min_kick_speed, robot.flat_kick_speed)
     k = bh.kick_at(pos, yaw, rpos, hold & ready, power, c.obstacles, c.obstacle_ok, robot,
                    tolerance=np.radians(6), vel=view.vel[..., :2])
     trying = p.update_passers(view.dt, k.kick, pos, hold, wm.ball, rpos, np.take_along_axis(view.holding, tgt, axis=1))

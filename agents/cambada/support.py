@@ -28,12 +28,6 @@ GUARD_TRIGGER = 0.6
 """An opponent this close to the ball (in open play) sends the guards to the shooting line, m."""
 
 
-def _circle_centre(c: Cycle) -> np.ndarray:
-    """(B, n, 2) the ball as believed at their set pieces (a keep-out centre), far away otherwise."""
-    ball = c.wm.ball
-    return np.where(c.opp_sp[:, None, None], ball, np.full_like(ball, 1e6))
-
-
 def supporter(c: Cycle, params: SupportParams, robot: RobotSpec, formation: Formation, positioning: np.ndarray,
               role: np.ndarray, mask: np.ndarray) -> np.ndarray:
     """(B, n, 3) velocity commands of the robots in ``mask`` (B, n) (zeros elsewhere): to the
@@ -52,7 +46,7 @@ def supporter(c: Cycle, params: SupportParams, robot: RobotSpec, formation: Form
     if params.guards:
         tgt = guard_targets(c, params.guard_distances, role, tgt)
     return bh.move(pos, view.yaw, tgt, bh.heading_to(pos, ball), c.obstacles, c.obstacle_ok, robot, ball=ball,
-                   ball_radius=0.8, keep_out=_circle_centre(c), keep_out_radius=BARRIER_DISTANCE,
+                   ball_radius=0.8, keep_out=c.their_circle, keep_out_radius=BARRIER_DISTANCE,
                    velocity=view.vel[..., :2], mask=mask)
 
 
@@ -104,5 +98,5 @@ def barrier(c: Cycle, robot: RobotSpec, spot: np.ndarray, mask: np.ndarray) -> n
     view = c.view
     pos = view.pos
     return bh.move(pos, view.yaw, spot, bh.heading_to(pos, c.wm.ball), c.obstacles, c.obstacle_ok, robot,
-                   keep_out=_circle_centre(c), keep_out_radius=BARRIER_DISTANCE, velocity=view.vel[..., :2],
+                   keep_out=c.their_circle, keep_out_radius=BARRIER_DISTANCE, velocity=view.vel[..., :2],
                    mask=mask)
