@@ -40,12 +40,10 @@ import soccer_env
 class _Hasher:
     def __init__(self) -> None:
         self.h = hashlib.sha256()
-        self.steps = 0
 
     def add(self, *arrays: np.ndarray) -> None:
         for a in arrays:
             self.h.update(np.ascontiguousarray(a).tobytes())
-        self.steps += 1
 
     def hexdigest(self) -> str:
         return self.h.hexdigest()[:16]

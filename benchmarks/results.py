@@ -20,9 +20,10 @@ import json
 import os
 import pathlib
 import platform
-import re
 import time
 from typing import Any, Callable
+
+from soccer_env.docs import block_names, replace_block
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 RECORDS = ROOT / "docs" / "results"
@@ -209,18 +210,13 @@ RENDERERS: dict[str, Callable[[dict[str, Any]], str]] = {
     "speed": render_speed, "tournament": render_tournament, "coordination": render_coordination,
 }
 
-_BLOCK = re.compile(r"(<!-- BEGIN results:(\w+) -->\n)(?:.*?\n)?(<!-- END results:\2 -->)", re.S)
-
-
 def render(page: str, records: pathlib.Path = RECORDS) -> str:
     """``page`` with every ``results:NAME`` block re-rendered from its stored record."""
-    def block(m: re.Match) -> str:
-        name = m.group(2)
+    for name in block_names(page, "results:"):
         if name not in RENDERERS:
             raise ValueError(f"docs/results.md has a block {name!r} with no renderer; known: {sorted(RENDERERS)}")
-        return m.group(1) + RENDERERS[name](load(name, records)) + "\n" + m.group(3)
-
-    return _BLOCK.sub(block, page)
+        page = replace_block(page, f"results:{name}", RENDERERS[name](load(name, records)), "docs/results.md")
+    return page
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -191,13 +191,25 @@ API_DOC = pathlib.Path(__file__).resolve().parent.parent / "docs" / "api.md"
 """The file that holds the generated blocks."""
 
 
+def replace_block(text: str, name: str, content: str, where: str = "the page") -> str:
+    """``text`` with the generated block ``name`` (between ``<!-- BEGIN name -->`` and
+    ``<!-- END name -->`` lines) holding ``content``; ValueError naming ``where`` when the
+    block is missing. The one block writer of every generated doc page."""
+    pattern = re.compile(rf"(<!-- BEGIN {re.escape(name)} -->\n)(?:.*?\n)?(<!-- END {re.escape(name)} -->)", re.S)
+    if not pattern.search(text):
+        raise ValueError(f"{where} has no generated block {name!r}")
+    return pattern.sub(lambda m: m.group(1) + content + "\n" + m.group(2), text)
+
+
+def block_names(text: str, prefix: str = "") -> list[str]:
+    """Names (after ``prefix``) of the generated blocks in ``text``, in order."""
+    return re.findall(rf"<!-- BEGIN {re.escape(prefix)}(\w+) -->", text)
+
+
 def render(text: str) -> str:
     """``text`` with every generated block replaced by its current content."""
     for name, fn in BLOCKS.items():
-        pattern = re.compile(rf"(<!-- BEGIN {name} -->\n)(?:.*?\n)?(<!-- END {name} -->)", re.S)
-        if not pattern.search(text):
-            raise ValueError(f"{API_DOC.name} has no generated block {name!r}")
-        text = pattern.sub(lambda m, fn=fn: m.group(1) + fn() + "\n" + m.group(2), text)
+        text = replace_block(text, name, fn(), API_DOC.name)
     return text
 
 

@@ -78,8 +78,6 @@ def test_the_walker_finds_an_upward_import(tmp_path, monkeypatch):
 
 @pytest.mark.parametrize("module", ["soccer_env", "soccer_env.evaluation", "soccer_env.single", "soccer_env.cli"])
 def test_importing_the_env_loads_no_team_code(module):
-    if module == "soccer_env.evaluation" and not (ROOT / "soccer_env" / "evaluation.py").exists():
-        pytest.skip("no evaluation module")
     code = (f"import {module}, sys; print(sorted(m for m in sys.modules "
             "if m.split('.')[0] in ('agents', 'training', 'benchmarks')))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=ROOT)

@@ -16,7 +16,6 @@ from __future__ import annotations
 import dataclasses
 import math
 import pathlib
-import re
 from typing import Any
 
 from agents.cambada.coordination import check_strategy
@@ -279,10 +278,9 @@ def options_table() -> str:
 
 def render_doc(text: str) -> str:
     """``text`` (docs/cambada.md) with its ``cambada_options`` block regenerated."""
-    pattern = re.compile(r"(<!-- BEGIN cambada_options -->\n)(?:.*?\n)?(<!-- END cambada_options -->)", re.S)
-    if not pattern.search(text):
-        raise ValueError(f"{DOC.name} has no generated block 'cambada_options'")
-    return pattern.sub(lambda m: m.group(1) + options_table() + "\n" + m.group(2), text)
+    from soccer_env.docs import replace_block
+
+    return replace_block(text, "cambada_options", options_table(), DOC.name)
 
 
 __all__ = ["CambadaParams", "CoordinationParams", "RadioParams", "SetPlayParams", "StrikerParams", "SupportParams",
