@@ -377,7 +377,7 @@ def _progress(enabled: bool):
     return Progress(transient=True)
 
 
-def main(argv: list[str] | None = None) -> int:
+def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="benchmarks.coordination", description=__doc__.split("\n\n")[0])
     parser.add_argument("which", nargs="?", default="all", choices=["static", "dynamic", "all"])
     parser.add_argument("--quick", action="store_true", help="small sizes (tests)")
@@ -393,7 +393,14 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--out", default="out/coordination")
     parser.add_argument("--json", action="store_true", help="print the figures as JSON")
-    args = parser.parse_args(argv)
+    return parser
+
+
+def run(argv: list[str] | None = None) -> tuple[dict, list[str]]:
+    """The experiments the command line ``argv`` asks for: (report, the seed's shape
+    conditions not met). With ``--json`` nothing is printed; the figure files are
+    written to ``--out`` either way."""
+    args = _parser().parse_args(argv)
     out = pathlib.Path(args.out)
     report: dict = {}
     failed: list[str] = []
@@ -422,7 +429,12 @@ def main(argv: list[str] | None = None) -> int:
                                                                                   "success_above": 1.48}}
         if not args.json:
             _print_dynamic(res)
-    if args.json:
+    return report, failed
+
+
+def main(argv: list[str] | None = None) -> int:
+    report, failed = run(argv)
+    if _parser().parse_args(argv).json:
         print(json.dumps(report, indent=2, default=float))
     for line in failed:
         print("SHAPE NOT MET:", line)

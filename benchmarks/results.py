@@ -59,20 +59,15 @@ def _tournament() -> dict[str, Any]:
 
 
 def _coordination() -> dict[str, Any]:
-    import contextlib
-    import io
     import tempfile
 
-    from benchmarks.coordination import main
+    from benchmarks.coordination import run
 
-    out = io.StringIO()
-    with tempfile.TemporaryDirectory() as tmp, contextlib.redirect_stdout(out):
-        status = main(["all", "--json", "--out", tmp])
-    text = out.getvalue()
-    data, _ = json.JSONDecoder().raw_decode(text[text.index("{"):])
+    with tempfile.TemporaryDirectory() as tmp:  # the figure files are not kept
+        data, failed = run(["all", "--json", "--out", tmp])
     for part in data.values():
         part.pop("files", None)
-    data["shape_met"] = status == 0
+    data["shape_met"] = not failed
     return data
 
 
