@@ -154,14 +154,9 @@ def _score_line(img: np.ndarray, ref: Any, field: int) -> np.ndarray:
     """The score, clock and game phase in a dark box in the top-left corner."""
     from PIL import Image, ImageDraw, ImageFont
 
-    from soccer_env.referee import PHASES
+    from soccer_env.render.topdown import score_text
 
-    score = ref.score[field]
-    clock = float(ref.clock[field])
-    phase = PHASES[int(ref.phase[field])]
-    team = int(ref.restart_team[field])
-    who = "" if phase in ("play", "dropped_ball") or team < 0 else (" blue" if team == 0 else " yellow")
-    text = f"BLUE {score[0]} : {score[1]} YELLOW   {int(clock // 60):02d}:{clock % 60:04.1f}   {phase}{who}"
+    text = score_text(ref, field)
     pil = Image.fromarray(img)
     d = ImageDraw.Draw(pil)
     size = max(10, img.shape[0] // 36)

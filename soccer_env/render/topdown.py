@@ -85,11 +85,15 @@ class TopDownRenderer:
         bx, by = self.px(b[0], b[1])
         br = max(3.0, self.ball_radius * self.scale * (1 + 0.3 * max(b[2] - self.ball_radius, 0)))
         d.ellipse([bx - br, by - br, bx + br, by + br], fill=_BALL, outline=(0, 0, 0))
-        score = ref.score[field_index]
-        clock = ref.clock[field_index]
-        phase = PHASES[int(ref.phase[field_index])]
-        team = int(ref.restart_team[field_index])
-        who = "" if phase in ("play", "dropped_ball") or team < 0 else (" blue" if team == 0 else " yellow")
-        text = f"BLUE {score[0]} : {score[1]} YELLOW    {int(clock // 60):02d}:{clock % 60:04.1f}    {phase}{who}"
-        d.text((8, 6), text, fill=(255, 255, 255))
+        d.text((8, 6), score_text(ref, field_index, gap="    "), fill=(255, 255, 255))
         return np.asarray(img)
+
+
+def score_text(ref: Any, field: int, gap: str = "   ") -> str:
+    """``BLUE 1 : 0 YELLOW   mm:ss.s   phase [team]`` of one field (the team taking a set
+    piece after its phase), for the top-down and the 3D views."""
+    score, clock = ref.score[field], float(ref.clock[field])
+    phase = PHASES[int(ref.phase[field])]
+    team = int(ref.restart_team[field])
+    who = "" if phase in ("play", "dropped_ball") or team < 0 else (" blue" if team == 0 else " yellow")
+    return f"BLUE {score[0]} : {score[1]} YELLOW{gap}{int(clock // 60):02d}:{clock % 60:04.1f}{gap}{phase}{who}"
