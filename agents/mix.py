@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from soccer_env.teams import VIEW_FIELDS, TeamPolicy, TeamView, make_team
+from soccer_env.teams import TRUE_STATE, VIEW_FIELDS, TeamPolicy, TeamView, make_team
 
 
 class MixTeam:
@@ -42,10 +42,14 @@ class MixTeam:
 def _sub_view(view: TeamView, block: slice) -> TeamView:
     """The fields ``block`` of ``view`` (attributes sliced on first access)."""
     def part(name: str):
+        if name in ("perception", "radio"):
+            return lambda: getattr(view, name).part(block)
+        if name in TRUE_STATE:
+            return lambda: view.true(name)[block]
         return lambda: getattr(view, name)[block]
 
     return TeamView(view.team, block.stop - block.start, view.n, view.m, view.field, view.dt,
-                    {name: part(name) for name in VIEW_FIELDS})
+                    {name: part(name) for name in VIEW_FIELDS}, sensed=view.sensed)
 
 
 def team_from_spec(argument: str) -> MixTeam:

@@ -57,7 +57,8 @@ class ChaseTeam:
     def act(self, view: TeamView) -> np.ndarray:
         goal = np.array([view.field.half_length, 0.0])
         pos, yaw = view.pos, view.yaw
-        ball = view.ball_pos[:, None, :2]
+        # Each robot chases the ball it perceives itself (the true ball with full information).
+        ball = view.perception.ball if view.sensed else view.ball_pos[:, None, :2]
         to_goal = goal - ball
         to_goal /= np.maximum(np.linalg.norm(to_goal, axis=-1, keepdims=True), 1e-6)
         rel = ball - pos

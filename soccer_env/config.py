@@ -15,6 +15,7 @@ import numpy as np
 from soccer_env.checks import (Bound, check_bool, check_bounds, check_choice, check_number, check_type, finite, fmt,
                                non_negative, open_interval, positive, require)
 from soccer_env.field import CHASSIS_SETBACK, FieldSpec
+from soccer_env.sensing import PerTeam, RadioSpec, SensingSpec, per_team
 
 Team = Literal["blue", "yellow"]
 TEAMS: tuple[str, str] = ("blue", "yellow")
@@ -322,8 +323,18 @@ class EnvConfig:
     """Referee settings, match duration and `end_on_goal`."""
     reward: RewardSpec = dataclasses.field(default_factory=RewardSpec)
     """Reward weights."""
+    sensing: PerTeam = dataclasses.field(default_factory=PerTeam)
+    """What each robot perceives (`soccer_env.sensing.SensingSpec`: field of view, range, noise,
+    occlusion, memory): None (default) is full information; a dict of options applies to both
+    teams, ``{"blue": {...}, "yellow": {...}}`` to each (docs/sensing.md)."""
+    radio: PerTeam = dataclasses.field(default_factory=PerTeam)
+    """The team radio (`soccer_env.sensing.RadioSpec`: period, packet arrival probability,
+    latency, learned message): None (default) is no radio columns and a lossless radio for the
+    built-in teams; a dict applies to both teams, ``{"blue": ..., "yellow": ...}`` to each."""
 
     def __post_init__(self) -> None:
+        object.__setattr__(self, "sensing", per_team("sensing", self.sensing, SensingSpec))
+        object.__setattr__(self, "radio", per_team("radio", self.radio, RadioSpec))
         self._check_physical()  # first: the control_period / physics_step ratio below needs finite numbers
         sizes = self.team_size if isinstance(self.team_size, (tuple, list)) else (self.team_size,)
         if len(sizes) not in (1, 2) or not all(isinstance(s, (int, np.integer)) and not isinstance(s, bool)
@@ -342,6 +353,11 @@ class EnvConfig:
                        if getattr(self.role, name) != getattr(RoleSpec(), name)]
             raise ValueError(f"{', '.join(changed)} applies to action_level='role' only (the role section; "
                              "action_level is 'motion')")
+        if self.action_level != "motion":
+            for t, r in zip(("blue", "yellow"), (self.radio.blue, self.radio.yellow)):
+                require(r is None or r.message_dims == 0,
+                        f"radio.message_dims (team {t}) needs action_level='motion' (learned messages are extra "
+                        f"motion action dimensions); got action_level={self.action_level!r}")
         ratio = self.control_period / self.physics_step
         if abs(ratio - round(ratio)) > 1e-6 or round(ratio) < 1:
             raise ValueError(
@@ -453,6 +469,9 @@ class EnvConfig:
         for key, spec_cls in sections.items():
             if isinstance(options.get(key), dict):
                 options[key] = _strict(spec_cls, options[key])
+        for key, spec_cls in (("sensing", SensingSpec), ("radio", RadioSpec)):
+            if key in options:
+                options[key] = per_team(key, options[key], spec_cls)
         if isinstance(options.get("field"), str):
             if options["field"] != "legacy":
                 raise ValueError(f"field must be a FieldSpec, a dict or 'legacy', got {options['field']!r}")

@@ -205,6 +205,7 @@ class ObservationBuilder:
         B = physics.num_fields
         self._src = np.zeros((B, self.source_dim))
         self._game_version = -1
+        self._senses: list = [None, None]  # per team: its `soccer_env.partial.TeamSenses` (`attach`)
         self._make_views()
 
     def _make_views(self) -> None:
@@ -339,8 +340,26 @@ class ObservationBuilder:
         """(B, N) planar robot-centre to ball-centre distances, m."""
         return self._shared()["dist"]
 
+    def attach(self, t: int, senses, added: list[Feature]) -> None:
+        """Observe team ``t`` through ``senses`` (a `soccer_env.partial.TeamSenses`): `team`
+        returns its perceived observations and the layout gains the ``added`` columns."""
+        feats, dims, lows, highs = map(list, (self.features, self.dims, self.lows, self.highs))
+        feats[t] = feats[t] + added
+        dims[t] = len(feats[t])
+        lows[t], highs[t] = bounds(feats[t])
+        self.features, self.dims, self.lows, self.highs = map(tuple, (feats, dims, lows, highs))
+        self._senses[t] = senses
+
     def team(self, t: int) -> np.ndarray:
-        """(B, n_t, D_t) float32 observations of team ``t`` (0 blue, 1 yellow)."""
+        """(B, n_t, D_t) float32 observations of team ``t`` (0 blue, 1 yellow); through the
+        team's senses when the sensing or radio section is on (`attach`)."""
+        senses = self._senses[t]
+        if senses is not None:
+            return senses.observe(self.true_team(t))
+        return self.true_team(t)
+
+    def true_team(self, t: int) -> np.ndarray:
+        """(B, n_t, D_t) float32 full-information observations of team ``t`` (the env's own columns)."""
         src = self._shared()["src"]
         out = np.empty((src.shape[0],) + self._index[t].shape, dtype=np.float32)
         np.multiply(src[:, self._index[t]], self._sign[t], out=out, casting="same_kind")

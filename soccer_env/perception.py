@@ -271,6 +271,11 @@ class Perception:
     mate_age: np.ndarray | None = None  # (B, n, n) s
     opp_age: np.ndarray | None = None   # (B, n, m) s
 
+    def part(self, block: slice | np.ndarray) -> Perception:
+        """The fields ``block`` of every array."""
+        return Perception(**{f.name: (None if (v := getattr(self, f.name)) is None else v[block])
+                             for f in dataclasses.fields(self)})
+
 
 class TeamPerception:
     """A team's `Perception` from its true state through a `PerceptionModel`.

@@ -42,8 +42,17 @@ VIEW_FIELDS: dict[str, str] = {
     "restart_ours": "(B,) int: +1 our set piece, -1 theirs, 0 none.",
     "last_touch": "(B,) int: own robot that touched the ball last, -1 if an opponent or nobody.",
     "episode_start": "(B,) bool: the field's episode has just (re)started; clear per-field memory.",
+    "perception": "`soccer_env.perception.Perception`: what each robot perceives itself (per observer: ball, "
+                  "teammates, opponents, visibility and ages); full information without the sensing section.",
+    "radio": "the team's radio: ``view.radio.channel(name, size)`` is a `soccer_env.comms.TeamRadio` for the team's "
+             "own payloads with the radio section's period, packet loss and latency (lossless without it).",
 }
-"""The lazily computed arrays of a `TeamView`: name -> shape, units and meaning (team frame)."""
+"""The lazily computed values of a `TeamView`: name -> shape, units and meaning (team frame)."""
+
+TRUE_STATE = ("ball_pos", "ball_vel", "opp_pos", "opp_yaw")
+"""`TeamView` arrays that are the true world state, not what the robots perceive: under the
+sensing section (``view.sensed``) reading them raises; a team that may use them anyway
+(an oracle, an evaluation) calls ``view.true(name)``."""
 
 
 class TeamView:
@@ -53,13 +62,16 @@ class TeamView:
     The arrays of `VIEW_FIELDS` are computed on first access from ``sources`` (a team that
     ignores the state costs nothing) and cached for this view (one control cycle).
     Plain attributes: ``team`` ("blue"/"yellow"), ``num_fields`` (B), ``n``, ``m``,
-    ``field`` (`FieldSpec`), ``dt`` (control period, s). The arrays carry the same (full)
-    information as the observation vectors.
+    ``field`` (`FieldSpec`), ``dt`` (control period, s), ``sensed`` (the team plays under the
+    sensing section). ``obs`` is the team's observation (perceived under the sections);
+    ``perception`` what each robot perceives. Under sensing the true-state arrays
+    (`TRUE_STATE`) raise AttributeError: decide from ``perception`` (or call `true`).
     """
 
     def __init__(self, team: str, num_fields: int, n: int, m: int, field: Any, dt: float,
-                 sources: Mapping[str, Callable[[], np.ndarray]]) -> None:
+                 sources: Mapping[str, Callable[[], np.ndarray]], sensed: bool = False) -> None:
         self.team, self.num_fields, self.n, self.m, self.field, self.dt = team, num_fields, n, m, field, dt
+        self.sensed = sensed
         self._sources = sources
 
     @staticmethod
@@ -72,10 +84,23 @@ class TeamView:
 
     def __getattr__(self, name: str) -> np.ndarray:
         if name in VIEW_FIELDS:
+            if name in TRUE_STATE and self.__dict__.get("sensed"):
+                raise AttributeError(f"TeamView.{name} is the true state, and team {self.team} plays under the sensing "
+                                     f"section: decide from view.perception (what each robot perceives), or call "
+                                     f"view.true({name!r}) for an oracle")
             value = self.__dict__["_sources"][name]()
             setattr(self, name, value)
             return value
         raise AttributeError(f"TeamView has no {name!r}; its arrays: {list(VIEW_FIELDS)}")
+
+    def true(self, name: str) -> np.ndarray:
+        """The true-state array ``name`` (`TRUE_STATE`) also under sensing (oracles, evaluation)."""
+        if name not in TRUE_STATE:
+            raise KeyError(f"{name!r} is not a true-state array; those are {TRUE_STATE}")
+        key = "_true_" + name
+        if key not in self.__dict__:
+            self.__dict__[key] = self.__dict__["_sources"][name]()
+        return self.__dict__[key]
 
 
 @runtime_checkable
@@ -207,6 +232,6 @@ def make_action_layer(name: str, config: Any) -> ActionLayer:
     return layer
 
 
-__all__ = ["TeamView", "TeamPolicy", "ActionLayer", "VIEW_FIELDS", "make_team", "register_team", "team_names",
+__all__ = ["TeamView", "TeamPolicy", "ActionLayer", "VIEW_FIELDS", "TRUE_STATE", "make_team", "register_team", "team_names",
            "make_action_layer", "register_action_layer", "action_levels", "TEAMS_BUILTIN",
            "ACTION_LAYERS_BUILTIN"]

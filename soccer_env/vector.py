@@ -44,6 +44,7 @@ import numpy as np
 from soccer_env.actions import ACT_DIM, decode
 from soccer_env.config import TEAMS, EnvConfig
 from soccer_env.observation import ObservationBuilder
+from soccer_env.partial import Radio, TeamSenses, added_features, full_perception
 from soccer_env.physics import Physics
 from soccer_env.referee import EVENTS, PHASES, Referee
 from soccer_env.reward import Reward
@@ -78,20 +79,13 @@ class SoccerVectorEnv:
         self.agent_robot = np.concatenate([members[t] for t in self.controlled_teams])
         # Controlled robots are blue, yellow or all: always one contiguous block.
         self._agent_slice = slice(int(self.agent_robot[0]), int(self.agent_robot[-1]) + 1)
-        self.obs_dims = [self.observer.dims[t] for t in self.controlled_teams for _ in range(self.sizes[t])]
-        self.obs_dim = max(self.obs_dims)
-        low = np.zeros(self.obs_dim, np.float32)
-        high = np.zeros(self.obs_dim, np.float32)
-        t0 = self.controlled_teams[0]
-        low[: self.observer.dims[t0]] = self.observer.lows[t0]
-        high[: self.observer.dims[t0]] = self.observer.highs[t0]
-        self.single_observation_space = gymnasium.spaces.Box(low, high, dtype=np.float32)
-        self._view_sources = [self._sources(t) for t in (0, 1)]
         self.action_layers: dict[int, ActionLayer] = {}
         """Team index -> its `ActionLayer` (controlled teams, levels other than "motion")."""
         self.action_names: tuple[str, ...] | None = None
         """Names of the discrete actions of the action layer (the role level: `ROLES`, then
         "auto"), None at the motion level."""
+        self.message_dims = 0
+        """Learned message values at the end of every controlled robot's motion action (``radio.message_dims``)."""
         if cfg.action_level != "motion":
             self.action_layers = {t: make_action_layer(cfg.action_level, cfg) for t in self.controlled_teams}
             first = self.action_layers[self.controlled_teams[0]]
@@ -99,14 +93,55 @@ class SoccerVectorEnv:
             self.action_names = getattr(first, "actions", None)
             self._hold = int(first.period)
         else:
-            self.single_action_space = gymnasium.spaces.Box(-1.0, 1.0, (ACT_DIM,), dtype=np.float32)
+            self.message_dims = self._message_dims()
+            self.single_action_space = gymnasium.spaces.Box(-1.0, 1.0, (ACT_DIM + self.message_dims,),
+                                                            dtype=np.float32)
             self._hold = 1
+        self.senses = [self._make_senses(t) for t in (0, 1)]
+        """Per team its `soccer_env.partial.TeamSenses`: perception and radio under the ``sensing``
+        and ``radio`` sections, and the radio channels of the team's own payloads (`TeamView.radio`)."""
+        self._sensed = [t for t in (0, 1) if cfg.sensing.of(t) is not None or cfg.radio.of(t) is not None]
+        for t in self._sensed:
+            self.observer.attach(t, self.senses[t], self._added_features(t))
+        if cfg.controlled == "both" and self.observer.dims[0] != self.observer.dims[1]:
+            raise ValueError("controlled='both' needs the same observation layout for both teams: give both teams "
+                             f"the same sections (sensing on for {[TEAMS[t] for t in (0, 1) if cfg.sensing.of(t)]}, "
+                             f"radio on for {[TEAMS[t] for t in (0, 1) if cfg.radio.of(t)]})")
+        self.obs_dims = [self.observer.dims[t] for t in self.controlled_teams for _ in range(self.sizes[t])]
+        self.obs_dim = max(self.obs_dims)
+        t0 = self.controlled_teams[0]
+        self.single_observation_space = gymnasium.spaces.Box(self.observer.lows[t0], self.observer.highs[t0],
+                                                             dtype=np.float32)
+        self._view_sources = [self._sources(t) for t in (0, 1)]
         self.state_space = gymnasium.spaces.Box(self.observer.state_low, self.observer.state_high, dtype=np.float32)
         self._rng = np.random.default_rng()
         self._episode_start = np.ones(self.num_fields, dtype=bool)
         self._done = np.zeros(self.num_fields, dtype=bool)
         self._has_reset = False
         self._full = np.zeros((self.num_fields, self.physics.num_robots, ACT_DIM))
+
+    def _message_dims(self) -> int:
+        """Learned message values per robot in the controlled teams' motion actions."""
+        dims = {(self.config.radio.of(t).message_dims if self.config.radio.of(t) else 0) for t in self.controlled_teams}
+        if len(dims) > 1:
+            raise ValueError(f"both teams are controlled: give them the same radio.message_dims, got {sorted(dims)}")
+        return dims.pop()
+
+    def _make_senses(self, t: int) -> TeamSenses:
+        cfg, obs = self.config, self.observer
+        return TeamSenses(t, cfg.sensing.of(t), cfg.radio.of(t), self.num_fields, self.sizes[t], self.sizes[1 - t],
+                          list(obs.features[t]), obs.mates[t] - obs.members[t][0], self._truth(t),
+                          cfg.control_period, obs.lows[t], obs.highs[t])
+
+    def _added_features(self, t: int) -> list:
+        """The observation columns team ``t``'s sections add (`soccer_env.partial.added_features`)."""
+        if t in self.action_layers:
+            top = float(self.single_action_space.n - 1)
+            text = "index of the action chosen (" + ", ".join(self.action_names or ()) + ")"
+        else:
+            top, text = 1.0, "1 if its dribbler command was on (going for or keeping the ball), else 0"
+        return added_features(self.config.field, self.sizes[t], self.sizes[1 - t], self.config.sensing.of(t),
+                              self.config.radio.of(t), top, text)
 
     @property
     def step_period(self) -> float:
@@ -120,6 +155,8 @@ class SoccerVectorEnv:
         if seed is not None or not self._has_reset:
             self._rng = np.random.default_rng(seed)
         self._has_reset = True
+        for t, senses in enumerate(self.senses):
+            senses.reseed(np.random.SeedSequence([seed, 0x5E45, t]) if seed is not None else senses.seed.spawn(1)[0])
         fields = np.arange(self.num_fields)
         self.referee.begin_step()
         self._reset_fields(fields)
@@ -147,6 +184,13 @@ class SoccerVectorEnv:
         acts = self._check_actions(actions)
         for t, layer in self.action_layers.items():
             layer.decide(acts[:, self._team_columns(t)])
+        for t in self._sensed:
+            if t in self.controlled_teams:
+                a = acts[:, self._team_columns(t)]
+                if self.action_layers:
+                    self.senses[t].set_actions(a.astype(np.float64), None)
+                else:
+                    self.senses[t].set_actions((a[..., 5] > 0).astype(np.float64), a[..., ACT_DIM:])
         if self._hold > 1:
             obs, reward, terminated, truncated, info = self._held(acts)
         else:
@@ -172,7 +216,7 @@ class SoccerVectorEnv:
             for t, layer in self.action_layers.items():
                 full[:, self.observer.slices[t]] = layer.act(self.team_view(t))
         else:
-            full[:, self._agent_slice] = acts
+            full[:, self._agent_slice] = acts[..., :ACT_DIM]
         if self.opponent is not None:
             t = self.opponent_team
             opp = np.asarray(self.opponent.act(self.team_view(t)), dtype=np.float64)
@@ -181,6 +225,8 @@ class SoccerVectorEnv:
                 raise ValueError(f"opponent {type(self.opponent).__name__}.act returned shape {opp.shape}, "
                                  f"expected {want}")
             full[:, self.observer.slices[t]] = opp
+            if t in self._sensed:
+                self.senses[t].set_actions((opp[..., 5] > 0).astype(np.float64), None)
         command, kick, lob, dribble = decode(full, self.config.robot)
         ref = self.referee
         ref.begin_step()
@@ -192,6 +238,8 @@ class SoccerVectorEnv:
         goals, terminated, truncated = ref.update(self._rng, self.observer.distances())
         if ref.dirty:
             self.observer.invalidate()
+        for t in self._sensed:
+            self.senses[t].update()
         reward, terms = self.rewarder.compute(goals, ref.restarted, ref.violators)
         reward = reward[:, self._agent_slice].astype(np.float32)
         terms = {k: v[:, self._agent_slice] for k, v in terms.items()}
@@ -261,7 +309,32 @@ class SoccerVectorEnv:
         """What team ``t`` ("blue"/"yellow" or 0/1) knows, in its own frame (full information)."""
         t = TEAMS.index(t) if isinstance(t, str) else t
         return TeamView(TEAMS[t], self.num_fields, self.sizes[t], self.sizes[1 - t], self.config.field,
-                        self.config.control_period, self._view_sources[t])
+                        self.config.control_period, self._view_sources[t],
+                        sensed=self.config.sensing.of(t) is not None)
+
+    def _truth(self, t: int) -> dict:
+        """The true state of team ``t``'s world in its frame, name -> function (what
+        `TeamSenses` perceives): own ``pos``, ``yaw``, ``vel``; ``opp_pos``, ``opp_yaw``,
+        ``opp_vel``; ``ball_pos``, ``ball_vel``."""
+        phys, obs = self.physics, self.observer
+        sign = 1.0 if t == 0 else -1.0
+        flip = np.array([sign, sign, 1.0])
+        own, opp = obs.members[t], obs.members[1 - t]
+
+        def yaw(mem: np.ndarray) -> np.ndarray:
+            y = phys.robot_pose()[:, mem, 2]
+            return y if t == 0 else y + np.pi
+
+        return {
+            "pos": lambda: sign * phys.robot_pose()[:, own, :2],
+            "yaw": lambda: yaw(own),
+            "vel": lambda: phys.robot_vel()[:, own] * flip,
+            "opp_pos": lambda: sign * phys.robot_pose()[:, opp, :2],
+            "opp_yaw": lambda: yaw(opp),
+            "opp_vel": lambda: phys.robot_vel()[:, opp] * flip,
+            "ball_pos": lambda: phys.ball_pos() * flip,
+            "ball_vel": lambda: phys.ball_vel() * flip,
+        }
 
     def _sources(self, t: int) -> dict:
         """The `TeamView` arrays of team ``t`` (`soccer_env.teams.VIEW_FIELDS`), each a function
@@ -298,9 +371,20 @@ class SoccerVectorEnv:
             "restart_ours": restart_ours,
             "last_touch": last_touch,
             "episode_start": lambda: self._episode_start.copy(),
+            "perception": lambda: self._perception(t),
+            "radio": lambda: Radio(self.senses[t]),
         }
         TeamView.check_sources(sources)
         return sources
+
+    def _perception(self, t: int):
+        """Team ``t``'s `soccer_env.perception.Perception` now: its senses' under the sensing
+        section, else full information."""
+        if self.config.sensing.of(t) is not None:
+            return self.senses[t].perception()
+        T = self.senses[t].truth
+        return full_perception(T["pos"](), T["yaw"](), T["vel"]()[..., :2], T["ball_pos"](), T["ball_vel"](),
+                               T["opp_pos"]())
 
     def __getstate__(self) -> dict:
         """Pickle (and deep-copy) support: everything but the renderer and the `TeamView`
@@ -312,6 +396,8 @@ class SoccerVectorEnv:
     def __setstate__(self, state: dict) -> None:
         self.__dict__.update(state)
         self._view_sources = [self._sources(t) for t in (0, 1)]
+        for t, senses in enumerate(self.senses):
+            senses.truth = self._truth(t)
 
     def render(self, field: int = 0) -> np.ndarray:
         """Top-down RGB image (H, W, 3) uint8 of one field; no OpenGL needed."""
@@ -336,6 +422,10 @@ class SoccerVectorEnv:
         self.physics.clear_motion(fields)
         self.referee.reset(fields, kick, self._rng)
         self.observer.invalidate()
+        for senses in self.senses:
+            senses.begin(fields)
+        for t in self._sensed:
+            self.senses[t].update(fields)
         self.rewarder.remember()
         self._done[fields] = False
 
@@ -377,9 +467,11 @@ class SoccerVectorEnv:
                      for t, layer in self.action_layers.items()]
             return parts[0] if len(parts) == 1 else np.concatenate(parts, axis=1)
         a = np.asarray(actions, dtype=np.float64)
-        want = (self.num_fields, len(self.agents), ACT_DIM)
+        dim = ACT_DIM + self.message_dims
+        want = (self.num_fields, len(self.agents), dim)
         if a.shape != want:
-            raise ValueError(f"actions must have shape (fields, agents, {ACT_DIM}) = {want}, got {a.shape}")
+            extra = f" ({ACT_DIM} motion values, then {self.message_dims} message values)" if self.message_dims else ""
+            raise ValueError(f"actions must have shape (fields, agents, {dim}) = {want}{extra}, got {a.shape}")
         if not np.isfinite(a.sum()) and not np.isfinite(a).all():
             f, k, _ = np.argwhere(~np.isfinite(a))[0]
             raise ValueError(f"action of agent {self.agents[k]!r} on field {f} is not finite: {a[f, k].tolist()}")

@@ -1,0 +1,392 @@
+"""Partial observability of one team on B fields: the runtime of the ``sensing`` and
+``radio`` sections (`soccer_env.sensing`, docs/sensing.md).
+
+`TeamSenses` is owned by `soccer_env.vector.SoccerVectorEnv`, one per team whose sections
+are on. Every control cycle, after the physics and the referee, `TeamSenses.update`
+perceives the ball and all robots from every robot of the team (`soccer_env.perception.visible`,
+batched over fields, per-field field of view and range), draws the position noise, and
+keeps per observer and object the last perceived values and the age since last seen.
+From that state it gives
+
+* `TeamSenses.observe`: the team's observation vectors with the ball and the robot blocks
+  replaced by what each robot perceives (held when not seen), and the added columns of
+  `added_features` (ages, the radio's teammate messages);
+* `TeamSenses.perception`: a `soccer_env.perception.Perception` for the team's `TeamView`
+  (what CAMBADA's world model and any other team reads);
+* `TeamSenses.channel`: radio channels with this team's link quality and latency for a
+  team's own payloads (CAMBADA's messages).
+
+Frames: the team's attacking frame (`soccer_env.observation`); m, rad, s.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from soccer_env.comms import TeamRadio
+from soccer_env.observation import Feature
+from soccer_env.perception import Perception, visible
+from soccer_env.sensing import RadioSpec, SensingSpec, is_random, resolve
+
+_ROBOT_COLS = ("x", "y", "cos_yaw", "sin_yaw", "vx", "vy", "holding")
+_BALL_COLS = ("ball_x", "ball_y", "ball_z", "ball_vx", "ball_vy", "ball_vz")
+_BALL_REL = ("ball_fwd", "ball_left", "ball_dist")
+MESSAGE_FIELDS = ("x", "y", "cos_yaw", "sin_yaw", "ball_x", "ball_y", "ball_age", "intention")
+"""The fixed part of a radio packet (then ``radio.message_dims`` learned values)."""
+NO_INTENTION = -1.0
+"""Intention before a robot's first action in the episode."""
+
+
+def added_features(field: Any, n: int, m: int, sensing: SensingSpec | None, radio: RadioSpec | None,
+                   intention_top: float, intention_text: str) -> list[Feature]:
+    """The columns the sections add after the env's own (name, frame, unit, range, meaning).
+
+    Args:
+        n, m: own robots and opponents. intention_top: largest intention value (the role
+        level's last action index, 1 at the motion level), described by ``intention_text``.
+    """
+    xl, yl = field.x_limit, field.y_limit
+    feats: list[Feature] = []
+    if sensing is not None:
+        cap = sensing.max_age
+        feats.append(Feature("age_ball", "-", "s", 0.0, cap, "time since the robot last perceived the ball "
+                                                             "(0 while seen; max_age before the first sighting)"))
+        feats += [Feature(f"age_mate{k}", "-", "s", 0.0, cap, f"time since the robot last perceived teammate slot {k}")
+                  for k in range(n - 1)]
+        feats += [Feature(f"age_opp{k}", "-", "s", 0.0, cap, f"time since the robot last perceived opponent {k}")
+                  for k in range(m)]
+    if radio is not None:
+        ball_age = (0.0, sensing.max_age) if sensing is not None else (0.0, 0.0)
+        for k in range(n - 1):
+            p, who = f"msg{k}_", f"teammate slot {k}"
+            feats += [
+                Feature(p + "x", "team", "m", -xl, xl, f"{who}'s reported position x"),
+                Feature(p + "y", "team", "m", -yl, yl, f"{who}'s reported position y"),
+                Feature(p + "cos_yaw", "team", "-", -1, 1, f"cosine of {who}'s reported heading"),
+                Feature(p + "sin_yaw", "team", "-", -1, 1, f"sine of {who}'s reported heading"),
+                Feature(p + "ball_x", "team", "m", -xl, xl, f"{who}'s own ball estimate x"),
+                Feature(p + "ball_y", "team", "m", -yl, yl, f"{who}'s own ball estimate y"),
+                Feature(p + "ball_age", "-", "s", *ball_age, f"age of {who}'s ball estimate when sent (0 without sensing)"),
+                Feature(p + "intention", "-", "-", NO_INTENTION, intention_top,
+                        f"{who}'s intention: {intention_text}; -1 none yet"),
+            ]
+            feats += [Feature(p + f"m{j}", "-", "-", -1, 1, f"{who}'s learned message value {j}")
+                      for j in range(radio.message_dims)]
+            feats.append(Feature(p + "age", "-", "s", 0.0, radio.max_age,
+                                 f"time since {who}'s last received packet was sent (max_age: none yet)"))
+    return feats
+
+
+def _column(features: list[Feature], name: str) -> int:
+    for i, f in enumerate(features):
+        if f.name == name:
+            return i
+    raise KeyError(name)
+
+
+class TeamSenses:
+    """Perception with memory and the team radio of one team (module doc).
+
+    Args:
+        team: 0 blue, 1 yellow. sensing, radio: the team's sections (either may be None).
+        num_fields, n, m: fields, own robots, opponents.
+        features: the team's own observation layout (`soccer_env.observation.observation_features`).
+        mates: (n, n-1) the teammate of each observer's mate slot (`ObservationBuilder.mates`, local).
+        truth: callables of the team-frame true state: ``pos`` (B, n, 2), ``yaw`` (B, n), ``vel``
+            (B, n, 3), ``holding`` (B, n), ``opp_pos``, ``opp_yaw``, ``opp_vel``, ``opp_holding``,
+            ``ball_pos`` (B, 3), ``ball_vel`` (B, 3).
+        dt: control period, s. low, high: bounds of the team's own observation columns.
+    """
+
+    def __init__(self, team: int, sensing: SensingSpec | None, radio: RadioSpec | None, num_fields: int, n: int,
+                 m: int, features: list[Feature], mates: np.ndarray, truth: dict, dt: float, low: np.ndarray,
+                 high: np.ndarray) -> None:
+        self.team, self.sensing, self.radio_spec = team, sensing, radio
+        self.B, self.n, self.m, self.dt = num_fields, n, m, dt
+        self.truth = truth
+        self.k = 1 + n + m                                               # objects: ball, own robots, opponents
+        self._low, self._high = low.astype(np.float64), high.astype(np.float64)
+        D = len(features)
+        self.D = D
+        self._ball = [_column(features, c) for c in _BALL_COLS]
+        self._rel = [_column(features, c) for c in _BALL_REL]
+        self._self = [_column(features, "self_" + c) for c in ("x", "y", "cos_yaw", "sin_yaw")]
+        prefixes = [f"mate{s}_" for s in range(n - 1)] + [f"opp{j}_" for j in range(m)]
+        self._blocks = np.array([[_column(features, p + c) for c in _ROBOT_COLS] for p in prefixes],
+                                dtype=int).reshape(len(prefixes), len(_ROBOT_COLS))
+        # Object of every held column, per observer: ball 0, own robot j -> 1 + j, opponent j -> 1 + n + j.
+        obj = np.full((n, D), -1)
+        obj[:, self._ball] = 0
+        for i in range(n):
+            for s in range(n - 1):
+                obj[i, self._blocks[s]] = 1 + int(mates[i, s])
+            for j in range(m):
+                obj[i, self._blocks[n - 1 + j]] = 1 + n + j
+        self._held = obj >= 0                                             # (n, D)
+        self._obj = np.maximum(obj, 0)
+        # (n, R) object of each robot block of each observer's observation.
+        self._slot_obj = np.concatenate([1 + mates.reshape(n, n - 1), np.broadcast_to(1 + n + np.arange(m), (n, m))],
+                                        axis=1).astype(int)
+        self._mates = mates
+        self.intention = np.full((num_fields, n), NO_INTENTION)
+        self.message = np.zeros((num_fields, n, 0 if radio is None else radio.message_dims))
+        self._seed = np.random.SeedSequence()
+        self._channels: dict[str, TeamRadio] = {}
+        self._params = {}
+        self.now = 0.0
+        self.reseed(np.random.SeedSequence())
+
+    # ------------------------------------------------------------------ episodes
+    def reseed(self, seed: np.random.SeedSequence) -> None:
+        """Restart every generator (noise, per-episode draws, radios) from ``seed``."""
+        self._seed = seed
+        noise, draws, radio = seed.spawn(3)
+        self._noise = np.random.default_rng(noise)
+        self._draws = np.random.default_rng(draws)
+        self._radio_seed = radio
+        self._params = self._resolve_all(np.arange(self.B), first=True)
+        self.now = 0.0
+        self._channels = {}
+        self.obs_radio = None
+        if self.radio_spec is not None:
+            self.obs_radio = self.channel("observation", len(MESSAGE_FIELDS) + self.radio_spec.message_dims)
+        self._clear(None)
+
+    def _resolve_all(self, fields: np.ndarray, first: bool = False) -> dict[str, np.ndarray]:
+        params = {} if first else self._params
+        for spec in (self.sensing, self.radio_spec):
+            if spec is None:
+                continue
+            for name, value in spec.per_field().items():
+                if first:
+                    params[name] = resolve(value, self.B, self._draws, f"{spec.SECTION}.{name}")
+                elif is_random(value):
+                    params[name][fields] = self._draws.uniform(value.lo, value.hi, len(fields))
+        return params
+
+    def begin(self, fields: np.ndarray) -> None:
+        """New episodes on ``fields``: new draws of ranged options, memory and radios cleared."""
+        self._resolve_all(fields)
+        for ch, idx in self._channels.values():
+            local = np.flatnonzero(np.isin(idx, fields))
+            if len(local):
+                ch.reset(local)
+                if self.radio_spec is not None:
+                    ch.set_links(local, self._params["quality"][idx[local]], self._params["latency"][idx[local]])
+        self._clear(fields)
+
+    def _clear(self, fields: np.ndarray | None) -> None:
+        sl = slice(None) if fields is None else fields
+        if fields is None:
+            B, n, k = self.B, self.n, self.k
+            self.age = np.full((B, n, k), np.inf)
+            self.pos = np.zeros((B, n, k, 2))
+            self.vel = np.zeros((B, n, k, 2))
+            self.yaw = np.zeros((B, n, k))
+            self.seen = np.zeros((B, n, k), bool)
+            self._last = np.zeros((B, n, self.D))
+        else:
+            self.age[sl] = np.inf
+            self.pos[sl] = self.vel[sl] = self.yaw[sl] = 0.0
+            self.seen[sl] = False
+            self._last[sl] = 0.0
+        self.intention[sl] = NO_INTENTION
+        self.message[sl] = 0.0
+        self._cache: dict[str, Any] = {}
+
+    @property
+    def seed(self) -> np.random.SeedSequence:
+        """The seed sequence of the current generators (`reseed`)."""
+        return self._seed
+
+    def __getstate__(self) -> dict:
+        """Pickle support: everything but ``truth`` (closures over the env), which the env
+        sets again after unpickling."""
+        return {k: v for k, v in self.__dict__.items() if k != "truth"}
+
+    @property
+    def params(self) -> dict[str, np.ndarray]:
+        """The per-field values in force, name -> (B,) (read-only view)."""
+        return self._params
+
+    # ------------------------------------------------------------------ per cycle
+    def update(self, fields: np.ndarray | None = None) -> None:
+        """Perceive now from every robot: all fields after a control cycle (their ages grow
+        by ``dt``), or only ``fields`` whose episode just started (age 0 where seen)."""
+        self._cache = {}
+        if fields is None:
+            self.now += self.dt
+        if self.sensing is None:
+            return
+        T, s = self.truth, self.sensing
+        pos, yaw = T["pos"](), T["yaw"]()
+        opp = T["opp_pos"]()
+        ball = T["ball_pos"]()[:, None, :2]
+        robots = np.concatenate([pos, opp], axis=1)                       # (B, n + m, 2)
+        targets = np.concatenate([ball, robots], axis=1)                  # (B, k, 2)
+        p = self._params
+        seen = visible(pos, yaw, targets, p["fov"], p["range"], robots if s.occlusion else None, s.occluder_radius)
+        n = self.n
+        eye = np.arange(n)
+        seen[:, eye, 1 + eye] = True                                      # a robot knows itself
+        meas = np.broadcast_to(targets[:, None], seen.shape + (2,))
+        if s.noisy:
+            rel = targets[:, None, :, :] - pos[:, :, None, :]
+            dist = np.hypot(rel[..., 0], rel[..., 1])
+            std = p["noise_base"][:, None, None] + p["noise_per_m"][:, None, None] * dist
+            std[:, eye, 1 + eye] = 0.0
+            meas = meas + self._noise.standard_normal(seen.shape + (2,)) * std[..., None]
+        vel = np.concatenate([T["ball_vel"]()[:, None, :2], T["vel"]()[..., :2], T["opp_vel"]()[..., :2]], axis=1)
+        yaws = np.concatenate([np.zeros((self.B, 1)), yaw, T["opp_yaw"]()], axis=1)
+        if fields is None:
+            self.age = np.where(seen, 0.0, self.age + self.dt)
+            self.pos = np.where(seen[..., None], meas, self.pos)
+            self.vel = np.where(seen[..., None], vel[:, None], self.vel)
+            self.yaw = np.where(seen, yaws[:, None], self.yaw)
+            self.seen = seen
+        else:
+            f = fields
+            self.age[f] = np.where(seen[f], 0.0, np.inf)
+            self.pos[f] = np.where(seen[f][..., None], meas[f], 0.0)
+            self.vel[f] = np.where(seen[f][..., None], vel[f][:, None], 0.0)
+            self.yaw[f] = np.where(seen[f], yaws[f][:, None], 0.0)
+            self.seen[f] = seen[f]
+
+    def set_actions(self, intention: np.ndarray, message: np.ndarray | None) -> None:
+        """What each robot commanded this step: its intention (B, n) and learned message (B, n, k)."""
+        self.intention[:] = intention
+        if message is not None and message.shape[-1]:
+            np.clip(message, -1.0, 1.0, out=self.message)
+
+    # ------------------------------------------------------------------ outputs
+    def observe(self, base: np.ndarray) -> np.ndarray:
+        """(B, n, D + added) float32 observations from the team's full-information ones (B, n, D)."""
+        if "obs" in self._cache:
+            return self._cache["obs"]
+        X = base.astype(np.float64)
+        parts = [self._sensed(X) if self.sensing is not None else X]
+        if self.sensing is not None:
+            ages = np.concatenate([self.age[:, :, :1], self.age[:, np.arange(self.n)[:, None], self._slot_obj]], axis=2)
+            parts.append(np.minimum(ages, self.sensing.max_age))
+        if self.radio_spec is not None:
+            parts.append(self._radio_columns(parts[0]))
+        out = np.concatenate(parts, axis=2).astype(np.float32) if len(parts) > 1 else parts[0].astype(np.float32)
+        self._cache["obs"] = out
+        return out
+
+    def _sensed(self, X: np.ndarray) -> np.ndarray:
+        """The env's columns as perceived: held columns of unseen objects keep their last
+        values, positions are the perceived ones, the ball relative to the robot follows."""
+        B, n = self.B, self.n
+        seen_col = np.take_along_axis(self.seen, np.broadcast_to(self._obj, (B, n, self.D)), axis=2) & self._held
+        out = np.where(self._held & ~seen_col, self._last, X)  # zeros before the first sighting
+        out[:, :, self._ball[0]] = self.pos[:, :, 0, 0]
+        out[:, :, self._ball[1]] = self.pos[:, :, 0, 1]
+        if len(self._blocks):
+            objs = self._slot_obj                                         # (n, R)
+            rows = np.arange(n)[:, None]
+            bp = self.pos[:, rows, objs]                                  # (B, n, R, 2)
+            out[:, rows, self._blocks[:, 0][None, :]] = bp[..., 0]
+            out[:, rows, self._blocks[:, 1][None, :]] = bp[..., 1]
+        np.clip(out, self._low, self._high, out=out, where=self._held[None])
+        self._last = out.copy()
+        own = X[:, :, self._self]
+        dx, dy = out[:, :, self._ball[0]] - own[..., 0], out[:, :, self._ball[1]] - own[..., 1]
+        c, s = own[..., 2], own[..., 3]
+        exact = (out[:, :, self._ball[0]] == X[:, :, self._ball[0]]) & (out[:, :, self._ball[1]] == X[:, :, self._ball[1]])
+        for col, value in zip(self._rel, (c * dx + s * dy, -s * dx + c * dy, np.hypot(dx, dy))):
+            out[:, :, col] = np.where(exact, X[:, :, col], value)
+        np.clip(out, self._low, self._high, out=out)
+        return out
+
+    def _radio_columns(self, X: np.ndarray) -> np.ndarray:
+        """(B, n, (n-1) * per-teammate) columns: the newest packet from each teammate slot."""
+        spec, n = self.radio_spec, self.n
+        msg = np.concatenate([X[:, :, self._self], X[:, :, self._ball[:2]],
+                              np.minimum(self.age[:, :, 0], self.sensing.max_age)[..., None] if self.sensing is not None
+                              else np.zeros((self.B, n, 1)), self.intention[..., None], self.message], axis=2)
+        radio = self.obs_radio
+        radio.send(self.now, msg)
+        inbox, age = radio.receive(self.now)
+        if n == 1:
+            return np.zeros((self.B, 1, 0))
+        rows = np.arange(n)[:, None]
+        got = inbox[:, rows, self._mates]                                 # (B, n, n-1, K)
+        ages = np.minimum(age[:, rows, self._mates], spec.max_age)[..., None]
+        return np.concatenate([got, ages], axis=3).reshape(self.B, n, -1)
+
+    def perception(self) -> Perception:
+        """What each robot perceives this cycle (`soccer_env.perception.Perception`, team frame)."""
+        if "perception" in self._cache:
+            return self._cache["perception"]
+        T, n = self.truth, self.n
+        pos, yaw, vel = T["pos"](), T["yaw"](), T["vel"]()[..., :2]
+        if self.sensing is None:
+            per = full_perception(pos, yaw, vel, T["ball_pos"](), T["ball_vel"](), T["opp_pos"]())
+        else:
+            mates = slice(1, 1 + n)
+            opps = slice(1 + n, None)
+            per = Perception(pos=pos, yaw=yaw, vel=vel, ball=self.pos[:, :, 0], ball_vel=self.vel[:, :, 0],
+                             sees_ball=self.seen[:, :, 0], mates=self.pos[:, :, mates], mate_yaw=self.yaw[:, :, mates],
+                             mate_vel=self.vel[:, :, mates], sees_mate=self.seen[:, :, mates],
+                             opps=self.pos[:, :, opps], sees_opp=self.seen[:, :, opps], ball_age=self.age[:, :, 0],
+                             mate_age=self.age[:, :, mates], opp_age=self.age[:, :, opps])
+        self._cache["perception"] = per
+        return per
+
+    def channel(self, name: str, size: int, fields: np.ndarray | None = None) -> TeamRadio:
+        """A radio channel of this team for a payload of ``size`` floats on all fields (or
+        the given field indices, in that order), with the team's period, per-field quality
+        and latency (the ``radio`` section; lossless and immediate when it is off), seeded
+        from the env's reset seed and the name. The env resets it on every field whose
+        episode starts and after every env reset makes new channels. Equal names and
+        fields give the same channel."""
+        idx = np.arange(self.B) if fields is None else np.asarray(fields, dtype=int)
+        key = (name, idx.tobytes())
+        entry = self._channels.get(key)
+        if entry is None:
+            spec = self.radio_spec or RadioSpec()
+            p = self._params
+            salt = [int(b) for b in name.encode()] + [int(i) for i in idx] if fields is not None else \
+                [int(b) for b in name.encode()]
+            seed = np.random.SeedSequence(self._radio_seed.entropy, spawn_key=self._radio_seed.spawn_key + tuple(salt))
+            ch = TeamRadio(len(idx), self.n, size, spec.period, p["quality"][idx] if "quality" in p else 1.0,
+                           p["latency"][idx] if "latency" in p else 0.0, seed)
+            self._channels[key] = entry = (ch, idx)
+        elif entry[0].size != size:
+            raise ValueError(f"radio channel {name!r} carries {entry[0].size} values, asked for {size}")
+        return entry[0]
+
+
+class Radio:
+    """A team's radio as a `TeamView` gives it (``view.radio``): ``channel(name, size)`` is
+    a `soccer_env.comms.TeamRadio` over the view's fields (`TeamSenses.channel`);
+    ``part(block)`` the radio of a slice of them (a team playing some of the fields)."""
+
+    def __init__(self, senses: TeamSenses, fields: np.ndarray | None = None) -> None:
+        self._senses, self._fields = senses, fields
+
+    def channel(self, name: str, size: int) -> TeamRadio:
+        return self._senses.channel(name, size, self._fields)
+
+    def part(self, block: slice) -> Radio:
+        fields = np.arange(self._senses.B) if self._fields is None else self._fields
+        return Radio(self._senses, fields[block])
+
+
+def full_perception(pos: np.ndarray, yaw: np.ndarray, vel: np.ndarray, ball_pos: np.ndarray, ball_vel: np.ndarray,
+                    opp_pos: np.ndarray) -> Perception:
+    """Perception with everything visible and exact (full information), team frame."""
+    B, n = yaw.shape
+    m = opp_pos.shape[1]
+    return Perception(
+        pos=pos, yaw=yaw, vel=vel, ball=np.broadcast_to(ball_pos[:, None, :2], (B, n, 2)),
+        ball_vel=np.broadcast_to(ball_vel[:, None, :2], (B, n, 2)), sees_ball=np.ones((B, n), bool),
+        mates=np.broadcast_to(pos[:, None], (B, n, n, 2)), mate_yaw=np.broadcast_to(yaw[:, None], (B, n, n)),
+        mate_vel=np.broadcast_to(vel[:, None], (B, n, n, 2)), sees_mate=np.ones((B, n, n), bool),
+        opps=np.broadcast_to(opp_pos[:, None], (B, n, m, 2)), sees_opp=np.ones((B, n, m), bool))
+
+
+__all__ = ["TeamSenses", "Radio", "added_features", "full_perception", "MESSAGE_FIELDS", "NO_INTENTION"]
