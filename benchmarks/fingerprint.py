@@ -23,6 +23,8 @@ Cases:
 * ``cambada_variants``: non-default CAMBADA teams against each other: a lossy, late radio
   with limited, noisy perception and pure implicit coordination (blue) against explicit
   coordination with the volley, guards and open set plays off (yellow), 3v3.
+* ``observations``: the vector env's observations, state and rewards at the motion level
+  (5v5 vs CAMBADA, seeded random actions, 30 s episodes with autoreset).
 """
 
 from __future__ import annotations
@@ -124,6 +126,21 @@ def single_chase_mates_case(steps: int, seed: int = 0) -> str:
     return h.hexdigest()
 
 
+def observations_case(steps: int, fields: int, seed: int = 0) -> str:
+    """Digest of the observations, state and rewards of the vector env at the motion level
+    (5v5 vs CAMBADA, seeded uniform random actions, autoreset): the sections-off identity."""
+    env = soccer_env.vector_env(num_fields=fields, nthread=1, team_size=5, opponent="cambada", duration=30.0)
+    rng = np.random.default_rng(seed)
+    obs, _ = env.reset(seed=seed)
+    h = _Hasher()
+    h.add(obs)
+    for _ in range(steps):
+        obs, rew, term, trunc, _ = env.step(rng.uniform(-1, 1, (fields, len(env.agents), 6)))
+        h.add(obs, rew, term, trunc)
+        _hash_env(h, env)
+    return h.hexdigest()
+
+
 def _cambada(options: dict, sensor=None):
     """A CambadaTeam with flat ``options`` (``strategy`` for the coordination strategy), on
     either side of the change to `CambadaParams` (so digests compare across it)."""
@@ -159,6 +176,7 @@ CASES: dict[str, Callable[[int, int], str]] = {
     "both_role": lambda steps, fields: both_role_case(steps, fields),
     "single_chase_mates": lambda steps, fields: single_chase_mates_case(steps),
     "cambada_variants": lambda steps, fields: cambada_variants_case(steps, fields),
+    "observations": lambda steps, fields: observations_case(steps, fields),
 }
 
 
