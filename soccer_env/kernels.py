@@ -183,3 +183,144 @@ def referee_scan(dist, ball, touching, new, restart_clock, phase, restart_spot, 
         if guarded[ph]:
             counts[5] += 1
     return counts
+
+
+@_jit
+def sense(pos, yaw, targets, vel, yaws, cos_half, all_round, max_range, occluders, radius, noise, std_base,
+          std_per_m, noisy, rows, dt, seen, age, mem_pos, mem_vel, mem_yaw):
+    """Perceive ``targets`` from every robot and update the memory (`soccer_env.partial.TeamSenses`).
+
+    A robot i of field b sees object j when its bearing is within the half field of view
+    (``ahead >= cos_half[b] * distance``, or ``all_round[b]``), ``distance <= max_range[b]``,
+    and no disc of ``occluders`` (radius ``radius``, m; none when ``occluders`` has no
+    columns) lies on the segment between them (the observer's and the object's own discs
+    never occlude). Object ``1 + i`` is robot i itself: always seen, exactly.
+
+    Args:
+        pos: (B, n, 2) observers, m; yaw (B, n) rad. targets: (B, k, 2) objects, m;
+            vel (B, k, 2) their velocities, m/s (or m/s and rad/s); yaws (B, k) headings, rad.
+        cos_half, all_round, max_range: (B,) per-field vision.
+        occluders: (B, r, 2) disc centres, m (r = 0: no occlusion).
+        noise: (B, n, k, 2) standard normals, read when ``noisy``; std_base, std_per_m (B,).
+        rows: field indices to update. dt: age growth of unseen objects, s; with dt < 0
+            the fields start an episode (memory cleared: unseen objects get age inf, zeros).
+        seen, age, mem_pos, mem_vel, mem_yaw: (B, n, k[, 2]) memory, updated in place.
+    """
+    n = pos.shape[1]
+    k = targets.shape[1]
+    r_count = occluders.shape[1]
+    r2 = radius * radius
+    same2 = 1e-18
+    for b in rows:
+        for i in range(n):
+            px = pos[b, i, 0]
+            py = pos[b, i, 1]
+            c = math.cos(yaw[b, i])
+            s = math.sin(yaw[b, i])
+            for j in range(k):
+                qx = targets[b, j, 0]
+                qy = targets[b, j, 1]
+                rx = qx - px
+                ry = qy - py
+                d = math.sqrt(rx * rx + ry * ry)
+                if j == 1 + i:
+                    ok = True
+                else:
+                    ok = d <= max_range[b] and (all_round[b] or rx * c + ry * s >= cos_half[b] * d)
+                    if ok and r_count > 0:
+                        inv = 1.0 / max(d, 1e-12)
+                        ux = rx * inv
+                        uy = ry * inv
+                        for o in range(r_count):
+                            ox = occluders[b, o, 0] - px
+                            oy = occluders[b, o, 1] - py
+                            o2 = ox * ox + oy * oy
+                            if o2 < same2:
+                                continue
+                            tx = occluders[b, o, 0] - qx
+                            ty = occluders[b, o, 1] - qy
+                            if tx * tx + ty * ty < same2:
+                                continue
+                            along = ux * ox + uy * oy
+                            if along > 0.0 and along < d and o2 - along * along < r2:
+                                ok = False
+                                break
+                seen[b, i, j] = ok
+                if ok:
+                    mx = qx
+                    my = qy
+                    if noisy and j != 1 + i:
+                        sd = std_base[b] + std_per_m[b] * d
+                        mx += noise[b, i, j, 0] * sd
+                        my += noise[b, i, j, 1] * sd
+                    age[b, i, j] = 0.0
+                    mem_pos[b, i, j, 0] = mx
+                    mem_pos[b, i, j, 1] = my
+                    mem_vel[b, i, j, 0] = vel[b, j, 0]
+                    mem_vel[b, i, j, 1] = vel[b, j, 1]
+                    mem_yaw[b, i, j] = yaws[b, j]
+                elif dt < 0.0:
+                    age[b, i, j] = np.inf
+                    mem_pos[b, i, j, 0] = 0.0
+                    mem_pos[b, i, j, 1] = 0.0
+                    mem_vel[b, i, j, 0] = 0.0
+                    mem_vel[b, i, j, 1] = 0.0
+                    mem_yaw[b, i, j] = 0.0
+                else:
+                    age[b, i, j] += dt
+
+
+@_jit
+def sensed_observation(X, held, obj, seen, last, mem_pos, ball_cols, blocks, slot_obj, self_cols, rel_cols, low, high,
+                       age, age_objs, age_cap, out):
+    """Observations as perceived (`soccer_env.partial.TeamSenses.observe`).
+
+    Per field b and robot i: a held column (``held[i, d]``: a column of object
+    ``obj[i, d]``) of an object not seen now keeps ``last``; the ball's and every robot
+    block's x, y are the perceived ones (``mem_pos``); held columns are clipped to
+    [low, high] and remembered in ``last``; the ball relative to the robot (``rel_cols``:
+    fwd, left, dist) is recomputed from its own pose (``self_cols``: x, y, cos, sin) where
+    the ball position differs from the true one; everything is clipped; then the ages
+    ``min(age[b, i, age_objs[i, a]], age_cap)`` follow in ``out[b, i, D + a]`` (none when
+    ``age_objs`` has no columns).
+
+    Args:
+        X: (B, n, D) true observations. held: (n, D) bool; obj: (n, D) int. seen: (B, n, k).
+        last: (B, n, D) memory, updated. mem_pos: (B, n, k, 2). ball_cols: (2,) x, y columns.
+        blocks: (R, 2) x, y columns of the robot blocks; slot_obj: (n, R) their objects.
+        out: (B, n, >= D + A) float32, written.
+    """
+    B, n, D = X.shape
+    R = blocks.shape[0]
+    A = age_objs.shape[1]
+    row = np.empty(D)
+    bx, by = ball_cols[0], ball_cols[1]
+    for b in range(B):
+        for i in range(n):
+            for d in range(D):
+                v = X[b, i, d]
+                if held[i, d] and not seen[b, i, obj[i, d]]:
+                    v = last[b, i, d]
+                row[d] = v
+            row[bx] = mem_pos[b, i, 0, 0]
+            row[by] = mem_pos[b, i, 0, 1]
+            for s in range(R):
+                o = slot_obj[i, s]
+                row[blocks[s, 0]] = mem_pos[b, i, o, 0]
+                row[blocks[s, 1]] = mem_pos[b, i, o, 1]
+            for d in range(D):
+                if held[i, d]:
+                    row[d] = min(max(row[d], low[d]), high[d])
+                    last[b, i, d] = row[d]
+            if row[bx] != X[b, i, bx] or row[by] != X[b, i, by]:
+                dx = row[bx] - X[b, i, self_cols[0]]
+                dy = row[by] - X[b, i, self_cols[1]]
+                c = X[b, i, self_cols[2]]
+                s_ = X[b, i, self_cols[3]]
+                row[rel_cols[0]] = c * dx + s_ * dy
+                row[rel_cols[1]] = -s_ * dx + c * dy
+                row[rel_cols[2]] = math.sqrt(dx * dx + dy * dy)
+            for d in range(D):
+                out[b, i, d] = min(max(row[d], low[d]), high[d])
+            for a in range(A):
+                out[b, i, D + a] = min(age[b, i, age_objs[i, a]], age_cap)

@@ -3,8 +3,8 @@
 
 `TeamSenses` is owned by `soccer_env.vector.SoccerVectorEnv`, one per team whose sections
 are on. Every control cycle, after the physics and the referee, `TeamSenses.update`
-perceives the ball and all robots from every robot of the team (`soccer_env.perception.visible`,
-batched over fields, per-field field of view and range), draws the position noise, and
+perceives the ball and all robots from every robot of the team (`soccer_env.kernels.sense`: the
+model of `soccer_env.perception.visible`, compiled, per-field field of view and range), draws the position noise, and
 keeps per observer and object the last perceived values and the age since last seen.
 From that state it gives
 
@@ -25,9 +25,10 @@ from typing import Any
 
 import numpy as np
 
+from soccer_env import kernels
 from soccer_env.comms import TeamRadio
 from soccer_env.observation import Feature
-from soccer_env.perception import Perception, visible
+from soccer_env.perception import Perception
 from soccer_env.sensing import RadioSpec, SensingSpec, is_random, resolve
 
 _ROBOT_COLS = ("x", "y", "cos_yaw", "sin_yaw", "vx", "vy", "holding")
@@ -130,6 +131,17 @@ class TeamSenses:
         self._slot_obj = np.concatenate([1 + mates.reshape(n, n - 1), np.broadcast_to(1 + n + np.arange(m), (n, m))],
                                         axis=1).astype(int)
         self._mates = mates
+        self._ball_xy = np.array(self._ball[:2], dtype=np.int64)
+        self._block_xy = np.ascontiguousarray(self._blocks[:, :2], dtype=np.int64).reshape(-1, 2)
+        self._self_cols = np.array(self._self, dtype=np.int64)
+        self._rel_cols = np.array(self._rel, dtype=np.int64)
+        self._age_objs = np.concatenate([np.zeros((n, 1), int), self._slot_obj], axis=1) if sensing is not None \
+            else np.zeros((n, 0), int)
+        self._radio_from = D + self._age_objs.shape[1]
+        per_mate = len(MESSAGE_FIELDS) + 1 + (radio.message_dims if radio is not None else 0)
+        self._width = self._radio_from + (per_mate * (n - 1) if radio is not None else 0)
+        self._no_noise = np.zeros((1, 1, 1, 2))
+        self._no_occluders = np.zeros((num_fields, 0, 2))
         self.intention = np.full((num_fields, n), NO_INTENTION)
         self.message = np.zeros((num_fields, n, 0 if radio is None else radio.message_dims))
         self._seed = np.random.SeedSequence()
@@ -164,6 +176,9 @@ class TeamSenses:
                     params[name] = resolve(value, self.B, self._draws, f"{spec.SECTION}.{name}")
                 elif is_random(value):
                     params[name][fields] = self._draws.uniform(value.lo, value.hi, len(fields))
+        if "fov" in params:
+            params["cos_half"] = np.cos(np.radians(params["fov"]) / 2)
+            params["all_round"] = params["fov"] >= 360.0
         return params
 
     def begin(self, fields: np.ndarray) -> None:
@@ -220,39 +235,20 @@ class TeamSenses:
             self.now += self.dt
         if self.sensing is None:
             return
-        T, s = self.truth, self.sensing
+        T, s, p = self.truth, self.sensing, self._params
         pos, yaw = T["pos"](), T["yaw"]()
         opp = T["opp_pos"]()
-        ball = T["ball_pos"]()[:, None, :2]
         robots = np.concatenate([pos, opp], axis=1)                       # (B, n + m, 2)
-        targets = np.concatenate([ball, robots], axis=1)                  # (B, k, 2)
-        p = self._params
-        seen = visible(pos, yaw, targets, p["fov"], p["range"], robots if s.occlusion else None, s.occluder_radius)
-        n = self.n
-        eye = np.arange(n)
-        seen[:, eye, 1 + eye] = True                                      # a robot knows itself
-        meas = np.broadcast_to(targets[:, None], seen.shape + (2,))
-        if s.noisy:
-            rel = targets[:, None, :, :] - pos[:, :, None, :]
-            dist = np.hypot(rel[..., 0], rel[..., 1])
-            std = p["noise_base"][:, None, None] + p["noise_per_m"][:, None, None] * dist
-            std[:, eye, 1 + eye] = 0.0
-            meas = meas + self._noise.standard_normal(seen.shape + (2,)) * std[..., None]
+        targets = np.concatenate([T["ball_pos"]()[:, None, :2], robots], axis=1)  # (B, k, 2)
         vel = np.concatenate([T["ball_vel"]()[:, None, :2], T["vel"]()[..., :2], T["opp_vel"]()[..., :2]], axis=1)
         yaws = np.concatenate([np.zeros((self.B, 1)), yaw, T["opp_yaw"]()], axis=1)
-        if fields is None:
-            self.age = np.where(seen, 0.0, self.age + self.dt)
-            self.pos = np.where(seen[..., None], meas, self.pos)
-            self.vel = np.where(seen[..., None], vel[:, None], self.vel)
-            self.yaw = np.where(seen, yaws[:, None], self.yaw)
-            self.seen = seen
-        else:
-            f = fields
-            self.age[f] = np.where(seen[f], 0.0, np.inf)
-            self.pos[f] = np.where(seen[f][..., None], meas[f], 0.0)
-            self.vel[f] = np.where(seen[f][..., None], vel[f][:, None], 0.0)
-            self.yaw[f] = np.where(seen[f], yaws[f][:, None], 0.0)
-            self.seen[f] = seen[f]
+        noisy = s.noisy
+        noise = self._noise.standard_normal(self.seen.shape + (2,)) if noisy else self._no_noise
+        rows = np.arange(self.B) if fields is None else np.asarray(fields, dtype=np.int64)
+        kernels.sense(pos, yaw, targets, vel, yaws, p["cos_half"], p["all_round"], p["range"],
+                      robots if s.occlusion else self._no_occluders, s.occluder_radius, noise, p["noise_base"],
+                      p["noise_per_m"], noisy, rows, self.dt if fields is None else -1.0, self.seen, self.age,
+                      self.pos, self.vel, self.yaw)
 
     def set_actions(self, intention: np.ndarray, message: np.ndarray | None) -> None:
         """What each robot commanded this step: its intention (B, n) and learned message (B, n, k)."""
@@ -263,50 +259,29 @@ class TeamSenses:
     # ------------------------------------------------------------------ outputs
     def observe(self, base: np.ndarray) -> np.ndarray:
         """(B, n, D + added) float32 observations from the team's full-information ones (B, n, D)."""
-        if "obs" in self._cache:
-            return self._cache["obs"]
-        X = base.astype(np.float64)
-        parts = [self._sensed(X) if self.sensing is not None else X]
+        out = self._cache.get("obs")
+        if out is not None:
+            return out
+        out = np.empty((self.B, self.n, self._width), dtype=np.float32)
+        D = self.D
         if self.sensing is not None:
-            ages = np.concatenate([self.age[:, :, :1], self.age[:, np.arange(self.n)[:, None], self._slot_obj]], axis=2)
-            parts.append(np.minimum(ages, self.sensing.max_age))
+            kernels.sensed_observation(base.astype(np.float64), self._held, self._obj, self.seen, self._last, self.pos,
+                                       self._ball_xy, self._block_xy, self._slot_obj, self._self_cols, self._rel_cols,
+                                       self._low, self._high, self.age, self._age_objs, float(self.sensing.max_age),
+                                       out)
+        else:
+            out[:, :, :D] = base
         if self.radio_spec is not None:
-            parts.append(self._radio_columns(parts[0]))
-        out = np.concatenate(parts, axis=2).astype(np.float32) if len(parts) > 1 else parts[0].astype(np.float32)
+            out[:, :, self._radio_from:] = self._radio_columns(out)
         self._cache["obs"] = out
-        return out
-
-    def _sensed(self, X: np.ndarray) -> np.ndarray:
-        """The env's columns as perceived: held columns of unseen objects keep their last
-        values, positions are the perceived ones, the ball relative to the robot follows."""
-        B, n = self.B, self.n
-        seen_col = np.take_along_axis(self.seen, np.broadcast_to(self._obj, (B, n, self.D)), axis=2) & self._held
-        out = np.where(self._held & ~seen_col, self._last, X)  # zeros before the first sighting
-        out[:, :, self._ball[0]] = self.pos[:, :, 0, 0]
-        out[:, :, self._ball[1]] = self.pos[:, :, 0, 1]
-        if len(self._blocks):
-            objs = self._slot_obj                                         # (n, R)
-            rows = np.arange(n)[:, None]
-            bp = self.pos[:, rows, objs]                                  # (B, n, R, 2)
-            out[:, rows, self._blocks[:, 0][None, :]] = bp[..., 0]
-            out[:, rows, self._blocks[:, 1][None, :]] = bp[..., 1]
-        np.clip(out, self._low, self._high, out=out, where=self._held[None])
-        self._last = out.copy()
-        own = X[:, :, self._self]
-        dx, dy = out[:, :, self._ball[0]] - own[..., 0], out[:, :, self._ball[1]] - own[..., 1]
-        c, s = own[..., 2], own[..., 3]
-        exact = (out[:, :, self._ball[0]] == X[:, :, self._ball[0]]) & (out[:, :, self._ball[1]] == X[:, :, self._ball[1]])
-        for col, value in zip(self._rel, (c * dx + s * dy, -s * dx + c * dy, np.hypot(dx, dy))):
-            out[:, :, col] = np.where(exact, X[:, :, col], value)
-        np.clip(out, self._low, self._high, out=out)
         return out
 
     def _radio_columns(self, X: np.ndarray) -> np.ndarray:
         """(B, n, (n-1) * per-teammate) columns: the newest packet from each teammate slot."""
         spec, n = self.radio_spec, self.n
         msg = np.concatenate([X[:, :, self._self], X[:, :, self._ball[:2]],
-                              np.minimum(self.age[:, :, 0], self.sensing.max_age)[..., None] if self.sensing is not None
-                              else np.zeros((self.B, n, 1)), self.intention[..., None], self.message], axis=2)
+                              X[:, :, self.D:self.D + 1] if self.sensing is not None else np.zeros((self.B, n, 1)),
+                              self.intention[..., None], self.message], axis=2)
         radio = self.obs_radio
         radio.send(self.now, msg)
         inbox, age = radio.receive(self.now)
