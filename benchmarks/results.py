@@ -172,11 +172,12 @@ def render_tournament(rec: dict[str, Any]) -> str:
 
 
 def render_speed(rec: dict[str, Any]) -> str:
-    rows = ["| benchmark | env steps/s | raw MuJoCo steps/s | env / raw | target |", "|---|---|---|---|---|"]
+    rows = ["| benchmark | env steps/s | reference steps/s | env / reference | target |", "|---|---|---|---|---|"]
     for r in rec["data"]["rows"]:
         rows.append(f"| {r['name']} | {r['env_steps_per_s']:,.0f} | {r['raw_steps_per_s']:,.0f} | "
                     f"{r['ratio']:.2f} | ≥ {r['target']} |")
-    return _source(rec) + " 5v5, random motion actions, env and raw MuJoCo on the same model in one run.\n\n" + \
+    return _source(rec) + (" 5v5, random motion actions, measured in one run; the reference is raw MuJoCo on the "
+                           "same model, for the sensing rows the same env without the sections.\n\n") + \
         "\n".join(rows)
 
 

@@ -10,8 +10,14 @@ the yellow team by the built-in random TeamPolicy):
 * ``vector``: `SoccerVectorEnv.step` with B fields on T threads, in field-steps/s, against
   ``mujoco.batch.Batch(model, B, T).step(nstep=substeps)`` with random controls.
 
-The ratio env / raw is the figure of merit (targets: >= 0.5 and >= 0.7). Rates are
-`soccer_env.evaluation.throughput` (calls/s after a warm-up).
+* ``sensing``: `SoccerVectorEnv.step` under the partial-observability sections
+  (`SENSING_OPTIONS`: field of view 180 deg with occlusion, radio quality 0.5; both teams)
+  against the same env without them, at B fields and at B = 1, in rounds alternating
+  between the two (median of the rounds), so both sides see the same machine load.
+
+The ratio env / reference is the figure of merit (targets: >= 0.5, >= 0.7, and >= 0.75
+for the sections at B = 64). Rates are `soccer_env.evaluation.throughput` (calls/s after
+a warm-up).
 """
 
 from __future__ import annotations
@@ -84,10 +90,35 @@ def bench_vector(seconds: float, fields: int, threads: int, team_size: int = 5) 
             "raw_steps_per_s": raw_rate, "ratio": env_rate / raw_rate, "target": 0.7}
 
 
-def run(seconds: float = 3.0, fields: int = 256, threads: int = 2, team_size: int = 5) -> dict:
-    """Both rows: ``{"team_size", "rows": [parallel, vector]}``."""
+SENSING_OPTIONS = {"sensing": {"fov": 180.0, "occlusion": True}, "radio": {"quality": 0.5}}
+"""The sections of the ``sensing`` rows (docs/sensing.md)."""
+
+
+def bench_sensing(seconds: float, fields: int, threads: int, team_size: int = 5, rounds: int = 3,
+                  target: float = 0.75) -> dict:
+    """Field-steps/s with `SENSING_OPTIONS` against the same env without them (module doc)."""
+    envs = {name: soccer_env.vector_env(num_fields=fields, nthread=threads, team_size=team_size, opponent="random",
+                                        **opts) for name, opts in (("off", {}), ("on", SENSING_OPTIONS))}
+    acts = {}
+    for name, env in envs.items():
+        env.reset(seed=0)
+        acts[name] = random_actions(env, 0, pool=17)
+    rates: dict[str, list[float]] = {"off": [], "on": []}
+    for _ in range(rounds):
+        for name, env in envs.items():
+            rates[name].append(env_throughput(env, acts[name], seconds / rounds, warmup=3))
+    on, off = float(np.median(rates["on"])), float(np.median(rates["off"]))
+    return {"name": f"sensing + radio (B={fields}), vs without", "env_steps_per_s": on, "raw_steps_per_s": off,
+            "ratio": on / off, "target": target}
+
+
+def run(seconds: float = 3.0, fields: int = 256, threads: int = 2, team_size: int = 5,
+        sensing_fields: int = 64) -> dict:
+    """All rows: ``{"team_size", "rows": [parallel, vector, sensing B, sensing 1]}``."""
     return {"team_size": team_size, "rows": [bench_parallel(seconds, team_size),
-                                             bench_vector(seconds, fields, threads, team_size)]}
+                                             bench_vector(seconds, fields, threads, team_size),
+                                             bench_sensing(seconds, sensing_fields, threads, team_size),
+                                             bench_sensing(seconds, 1, threads, team_size, target=0.5)]}
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -96,10 +127,11 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--threads", type=int, default=2)
     parser.add_argument("--seconds", type=float, default=3.0, help="measuring time per row and side")
     parser.add_argument("--team-size", type=int, default=5)
+    parser.add_argument("--sensing-fields", type=int, default=64, help="fields of the sensing row")
     parser.add_argument("--json", action="store_true", help="print JSON instead of a table")
     parser.add_argument("--check", action="store_true", help="exit with status 1 if a ratio misses its target")
     args = parser.parse_args(argv)
-    rows = run(args.seconds, args.fields, args.threads, args.team_size)["rows"]
+    rows = run(args.seconds, args.fields, args.threads, args.team_size, args.sensing_fields)["rows"]
     failed = args.check and any(r["ratio"] < r["target"] for r in rows)
     if args.json:
         print(json.dumps({"team_size": args.team_size, "rows": rows}, indent=2))
@@ -108,7 +140,7 @@ def main(argv: list[str] | None = None) -> int:
     from rich.table import Table
 
     table = Table(title=f"soccer_env speed, {args.team_size}v{args.team_size}, random motion actions")
-    for col in ("benchmark", "env steps/s", "raw MuJoCo steps/s", "env / raw", "target"):
+    for col in ("benchmark", "env steps/s", "reference steps/s", "env / reference", "target"):
         table.add_column(col, justify="right")
     for r in rows:
         ok = "[green]" if r["ratio"] >= r["target"] else "[red]"

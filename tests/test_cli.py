@@ -18,9 +18,11 @@ def test_demo_writes_video_and_result(tmp_path, capsys):
 
 def test_speed_benchmark_structure(capsys):
     # Structure only: the ratios are judged by running the benchmark itself, not in tests.
-    assert speed.main(["--seconds", "0.05", "--fields", "4", "--threads", "1", "--team-size", "2", "--json"]) == 0
+    assert speed.main(["--seconds", "0.05", "--fields", "4", "--threads", "1", "--team-size", "2",
+                       "--sensing-fields", "2", "--json"]) == 0
     rows = json.loads(capsys.readouterr().out)["rows"]
-    assert [r["target"] for r in rows] == [0.5, 0.7]
+    assert [r["target"] for r in rows] == [0.5, 0.7, 0.75, 0.5]
+    assert "B=2" in rows[2]["name"] and "B=1" in rows[3]["name"]
     assert all(r["env_steps_per_s"] > 0 and r["raw_steps_per_s"] > 0 for r in rows)
 
 
