@@ -1,7 +1,8 @@
-"""Generated documentation tables (options, observation, state, events, infos) for docs/api.md.
+"""Generated documentation tables (options, observation, state, events, infos) for docs/api.md,
+and the sensing and radio tables of docs/sensing.md.
 
     python -m soccer_env.docs          # print the tables
-    python -m soccer_env.docs --write  # rewrite the generated blocks of docs/api.md
+    python -m soccer_env.docs --write  # rewrite the generated blocks of docs/api.md and docs/sensing.md
 
 The tables come from the code: the option table from the config dataclasses (every field
 of `EnvConfig` and, recursively, of each nested section, with the attribute docstrings as
@@ -24,6 +25,8 @@ import typing
 import numpy as np
 
 from soccer_env.config import EnvConfig
+from soccer_env.partial import added_features
+from soccer_env.sensing import PerTeam, RadioSpec, SensingSpec
 from soccer_env.infos import EVENT_KEYS, INFO_KEYS
 from soccer_env.referee import EVENTS
 from soccer_env.observation import observation_features, state_features
@@ -113,7 +116,7 @@ def option_rows(cls: type, prefix: str = "") -> list[str]:
         text = docs.get(f.name, "").replace("|", "\\|")
         rows.append(f"| `{prefix}{f.name}` | {_default(f)} | {text} |")
         sub = _section_class(cls, f)
-        if sub is not None:
+        if sub is not None and sub is not PerTeam:  # per-team sections have their own tables (docs/sensing.md)
             nested.append((f"{prefix}{f.name}.", sub))
     for sub_prefix, sub in nested:
         rows += option_rows(sub, sub_prefix)
@@ -183,12 +186,47 @@ def _num(x: float) -> str:
     return f"{x:.4g}"
 
 
+def section_table(cls: type, prefix: str) -> str:
+    """Markdown option table of a per-team section (`SensingSpec`, `RadioSpec`)."""
+    return "\n".join(["| option | default | meaning |", "|---|---|---|", *option_rows(cls, prefix)])
+
+
+def sensing_columns_table() -> str:
+    """Markdown table of the observation columns the sections add (n own robots, m
+    opponents, k = radio.message_dims), after the env's own columns, in this order."""
+    cfg = EnvConfig()
+    feats = added_features(cfg.field, 2, 1, SensingSpec(), RadioSpec(message_dims=1), 1.0,
+                           "at the motion level 1 if its dribbler command was on, else 0; at the role level the "
+                           "index of the action chosen")
+    rows = ["| section | name | frame | unit | range | meaning |", "|---|---|---|---|---|---|"]
+    for f in feats:
+        name = re.sub(r"(mate|opp|msg)0", r"\1{k}", f.name).replace("_m0", "_m{j}")
+        desc = f.description.replace("slot 0", "slot k").replace("opponent 0", "opponent k").replace(
+            "value 0", "value j")
+        section = "sensing" if f.name.startswith("age_") else "radio"
+        high = "max_age" if f.name.startswith("age_") or f.name.endswith("_age") and f.name != "msg0_ball_age" \
+            else _num(f.high)
+        if f.name == "msg0_ball_age":
+            high = "sensing.max_age (0 without sensing)"
+        elif f.name == "msg0_intention":
+            high = "last action index (1 at the motion level)"
+        rows.append(f"| {section} | `{name}` | {f.frame} | {f.unit} | [{_num(f.low)}, {high}] | {desc} |")
+    return "\n".join(rows)
+
+
 BLOCKS = {"options": options_table, "observation": observation_table, "state": state_table, "events": events_table,
           "infos": infos_table}
+
+SENSING_BLOCKS = {"sensing_options": lambda: section_table(SensingSpec, "sensing."),
+                  "radio_options": lambda: section_table(RadioSpec, "radio."),
+                  "sensing_columns": sensing_columns_table}
 
 
 API_DOC = pathlib.Path(__file__).resolve().parent.parent / "docs" / "api.md"
 """The file that holds the generated blocks."""
+SENSING_DOC = API_DOC.with_name("sensing.md")
+PAGES = {API_DOC: BLOCKS, SENSING_DOC: SENSING_BLOCKS}
+"""Every page with generated blocks -> its block functions."""
 
 
 def replace_block(text: str, name: str, content: str, where: str = "the page") -> str:
@@ -206,10 +244,10 @@ def block_names(text: str, prefix: str = "") -> list[str]:
     return re.findall(rf"<!-- BEGIN {re.escape(prefix)}(\w+) -->", text)
 
 
-def render(text: str) -> str:
-    """``text`` with every generated block replaced by its current content."""
-    for name, fn in BLOCKS.items():
-        text = replace_block(text, name, fn(), API_DOC.name)
+def render(text: str, page: pathlib.Path = API_DOC) -> str:
+    """``text`` (of ``page``) with every generated block replaced by its current content."""
+    for name, fn in PAGES[page].items():
+        text = replace_block(text, name, fn(), page.name)
     return text
 
 
@@ -218,11 +256,13 @@ def render(text: str) -> str:
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else argv
     if "--write" in argv:
-        API_DOC.write_text(render(API_DOC.read_text()))
-        print(f"updated {API_DOC}")
+        for page in PAGES:
+            page.write_text(render(page.read_text(), page))
+            print(f"updated {page}")
     else:
-        for name, fn in BLOCKS.items():
-            print(f"## {name}\n\n{fn()}\n")
+        for blocks in PAGES.values():
+            for name, fn in blocks.items():
+                print(f"## {name}\n\n{fn()}\n")
     return 0
 
 

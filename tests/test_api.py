@@ -121,11 +121,13 @@ def test_legacy_and_custom_fields():
     assert env.observation_space("blue_0").contains(obs["blue_0"])
 
 
-def test_api_doc_tables_are_current():
-    from soccer_env.docs import API_DOC, render
+def test_doc_tables_are_current():
+    from soccer_env.docs import PAGES, render
 
-    text = API_DOC.read_text()
-    assert render(text) == text, "docs/api.md tables are stale: run python -m soccer_env.docs --write"
+    assert len(PAGES) == 2
+    for page in PAGES:
+        text = page.read_text()
+        assert render(text, page) == text, f"{page.name} tables are stale: run python -m soccer_env.docs --write"
 
 
 # ---------------------------------------------------------------------- PettingZoo's own tests
