@@ -35,6 +35,7 @@ import numpy as np
 from soccer_env.evaluation import (ORIGINS, Entrant, GoingForBall, MatchRecorder, PairingResult, TeamSpec, batches,
                                    entrant, interval95, play_pairing, t975)
 from soccer_env.evaluation import team_sizes as _sizes
+from soccer_env.config import parse_overrides
 
 
 def entrants(teams: Sequence[TeamSpec] | Mapping[str, TeamSpec]) -> list[Entrant]:
@@ -308,6 +309,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--json", action="store_true", help="print all figures as JSON instead of tables")
     parser.add_argument("--no-plot", action="store_true")
     parser.add_argument("--quick", action="store_true", help="4 matches of 30 s per pairing")
+    parser.add_argument("--env", action="append", default=[], metavar="KEY=VALUE",
+                        help="an env option for every match (dotted for sections, value as YAML), e.g. "
+                             "--env sensing.fov=120 --env radio.quality=0.5 (docs/sensing.md)")
     args = parser.parse_args(argv)
     if args.quick:
         args.matches, args.duration = 4, 30.0
@@ -315,6 +319,7 @@ def main(argv: list[str] | None = None) -> int:
     from rich.progress import Progress
 
     try:
+        env_options = parse_overrides(args.env)
         ts = entrants(args.teams)
         os_ = entrants(args.vs) if args.vs else None
         n_pairs = len(schedule(ts, os_))
@@ -328,7 +333,8 @@ def main(argv: list[str] | None = None) -> int:
 
         try:
             result = tournament(ts, os_, matches=args.matches, duration=args.duration, team_size=args.team_size,
-                                fields=args.fields, seed=args.seed, nthread=args.threads, progress=advance)
+                                fields=args.fields, seed=args.seed, nthread=args.threads, progress=advance,
+                                **env_options)
         except ValueError as err:  # e.g. a learned team trained for other team sizes
             parser.exit(2, f"soccer-env bench tournament: error: {err}\n")
     paths = result.write(args.out, plot=not args.no_plot)

@@ -492,6 +492,35 @@ class EnvConfig:
         return cls(**options)
 
 
+def parse_overrides(pairs: list[str], flag: str = "--env") -> dict[str, Any]:
+    """``KEY=VALUE`` strings (``sensing.fov=120``: dotted keys for sections, values as YAML)
+    -> nested `EnvConfig.from_dict` options. Raises ValueError naming ``flag`` on a bad pair."""
+    out: dict[str, Any] = {}
+    for pair in pairs:
+        key, eq, text = pair.partition("=")
+        if not eq or not key:
+            raise ValueError(f"{flag} {pair!r}: expected KEY=VALUE, e.g. {flag} sensing.fov=120")
+        try:
+            import yaml
+
+            value = yaml.safe_load(text)
+        except ImportError:  # pyyaml comes with the train extra; JSON covers numbers, lists and booleans
+            import json
+
+            try:
+                value = json.loads(text)
+            except ValueError:
+                value = text
+        target = out
+        *parents, last = key.split(".")
+        for p in parents:
+            target = target.setdefault(p, {})
+            if not isinstance(target, dict):
+                raise ValueError(f"{flag} {key}: {p} is not a section")
+        target[last] = value
+    return out
+
+
 def _strict(spec_cls: type, values: dict[str, Any]) -> Any:
     names = {f.name for f in dataclasses.fields(spec_cls)}
     unknown = sorted(set(values) - names)

@@ -451,6 +451,17 @@ def team_sizes(team_size: int | tuple[int, int]) -> tuple[int, int]:
                                                                                    int(team_size[1]))
 
 
+def _by_colour(options: dict[str, Any], a_blue: bool) -> dict[str, Any]:
+    """``options`` with per-team sections given for A and B (``{"a": .., "b": ..}``) put on
+    the colours A and B play in this batch."""
+    out = dict(options)
+    for key in ("sensing", "radio"):
+        sec = out.get(key)
+        if isinstance(sec, dict) and sec and set(sec) <= {"a", "b"}:
+            out[key] = {"blue": sec.get("a" if a_blue else "b"), "yellow": sec.get("b" if a_blue else "a")}
+    return out
+
+
 def play_pairing(a: TeamSpec | Entrant, b: TeamSpec | Entrant, matches: int = 20, duration: float = 180.0,
                  team_size: int | tuple[int, int] = 5, fields: int = 32, seed: int = 0, nthread: int = 0,
                  criterion: GoingForBall | None = None, progress: Callable[[int], None] | None = None,
@@ -469,9 +480,16 @@ def play_pairing(a: TeamSpec | Entrant, b: TeamSpec | Entrant, matches: int = 20
         progress: called with a number of control steps just played (a progress bar).
         seed_step: see ``seed``; 0 plays every batch with ``seed`` (the blue and the yellow
             batch of a pairing of at most ``fields`` matches a side then start alike).
-        **options: further env options for `play_match` (rules, field, robot, ...).
+        **options: further env options for `play_match` (rules, field, robot, ...). The
+            ``sensing`` and ``radio`` sections (docs/sensing.md) apply to both teams, or per
+            team as ``{"a": {...}, "b": {...}}`` (A's and B's, whichever colour they play).
     """
     a, b = entrant(a), entrant(b)
+    for key in ("sensing", "radio"):
+        sec = options.get(key)
+        if isinstance(sec, dict) and set(sec) & {"blue", "yellow"}:
+            raise ValueError(f"play_pairing swaps sides: give {key} for both teams or as {{'a': ..., 'b': ...}} "
+                             f"(A's and B's), not by colour {sorted(sec)}")
     na, nb = team_sizes(team_size)
     parts: list[dict[str, Any]] = []
     own: list[list[float] | None] = [None, None]
@@ -485,7 +503,7 @@ def play_pairing(a: TeamSpec | Entrant, b: TeamSpec | Entrant, matches: int = 20
         rec = MatchRecorder(count, criterion, progress)
         batch_seed = seed + seed_step * j
         r = play_match(blue, yellow, team_size=(na, nb) if a_blue else (nb, na), duration=duration,
-                       seed=batch_seed, fields=count, nthread=nthread, on_step=rec, **options)
+                       seed=batch_seed, fields=count, nthread=nthread, on_step=rec, **_by_colour(options, a_blue))
         rec.flush()
         control_period = rec.control_period
         order = [0, 1] if a_blue else [1, 0]   # env team index of A, of B
