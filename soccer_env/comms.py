@@ -67,6 +67,10 @@ class TeamRadio:
             for _, _, _, arrive in self._pending:
                 arrive[fields] = False
 
+    def due(self, now: float) -> bool:
+        """A `send` at ``now`` would broadcast (a period has elapsed since the last send)."""
+        return now + _EPS >= self._next_send
+
     def send(self, now: float, messages: np.ndarray) -> bool:
         """Broadcast ``messages`` (B, n, K) if a period has elapsed since the last send."""
         if now + _EPS < self._next_send:

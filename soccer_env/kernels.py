@@ -186,40 +186,57 @@ def referee_scan(dist, ball, touching, new, restart_clock, phase, restart_spot, 
 
 
 @_jit
-def sense(pos, yaw, targets, vel, yaws, cos_half, all_round, max_range, occluders, radius, noise, std_base,
-          std_per_m, noisy, rows, dt, seen, age, mem_pos, mem_vel, mem_yaw):
-    """Perceive ``targets`` from every robot and update the memory (`soccer_env.partial.TeamSenses`).
+def sense(pose, rvel, ball, bvel, robots, n, sign, yaw_off, cos_half, all_round, max_range, occlusion, radius, noise,
+          std_base, std_per_m, noisy, rows, dt, seen, age, mem_pos, mem_vel, mem_yaw):
+    """Perceive the ball and all robots from each of a team's robots and update the memory
+    (`soccer_env.partial.TeamSenses`), in the team's frame.
 
-    A robot i of field b sees object j when its bearing is within the half field of view
-    (``ahead >= cos_half[b] * distance``, or ``all_round[b]``), ``distance <= max_range[b]``,
-    and no disc of ``occluders`` (radius ``radius``, m; none when ``occluders`` has no
-    columns) lies on the segment between them (the observer's and the object's own discs
-    never occlude). Object ``1 + i`` is robot i itself: always seen, exactly.
+    Objects: 0 the ball, 1 + r the robot ``robots[r]`` (the team's n robots first, then
+    the opponents). Robot i of field b sees object j when its bearing is within the half
+    field of view (``ahead >= cos_half[b] * distance``, or ``all_round[b]``), ``distance <=
+    max_range[b]``, and, with ``occlusion``, no other robot's disc of radius ``radius`` (m)
+    lies on the segment between them (the observer's and the object's own discs never
+    occlude). Object ``1 + i`` is robot i itself: always seen, exactly.
 
     Args:
-        pos: (B, n, 2) observers, m; yaw (B, n) rad. targets: (B, k, 2) objects, m;
-            vel (B, k, 2) their velocities, m/s (or m/s and rad/s); yaws (B, k) headings, rad.
+        pose, rvel: (B, N, 3) world x, y, yaw and vx, vy, omega. ball, bvel: (B, 3) world.
+        robots: (n + m,) robot indices. sign: +1 blue, -1 yellow (team frame = sign * world
+            for positions and velocities); yaw_off: 0 or pi added to headings.
         cos_half, all_round, max_range: (B,) per-field vision.
-        occluders: (B, r, 2) disc centres, m (r = 0: no occlusion).
         noise: (B, n, k, 2) standard normals, read when ``noisy``; std_base, std_per_m (B,).
         rows: field indices to update. dt: age growth of unseen objects, s; with dt < 0
-            the fields start an episode (memory cleared: unseen objects get age inf, zeros).
+            the fields start an episode (unseen objects get age inf and zeros).
         seen, age, mem_pos, mem_vel, mem_yaw: (B, n, k[, 2]) memory, updated in place.
     """
-    n = pos.shape[1]
-    k = targets.shape[1]
-    r_count = occluders.shape[1]
+    k = robots.shape[0] + 1
     r2 = radius * radius
     same2 = 1e-18
+    tx = np.empty(k)
+    ty = np.empty(k)
+    tvx = np.empty(k)
+    tvy = np.empty(k)
+    tyaw = np.empty(k)
     for b in rows:
+        tx[0] = sign * ball[b, 0]
+        ty[0] = sign * ball[b, 1]
+        tvx[0] = sign * bvel[b, 0]
+        tvy[0] = sign * bvel[b, 1]
+        tyaw[0] = 0.0
+        for r in range(k - 1):
+            g = robots[r]
+            tx[1 + r] = sign * pose[b, g, 0]
+            ty[1 + r] = sign * pose[b, g, 1]
+            tvx[1 + r] = sign * rvel[b, g, 0]
+            tvy[1 + r] = sign * rvel[b, g, 1]
+            tyaw[1 + r] = pose[b, g, 2] + yaw_off
         for i in range(n):
-            px = pos[b, i, 0]
-            py = pos[b, i, 1]
-            c = math.cos(yaw[b, i])
-            s = math.sin(yaw[b, i])
+            px = tx[1 + i]
+            py = ty[1 + i]
+            c = math.cos(tyaw[1 + i])
+            s = math.sin(tyaw[1 + i])
             for j in range(k):
-                qx = targets[b, j, 0]
-                qy = targets[b, j, 1]
+                qx = tx[j]
+                qy = ty[j]
                 rx = qx - px
                 ry = qy - py
                 d = math.sqrt(rx * rx + ry * ry)
@@ -227,19 +244,19 @@ def sense(pos, yaw, targets, vel, yaws, cos_half, all_round, max_range, occluder
                     ok = True
                 else:
                     ok = d <= max_range[b] and (all_round[b] or rx * c + ry * s >= cos_half[b] * d)
-                    if ok and r_count > 0:
+                    if ok and occlusion:
                         inv = 1.0 / max(d, 1e-12)
                         ux = rx * inv
                         uy = ry * inv
-                        for o in range(r_count):
-                            ox = occluders[b, o, 0] - px
-                            oy = occluders[b, o, 1] - py
+                        for o in range(1, k):
+                            ox = tx[o] - px
+                            oy = ty[o] - py
                             o2 = ox * ox + oy * oy
                             if o2 < same2:
                                 continue
-                            tx = occluders[b, o, 0] - qx
-                            ty = occluders[b, o, 1] - qy
-                            if tx * tx + ty * ty < same2:
+                            wx = tx[o] - qx
+                            wy = ty[o] - qy
+                            if wx * wx + wy * wy < same2:
                                 continue
                             along = ux * ox + uy * oy
                             if along > 0.0 and along < d and o2 - along * along < r2:
@@ -256,9 +273,9 @@ def sense(pos, yaw, targets, vel, yaws, cos_half, all_round, max_range, occluder
                     age[b, i, j] = 0.0
                     mem_pos[b, i, j, 0] = mx
                     mem_pos[b, i, j, 1] = my
-                    mem_vel[b, i, j, 0] = vel[b, j, 0]
-                    mem_vel[b, i, j, 1] = vel[b, j, 1]
-                    mem_yaw[b, i, j] = yaws[b, j]
+                    mem_vel[b, i, j, 0] = tvx[j]
+                    mem_vel[b, i, j, 1] = tvy[j]
+                    mem_yaw[b, i, j] = tyaw[j]
                 elif dt < 0.0:
                     age[b, i, j] = np.inf
                     mem_pos[b, i, j, 0] = 0.0

@@ -96,14 +96,15 @@ class TeamSenses:
         features: the team's own observation layout (`soccer_env.observation.observation_features`).
         mates: (n, n-1) the teammate of each observer's mate slot (`ObservationBuilder.mates`, local).
         truth: callables of the team-frame true state: ``pos`` (B, n, 2), ``yaw`` (B, n), ``vel``
-            (B, n, 3), ``holding`` (B, n), ``opp_pos``, ``opp_yaw``, ``opp_vel``, ``opp_holding``,
-            ``ball_pos`` (B, 3), ``ball_vel`` (B, 3).
+            (B, n, 3), ``opp_pos``, ``opp_yaw``, ``opp_vel``, ``ball_pos`` (B, 3), ``ball_vel`` (B, 3).
         dt: control period, s. low, high: bounds of the team's own observation columns.
+        world: the `soccer_env.physics.Physics` (world-frame arrays the perception reads).
+        robots: (n + m,) global robot indices, the team's first, then the opponents.
     """
 
     def __init__(self, team: int, sensing: SensingSpec | None, radio: RadioSpec | None, num_fields: int, n: int,
                  m: int, features: list[Feature], mates: np.ndarray, truth: dict, dt: float, low: np.ndarray,
-                 high: np.ndarray) -> None:
+                 high: np.ndarray, world: Any = None, robots: np.ndarray | None = None) -> None:
         self.team, self.sensing, self.radio_spec = team, sensing, radio
         self.B, self.n, self.m, self.dt = num_fields, n, m, dt
         self.truth = truth
@@ -131,6 +132,7 @@ class TeamSenses:
         self._slot_obj = np.concatenate([1 + mates.reshape(n, n - 1), np.broadcast_to(1 + n + np.arange(m), (n, m))],
                                         axis=1).astype(int)
         self._mates = mates
+        self._recv = np.broadcast_to(np.arange(n)[:, None], mates.shape)
         self._ball_xy = np.array(self._ball[:2], dtype=np.int64)
         self._block_xy = np.ascontiguousarray(self._blocks[:, :2], dtype=np.int64).reshape(-1, 2)
         self._self_cols = np.array(self._self, dtype=np.int64)
@@ -141,7 +143,11 @@ class TeamSenses:
         per_mate = len(MESSAGE_FIELDS) + 1 + (radio.message_dims if radio is not None else 0)
         self._width = self._radio_from + (per_mate * (n - 1) if radio is not None else 0)
         self._no_noise = np.zeros((1, 1, 1, 2))
-        self._no_occluders = np.zeros((num_fields, 0, 2))
+        self._all_rows = np.arange(num_fields, dtype=np.int64)
+        self.world = world
+        self._robots = np.asarray(robots, dtype=np.int64)
+        self._sign = 1.0 if team == 0 else -1.0
+        self._yaw_off = 0.0 if team == 0 else float(np.pi)
         self.intention = np.full((num_fields, n), NO_INTENTION)
         self.message = np.zeros((num_fields, n, 0 if radio is None else radio.message_dims))
         self._seed = np.random.SeedSequence()
@@ -235,20 +241,14 @@ class TeamSenses:
             self.now += self.dt
         if self.sensing is None:
             return
-        T, s, p = self.truth, self.sensing, self._params
-        pos, yaw = T["pos"](), T["yaw"]()
-        opp = T["opp_pos"]()
-        robots = np.concatenate([pos, opp], axis=1)                       # (B, n + m, 2)
-        targets = np.concatenate([T["ball_pos"]()[:, None, :2], robots], axis=1)  # (B, k, 2)
-        vel = np.concatenate([T["ball_vel"]()[:, None, :2], T["vel"]()[..., :2], T["opp_vel"]()[..., :2]], axis=1)
-        yaws = np.concatenate([np.zeros((self.B, 1)), yaw, T["opp_yaw"]()], axis=1)
+        s, p, w = self.sensing, self._params, self.world
         noisy = s.noisy
         noise = self._noise.standard_normal(self.seen.shape + (2,)) if noisy else self._no_noise
-        rows = np.arange(self.B) if fields is None else np.asarray(fields, dtype=np.int64)
-        kernels.sense(pos, yaw, targets, vel, yaws, p["cos_half"], p["all_round"], p["range"],
-                      robots if s.occlusion else self._no_occluders, s.occluder_radius, noise, p["noise_base"],
-                      p["noise_per_m"], noisy, rows, self.dt if fields is None else -1.0, self.seen, self.age,
-                      self.pos, self.vel, self.yaw)
+        rows = self._all_rows if fields is None else np.asarray(fields, dtype=np.int64)
+        kernels.sense(w.robot_pose(), w.robot_vel(), w.ball_pos(), w.ball_vel(), self._robots, self.n, self._sign,
+                      self._yaw_off, p["cos_half"], p["all_round"], p["range"], s.occlusion, s.occluder_radius, noise,
+                      p["noise_base"], p["noise_per_m"], noisy, rows, self.dt if fields is None else -1.0, self.seen,
+                      self.age, self.pos, self.vel, self.yaw)
 
     def set_actions(self, intention: np.ndarray, message: np.ndarray | None) -> None:
         """What each robot commanded this step: its intention (B, n) and learned message (B, n, k)."""
@@ -272,25 +272,29 @@ class TeamSenses:
         else:
             out[:, :, :D] = base
         if self.radio_spec is not None:
-            out[:, :, self._radio_from:] = self._radio_columns(out)
+            self._radio_columns(out)
         self._cache["obs"] = out
         return out
 
-    def _radio_columns(self, X: np.ndarray) -> np.ndarray:
-        """(B, n, (n-1) * per-teammate) columns: the newest packet from each teammate slot."""
-        spec, n = self.radio_spec, self.n
-        msg = np.concatenate([X[:, :, self._self], X[:, :, self._ball[:2]],
-                              X[:, :, self.D:self.D + 1] if self.sensing is not None else np.zeros((self.B, n, 1)),
-                              self.intention[..., None], self.message], axis=2)
-        radio = self.obs_radio
-        radio.send(self.now, msg)
+    def _radio_columns(self, out: np.ndarray) -> None:
+        """Send this cycle's packets (when the period has come) and write into ``out``
+        (B, n, width) float32 the newest packet of each teammate slot and its age."""
+        spec, n, radio = self.radio_spec, self.n, self.obs_radio
+        if radio.due(self.now):
+            msg = np.empty((self.B, n, radio.size))
+            msg[:, :, :4] = out[:, :, self._self_cols]
+            msg[:, :, 4:6] = out[:, :, self._ball_xy]
+            msg[:, :, 6] = out[:, :, self.D] if self.sensing is not None else 0.0
+            msg[:, :, 7] = self.intention
+            msg[:, :, 8:] = self.message
+            radio.send(self.now, msg)
         inbox, age = radio.receive(self.now)
         if n == 1:
-            return np.zeros((self.B, 1, 0))
-        rows = np.arange(n)[:, None]
-        got = inbox[:, rows, self._mates]                                 # (B, n, n-1, K)
-        ages = np.minimum(age[:, rows, self._mates], spec.max_age)[..., None]
-        return np.concatenate([got, ages], axis=3).reshape(self.B, n, -1)
+            return
+        K = radio.size
+        block = out[:, :, self._radio_from:].reshape(self.B, n, n - 1, K + 1)
+        block[..., :K] = inbox[:, self._recv, self._mates]
+        block[..., K] = np.minimum(age[:, self._recv, self._mates], spec.max_age)
 
     def perception(self) -> Perception:
         """What each robot perceives this cycle (`soccer_env.perception.Perception`, team frame)."""

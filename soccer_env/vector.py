@@ -131,7 +131,8 @@ class SoccerVectorEnv:
         cfg, obs = self.config, self.observer
         return TeamSenses(t, cfg.sensing.of(t), cfg.radio.of(t), self.num_fields, self.sizes[t], self.sizes[1 - t],
                           list(obs.features[t]), obs.mates[t] - obs.members[t][0], self._truth(t),
-                          cfg.control_period, obs.lows[t], obs.highs[t])
+                          cfg.control_period, obs.lows[t], obs.highs[t], self.physics,
+                          np.concatenate([obs.members[t], obs.members[1 - t]]))
 
     def _added_features(self, t: int) -> list:
         """The observation columns team ``t``'s sections add (`soccer_env.partial.added_features`)."""
