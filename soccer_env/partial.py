@@ -295,7 +295,10 @@ class TeamSenses:
         own = X[:, :, self._self]
         dx, dy = out[:, :, self._ball[0]] - own[..., 0], out[:, :, self._ball[1]] - own[..., 1]
         c, s = own[..., 2], own[..., 3]
-        exact = (out[:, :, self._ball[0]] == X[:, :, self._ball[0]]) & (out[:, :, self._ball[1]] == X[:, :, self._ball[1]])
+        # X holds float32 values: a perceived ball equal to the true one up to float32 rounding
+        # keeps the env's own relative columns (bit for bit the full-information ones).
+        bx, by = out[:, :, self._ball[0]], out[:, :, self._ball[1]]
+        exact = (bx.astype(np.float32) == X[:, :, self._ball[0]]) & (by.astype(np.float32) == X[:, :, self._ball[1]])
         for col, value in zip(self._rel, (c * dx + s * dy, -s * dx + c * dy, np.hypot(dx, dy))):
             out[:, :, col] = np.where(exact, X[:, :, col], value)
         np.clip(out, self._low, self._high, out=out)
