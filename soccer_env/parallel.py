@@ -9,7 +9,6 @@ import gymnasium
 import numpy as np
 from pettingzoo import ParallelEnv
 
-from soccer_env.actions import ACT_DIM
 from soccer_env.config import TEAMS, EnvConfig
 from soccer_env.infos import check_formats, numeric_common, numeric_infos, reward_matrix
 from soccer_env.referee import EVENTS, PHASES
@@ -101,7 +100,7 @@ class SoccerParallelEnv(ParallelEnv):
         self._formats(info_format, observation_format)
         self.state_space = self.vec.state_space
         self.metadata = dict(self.metadata, render_fps=max(1, int(round(1.0 / self.vec.step_period))))
-        shape = (1, len(self.possible_agents)) + (() if self._layered else (ACT_DIM,))
+        shape = (1, len(self.possible_agents)) + (() if self._layered else self.vec.single_action_space.shape)
         self._actions = np.zeros(shape)
         self._live_set = set(self.possible_agents)
         self._viewer3d = None
@@ -260,8 +259,9 @@ class SoccerParallelEnv(ParallelEnv):
     def _explain_values(self, actions: dict[str, Any]) -> None:
         for agent, act in actions.items():
             a = np.asarray(act, dtype=np.float64)
-            if a.shape != (ACT_DIM,):
-                raise ValueError(f"action of agent {agent!r} must have shape ({ACT_DIM},), got {a.shape}")
+            want = self.vec.single_action_space.shape  # (6,), or (6 + radio.message_dims,)
+            if a.shape != want:
+                raise ValueError(f"action of agent {agent!r} must have shape {want}, got {a.shape}")
             if not np.isfinite(a).all():
                 raise ValueError(f"action of agent {agent!r} is not finite: {a.tolist()}")
         raise ValueError("malformed actions")  # pragma: no cover

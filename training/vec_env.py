@@ -51,7 +51,6 @@ import numpy as np
 from stable_baselines3.common.monitor import Monitor
 from stable_baselines3.common.vec_env import VecEnv
 
-from soccer_env.actions import ACT_DIM
 from soccer_env.vector import SoccerVectorEnv
 
 
@@ -233,9 +232,10 @@ class SoccerSB3VecEnv(VecEnv):
             if a.shape not in ((N,), (N, 1)):
                 raise ValueError(f"role actions must have shape (num_envs,) = ({N},), got {a.shape}")
             return a.reshape(B, A)
-        if a.shape != (N, ACT_DIM):
-            raise ValueError(f"motion actions must have shape (num_envs, {ACT_DIM}) = ({N}, {ACT_DIM}), got {a.shape}")
-        return a.reshape(B, A, ACT_DIM)
+        dim = self.venv.single_action_space.shape[0]  # ACT_DIM, plus radio.message_dims learned values
+        if a.shape != (N, dim):
+            raise ValueError(f"motion actions must have shape (num_envs, {dim}) = ({N}, {dim}), got {a.shape}")
+        return a.reshape(B, A, dim)
 
 
 __all__ = ["SoccerSB3VecEnv"]
