@@ -104,9 +104,10 @@ class SoccerVectorEnv:
         for t in self._sensed:
             self.observer.attach(t, self.senses[t], self._added_features(t))
         if cfg.controlled == "both" and self.observer.dims[0] != self.observer.dims[1]:
-            raise ValueError("controlled='both' needs the same observation layout for both teams: give both teams "
+            raise ValueError("controlled='both' needs the same observation length for both teams: give both teams "
                              f"the same sections (sensing on for {[TEAMS[t] for t in (0, 1) if cfg.sensing.of(t)]}, "
-                             f"radio on for {[TEAMS[t] for t in (0, 1) if cfg.radio.of(t)]})")
+                             f"radio on for {[TEAMS[t] for t in (0, 1) if cfg.radio.of(t)]}); the radio adds one "
+                             f"block per teammate, so it also needs equal team sizes (got {self.sizes})")
         self.obs_dims = [self.observer.dims[t] for t in self.controlled_teams for _ in range(self.sizes[t])]
         self.obs_dim = max(self.obs_dims)
         t0 = self.controlled_teams[0]
