@@ -12,7 +12,6 @@ import soccer_env
 from soccer_env.config import BallSpec, EnvConfig, RewardSpec, RobotSpec, RulesSpec
 from soccer_env.field import FieldSpec
 from soccer_env.perception import SensorSpec
-from soccer_env.wrappers import Communication, FieldOfView
 
 NAN, INF = float("nan"), float("inf")
 
@@ -324,11 +323,12 @@ def test_valid_edge_config_runs():
     (lambda: SensorSpec(occluder_radius=float("inf")), ValueError, "occluder_radius"),
     (lambda: SensorSpec(fov=True), TypeError, "fov"),
     (lambda: SensorSpec(range=-1.0), ValueError, "range"),
-    (lambda: Communication(soccer_env.parallel_env(team_size=2), period=float("inf")), ValueError, "period"),
-    (lambda: Communication(soccer_env.parallel_env(team_size=2), quality=True), TypeError, "quality"),
-    (lambda: Communication(soccer_env.parallel_env(team_size=2), latency=float("inf")), ValueError, "latency"),
-    (lambda: FieldOfView(soccer_env.parallel_env(team_size=2), max_age=float("inf")), ValueError, "max_age"),
-    (lambda: FieldOfView(soccer_env.parallel_env(team_size=2), noise_base=float("nan")), ValueError, "noise_base"),
+    (lambda: soccer_env.parallel_env(team_size=2, radio={"period": float("inf")}), ValueError, "radio.period"),
+    (lambda: soccer_env.parallel_env(team_size=2, radio={"quality": True}), TypeError, "radio.quality"),
+    (lambda: soccer_env.parallel_env(team_size=2, radio={"latency": float("inf")}), ValueError, "radio.latency"),
+    (lambda: soccer_env.parallel_env(team_size=2, sensing={"max_age": float("inf")}), ValueError, "sensing.max_age"),
+    (lambda: soccer_env.parallel_env(team_size=2, sensing={"noise_base": float("nan")}), ValueError,
+     "sensing.noise_base"),
 ])
 def test_role_sensing_and_radio_options_are_validated(make, exc, match):
     with pytest.raises(exc, match=match):
@@ -341,3 +341,62 @@ def test_an_unlimited_sensor_range_and_numpy_numbers_are_accepted():
     assert SensorSpec(range=float("inf")).range == float("inf")
     cfg = soccer_env.EnvConfig.from_dict({"action_level": "role", "role_period": np.int64(3), "team_size": np.int64(2)})
     assert cfg.role.period == 3 and type(cfg.role.period) is int and cfg.sizes == (2, 2)
+
+
+# ---------------------------------------------------------------------- sensing and radio sections
+@pytest.mark.parametrize("options, exc, match", [
+    ({"sensing": {"fov": 400}}, ValueError, "sensing.fov"),
+    ({"sensing": {"fov": -1.0}}, ValueError, "sensing.fov"),
+    ({"sensing": {"fov": [1, 2, 3]}}, ValueError, "range"),             # a list is a range [lo, hi]
+    ({"sensing": {"fov": [270, 90]}}, ValueError, "lo <= hi"),
+    ({"sensing": {"fov": [0, 400]}}, ValueError, "sensing.fov"),
+    ({"sensing": {"fov": np.array([[90.0, 180.0]])}}, ValueError, "1-D"),
+    ({"sensing": {"fov": {"values": [90.0]}}}, ValueError, "per_field"),
+    ({"sensing": {"fov": "wide"}}, TypeError, "sensing.fov"),
+    ({"sensing": {"range": -1.0}}, ValueError, "sensing.range"),
+    ({"sensing": {"noise_base": -0.1}}, ValueError, "sensing.noise_base"),
+    ({"sensing": {"noise_per_m": -0.01}}, ValueError, "sensing.noise_per_m"),
+    ({"sensing": {"occlusion": 1}}, TypeError, "sensing.occlusion"),
+    ({"sensing": {"occluder_radius": 0.0}}, ValueError, "sensing.occluder_radius"),
+    ({"sensing": {"max_age": 0.0}}, ValueError, "sensing.max_age"),
+    ({"sensing": {"fov": 90, "seed": 3}}, TypeError, "unknown key"),
+    ({"sensing": {"blue": {"fvo": 90}}}, TypeError, "unknown key"),
+    ({"sensing": "on"}, TypeError, "sensing"),
+    ({"sensing": {"blue": {"fov": 90}, "fov": 180}}, ValueError, "mix"),
+    ({"radio": {"quality": 2}}, ValueError, "radio.quality"),
+    ({"radio": {"quality": -0.1}}, ValueError, "radio.quality"),
+    ({"radio": {"quality": [0.2, 1.5]}}, ValueError, "radio.quality"),
+    ({"radio": {"latency": -0.1}}, ValueError, "radio.latency"),
+    ({"radio": {"period": -1.0}}, ValueError, "radio.period"),
+    ({"radio": {"message_dims": 1.5}}, TypeError, "message_dims"),
+    ({"radio": {"message_dims": -1}}, ValueError, "message_dims"),
+    ({"radio": {"message_dims": 17}}, ValueError, "message_dims"),
+    ({"radio": {"max_age": 0.0}}, ValueError, "radio.max_age"),
+    ({"radio": {"loss": 0.5}}, TypeError, "unknown key"),
+    ({"radio": {"yellow": {"quality": 0.5}, "quality": 0.5}}, ValueError, "mix"),
+    ({"radio": {"message_dims": 2}, "action_level": "role"}, ValueError, "message_dims"),
+    ({"radio": {"blue": {"message_dims": 1}}, "action_level": "role"}, ValueError, "message_dims"),
+], ids=lambda o: re.sub(r"\W+", "_", str(o))[:60])
+def test_sensing_and_radio_sections_are_validated(options, exc, match):
+    with pytest.raises(exc, match=match):
+        EnvConfig.from_dict(options)
+    with pytest.raises(exc, match=match):
+        soccer_env.vector_env(num_fields=2, **options)
+
+
+@pytest.mark.parametrize("section, options", [("sensing", {"fov": np.array([90.0, 180.0, 360.0])}),
+                                              ("sensing", {"range": {"per_field": [1.0, 2.0]}}),
+                                              ("radio", {"quality": np.array([0.5])}),
+                                              ("radio", {"latency": {"per_field": [0.0, 0.1, 0.2, 0.3]}})])
+def test_per_field_values_of_the_wrong_length_fail_at_construction(section, options):
+    name = f"{section}.{next(iter(options))}"
+    EnvConfig.from_dict({section: options})                             # the config does not know the fields
+    with pytest.raises(ValueError, match=re.escape(name) + ".*per-field values for an env of 5 fields"):
+        soccer_env.vector_env(num_fields=5, **{section: options})
+
+
+def test_valid_sections_are_accepted():
+    for options in ({"sensing": {"fov": 0.0, "range": 0.0}}, {"sensing": {"fov": 360, "range": "inf"}},
+                    {"sensing": {"fov": [90, 90]}}, {"radio": {"quality": 0.0, "period": 0.0, "message_dims": 16}},
+                    {"sensing": {"blue": {"fov": 90}, "yellow": None}}, {"radio": {"quality": np.array([0.0, 1.0])}}):
+        soccer_env.vector_env(num_fields=2, **options).reset(seed=0)

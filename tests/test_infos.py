@@ -8,7 +8,6 @@ import torch
 import soccer_env
 from soccer_env.infos import EVENT_KEYS, INFO_KEYS, REWARD_KEYS, REWARD_TERMS
 from soccer_env.single import SingleRobotEnv
-from soccer_env.wrappers import Communication, FieldOfView
 
 WEIGHTS = {"goal": 1.0, "ball_progress": 0.5, "approach": 0.2, "possession": 0.1, "violation": 0.3}
 CASES = [dict(team_size=2, opponent="chase"),
@@ -177,9 +176,16 @@ def test_single_robot_env_dict_observations_pass_the_checkers():
     np.testing.assert_array_equal(obs["action_mask"], info["action_mask"])
 
 
-@pytest.mark.parametrize("wrapper", [FieldOfView, Communication])
-def test_wrappers_refuse_dict_observations(wrapper):
-    env = soccer_env.parallel_env(team_size=2, action_level="role", observation_format="dict")
-    with pytest.raises(TypeError, match="dict observations"):
-        wrapper(env)
-    wrapper(soccer_env.parallel_env(team_size=2, action_level="role"))  # the box form is fine
+def test_dict_observations_under_the_radio_section():
+    """The radio columns are in the dict observation's vector (its space's bounds too)."""
+    plain = soccer_env.parallel_env(team_size=2, action_level="role", observation_format="dict")
+    env = soccer_env.parallel_env(team_size=2, action_level="role", observation_format="dict",
+                                  radio={"quality": 0.5, "latency": 0.04})
+    obs, infos = env.reset(seed=0)
+    for _ in range(5):
+        for a in env.possible_agents:
+            assert env.observation_space(a).contains(obs[a])
+            np.testing.assert_array_equal(obs[a]["action_mask"], infos[a]["action_mask"])
+        obs, _, _, _, infos = env.step({a: int(np.flatnonzero(infos[a]["action_mask"])[0]) for a in env.agents})
+    extra = env.observation_space("blue_0")["observation"].shape[0] - plain.observation_space("blue_0")["observation"].shape[0]
+    assert extra == 9                                                   # one teammate's packet
