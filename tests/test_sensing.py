@@ -282,7 +282,7 @@ def test_equal_seeds_equal_drops():
 
     (c1, o1), (c2, o2), (c3, o3) = drops(5), drops(5), drops(6)
     assert np.array_equal(c1, c2) and np.array_equal(o1, o2)
-    assert not np.array_equal(o1, o3)
+    assert not np.array_equal(c1, c3) and not np.array_equal(o1, o3)
 
 
 def test_radio_intention_and_ball_estimate():
@@ -320,7 +320,8 @@ def test_ranges_are_drawn_per_field_and_episode():
     assert ((fov >= 90) & (fov <= 270)).all() and len(np.unique(fov)) == 16
     assert np.array_equal(fov, _fov_draws(3)[1][0])                    # equal reset seeds, equal draws
     assert not np.array_equal(fov, _fov_draws(4)[1][0])
-    assert np.array_equal(env.senses[1].params.get("fov", fov), fov) or env.config.sensing.yellow is not None
+    yellow = env.senses[1].params["fov"]                               # the section applies to both teams,
+    assert ((yellow >= 90) & (yellow <= 270)).all() and not np.array_equal(yellow, fov)  # drawn for each
     env.reset()                                                         # a new episode without a seed: new draws
     assert not np.array_equal(env.senses[0].params["fov"], fov)
 
