@@ -297,7 +297,7 @@ def sensed_observation(X, held, obj, seen, last, mem_pos, ball_cols, blocks, slo
     block's x, y are the perceived ones (``mem_pos``); held columns are clipped to
     [low, high] and remembered in ``last``; the ball relative to the robot (``rel_cols``:
     fwd, left, dist) is recomputed from its own pose (``self_cols``: x, y, cos, sin) where
-    the ball position differs from the true one; everything is clipped; then the ages
+    the ball position differs from the true one at float32 precision; everything is clipped; then the ages
     ``min(age[b, i, age_objs[i, a]], age_cap)`` follow in ``out[b, i, D + a]`` (none when
     ``age_objs`` has no columns).
 
@@ -329,7 +329,9 @@ def sensed_observation(X, held, obj, seen, last, mem_pos, ball_cols, blocks, slo
                 if held[i, d]:
                     row[d] = min(max(row[d], low[d]), high[d])
                     last[b, i, d] = row[d]
-            if row[bx] != X[b, i, bx] or row[by] != X[b, i, by]:
+            # X holds float32 values: a perceived ball equal to the true one up to float32
+            # rounding keeps the env's own relative columns (bit for bit the full-information ones).
+            if np.float32(row[bx]) != np.float32(X[b, i, bx]) or np.float32(row[by]) != np.float32(X[b, i, by]):
                 dx = row[bx] - X[b, i, self_cols[0]]
                 dy = row[by] - X[b, i, self_cols[1]]
                 c = X[b, i, self_cols[2]]
