@@ -25,6 +25,16 @@ layout, env options) as a ``soccer_env.json`` member of the zip and as a sidecar
 beside it (``model.zip`` -> ``model.json``). `LearnedTeam` reads it and refuses, with a
 message saying what differs, a match the policy was not trained for: other team sizes,
 another observation layout, or a model whose spaces disagree with the metadata.
+
+**Partial observability.** The metadata records the ``sensing`` and ``radio`` sections of
+the learner's own team (and, as a record, the training opponent's) in plain form. The
+layout check compares the observation columns the env gives (`TeamView.obs_features`, with
+the columns the sections add) with the trained ones: another layout (sections switched on
+or off, another radio.message_dims, ...) raises, naming the sections trained under and
+played under; the same layout under other parameters (field of view 90 instead of 120,
+another packet loss) warns once. Checkpoints written before the sections existed were
+trained with them off. At the motion level a policy trained with ``radio.message_dims = k``
+returns (B, n, 6 + k) actions: its learned messages follow the motion values.
 """
 
 from __future__ import annotations
@@ -81,6 +91,16 @@ class PolicyMeta:
     """The JSON-able `EnvConfig` options of the training env (robot, field, reward, ...)."""
     num_timesteps: int = 0
     """SB3 timesteps (one per controlled robot per env step) trained when saved."""
+    sensing: dict | None = None
+    """The learner's own team's ``sensing`` section it was trained under, plain form
+    (`soccer_env.sensing.SensingSpec.to_dict`); None: off (full information; metadata
+    written before the sections existed reads None)."""
+    radio: dict | None = None
+    """The learner's own team's ``radio`` section (`RadioSpec.to_dict`); None: off."""
+    opponent_sensing: dict | None = None
+    """The training opponent's ``sensing`` section (None: off); a record, not checked."""
+    opponent_radio: dict | None = None
+    """The training opponent's ``radio`` section (None: off); a record, not checked."""
     format: str = META_FORMAT
     """Metadata format version."""
 
@@ -113,11 +133,25 @@ class PolicyMeta:
             raise ValueError("controlled='both' with uneven team sizes: one policy, two layouts")
         t = venv.controlled_teams[0]
         cfg = venv.config
+
+        def plain(section: Any) -> dict | None:
+            return None if section is None else section.to_dict()
+
         return cls(algo=check_algo(algo, cfg.action_level), action_level=cfg.action_level,
                    team_size=(venv.sizes[t], venv.sizes[1 - t]), role_period=cfg.role.period,
                    obs_dim=venv.observer.dims[t], obs_features=tuple(f.name for f in venv.observer.features[t]),
                    control_period=cfg.control_period, env_options=dict(env_options or {}),
-                   num_timesteps=int(num_timesteps))
+                   num_timesteps=int(num_timesteps), sensing=plain(cfg.sensing.of(t)), radio=plain(cfg.radio.of(t)),
+                   opponent_sensing=plain(cfg.sensing.of(1 - t)), opponent_radio=plain(cfg.radio.of(1 - t)))
+
+    @property
+    def message_dims(self) -> int:
+        """Learned message values after the 6 motion values of each action (``radio.message_dims``)."""
+        return int((self.radio or {}).get("message_dims", 0))
+
+    def sections_text(self) -> str:
+        """The sections the policy was trained under, for messages."""
+        return sections_text({"sensing": self.sensing, "radio": self.radio})
 
 
 def check_algo(algo: str, action_level: str) -> str:
@@ -223,8 +257,26 @@ def check_model(model: Any, meta: PolicyMeta, source: str) -> None:
         if not isinstance(space, gymnasium.spaces.Discrete) or int(space.n) != want:
             raise ValueError(f"{source}: role-level metadata wants Discrete({want}) (role_auto="
                              f"{auto}), the model's action space is {space}")
-    if meta.action_level == "motion" and not isinstance(space, gymnasium.spaces.Box):
-        raise ValueError(f"{source}: motion-level metadata but the model's action space is {space}")
+    if meta.action_level == "motion":
+        if not isinstance(space, gymnasium.spaces.Box):
+            raise ValueError(f"{source}: motion-level metadata but the model's action space is {space}")
+        want = (6 + meta.message_dims,)
+        if tuple(space.shape) != want:
+            raise ValueError(f"{source}: motion-level metadata wants Box{want} (radio.message_dims="
+                             f"{meta.message_dims}), the model's action space is {space}")
+
+
+def sections_text(sections: dict | None) -> str:
+    """``sensing ... , radio ...`` of a `TeamView.sections` / metadata dict, for messages."""
+    if sections is None:
+        return "unknown sections"
+    return ", ".join(f"{name} " + ("off" if sections.get(name) is None else json.dumps(sections[name]))
+                     for name in ("sensing", "radio"))
+
+
+def _plain(value: Any) -> Any:
+    """JSON round trip: a section as a checkpoint stores it (lists, not tuples)."""
+    return json.loads(json.dumps(value))
 
 
 _ROLE_OPTIONS = ("robot", "role", "role_period", "role_auto", "cambada")
@@ -291,7 +343,8 @@ class LearnedTeam:
         self.meta = meta
 
     def _check_same(self, meta: PolicyMeta, source: str) -> None:
-        keys = ("algo", "action_level", "team_size", "role_period", "obs_dim", "obs_features", "obs_version")
+        keys = ("algo", "action_level", "team_size", "role_period", "obs_dim", "obs_features", "obs_version",
+                "sensing", "radio")  # metadata without the sections reads None (off) for both
         diff = [k for k in keys if getattr(meta, k) != getattr(self.meta, k)]
         if self.role_level:
             theirs, ours = role_spec(meta), role_spec(self.meta)
@@ -308,6 +361,7 @@ class LearnedTeam:
         self.role_level = m.action_level == "role"
         self.masked = m.algo == "maskable_ppo"
         self._checked = False
+        self._warned: set[str] = set()
         self.layer: RoleLayer | None = None
         if self.role_level:
             cfg = _role_config(m)
@@ -337,7 +391,8 @@ class LearnedTeam:
             self.layer.reset(seed, team, sizes, num_fields)
 
     def act(self, view: TeamView) -> np.ndarray:
-        """(B, n, 6) motion actions for every robot on every field."""
+        """(B, n, 6) motion actions for every robot on every field ((B, n, 6 + k) at the motion
+        level with k = radio.message_dims learned message values)."""
         if not self._checked:
             self._check_view(view)
         if not self.role_level:
@@ -356,7 +411,10 @@ class LearnedTeam:
         return layer.act(view)
 
     def _check_view(self, view: TeamView) -> None:
-        """Observation layout of the first view against the metadata."""
+        """Observation layout of the first view against the metadata: the layout the env
+        gives (``view.obs_features``, including the columns of the sensing and radio sections)
+        must be the trained one; sections that keep the layout but differ from the trained
+        ones (another field of view, packet loss, ...) give one warning."""
         from soccer_env.config import RulesSpec
         from soccer_env.observation import observation_features
 
@@ -365,13 +423,30 @@ class LearnedTeam:
         if view.num_fields != self.B or view.n != self.n:
             raise ValueError(f"{self.path}: reset for {self.B} fields x {self.n} robots, the view has "
                              f"{view.num_fields} x {view.n}")
-        names = tuple(f.name for f in observation_features(view.field, RulesSpec(), view.n, view.m))
+        names = getattr(view, "obs_features", None)
+        if names is None:  # a view that does not say: the full-information layout
+            names = tuple(f.name for f in observation_features(view.field, RulesSpec(), view.n, view.m))
+        names = tuple(names)
+        sections = getattr(view, "sections", None)
         dim = view.obs.shape[-1]
         if dim != self.meta.obs_dim or names != tuple(self.meta.obs_features):
             first = next((i for i, (a, b) in enumerate(zip(names, self.meta.obs_features)) if a != b),
                          min(len(names), len(self.meta.obs_features)))
+            ours, theirs = self.meta.obs_features, names
+            detail = (f"trained {ours[first]!r}" if first < len(ours) else "trained: no column") + ", playing " + (
+                repr(theirs[first]) if first < len(theirs) else "no column")
             raise ValueError(f"{self.path}: observation layout differs from training (length {dim} vs "
-                             f"{self.meta.obs_dim}; first difference at index {first})")
+                             f"{self.meta.obs_dim}; first difference at index {first}: {detail}); trained under "
+                             f"{self.meta.sections_text()}, playing {view.team} under {sections_text(sections)}")
+        if sections is not None:
+            trained = {"sensing": self.meta.sensing, "radio": self.meta.radio}
+            differ = [k for k in ("sensing", "radio") if _plain(sections.get(k)) != _plain(trained[k])]
+            key = json.dumps(_plain(sections), sort_keys=True)
+            if differ and key not in self._warned:
+                self._warned.add(key)
+                warnings.warn(f"{self.path}: playing {view.team} under other {' and '.join(differ)} parameters than "
+                              f"trained (same observation layout): trained under {self.meta.sections_text()}, "
+                              f"playing under {sections_text(sections)}", stacklevel=3)
         if abs(view.dt - self.meta.control_period) > 1e-9:
             warnings.warn(f"{self.path}: trained with control period {self.meta.control_period} s, "
                           f"playing at {view.dt} s", stacklevel=3)

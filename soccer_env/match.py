@@ -7,6 +7,7 @@ from typing import Any, Callable
 
 import numpy as np
 
+from soccer_env.actions import ACT_DIM
 from soccer_env.referee import EVENTS
 from soccer_env.teams import TeamPolicy, make_team
 from soccer_env.vector import SoccerVectorEnv
@@ -52,7 +53,9 @@ def play_match(blue: str | TeamPolicy, yellow: str | TeamPolicy, team_size: int 
         on_step: called with the env after every step (e.g. to grab video frames).
         team_seed: seed of the blue team's reset (default ``seed + 1_000_003``; the yellow
             team is reset by the env from its generator).
-        **options: further `EnvConfig` options (field, rules, robot, ...).
+        **options: further `EnvConfig` options (field, rules, robot, sensing, radio, ...). With
+            ``radio.message_dims = k`` for blue a team may return (B, n, 6 + k) actions (its
+            learned messages) or (B, n, 6) (messages of zeros).
 
     Returns:
         MatchResult with ``goals`` (fields, 2) and ``events`` name -> (fields, 2).
@@ -65,8 +68,13 @@ def play_match(blue: str | TeamPolicy, yellow: str | TeamPolicy, team_size: int 
     totals = {name: np.zeros((fields, 2), dtype=np.int64) for name in EVENTS}
     for i, counts in enumerate(env.referee.events):  # the opening kickoff
         totals[EVENTS[i]] += counts
+    k = env.message_dims
     while True:
         actions = blue_team.act(env.team_view(0))
+        if k:  # a team without learned messages sends zeros (radio.message_dims values)
+            actions = np.asarray(actions, dtype=np.float64)
+            if actions.shape[-1:] == (ACT_DIM,):
+                actions = np.concatenate([actions, np.zeros(actions.shape[:-1] + (k,))], axis=-1)
         _, _, term, trunc, info = env.step(actions)
         for name, counts in info["events"].items():
             totals[name] += counts

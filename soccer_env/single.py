@@ -20,6 +20,8 @@ cycle on the robot's field, as in `SoccerVectorEnv`.
   observation table), float32, bounds from that table.
 * Action, ``action_level="motion"``: Box(-1, 1, (6,)) float32 (`soccer_env.actions`:
   robot-frame velocity, kick, lob, dribbler); out-of-range values are clipped, NaN/inf raise.
+  With ``radio={"message_dims": k}`` Box(-1, 1, (6 + k,)): the learner's k learned message
+  values follow (its scripted teammates send zeros).
   ``action_level="role"``: Discrete(8), a CAMBADA role (`agents.cambada.ROLES`) executed by
   CAMBADA's world model and behaviours for this robot, through the role layer every front
   end uses (`agents.cambada.role_layer.RoleLayer`, built from the env's action-layer
@@ -134,7 +136,7 @@ class SingleRobotEnv(gymnasium.Env):
         if self.role_level:
             self.action_space = self.layer.action_space
         else:
-            self.action_space = gymnasium.spaces.Box(-1.0, 1.0, (ACT_DIM,), dtype=np.float32)
+            self.action_space = self.vec.single_action_space  # Box(6 + radio.message_dims)
         obs = self.vec.observer
         self.observation_space = gymnasium.spaces.Box(obs.lows[self.team], obs.highs[self.team], dtype=np.float32)
         if observation_format == "dict":
@@ -209,16 +211,18 @@ class SingleRobotEnv(gymnasium.Env):
                 raise ValueError(f"role action of {self.agent!r} must be one integer, got {action!r}")
             return int(self.layer.check(a.reshape(1, 1), [self.agent])[0, 0])
         a = np.asarray(action, dtype=np.float64)
-        if a.shape != (ACT_DIM,):
-            raise ValueError(f"action of {self.agent!r} must have shape ({ACT_DIM},), got {a.shape}")
+        dim = ACT_DIM + self.vec.message_dims
+        if a.shape != (dim,):
+            extra = f" ({ACT_DIM} motion values, then {self.vec.message_dims} message values)" if dim > ACT_DIM else ""
+            raise ValueError(f"action of {self.agent!r} must have shape ({dim},){extra}, got {a.shape}")
         if not np.isfinite(a).all():
             raise ValueError(f"action of {self.agent!r} is not finite: {a.tolist()}")
         return a
 
     def _team_actions(self, own: Any) -> np.ndarray:
-        """(1, n, 6) motion actions of the learner's team for this cycle: the teammates'
-        (the role layer's CAMBADA or the ``teammates`` team), the learner's own (motion level)
-        or the role layer's for the learner (role level)."""
+        """(1, n, 6 + message_dims) actions of the learner's team for this cycle: the teammates'
+        (the role layer's CAMBADA or the ``teammates`` team; learned message values 0), the
+        learner's own (motion level) or the role layer's for the learner (role level)."""
         view, k = self.vec.team_view(self.team), self.robot
         if self._layer_plays_mates:
             acts = np.array(self.layer.act(view), dtype=np.float64)
@@ -229,10 +233,12 @@ class SingleRobotEnv(gymnasium.Env):
             who = type(self.teammates if self.teammates is not None else self.layer).__name__
             raise ValueError(f"teammates {who}.act returned shape {acts.shape}, "
                              f"expected {want}")
+        if self.vec.message_dims:
+            acts = np.concatenate([acts, np.zeros(acts.shape[:2] + (self.vec.message_dims,))], axis=2)
         if not self.role_level:
             acts[0, k] = own
         elif not self._layer_plays_mates:
-            acts[0, k] = self.layer.act(view)[0, k]
+            acts[0, k, :ACT_DIM] = self.layer.act(view)[0, k]
         return acts
 
     def _info(self, events: np.ndarray, terms: dict[str, float]) -> dict:

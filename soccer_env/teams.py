@@ -63,15 +63,20 @@ class TeamView:
     ignores the state costs nothing) and cached for this view (one control cycle).
     Plain attributes: ``team`` ("blue"/"yellow"), ``num_fields`` (B), ``n``, ``m``,
     ``field`` (`FieldSpec`), ``dt`` (control period, s), ``sensed`` (the team plays under the
-    sensing section). ``obs`` is the team's observation (perceived under the sections);
+    sensing section), ``obs_features`` (names of the ``obs`` columns, including those the
+    sections add; None if the view's maker does not say), ``sections`` (the team's own
+    sections in plain form, ``{"sensing": dict | None, "radio": dict | None}``; None if
+    not said). ``obs`` is the team's observation (perceived under the sections);
     ``perception`` what each robot perceives. Under sensing the true-state arrays
     (`TRUE_STATE`) raise AttributeError: decide from ``perception`` (or call `true`).
     """
 
     def __init__(self, team: str, num_fields: int, n: int, m: int, field: Any, dt: float,
-                 sources: Mapping[str, Callable[[], np.ndarray]], sensed: bool = False) -> None:
+                 sources: Mapping[str, Callable[[], np.ndarray]], sensed: bool = False,
+                 obs_features: tuple[str, ...] | None = None, sections: dict | None = None) -> None:
         self.team, self.num_fields, self.n, self.m, self.field, self.dt = team, num_fields, n, m, field, dt
         self.sensed = sensed
+        self.obs_features, self.sections = obs_features, sections
         self._sources = sources
 
     @staticmethod

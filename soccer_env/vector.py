@@ -113,6 +113,9 @@ class SoccerVectorEnv:
         self.single_observation_space = gymnasium.spaces.Box(self.observer.lows[t0], self.observer.highs[t0],
                                                              dtype=np.float32)
         self._view_sources = [self._sources(t) for t in (0, 1)]
+        self._obs_names = [tuple(f.name for f in self.observer.features[t]) for t in (0, 1)]
+        self._sections = [{"sensing": None if s is None else s.to_dict(), "radio": None if r is None else r.to_dict()}
+                          for s, r in ((cfg.sensing.of(t), cfg.radio.of(t)) for t in (0, 1))]
         self.state_space = gymnasium.spaces.Box(self.observer.state_low, self.observer.state_high, dtype=np.float32)
         self._rng = np.random.default_rng()
         self._episode_start = np.ones(self.num_fields, dtype=bool)
@@ -221,12 +224,14 @@ class SoccerVectorEnv:
             t = self.opponent_team
             opp = np.asarray(self.opponent.act(self.team_view(t)), dtype=np.float64)
             want = (self.num_fields, self.sizes[t], ACT_DIM)
-            if opp.shape != want:
+            k = self.config.radio.of(t).message_dims if self.config.radio.of(t) is not None else 0
+            if opp.shape != want and not (k and opp.shape == want[:2] + (ACT_DIM + k,)):
+                also = f" or {want[:2] + (ACT_DIM + k,)} (with its {k} message values)" if k else ""
                 raise ValueError(f"opponent {type(self.opponent).__name__}.act returned shape {opp.shape}, "
-                                 f"expected {want}")
-            full[:, self.observer.slices[t]] = opp
+                                 f"expected {want}{also}")
+            full[:, self.observer.slices[t]] = opp[..., :ACT_DIM]
             if t in self._sensed:
-                self.senses[t].set_actions((opp[..., 5] > 0).astype(np.float64), None)
+                self.senses[t].set_actions((opp[..., 5] > 0).astype(np.float64), opp[..., ACT_DIM:])
         command, kick, lob, dribble = decode(full, self.config.robot)
         ref = self.referee
         ref.begin_step()
@@ -310,7 +315,8 @@ class SoccerVectorEnv:
         t = TEAMS.index(t) if isinstance(t, str) else t
         return TeamView(TEAMS[t], self.num_fields, self.sizes[t], self.sizes[1 - t], self.config.field,
                         self.config.control_period, self._view_sources[t],
-                        sensed=self.config.sensing.of(t) is not None)
+                        sensed=self.config.sensing.of(t) is not None, obs_features=self._obs_names[t],
+                        sections=self._sections[t])
 
     def _truth(self, t: int) -> dict:
         """The true state of team ``t``'s world in its frame, name -> function (what

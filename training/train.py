@@ -415,20 +415,52 @@ def _opponent(spec: str, meta: Any, path: pathlib.Path | None, deterministic: bo
 
 def evaluate(team: Any, opponent: Any, sizes: tuple[int, int], cfg: TrainConfig, label: str) -> dict[str, Any]:
     """``cfg.eval_matches`` matches of ``team`` against ``opponent`` (factories of fresh
-    TeamPolicies), ``team`` blue in the first half, yellow in the rest; ``sizes`` = (team's,
-    opponent's) robots; fixed seeds (the same matches every time: both sides' batches seeded
-    ``cfg.seed + 7777``). A `soccer_env.evaluation.play_pairing`; returns counts and rates
-    from ``team``'s point of view."""
-    from soccer_env.evaluation import Entrant, play_pairing
+    TeamPolicies), ``team`` blue in the first half (ceil), yellow in the rest; ``sizes`` =
+    (team's, opponent's) robots; fixed seeds (the same matches every time: both sides'
+    batches seeded ``cfg.seed + 7777``, `soccer_env.evaluation.batches`). ``team`` plays
+    under the learner's sensing and radio sections of the training env and ``opponent``
+    under the training opponent's, on either side (`side_options`). Returns counts and
+    rates from ``team``'s point of view."""
+    from soccer_env.evaluation import batches
+    from soccer_env.match import play_match
 
-    r = play_pairing(Entrant("learner", team), Entrant(label, opponent), matches=cfg.eval_matches,
-                     duration=cfg.eval_duration, team_size=sizes, fields=(cfg.eval_matches + 1) // 2,
-                     seed=cfg.seed + 7_777, seed_step=0, nthread=cfg.nthread, **cfg.eval_options)
-    d = r.goal_difference
+    t0 = time.perf_counter()
+    goals = []
+    for a_blue, count in batches(cfg.eval_matches, (cfg.eval_matches + 1) // 2):
+        me, them = team(), opponent()
+        blue, yellow = (me, them) if a_blue else (them, me)
+        r = play_match(blue, yellow, team_size=sizes if a_blue else sizes[::-1], duration=cfg.eval_duration,
+                       seed=cfg.seed + 7_777, fields=count, nthread=cfg.nthread, **side_options(cfg, a_blue))
+        goals.append(r.goals if a_blue else r.goals[:, ::-1])
+    g = np.concatenate(goals)
+    d = g[:, 0] - g[:, 1]
     return {"opponent": label, "matches": len(d), "wins": int((d > 0).sum()), "draws": int((d == 0).sum()),
             "losses": int((d < 0).sum()), "win_rate": float((d > 0).mean()), "goal_diff": float(d.mean()),
-            "goals_for": int(r.goals[:, 0].sum()), "goals_against": int(r.goals[:, 1].sum()),
-            "eval_seconds": round(r.wall_time, 2)}
+            "goals_for": int(g[:, 0].sum()), "goals_against": int(g[:, 1].sum()),
+            "eval_seconds": round(time.perf_counter() - t0, 2)}
+
+
+SECTIONS = ("sensing", "radio")
+"""Env sections an evaluation match plays under per side (`side_options`)."""
+
+
+def side_options(cfg: TrainConfig, learner_blue: bool) -> dict[str, Any]:
+    """Options of an evaluation match with the learner blue (or yellow): `eval_options` plus
+    the training env's ``sensing`` and ``radio`` sections, the learner's own (blue in
+    training) on the learner's side and the training opponent's on the other."""
+    from soccer_env.config import EnvConfig
+
+    opts = cfg.eval_options
+    if not any(k in cfg.env for k in SECTIONS):
+        return opts
+    env = EnvConfig.from_dict({k: v for k, v in cfg.env.items() if k in SECTIONS})
+    for name in SECTIONS:
+        per_team = getattr(env, name)
+        if not per_team.any:
+            continue
+        mine, theirs = (None if s is None else s.to_dict() for s in (per_team.blue, per_team.yellow))
+        opts[name] = {"blue": mine, "yellow": theirs} if learner_blue else {"blue": theirs, "yellow": mine}
+    return opts
 
 
 def raw_bench(vec: Any, seconds: float, seed: int) -> dict[str, float]:

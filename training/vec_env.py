@@ -14,8 +14,9 @@ uncontrolled team is the ``opponent`` TeamPolicy, run inside the vector env as u
 ``controlled="both"`` gives self-play with one shared policy for both teams.
 
 Spaces: ``observation_space`` = the vector env's ``single_observation_space`` (float32,
-``obs_dim``); ``action_space`` = Box(-1, 1, (6,)) at ``action_level="motion"`` (see
-`soccer_env.actions`) or Discrete(8) at ``action_level="role"`` (9 with ``role_auto``) (`agents.cambada.ROLES`).
+``obs_dim``); ``action_space`` = Box(-1, 1, (6 + k,)) at ``action_level="motion"`` (see
+`soccer_env.actions`; k = ``radio.message_dims`` learned message values, 0 by default) or
+Discrete(8) at ``action_level="role"`` (9 with ``role_auto``) (`agents.cambada.ROLES`).
 
 Episode ends (the vector env autoresets each field): all slots of an ended field are
 ``done`` together and their ``infos[i]`` hold
@@ -116,7 +117,7 @@ class SoccerSB3VecEnv(VecEnv):
         return obs.reshape(self.num_envs, -1)
 
     def step_async(self, actions: np.ndarray) -> None:
-        """Remember ``actions``: (num_envs, 6) motion or (num_envs,) role indices."""
+        """Remember ``actions``: (num_envs, 6 + message_dims) motion or (num_envs,) role indices."""
         self._actions = actions
 
     def step_wait(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, list[dict]]:
@@ -233,9 +234,11 @@ class SoccerSB3VecEnv(VecEnv):
             if a.shape not in ((N,), (N, 1)):
                 raise ValueError(f"role actions must have shape (num_envs,) = ({N},), got {a.shape}")
             return a.reshape(B, A)
-        if a.shape != (N, ACT_DIM):
-            raise ValueError(f"motion actions must have shape (num_envs, {ACT_DIM}) = ({N}, {ACT_DIM}), got {a.shape}")
-        return a.reshape(B, A, ACT_DIM)
+        dim = ACT_DIM + self.venv.message_dims
+        if a.shape != (N, dim):
+            extra = f" ({ACT_DIM} motion values, then {self.venv.message_dims} message values)" if dim > ACT_DIM else ""
+            raise ValueError(f"motion actions must have shape (num_envs, {dim}) = ({N}, {dim}){extra}, got {a.shape}")
+        return a.reshape(B, A, dim)
 
 
 __all__ = ["SoccerSB3VecEnv"]
