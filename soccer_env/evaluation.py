@@ -557,8 +557,9 @@ def random_actions(env: Any, seed: int | np.random.Generator = 0, pool: int = 0)
             return np.argmax(weights if mask is None else weights * mask, axis=-1)
 
         return discrete
+    dim = int(env.single_action_space.shape[-1])  # 6 motion values (+ radio.message_dims message values)
     if pool > 0:
-        drawn = rng.uniform(-1.0, 1.0, (pool, B, A, 6))
+        drawn = rng.uniform(-1.0, 1.0, (pool, B, A, dim))
         i = [0]
 
         def pooled() -> np.ndarray:
@@ -566,7 +567,7 @@ def random_actions(env: Any, seed: int | np.random.Generator = 0, pool: int = 0)
             return drawn[i[0] % pool]
 
         return pooled
-    return lambda: rng.uniform(-1.0, 1.0, (B, A, 6))
+    return lambda: rng.uniform(-1.0, 1.0, (B, A, dim))
 
 
 def team_actions(env: Any, team: TeamPolicy | str, seed: int = 1) -> Callable[[], np.ndarray]:
