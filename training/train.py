@@ -9,7 +9,10 @@
 (``--config``: a path, or a name in ``training/configs/``; default ``role_5v5_vs_chase``) <
 command-line flags (one per `TrainConfig` field, ``--n-steps 64``; ``--env KEY=VALUE``
 sets one `EnvConfig` option of the training env, dotted keys for sections:
-``--env reward.ball_progress=0.1``; values are parsed as YAML).
+``--env reward.ball_progress=0.1``; values are parsed as YAML). Partial observability:
+``--env sensing.fov=120 --env radio.quality=0.5`` (both teams) or ``--env sensing.blue.fov=120``
+(the learner only; it is blue in training); evaluation matches play each side under its
+training sections (`side_options`) and the checkpoint records them (docs/training.md).
 
 One shared policy drives every controlled robot (blue) on every field (parameter sharing,
 see `training.vec_env`). Steps below are SB3 timesteps: one per controlled robot per env
