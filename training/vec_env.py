@@ -52,6 +52,7 @@ import numpy as np
 from stable_baselines3.common.monitor import Monitor
 from stable_baselines3.common.vec_env import VecEnv
 
+from soccer_env.actions import ACT_DIM
 from soccer_env.vector import SoccerVectorEnv
 
 
