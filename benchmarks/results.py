@@ -71,6 +71,24 @@ def _coordination() -> dict[str, Any]:
     return data
 
 
+def _coordination_grid() -> dict[str, Any]:
+    import tempfile
+
+    from benchmarks.coordination_grid import run
+
+    out = ROOT / "docs" / "img"  # the figure is kept: docs/img/coordination_grid.png
+    with tempfile.TemporaryDirectory() as tmp:
+        data, failed = run(["--json", "--out", tmp])
+        png = pathlib.Path(tmp) / "grid.png"
+        if png.exists():
+            out.mkdir(parents=True, exist_ok=True)
+            (out / "coordination_grid.png").write_bytes(png.read_bytes())
+    data.pop("files", None)
+    data["shape_met"] = not failed
+    data["shape_failed"] = failed
+    return data
+
+
 def _speed() -> dict[str, Any]:
     from benchmarks.speed import run
 
@@ -87,6 +105,7 @@ BENCHMARKS: dict[str, tuple[str, Callable[[], dict[str, Any]]]] = {
     "tournament": ("soccer-env bench tournament A --vs B --matches 20 --duration 180 --team-size 5, for (A, B) = "
                    "(chase, static), (chase, random), (cambada, chase)", _tournament),
     "coordination": ("python -m benchmarks.coordination all --json", _coordination),
+    "coordination_grid": ("python -m benchmarks.coordination_grid --json", _coordination_grid),
 }
 """Record name -> (the equivalent command, the measurement)."""
 
@@ -201,9 +220,32 @@ def render_coordination(rec: dict[str, Any]) -> str:
             f"{st['predictor']}; the seed's figure-2 shape is {met}.\n\n" + "\n".join(rows))
 
 
+def render_coordination_grid(rec: dict[str, Any]) -> str:
+    d = rec["data"]
+    q, f = d["qualities"], d["fovs"]
+    head = "| strategy | quality \\ FOV | " + " | ".join(f"{x:.0f}°" for x in f) + " |"
+    rows = [head, "|---|---|" + "---|" * len(f)]
+    for s, rate in d["success"].items():
+        for i, qi in enumerate(q):
+            cells = " | ".join(f"{100 * v:.1f} %" for v in rate[i])
+            rows.append(f"| {s if i == 0 else ''} | {100 * qi:.0f} % | {cells} |")
+    sh = d["shape"]
+    shape = (f"explicit rises by {sh['explicit_rise_quality']:.1f} points from quality 0 to 1 (spread over FOV "
+             f"{sh['explicit_fov_spread']:.1f}); implicit rises by {sh['implicit_rise_fov']:.1f} points from the "
+             f"smallest to the largest FOV (spread over quality {sh['implicit_quality_spread']:.1f}); implicit+belief "
+             f"is at worst {sh['belief_margin_min']:+.1f} points from the better of the two")
+    verdict = "the seed's figure-2 shape is met" if d["shape_met"] else \
+        "the seed's figure-2 shape is NOT met: " + "; ".join(d.get("shape_failed", []))
+    decisions = sum(sum(map(sum, v)) for v in d["decisions"].values())
+    return (_source(rec) + f" CAMBADA vs CAMBADA 5v5, {d['fields']} fields x {d['duration']:.0f} s per cell, "
+            f"{decisions:,} free-ball decisions; coordination success of blue per cell; {verdict}.\n\n"
+            + "\n".join(rows) + f"\n\nShape: {shape}.\n\n![grid](img/coordination_grid.png)")
+
+
 RENDERERS: dict[str, Callable[[dict[str, Any]], str]] = {
     "cambada": render_cambada, "shipped_5v5": render_tournament, "shipped_3v3": render_tournament,
     "speed": render_speed, "tournament": render_tournament, "coordination": render_coordination,
+    "coordination_grid": render_coordination_grid,
 }
 
 def render(page: str, records: pathlib.Path = RECORDS) -> str:
