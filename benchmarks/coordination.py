@@ -230,8 +230,8 @@ def dynamic(fields: int = 32, duration: float = 120.0, team_size: int = 5, seed:
             opponent: str = "cambada", progress: bool = True) -> dict:
     """The seed's real-play experiment: CAMBADA (blue) plays ``opponent`` on ``fields``
     fields with full information (field of view 360 deg, lossless radio) but each robot's
-    own noisy perception of its teammates (``noise_base + noise_per_m * d`` m), as on real
-    robots whose world models differ slightly. Every control cycle in play with the ball
+    own noisy perception (``noise_base + noise_per_m * d`` m, the env's sensing section,
+    on CAMBADA's teams), as on real robots whose world models differ slightly. Every control cycle in play with the ball
     free is a decision; it succeeds when exactly one field player goes for the ball (the
     team's ``approaching``: Striker, or a Receiver catching a pass). Each decision
     is logged with dt = the difference of the two smallest times to the ball of the field
@@ -244,16 +244,19 @@ def dynamic(fields: int = 32, duration: float = 120.0, team_size: int = 5, seed:
     from soccer_env.match import play_match
 
     model = make_predictor(predictor)
-    sensor = SensorSpec(noise_base=noise_base, noise_per_m=noise_per_m)
-    team = CambadaTeam(predictor=model, sensor=sensor)
-    opp = CambadaTeam(predictor=model, sensor=sensor) if opponent == "cambada" else opponent
+    team = CambadaTeam(predictor=model)
+    opp = CambadaTeam(predictor=model) if opponent == "cambada" else opponent
+    # The noise is the env's sensing section (360 deg, no range limit, no occlusion), for
+    # CAMBADA's teams only (another opponent plays with full information, as before).
+    noise = {"noise_base": noise_base, "noise_per_m": noise_per_m}
+    sensing = noise if opponent == "cambada" else {"blue": noise}
     start = time.perf_counter()
     with _progress(progress) as bar:
         steps = int(round(duration / EnvConfig().control_period))
         task = bar.add_task("dynamic play", total=steps) if bar else None
         log = DecisionLog(team, None if bar is None else lambda: bar.advance(task))
         play_match(team, opp, team_size=team_size, duration=duration, seed=seed, fields=fields, on_step=log,
-                   team_seed=seed + 1)
+                   team_seed=seed + 1, sensing=sensing)
     dt, ok = np.concatenate(log.dts), np.concatenate(log.oks)
     return {"dt": dt, "ok": ok, "success": float(ok.mean()), "decisions": int(len(ok)),
             "seconds": time.perf_counter() - start, "tree": fit_tree(dt, ok), "fields": fields,

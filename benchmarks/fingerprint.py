@@ -22,7 +22,8 @@ Cases:
   learner alone is played by CAMBADA), vs CAMBADA.
 * ``cambada_variants``: non-default CAMBADA teams against each other: a lossy, late radio
   with limited, noisy perception and pure implicit coordination (blue) against explicit
-  coordination with the volley, guards and open set plays off (yellow), 3v3.
+  coordination with the volley, guards and open set plays off and a lossy radio (yellow),
+  3v3; the perception and the radios are the env's ``sensing`` and ``radio`` sections.
 * ``observations``: the vector env's observations, state and rewards at the motion level
   (5v5 vs CAMBADA, seeded random actions, 30 s episodes with autoreset).
 """
@@ -141,30 +142,24 @@ def observations_case(steps: int, fields: int, seed: int = 0) -> str:
     return h.hexdigest()
 
 
-def _cambada(options: dict, sensor=None):
-    """A CambadaTeam with flat ``options`` (``strategy`` for the coordination strategy), on
-    either side of the change to `CambadaParams` (so digests compare across it)."""
-    from agents.cambada import CambadaTeam
+def _cambada(options: dict):
+    """A CambadaTeam with flat ``options`` (``strategy`` for the coordination strategy)."""
+    from agents.cambada import CambadaParams, CambadaTeam
 
-    try:
-        from agents.cambada import CambadaParams
-    except ImportError:  # the keyword constructor of before CambadaParams
-        old = {("coordination" if k == "strategy" else k): v for k, v in options.items()}
-        return CambadaTeam(sensor=sensor, **old)
-    return CambadaTeam(CambadaParams.from_dict(options), sensor=sensor)
+    return CambadaTeam(CambadaParams.from_dict(options))
 
 
 def cambada_variants_case(steps: int, fields: int, seed: int = 0) -> str:
-    """Digest of two non-default CAMBADA teams (see module doc), 3v3."""
-    from soccer_env.perception import SensorSpec
-
-    blue = _cambada({"radio_quality": 0.6, "radio_latency": 0.08, "strategy": "implicit", "hysteresis": 0.5},
-                    sensor=SensorSpec(fov=120.0, range=9.0, noise_base=0.05, noise_per_m=0.02, occlusion=True))
-    yellow = _cambada({"strategy": "explicit", "volley": False, "guards": False, "open_setplays": False,
-                       "radio_quality": 0.8})
+    """Digest of two non-default CAMBADA teams (see module doc), 3v3. Their perception and
+    radios are the env's sections (the digest changed when they moved there from
+    CAMBADA's own ``sensor=`` and ``radio_*`` options)."""
+    blue = _cambada({"strategy": "implicit", "hysteresis": 0.5})
+    yellow = _cambada({"strategy": "explicit", "volley": False, "guards": False, "open_setplays": False})
+    sensing = {"blue": {"fov": 120.0, "range": 9.0, "noise_base": 0.05, "noise_per_m": 0.02, "occlusion": True}}
+    radio = {"blue": {"quality": 0.6, "latency": 0.08}, "yellow": {"quality": 0.8}}
     h = _Hasher()
     soccer_env.play_match(blue, yellow, team_size=3, duration=steps * 0.04, seed=seed, fields=fields, nthread=1,
-                          on_step=lambda env: _hash_env(h, env))
+                          on_step=lambda env: _hash_env(h, env), sensing=sensing, radio=radio)
     return h.hexdigest()
 
 

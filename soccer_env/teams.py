@@ -46,6 +46,8 @@ VIEW_FIELDS: dict[str, str] = {
                   "teammates, opponents, visibility and ages); full information without the sensing section.",
     "radio": "the team's radio: ``view.radio.channel(name, size)`` is a `soccer_env.comms.TeamRadio` for the team's "
              "own payloads with the radio section's period, packet loss and latency (lossless without it).",
+    "sensing_noise": "(B, 2) (m, m/m): the sensing section's position-noise std at distance 0 and its growth per "
+                     "metre in force on each field (``noise_base``, ``noise_per_m``); zeros without the section.",
 }
 """The lazily computed values of a `TeamView`: name -> shape, units and meaning (team frame)."""
 

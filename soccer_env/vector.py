@@ -373,6 +373,7 @@ class SoccerVectorEnv:
             "episode_start": lambda: self._episode_start.copy(),
             "perception": lambda: self._perception(t),
             "radio": lambda: Radio(self.senses[t]),
+            "sensing_noise": lambda: self._sensing_noise(t),
         }
         TeamView.check_sources(sources)
         return sources
@@ -385,6 +386,12 @@ class SoccerVectorEnv:
         T = self.senses[t].truth
         return full_perception(T["pos"](), T["yaw"](), T["vel"]()[..., :2], T["ball_pos"](), T["ball_vel"](),
                                T["opp_pos"]())
+
+    def _sensing_noise(self, t: int) -> np.ndarray:
+        """(B, 2) team ``t``'s noise_base and noise_per_m in force per field (zeros: sensing off)."""
+        p = self.senses[t].params
+        zero = np.zeros(self.num_fields)
+        return np.stack([p.get("noise_base", zero), p.get("noise_per_m", zero)], axis=-1)
 
     def __getstate__(self) -> dict:
         """Pickle (and deep-copy) support: everything but the renderer and the `TeamView`

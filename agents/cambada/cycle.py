@@ -2,6 +2,31 @@
 
 All arrays have a leading field dimension B; positions are in the team frame (x towards
 the goal attacked), metres.
+
+**The ball and the opponents.** No layer reads the true state (`TeamView.ball_pos`,
+``ball_vel``, ``opp_pos``: under the env's sensing section they raise); they read the
+estimates here, built from the team's perception (`TeamView.perception`) and world model:
+
+* per robot, where a robot decides for itself (the Striker's aim and shot, its empty-goal
+  lob, the set-piece circle it keeps out of): ``ball`` its own sighting while it sees the
+  ball, else its world model's integrated belief (`WorldModel.ball`); ``opps`` its world
+  model's opponents (`WorldModel.opps`, the last sighting of each), ``opp_known`` whether
+  it has seen them yet; ``goal_open_own`` from those;
+* per team, where the computation is the team's (the coach's formation targets, set-piece
+  detection and calls, the Barrier spots, the guards, the open spot): ``team_ball`` the
+  own sighting of the robot that perceives the ball best (the smallest age since it last
+  saw the ball, ties to the robot nearest to the ball it sees), ``team_opps`` per opponent
+  the freshest sighting among the team's robots (ties to the lowest robot index),
+  ``team_opp_known`` whether any robot has seen it; ``goal_open`` from those. This models
+  CAMBADA's coach on the base station, which hears every robot's perception; the model
+  assumes it hears them at once and without loss (the radio section applies to the
+  robot-to-robot packets only).
+
+An opponent nobody has seen yet stands at `FAR` in these estimates (it is near nothing).
+Without the sensing section every robot perceives everything exactly, so every estimate
+is the true state (bit for bit). With ``coordination.full_information`` every estimate is
+the true state (`TeamView.true`) even under sensing: the oracle of before partial
+observability.
 """
 
 from __future__ import annotations
@@ -11,6 +36,7 @@ import functools
 
 import numpy as np
 
+from soccer_env.perception import Perception
 from soccer_env.teams import TeamView
 from agents.cambada.geometry import norm2
 from agents.cambada.worldmodel import WorldModel
@@ -19,6 +45,8 @@ from soccer_env.referee import DROPPED_BALL, PLAY
 GOAL_GUARD_RADIUS = 2.5
 """The goal attacked counts as unguarded with no opponent within this distance of its
 centre, m (the empty-goal lob and the volley set play)."""
+FAR = 1e6
+"""Where an opponent not yet seen stands in the estimates, m."""
 
 
 @dataclasses.dataclass
@@ -44,21 +72,48 @@ class Cycle:
     opp_sp: np.ndarray
     """(B,) bool: their set piece."""
     goal_open: np.ndarray
-    """(B,) bool: no opponent within `GOAL_GUARD_RADIUS` of the centre of the goal attacked."""
+    """(B,) bool: no opponent within `GOAL_GUARD_RADIUS` of the centre of the goal attacked
+    (team estimate)."""
+    ball: np.ndarray
+    """(B, n, 2) the ball as robot i estimates it (module doc)."""
+    opps: np.ndarray
+    """(B, n, m, 2) the opponents as robot i estimates them (`FAR`: not seen yet)."""
+    opp_known: np.ndarray
+    """(B, n, m) bool: robot i has seen that opponent."""
+    goal_open_own: np.ndarray
+    """(B, n) bool: `goal_open` in robot i's own estimate."""
+    team_ball: np.ndarray
+    """(B, 2) the team's ball estimate (module doc)."""
+    team_ball_vel: np.ndarray
+    """(B, 2) its velocity, m/s."""
+    team_opps: np.ndarray
+    """(B, m, 2) the team's opponent estimates (`FAR`: not seen yet)."""
+    team_opp_known: np.ndarray
+    """(B, m) bool: some robot has seen that opponent."""
 
     @classmethod
-    def build(cls, view: TeamView, wm: WorldModel, inbox: np.ndarray, age: np.ndarray,
-              field_player: np.ndarray) -> Cycle:
-        B, n = view.pos.shape[:2]
-        m = view.opp_pos.shape[1]
+    def build(cls, view: TeamView, wm: WorldModel, seen: Perception, inbox: np.ndarray, age: np.ndarray,
+              field_player: np.ndarray, full_information: bool = False) -> Cycle:
+        B, n, m = view.num_fields, view.n, view.m
+        if full_information:
+            truth_ball, truth_vel = view.true("ball_pos")[:, :2], view.true("ball_vel")[:, :2]
+            truth_opps = view.true("opp_pos")
+            ball = np.broadcast_to(truth_ball[:, None], (B, n, 2))
+            opps = np.broadcast_to(truth_opps[:, None], (B, n, m, 2))
+            opp_known = np.ones((B, n, m), bool)
+            team_ball, team_vel, team_opps = truth_ball, truth_vel, truth_opps
+            team_known = np.ones((B, m), bool)
+        else:
+            ball, opps, opp_known, team_ball, team_vel, team_opps, team_known = _estimates(view, wm, seen)
         others = ~np.eye(n, dtype=bool)[None]
         obstacles = np.concatenate([wm.mates, wm.opps], axis=2)
-        obstacle_ok = np.concatenate([wm.mate_ok & others, np.ones((B, n, m), bool)], axis=2)
+        obstacle_ok = np.concatenate([wm.mate_ok & others, opp_known], axis=2)
         setpiece = (view.phase != PLAY) & (view.phase != DROPPED_BALL)
         goal = np.array([view.field.half_length, 0.0])
         return cls(view, wm, inbox, age, age <= wm.staleness, field_player, obstacles, obstacle_ok,
                    setpiece & (view.restart_ours > 0), setpiece & (view.restart_ours < 0),
-                   (norm2(view.opp_pos - goal) > GOAL_GUARD_RADIUS).all(1))
+                   (norm2(team_opps - goal) > GOAL_GUARD_RADIUS).all(1), ball, opps, opp_known,
+                   (norm2(opps - goal) > GOAL_GUARD_RADIUS).all(2), team_ball, team_vel, team_opps, team_known)
 
     @functools.cached_property
     def their_circle(self) -> np.ndarray:
@@ -77,9 +132,31 @@ class Cycle:
 
     @property
     def m(self) -> int:
-        return self.view.opp_pos.shape[1]
+        return self.view.m
 
     @property
     def k(self) -> int:
         """Number of field players."""
         return int(self.field_player.sum())
+
+
+def _estimates(view: TeamView, wm: WorldModel, seen: Perception) -> tuple[np.ndarray, ...]:
+    """The per-robot and team estimates of the ball and the opponents (module doc), from
+    the perception ``seen`` and the world model (after its update)."""
+    B, n, m = view.num_fields, view.n, view.m
+    ball = np.where(seen.sees_ball[..., None], seen.ball, wm.ball)
+    ball_age = np.where(seen.sees_ball, 0.0, np.inf) if seen.ball_age is None else seen.ball_age
+    opp_age = np.where(seen.sees_opp, 0.0, np.inf) if seen.opp_age is None else seen.opp_age
+    opp_known = np.isfinite(opp_age) | seen.sees_opp
+    opps = np.where(opp_known[..., None], wm.opps, FAR)
+    # The team's ball: the freshest own sighting, ties to the robot nearest to its ball.
+    fresh = ball_age == ball_age.min(1, keepdims=True)
+    best = np.argmin(np.where(fresh, norm2(seen.ball - view.pos), np.inf), axis=1)
+    rows = np.arange(B)
+    team_ball, team_vel = seen.ball[rows, best], seen.ball_vel[rows, best]
+    # The team's opponents: per opponent the freshest sighting.
+    who = np.argmin(opp_age, axis=1)                                    # (B, m)
+    team_opps = seen.opps[rows[:, None], who, np.arange(m)[None, :]]
+    team_known = opp_known.any(1)
+    team_opps = np.where(team_known[..., None], team_opps, FAR)
+    return ball, opps, opp_known, team_ball, team_vel, team_opps, team_known

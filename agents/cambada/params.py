@@ -1,13 +1,15 @@
 """The CAMBADA team's tunable parameters: one frozen, nested dataclass.
 
-`CambadaParams` groups the options by layer (``coordination``, ``radio``, ``striker``,
-``support``, ``setplays``) plus the ``formation`` name. Runtime objects (robot spec,
-time-to-ball model, sensor, perception seed) are not parameters: they are keywords of
-`agents.cambada.CambadaTeam`.
+`CambadaParams` groups the options by layer (``coordination``, ``striker``, ``support``,
+``setplays``) plus the ``formation`` name. Runtime objects (robot spec, time-to-ball model)
+are not parameters: they are keywords of `agents.cambada.CambadaTeam`. What the robots
+perceive and how their radio behaves are not CAMBADA's either: they are the env's
+``sensing`` and ``radio`` sections (`soccer_env.sensing`); the old ``radio`` section
+(``radio_quality`` etc.) is an error naming them.
 
 `CambadaParams.from_dict` takes nested section dicts, flat leaf names (a leaf name that is
 unique across sections, e.g. ``{"tackle": False}``) or ``<section>_<leaf>`` names
-(``{"radio_quality": 0.5}``), which is what env configs and trained checkpoints store.
+(``{"striker_tackle": False}``), which is what env configs and trained checkpoints store.
 Values are checked when a dataclass is built; errors name the option.
 """
 
@@ -53,28 +55,17 @@ class CoordinationParams:
     """Credit for the last Striker in the time-to-ball comparison, s (>= 0)."""
     coach_period: float = 1.0
     """Time between two positioning assignments by the coach, s (> 0)."""
+    full_information: bool = False
+    """Decisions read the true ball and opponents (``TeamView.true``) even under the env's
+    sensing section (an oracle: the behaviour of before partial observability); perception
+    and the world model still perceive. False: every decision reads the team's own estimates
+    (`cycle.Cycle`), equal to the truth without the sensing section."""
 
     def __post_init__(self) -> None:
         check_strategy(self.strategy)
         _set(self, "hysteresis", _number("coordination", "hysteresis", self.hysteresis, 0.0))
         _set(self, "coach_period", _number("coordination", "coach_period", self.coach_period, 0.0, low_open=True))
-
-
-@dataclasses.dataclass(frozen=True)
-class RadioParams:
-    """The team radio (`soccer_env.comms.TeamRadio`)."""
-
-    quality: float = 1.0
-    """Probability that a packet arrives, in [0, 1]."""
-    latency: float = 0.0
-    """Delay of a packet, s (>= 0)."""
-    period: float = 0.1
-    """Broadcast period, s (> 0)."""
-
-    def __post_init__(self) -> None:
-        _set(self, "quality", _number("radio", "quality", self.quality, 0.0, 1.0))
-        _set(self, "latency", _number("radio", "latency", self.latency, 0.0))
-        _set(self, "period", _number("radio", "period", self.period, 0.0, low_open=True))
+        _set(self, "full_information", _flag("coordination", "full_information", self.full_information))
 
 
 @dataclasses.dataclass(frozen=True)
@@ -164,8 +155,6 @@ class CambadaParams:
     "balanced", "defensive", "attacking")."""
     coordination: CoordinationParams = dataclasses.field(default_factory=CoordinationParams)
     """Who goes for the ball (strategy, hysteresis) and the coach's period."""
-    radio: RadioParams = dataclasses.field(default_factory=RadioParams)
-    """The team radio."""
     striker: StrikerParams = dataclasses.field(default_factory=StrikerParams)
     """The Striker."""
     support: SupportParams = dataclasses.field(default_factory=SupportParams)
@@ -186,9 +175,10 @@ class CambadaParams:
     def from_dict(cls, d: dict | None) -> CambadaParams:
         """Parameters from ``d``: section names mapping to dicts of their fields
         (``{"striker": {"tackle": False}}``), leaf names unique across sections
-        (``{"tackle": False}``), ``<section>_<leaf>`` (``{"radio_quality": 0.5}``) and
+        (``{"tackle": False}``), ``<section>_<leaf>`` (``{"striker_tackle": False}``) and
         ``formation``. Unset options keep their defaults. ValueError names an unknown,
-        ambiguous, repeated or badly valued option."""
+        ambiguous, repeated or badly valued option, and the env's radio section for the
+        removed ``radio`` options."""
         if d is None:
             return cls()
         if isinstance(d, CambadaParams):
@@ -198,6 +188,7 @@ class CambadaParams:
         top: dict[str, Any] = {}
         sections: dict[str, dict[str, Any]] = {name: {} for name in _SECTIONS}
         for key, value in d.items():
+            _removed(key)
             if key == "formation":
                 top[key] = value
             elif key in _SECTIONS:
@@ -233,8 +224,19 @@ class CambadaParams:
         return sorted(set(names))
 
 
-_SECTIONS: dict[str, type] = {"coordination": CoordinationParams, "radio": RadioParams, "striker": StrikerParams,
+_SECTIONS: dict[str, type] = {"coordination": CoordinationParams, "striker": StrikerParams,
                               "support": SupportParams, "setplays": SetPlayParams}
+
+_RADIO_LEAVES = ("quality", "latency", "period")
+"""The leaves of CAMBADA's former ``radio`` section (now the env's radio section)."""
+
+
+def _removed(key: str) -> None:
+    """ValueError for an option of the removed ``radio`` section, naming the env's."""
+    if key == "radio" or key in _RADIO_LEAVES or (key.startswith("radio_") and key[6:] in _RADIO_LEAVES):
+        raise ValueError(f"cambada option {key!r} is gone: CAMBADA's radio is the env's radio section now; give "
+                         "radio={'quality': ..., 'latency': ..., 'period': ...} to the env (soccer_env.vector_env, "
+                         "play_match, EnvConfig; per team {'blue': {...}, 'yellow': {...}}, soccer_env.sensing.RadioSpec)")
 
 
 def _leaves(section: str) -> list[str]:
@@ -283,7 +285,7 @@ def render_doc(text: str) -> str:
     return replace_block(text, "cambada_options", options_table(), DOC.name)
 
 
-__all__ = ["CambadaParams", "CoordinationParams", "RadioParams", "SetPlayParams", "StrikerParams", "SupportParams",
+__all__ = ["CambadaParams", "CoordinationParams", "SetPlayParams", "StrikerParams", "SupportParams",
            "options_table", "render_doc"]
 
 

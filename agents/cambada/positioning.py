@@ -77,14 +77,14 @@ class Coach:
             self.formation = Formation(self.formation_name, field)
         return self.formation
 
-    def update(self, view) -> None:
-        """Advance the clocks by the view's ``dt`` and assign the fields that are due."""
+    def update(self, view, ball: np.ndarray) -> None:
+        """Advance the clocks by the view's ``dt`` and assign the fields that are due, for the
+        ball at ``ball`` (B, 2) (the team's estimate, `cycle.Cycle.team_ball`)."""
         self.clock += view.dt
         due = self.clock >= self.period
         if not due.any():
             return
         k = int(self.field_player.sum())
-        ball = view.ball_pos[:, :2]
         targets = self.formation.targets(ball, k)
         order = priority_order(targets, ball)
         active = np.broadcast_to(self.field_player, view.pos.shape[:2])

@@ -113,10 +113,10 @@ class SetPlay:
         self.blocked = np.where(went_live & had_toucher, toucher_prev, self.blocked)
         self.block_clock = np.where(went_live & had_toucher, 0.0, self.block_clock + view.dt)
         # Anyone else touching the ball lifts the restriction.
-        ball = view.ball_pos[:, None, :2]
+        ball = c.team_ball[:, None]
         mate_touch = norm2(view.pos - ball) < TOUCH_DISTANCE
         mate_touch[np.arange(c.B), np.maximum(self.blocked, 0)] = False
-        other_touch = mate_touch.any(1) | (norm2(view.opp_pos - ball) < TOUCH_DISTANCE).any(1)
+        other_touch = mate_touch.any(1) | (norm2(c.team_opps - ball) < TOUCH_DISTANCE).any(1)
         self.blocked = np.where((self.block_clock > DOUBLE_TOUCH_TIME) | other_touch, -1, self.blocked)
 
     def _live_volley(self, c: Cycle, prev_role: np.ndarray, went_live: np.ndarray) -> None:
@@ -130,22 +130,22 @@ class SetPlay:
             return
         r = np.maximum(self.volley_robot, 0)
         me = view.pos[np.arange(c.B), r]
-        ball, bvel = view.ball_pos[:, :2], view.ball_vel[:, :2]
+        ball, bvel = c.team_ball, c.team_ball_vel
         rel = ball - me
         away = ((rel * bvel).sum(-1) > 0) & (norm2(rel) > 0.6)
         stopped = (norm2(bvel) < 0.3) & (norm2(rel) > self.robot.grab_distance)  # the lay-off fell short
-        theirs = (norm2(view.opp_pos - ball[:, None]) < TOUCH_DISTANCE).any(1)
+        theirs = (norm2(c.team_opps - ball[:, None]) < TOUCH_DISTANCE).any(1)
         end = away | stopped | theirs | (view.phase != PLAY) | (self.volley_clock > VOLLEY_TIME)
         self.volley_robot = np.where(live & end, -1, self.volley_robot)
 
     def _call(self, c: Cycle, started: np.ndarray) -> None:
         """Our set pieces: their clock, the open spot, clearing, the volley, the Replacer's spot."""
         view, own_sp = c.view, c.own_sp
-        phase, ball = view.phase, view.ball_pos[:, :2]
+        phase, ball = view.phase, c.team_ball
         spot = replacer_spot(ball, phase == CORNER, view.field)
         self.sp_clock = np.where(started, 0.0, self.sp_clock + view.dt)
         if self.p.open_setplays and started.any():
-            self.open_spot[started] = open_spot(ball[started], view.opp_pos[started], view.field,
+            self.open_spot[started] = open_spot(ball[started], c.team_opps[started], view.field,
                                                 self.p.open_spot_distance)
         # Deep in our half the Toucher clears the ball long through the most open line.
         self.clearing = own_sp & (ball[:, 0] < CLEAR_X * view.field.half_length) & (phase != CORNER) & (
@@ -216,7 +216,7 @@ class SetPlay:
             steady = (err < np.radians(2.0)) & (norm2(view.vel[f, :, :2]) < 0.3)
             rep_d = np.where(volley & (~(rep & steady).any(1) | (rep_d > 0.3)), np.inf, rep_d)
         ready = (rep_d < REPLACER_READY) | ~rep.any(1) | (self.sp_clock[f] > self.p.replacer_wait) | self.clearing[f]
-        part = toucher_replacer(sub, self.robot, view.pos[f], view.yaw[f], view.ball_pos[f, :2], self.alone[f, 0],
+        part = toucher_replacer(sub, self.robot, view.pos[f], view.yaw[f], c.team_ball[f], self.alone[f, 0],
                                 self.replacer_spot[f], role[f], c.obstacles[f], c.obstacle_ok[f], view.field,
                                 ready, self.clearing[f], volley, self.volley_robot[f] >= 0, goal)
         out = bh.Command(cmd.vel.copy(), cmd.kick.copy(), cmd.lob.copy(), cmd.dribble.copy())

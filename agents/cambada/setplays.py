@@ -155,11 +155,11 @@ def respect_their_circle(pos: np.ndarray, yaw: np.ndarray, vel: np.ndarray, actu
     """Last filter at their set pieces, whatever the behaviour (the goalie's included): the
     velocity commands ``vel`` (F, n, 3) (normalised, robot frame) of robots at ``pos``
     (F, n, 2) heading ``yaw`` (F, n) rad, moving at ``actual`` (F, n, 2) m/s, with no
-    component into the ``BARRIER_DISTANCE`` circle round ``ball`` (F, 2)
-    (`behaviours.respect_circle`); angular velocity kept."""
+    component into the ``BARRIER_DISTANCE`` circle round ``ball`` (F, 2), or per robot
+    (F, n, 2) (`behaviours.respect_circle`); angular velocity kept."""
     c, s = np.cos(yaw), np.sin(yaw)
     world = np.stack([c * vel[..., 0] - s * vel[..., 1], s * vel[..., 0] + c * vel[..., 1]], -1)
-    world = bh.respect_circle(pos, world, np.broadcast_to(ball[:, None, :], world.shape), BARRIER_DISTANCE, robot,
+    world = bh.respect_circle(pos, world, np.broadcast_to(ball if ball.ndim == 3 else ball[:, None, :], world.shape), BARRIER_DISTANCE, robot,
                               actual)
     scale = np.maximum(np.hypot(world[..., 0], world[..., 1]), 1.0)  # stays a normalised command
     world = world / scale[..., None]

@@ -38,15 +38,16 @@ SHOOT, PASS, CLEAR, DRIBBLE, CATCH, LOB = range(6)
 
 
 def shot_aim(c: Cycle) -> np.ndarray:
-    """(B, n, 2) shot target: 0.3 m behind the goal line, 60 % of the half goal width to the
-    side away from the opponent closest to the goal's centre."""
+    """(B, n, 2) every robot's shot target: 0.3 m behind the goal line, 60 % of the half goal
+    width to the side away from the opponent closest to the goal's centre in the robot's
+    own estimate (`Cycle.opps`)."""
     fs, B, n = c.view.field, c.B, c.n
     gx = fs.half_length
-    opp = c.view.opp_pos
+    opp = c.opps                                                        # (B, n, m, 2)
     d = norm2(opp - np.array([gx, 0.0]))
-    keeper_y = np.take_along_axis(opp[..., 1], np.argmin(d, axis=1)[:, None], 1)[:, 0]
+    keeper_y = np.take_along_axis(opp[..., 1], np.argmin(d, axis=2)[..., None], 2)[..., 0]
     y = np.where(keeper_y > 0, -0.6, 0.6) * fs.goal_width / 2
-    return np.broadcast_to(np.stack([np.full(B, gx + 0.3), y], -1)[:, None, :], (B, n, 2))
+    return np.stack([np.full((B, n), gx + 0.3), y], -1)
 
 
 def on_fields(f: np.ndarray, B: int, n: int, fn, *args, **kwargs) -> bh.Command:
@@ -83,12 +84,11 @@ class Striker:
         carries over). Returns the Command, the robots that start a pass this cycle (B, n)
         bool and their receivers (B, n) (to `PassProtocol.start`)."""
         rb, wm, view = self.robot, c.wm, c.view
-        B, n, m = c.B, c.n, c.m
+        B, n = c.B, c.n
         pos, yaw, hold = view.pos, view.yaw, view.holding
         obstacles, obstacle_ok = c.obstacles, c.obstacle_ok
         goal = np.array([view.field.half_length, 0.0])
-        opp = np.broadcast_to(view.opp_pos[:, None], (B, n, m, 2))
-        opp_ok = np.ones(opp.shape[:-1], bool)
+        opp, opp_ok = c.opps, c.opp_known  # each robot's own estimate
         goal_dist = norm2(aim - pos)
         # Shot, pass and clearance choices matter only on fields where a Striker holds the ball.
         f = np.flatnonzero((hold & mask).any(1))
@@ -97,8 +97,7 @@ class Striker:
         escape = yaw.copy()
         if len(f):
             shot_clear[f] = bh.path_clear(pos[f], aim[f], opp[f], opp_ok[f], clearance=self.p.shot_clearance)
-            receiver[f] = passes.choose_receiver(pos[f], wm.mates[f], wm.mate_ok[f], wm.opps[f],
-                                                 np.ones((len(f), n, m), bool),
+            receiver[f] = passes.choose_receiver(pos[f], wm.mates[f], wm.mate_ok[f], wm.opps[f], opp_ok[f],
                                                  np.broadcast_to(c.field_player, (len(f), n)))
             escape[f] = bh.open_direction(pos[f], yaw[f], opp[f], opp_ok[f], prefer=bh.heading_to(pos[f], aim[f]),
                                           turn_cost=0.6)
@@ -136,7 +135,7 @@ class Striker:
         commitment state of last cycle's Strikers."""
         pos, rng = c.view.pos, self.p.shot_range
         can_shoot = hold & (goal_dist < rng) & shot_clear
-        lob_max = np.where(c.goal_open, self.p.empty_goal_lob, GUARDED_LOB)[:, None]
+        lob_max = np.where(c.goal_open_own, self.p.empty_goal_lob, GUARDED_LOB)  # the robot's own estimate
         can_lob = hold & ~can_shoot & (goal_dist > 4.8) & (goal_dist < lob_max)
         can_pass = hold & (receiver >= 0) & ~can_shoot & ~can_lob
         near_opp = norm2(opp - pos[..., None, :]).min(-1) < 1.0
@@ -156,12 +155,12 @@ class Striker:
         tackled, facing it (``tackle``)."""
         wm, view = c.wm, c.view
         pos, hold = view.pos, view.holding
-        contested = norm2(wm.opps - wm.ball[..., None, :]).min(-1) < 1.5
+        contested = norm2(c.opps - wm.ball[..., None, :]).min(-1) < 1.5
         catch_aim = aim
         if self.p.tackle:
             to_ball = wm.ball - pos
             to_ball = to_ball / np.maximum(norm2(to_ball), 1e-9)[..., None]
-            theirs = (norm2(wm.opps - wm.ball[..., None, :]).min(-1) < 0.42) & ~hold.any(1)[:, None]
+            theirs = (norm2(c.opps - wm.ball[..., None, :]).min(-1) < 0.42) & ~hold.any(1)[:, None]
             catch_aim = np.where(theirs[..., None], pos + 10.0 * to_ball, aim)
         return bh.approach_and_catch(pos, view.yaw, wm.ball, wm.ball_vel, catch_aim, c.obstacles, c.obstacle_ok,
                                      self.robot, behind=np.where(contested, 0.0, 0.5)[..., None], mask=mask & ~hold)

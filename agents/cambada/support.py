@@ -35,13 +35,13 @@ def supporter(c: Cycle, params: SupportParams, robot: RobotSpec, formation: Form
     view = c.view
     pos, ball = view.pos, c.wm.ball
     if c.k:
-        targets = formation.targets(view.ball_pos[:, :2], c.k)
+        targets = formation.targets(c.team_ball, c.k)
         idx = np.maximum(positioning, 0)
         tgt = np.take_along_axis(targets, idx[..., None].repeat(2, -1), axis=1)
         tgt = np.where((positioning >= 0)[..., None], tgt, pos)
     else:
         tgt = pos.copy()
-    tgt = np.where(c.opp_sp[:, None, None], keep_away(tgt, view.ball_pos[:, :2], BARRIER_DISTANCE + 0.2, view.field),
+    tgt = np.where(c.opp_sp[:, None, None], keep_away(tgt, c.team_ball, BARRIER_DISTANCE + 0.2, view.field),
                    tgt)
     if params.guards:
         tgt = guard_targets(c, params.guard_distances, role, tgt)
@@ -53,11 +53,12 @@ def supporter(c: Cycle, params: SupportParams, robot: RobotSpec, formation: Form
 def guard_targets(c: Cycle, distances: tuple[float, ...], role: np.ndarray, tgt: np.ndarray) -> np.ndarray:
     """(B, n, 2) ``tgt`` with the guard spots: when an opponent is at the ball in open play,
     the supporters closest to them step onto the line from the ball to our goal, at
-    ``distances`` (m) from the ball, to block the shot."""
+    ``distances`` (m) from the ball, to block the shot (the team's estimates of the ball and
+    the opponents, `Cycle.team_ball`)."""
     view = c.view
     fs = view.field
-    ball = view.ball_pos[:, :2]
-    opp_d = norm2(view.opp_pos - ball[:, None]).min(1)
+    ball = c.team_ball
+    opp_d = norm2(c.team_opps - ball[:, None]).min(1)
     theirs = (opp_d < GUARD_TRIGGER) & ~c.opp_sp & (view.phase == PLAY)
     if not theirs.any():
         return tgt
@@ -80,7 +81,7 @@ def barrier_roles(c: Cycle, role: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     wm, pos = c.wm, c.view.pos
     if not c.opp_sp.any():
         return role, pos
-    spots = barrier_spots(c.view.ball_pos[:, :2], c.view.field)
+    spots = barrier_spots(c.team_ball, c.view.field)
     flat = assign(np.repeat(spots[:, :k], n, axis=0), wm.mates.reshape(B * n, n, 2),
                   (wm.mate_ok & c.field_player[None, None]).reshape(B * n, n),
                   np.tile(np.arange(k), (B * n, 1))).reshape(B, n, n)

@@ -3,9 +3,13 @@
 Layers per control cycle (docs/domain.md §3), all numpy over fields (loops only over
 the <= 5 robots where it reads better):
 
-1. perception -> world model (`worldmodel`): each robot's own belief, fused with the
-   teammates' radio reports (`soccer_env.comms.TeamRadio`, lossless by default); the
-   cycle's shared inputs (`cycle.Cycle`);
+1. perception -> world model (`worldmodel`): each robot's own belief from what it
+   perceives (``view.perception``: the env's sensing section, full information without
+   it), fused with the teammates' radio reports (``view.radio.channel("cambada", ...)``: the
+   env's radio section, lossless and immediate without it); the cycle's shared inputs
+   (`cycle.Cycle`), among them the per-robot and team estimates of the ball and the
+   opponents every decision reads (never the true state, unless
+   ``coordination.full_information``);
 2. coach (`positioning.Coach`), every ``coach_period`` s: positionings of the formation
    (`formation`) assigned to the field players;
 3. roles (`roles`), every cycle, locally: Striker by implicit coordination on predicted
@@ -15,8 +19,8 @@ the <= 5 robots where it reads better):
 4. behaviours -> motion actions: `striker`, `support` (Supporter, Barrier), `goalie`,
    `passing` (Passer, Receiver), `setplay` (Toucher, Replacer).
 
-Tunables are a `params.CambadaParams`; runtime objects (robot spec, time-to-ball model,
-sensor, perception seed) are keywords.
+Tunables are a `params.CambadaParams`; runtime objects (robot spec, time-to-ball model)
+are keywords. Perception and radio are the env's (its ``sensing`` and ``radio`` sections).
 
 ``act(view, roles=...)`` accepts a (B, n) array of role indices (`ROLES`; -1 keeps
 CAMBADA's own choice): this is the hook through which a learned policy replaces exactly
@@ -45,10 +49,8 @@ from agents.cambada.setplay import SetPlay
 from agents.cambada.setplays import respect_their_circle
 from agents.cambada.striker import Striker, shot_aim
 from agents.cambada.support import barrier, barrier_roles, supporter
-from agents.cambada.worldmodel import MSG, MSG_SIZE, WorldModel, full_perception
-from soccer_env.comms import TeamRadio
+from agents.cambada.worldmodel import MSG, MSG_SIZE, WorldModel
 from soccer_env.config import RobotSpec
-from soccer_env.perception import SensorSpec, TeamPerception
 from soccer_env.referee import PLAY
 from soccer_env.teams import TeamView
 
@@ -62,20 +64,23 @@ class CambadaTeam:
         robot: the robots' `RobotSpec` (limits used by behaviours and prediction).
         predictor: a `TimeToBall` model for the Striker choice (default: the analytic one,
             `prediction.AnalyticTimeToBall`; the Toucher choice always uses the analytic one).
-        sensor: each robot's perception (`soccer_env.perception.SensorSpec`: field of view,
-            range, noise, occlusion); None is full, exact information.
-        perception_seed: seed of the perception noise (default: the ``reset`` seed).
+
+    What the robots perceive and their radio are the env's ``sensing`` and ``radio``
+    sections (`soccer_env.sensing`); the former ``sensor=`` and ``perception_seed=``
+    keywords raise TypeError.
     """
 
     def __init__(self, params: CambadaParams | dict | None = None, *, robot: RobotSpec | None = None,
-                 predictor: TimeToBall | None = None, sensor: SensorSpec | None = None,
-                 perception_seed: int | None = None) -> None:
+                 predictor: TimeToBall | None = None, **removed) -> None:
+        if removed:
+            raise TypeError(f"CambadaTeam got unexpected keyword(s) {sorted(removed)}: a CambadaTeam perceives and "
+                            "talks through the env's sections now; give sensing={'fov': ..., 'noise_base': ...} and "
+                            "radio={'quality': ...} to the env (soccer_env.vector_env, play_match, EnvConfig)")
         self.params = params if isinstance(params, CambadaParams) else CambadaParams.from_dict(params)
         p = self.params
         self.robot = robot or RobotSpec()
         analytic = AnalyticTimeToBall(self.robot)
         self.predictor = predictor or analytic
-        self.sensor, self.perception_seed = sensor, perception_seed
         self.coach = Coach(p.formation, p.coordination.coach_period)
         self.striker = Striker(p.striker, self.robot)
         self.setplay = SetPlay(p.setplays, self.robot, analytic)
@@ -87,13 +92,8 @@ class CambadaTeam:
         self.n, self.m, self.B = n, m, B
         self.goalie = 0 if n >= 2 else -1
         self.field_player = np.arange(n) != self.goalie
-        radio = self.params.radio
-        self.radio = TeamRadio(B, n, MSG_SIZE, seed=seed, period=radio.period, quality=radio.quality,
-                               latency=radio.latency)
-        noise = (0.0, 0.0) if self.sensor is None else (self.sensor.noise_base, self.sensor.noise_per_m)
-        self.wm = WorldModel(B, n, m, goalie=self.goalie if self.goalie >= 0 else None, sight_noise=noise)
-        self.perception = None if self.sensor is None else TeamPerception(
-            self.sensor, self.perception_seed if self.perception_seed is not None else seed)
+        self.radio = None  # the env's channel, fetched every act (the env makes new ones at every reset)
+        self.wm = WorldModel(B, n, m, goalie=self.goalie if self.goalie >= 0 else None)
         self.passes = PassProtocol(B, n)
         self.coach.reset(B, n, self.field_player)
         self.striker.reset(B, n)
@@ -106,12 +106,13 @@ class CambadaTeam:
 
     def act(self, view: TeamView, roles: np.ndarray | None = None) -> np.ndarray:
         self.coach.load(view.field)
+        self.radio = view.radio.channel("cambada", MSG_SIZE)
         start = np.flatnonzero(view.episode_start)
         if len(start):
             self._reset_fields(start)
         c, seen = self._perceive(view)
         times, known = self._times(c, seen)
-        self.coach.update(view)
+        self.coach.update(view, c.team_ball)
         role = self._assign_roles(c, times, known)
         if roles is not None:
             role = self._apply_overrides(role, roles)
@@ -144,12 +145,14 @@ class CambadaTeam:
         self._announced[fields] = np.inf
 
     def _perceive(self, view: TeamView) -> tuple[Cycle, object]:
-        """Radio in, perception, world-model update; the cycle's shared inputs and the
-        perception (`soccer_env.perception.Perception`)."""
+        """Radio in, perception (``view.perception``), world-model update (its sighting noise
+        the sensing section's, per field); the cycle's shared inputs and the perception
+        (`soccer_env.perception.Perception`)."""
         inbox, age = self.radio.receive(self.now)
-        seen = full_perception(view) if self.perception is None else self.perception.perceive_view(view)
-        self.wm.update(seen, inbox, age)
-        return Cycle.build(view, self.wm, inbox, age, self.field_player), seen
+        seen = view.perception
+        self.wm.update(seen, inbox, age, sight_noise=view.sensing_noise)
+        return Cycle.build(view, self.wm, seen, inbox, age, self.field_player,
+                           self.params.coordination.full_information), seen
 
     def _broadcast(self, role: np.ndarray, times: np.ndarray, known: np.ndarray) -> None:
         """Radio out: every robot's state, role, pass flag and own time to the ball."""
@@ -266,8 +269,7 @@ class CambadaTeam:
         f = np.flatnonzero(c.opp_sp)
         view = c.view
         out = vel.copy()
-        out[f] = respect_their_circle(view.pos[f], view.yaw[f], vel[f], view.vel[f, :, :2], view.ball_pos[f, :2],
-                                      self.robot)
+        out[f] = respect_their_circle(view.pos[f], view.yaw[f], vel[f], view.vel[f, :, :2], c.ball[f], self.robot)
         return out
 
     def _record(self, view: TeamView) -> None:

@@ -18,11 +18,17 @@ built from the robot's own perception and from its teammates' radio reports
   metre, the perception's noise), a report's ``report_std``, and both grow with age by
   unmodelled acceleration. With exact perception the sighting wins; a teammate neither
   seen nor heard for ``staleness`` s counts as not playing (``mate_ok`` False).
+  ``sight_noise`` is per field (B, 2): the env's sensing section in force
+  (``TeamView.sensing_noise``), passed to every `WorldModel.update`.
 
-With full perception and a lossless radio every robot's belief is the true state.
+The perception is the env's (``TeamView.perception``; `soccer_env.partial.full_perception`
+without the sensing section). With full perception and a lossless radio every robot's
+belief is the true state.
 """
 
 from __future__ import annotations
+
+from typing import Any
 
 import numpy as np
 
@@ -33,19 +39,6 @@ MSG = {name: i for i, name in enumerate(
     ("x", "y", "yaw", "vx", "vy", "ball_x", "ball_y", "ball_vx", "ball_vy", "sees_ball", "role", "pass_flag",
      "pass_target", "time_to_ball"))}
 MSG_SIZE = len(MSG)
-
-
-def full_perception(view) -> Perception:
-    """Perception with everything visible (the env's full-information TeamView)."""
-    B, n, m = view.num_fields, view.n, view.m
-    pos, yaw, vel = view.pos, view.yaw, view.vel[..., :2]
-    ball = np.broadcast_to(view.ball_pos[:, None, :2], (B, n, 2))
-    bvel = np.broadcast_to(view.ball_vel[:, None, :2], (B, n, 2))
-    return Perception(
-        pos=pos, yaw=yaw, vel=vel, ball=ball, ball_vel=bvel, sees_ball=np.ones((B, n), bool),
-        mates=np.broadcast_to(pos[:, None], (B, n, n, 2)), mate_yaw=np.broadcast_to(yaw[:, None], (B, n, n)),
-        mate_vel=np.broadcast_to(vel[:, None], (B, n, n, 2)), sees_mate=np.ones((B, n, n), bool),
-        opps=np.broadcast_to(view.opp_pos[:, None], (B, n, m, 2)), sees_opp=np.ones((B, n, m), bool))
 
 
 def _finite(x: np.ndarray) -> np.ndarray:
@@ -73,11 +66,11 @@ class WorldModel:
     """Beliefs of the n robots of a team on B fields (see module doc)."""
 
     def __init__(self, num_fields: int, n: int, m: int, staleness: float = 2.0, fake_ball_distance: float = 1.0,
-                 goalie: int | None = 0, sight_noise: tuple[float, float] = (0.0, 0.0),
-                 report_std: float = 0.02) -> None:
+                 goalie: int | None = 0, sight_noise: Any = (0.0, 0.0), report_std: float = 0.02) -> None:
         self.B, self.n, self.m = num_fields, n, m
         self.staleness, self.fake_ball_distance, self.goalie = staleness, fake_ball_distance, goalie
-        self.sight_noise, self.report_std = sight_noise, report_std
+        self.report_std = report_std
+        self.set_sight_noise(sight_noise)
         self.ball = np.zeros((num_fields, n, 2))
         self.ball_vel = np.zeros((num_fields, n, 2))
         self.ball_known = np.zeros((num_fields, n), bool)
@@ -90,8 +83,19 @@ class WorldModel:
         self.yaw = np.zeros((num_fields, n))
         self.vel = np.zeros((num_fields, n, 2))
 
-    def update(self, seen: Perception, inbox: np.ndarray, age: np.ndarray) -> None:
-        """Fuse this cycle's perception with the radio ``inbox`` (B, recv, send, K), ``age`` (B, recv, send) s."""
+    def set_sight_noise(self, sight_noise: Any) -> None:
+        """The sighting noise model: (base m, per metre m/m), one pair or (B, 2) per field."""
+        noise = np.asarray(sight_noise, dtype=float)
+        if noise.shape not in ((2,), (self.B, 2)):
+            raise ValueError(f"sight_noise must be (base, per_m) or ({self.B}, 2) per field, got shape {noise.shape}")
+        self.sight_noise = np.broadcast_to(noise, (self.B, 2)).copy()
+        self._exact = ~self.sight_noise.any(-1)  # (B,) fields whose sightings are exact
+
+    def update(self, seen: Perception, inbox: np.ndarray, age: np.ndarray, sight_noise: Any = None) -> None:
+        """Fuse this cycle's perception with the radio ``inbox`` (B, recv, send, K), ``age``
+        (B, recv, send) s; ``sight_noise`` (B, 2) the sighting noise in force (None: keep)."""
+        if sight_noise is not None:
+            self.set_sight_noise(sight_noise)
         self.pos, self.yaw, self.vel = seen.pos, seen.yaw, seen.vel
         self.seen = seen
         self._age = age
@@ -101,7 +105,7 @@ class WorldModel:
         # to now and fused by inverse variance (`fuse`); older than ``staleness`` from both
         # means not playing. Self is always known.
         eye = np.eye(self.n, dtype=bool)[None]
-        if seen.mate_age is None and bool(seen.sees_mate.all()) and self.sight_noise == (0.0, 0.0):
+        if seen.mate_age is None and bool(seen.sees_mate.all()) and bool(self._exact.all()):
             # Full, exact perception (the default): every teammate is seen exactly.
             self.mates, self.mate_yaw, self.mate_vel = seen.mates, seen.mate_yaw, seen.mate_vel
             self.mate_ok = np.ones(seen.sees_mate.shape, bool)
@@ -119,13 +123,14 @@ class WorldModel:
         r_vel = inbox[..., [MSG["vx"], MSG["vy"]]]
         r_pos = inbox[..., [MSG["x"], MSG["y"]]] + r_vel * _finite(np.minimum(rep_age, self.staleness))[..., None]
         d = np.linalg.norm(seen.mates - self.pos[:, :, None, :], axis=-1)
-        s_var = (self.sight_noise[0] + self.sight_noise[1] * d) ** 2 + _drift_var(seen_age)
+        base, per_m = self.sight_noise[:, 0, None, None], self.sight_noise[:, 1, None, None]
+        s_var = (base + per_m * d) ** 2 + _drift_var(seen_age)
         r_var = self.report_std**2 + _drift_var(rep_age)
         s_var = np.where(seen_age <= self.staleness, s_var, np.inf)
         r_var = np.where(rep_age <= self.staleness, r_var, np.inf)
         self.mates, by_sight = fuse(s_pos, s_var, r_pos, r_var)
-        if self.sight_noise == (0.0, 0.0):  # an exact sighting is the truth: no fusion
-            exact = seen.sees_mate | eye
+        if self._exact.any():  # an exact sighting is the truth: no fusion (fields without noise)
+            exact = (seen.sees_mate | eye) & self._exact[:, None, None]
             self.mates = np.where(exact[..., None], seen.mates, self.mates)
             by_sight = by_sight | exact
         self.mate_yaw = np.where(by_sight, seen.mate_yaw, inbox[..., MSG["yaw"]])
