@@ -17,11 +17,11 @@ from soccer_env.vector import SoccerVectorEnv
 
 def test_params_nested_flat_and_prefixed_names_agree():
     nested = CambadaParams.from_dict({"striker": {"tackle": False}, "setplays": {"protect_volley": True},
-                                      "radio": {"quality": 0.5}, "formation": "defensive"})
-    flat = CambadaParams.from_dict({"tackle": False, "protect_volley": True, "radio_quality": 0.5,
+                                      "coordination": {"full_information": True}, "formation": "defensive"})
+    flat = CambadaParams.from_dict({"tackle": False, "protect_volley": True, "coordination_full_information": True,
                                     "formation": "defensive"})
     assert nested == flat
-    assert flat.striker.tackle is False and flat.setplays.protect_volley and flat.radio.quality == 0.5
+    assert flat.striker.tackle is False and flat.setplays.protect_volley and flat.coordination.full_information
     assert flat.formation == "defensive" and flat.striker.shot_range == CambadaParams().striker.shot_range
     assert CambadaParams.from_dict({}) == CambadaParams() == CambadaParams.from_dict(None)
     # to_dict is the inverse (JSON-friendly: guard distances as a list) and the team takes either form.
@@ -48,7 +48,7 @@ def test_params_unknown_or_ambiguous_names_are_errors_listing_the_valid_ones():
 
 @pytest.mark.parametrize("options, name", [
     ({"hysteresis": -0.1}, "hysteresis"), ({"coach_period": 0.0}, "coach_period"),
-    ({"radio_quality": 1.5}, "quality"), ({"latency": float("nan")}, "latency"),
+    ({"full_information": "yes"}, "full_information"),
     ({"shot_range": float("inf")}, "shot_range"), ({"poke_angle": 400}, "poke_angle"),
     ({"guard_distances": ()}, "guard_distances"), ({"guard_distances": (1.0, -2.0)}, "guard_distances"),
     ({"replacer_wait": "4"}, "replacer_wait"), ({"tackle": "yes"}, "tackle"),

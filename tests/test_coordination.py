@@ -8,7 +8,6 @@ from agents.cambada import CambadaTeam
 from agents.cambada.coordination import STRATEGIES, knowledge, success
 from agents.cambada.roles import implicit_striker
 from benchmarks import coordination as bench
-from soccer_env.perception import SensorSpec
 from soccer_env.scenario import place
 from soccer_env.vector import SoccerVectorEnv
 
@@ -57,15 +56,17 @@ def test_unknown_strategy_is_a_clear_error():
         CambadaTeam({"coordination": {"strategy": "telepathy"}})
 
 
-def _strikers(sensor=None, **params):
+def _strikers(sensing=None, radio=None, **params):
     """Striker count after a few cycles: three field players around a free ball (``params``
-    for `CambadaParams.from_dict`)."""
-    env = SoccerVectorEnv(num_fields=1, team_size=4, controlled="blue", opponent="static", autoreset=False)
+    for `CambadaParams.from_dict`; ``sensing``, ``radio``: the blue team's env sections)."""
+    env = SoccerVectorEnv(num_fields=1, team_size=4, controlled="blue", opponent="static", autoreset=False,
+                          sensing=None if sensing is None else {"blue": sensing},
+                          radio=None if radio is None else {"blue": radio})
     env.reset(seed=0)
     # All three face the ball (so a narrow view still sees it) and none faces another.
     place(env, ball=(2.0, 0.0), robots={"blue_1": (0.0, 3.0, -0.98), "blue_2": (0.5, -5.0, 1.28),
                                         "blue_3": (4.5, 0.5, 2.94)})
-    team = CambadaTeam(params, sensor=sensor)
+    team = CambadaTeam(params)
     team.reset(0, "blue", env.sizes, 1)
     for _ in range(4):
         env.step(team.act(env.team_view(0)))
@@ -78,11 +79,11 @@ def test_team_strategies_with_and_without_information():
         assert _strikers(strategy=s) == 1
     # No radio: explicit robots hear nothing and all go; implicit is unaffected.
     assert _strikers(strategy="explicit", radio={"quality": 0.0}) == 3
-    assert _strikers(strategy="implicit", radio_quality=0.0) == 1
+    assert _strikers(strategy="implicit", radio={"quality": 0.0}) == 1
     # Tunnel vision (the ball, no teammate): implicit robots all go; belief uses the radio.
-    blind = SensorSpec(fov=30.0)
-    assert _strikers(strategy="implicit", sensor=blind) == 3
-    assert _strikers(strategy="implicit+belief", sensor=blind) == 1
+    blind = {"fov": 30.0}
+    assert _strikers(strategy="implicit", sensing=blind) == 3
+    assert _strikers(strategy="implicit+belief", sensing=blind) == 1
 
 
 def test_static_experiment_has_the_seeds_shape():

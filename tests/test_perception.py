@@ -7,7 +7,6 @@ import pytest
 
 import soccer_env
 from agents.cambada.worldmodel import Perception as WorldModelPerception
-from agents.cambada.worldmodel import full_perception
 from soccer_env.perception import Perception, PerceptionModel, SensorSpec, TeamPerception, snapshot, visible
 
 
@@ -144,7 +143,7 @@ def _view():
 
 def test_team_perception_full_view_equals_full_perception():
     env = _view()
-    full = full_perception(env.team_view(0))
+    full = env.team_view(0).perception  # the env's, full information without the sensing section
     mine = TeamPerception(seed=0).perceive_view(env.team_view(0))
     for f in dataclasses.fields(Perception):
         a = getattr(full, f.name)

@@ -111,6 +111,7 @@ class CambadaTeam:
         if len(start):
             self._reset_fields(start)
         c, seen = self._perceive(view)
+        self.cycle = c  # this cycle's shared inputs and estimates (inspection, tests)
         times, known = self._times(c, seen)
         self.coach.update(view, c.team_ball)
         role = self._assign_roles(c, times, known)
