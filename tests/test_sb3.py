@@ -210,6 +210,7 @@ def test_auto_action_plays_cambadas_own_choice_with_the_given_options():
     inner = layer.executor
     assert inner.params.setplays.protect_volley and inner.params.formation == "defensive"
     twin = copy.deepcopy(inner)
+    twin.radio_channel = "cambada_twin"  # its own radio (the same views would otherwise share one)
     for _ in range(60):
         want = twin.act(vec.team_view(0))
         got = []

@@ -64,6 +64,9 @@ class CambadaTeam:
         robot: the robots' `RobotSpec` (limits used by behaviours and prediction).
         predictor: a `TimeToBall` model for the Striker choice (default: the analytic one,
             `prediction.AnalyticTimeToBall`; the Toucher choice always uses the analytic one).
+        radio_channel: name of the team's radio channel (``view.radio.channel``); two
+            CambadaTeams acting on the same team's views share one radio unless their names
+            differ (a twin that replays a team's decisions needs its own).
 
     What the robots perceive and their radio are the env's ``sensing`` and ``radio``
     sections (`soccer_env.sensing`); the former ``sensor=`` and ``perception_seed=``
@@ -71,11 +74,12 @@ class CambadaTeam:
     """
 
     def __init__(self, params: CambadaParams | dict | None = None, *, robot: RobotSpec | None = None,
-                 predictor: TimeToBall | None = None, **removed) -> None:
+                 predictor: TimeToBall | None = None, radio_channel: str = "cambada", **removed) -> None:
         if removed:
             raise TypeError(f"CambadaTeam got unexpected keyword(s) {sorted(removed)}: a CambadaTeam perceives and "
                             "talks through the env's sections now; give sensing={'fov': ..., 'noise_base': ...} and "
                             "radio={'quality': ...} to the env (soccer_env.vector_env, play_match, EnvConfig)")
+        self.radio_channel = radio_channel
         self.params = params if isinstance(params, CambadaParams) else CambadaParams.from_dict(params)
         p = self.params
         self.robot = robot or RobotSpec()
@@ -106,7 +110,7 @@ class CambadaTeam:
 
     def act(self, view: TeamView, roles: np.ndarray | None = None) -> np.ndarray:
         self.coach.load(view.field)
-        self.radio = view.radio.channel("cambada", MSG_SIZE)
+        self.radio = view.radio.channel(self.radio_channel, MSG_SIZE)
         start = np.flatnonzero(view.episode_start)
         if len(start):
             self._reset_fields(start)
@@ -126,6 +130,11 @@ class CambadaTeam:
         self._broadcast(role, times, known)
         self.now += view.dt
         return cmd.to_actions()
+
+    def __getstate__(self) -> dict:
+        """Pickle (and deep-copy) support: everything but the last cycle's inputs (``cycle``,
+        which holds the env's TeamView)."""
+        return {k: v for k, v in self.__dict__.items() if k != "cycle"}
 
     @property
     def coordination_success(self) -> float:
