@@ -124,3 +124,25 @@ def test_coordination_benchmark_cli_quick(tmp_path, capsys):
     assert code == 0
     assert (tmp_path / "static.csv").exists()
     assert "explicit_r_quality" in capsys.readouterr().out
+
+
+def test_real_play_grid_separates_radio_quality_for_explicit_coordination(tmp_path):
+    """The comm x FOV grid in real play, tiny: with no packet arriving every explicit robot
+    goes for the ball (success 0), with a lossless radio exactly one does nearly always;
+    per-field sections give per-cell results in one batch, and the files are written."""
+    from benchmarks.coordination_grid import check_shape, run_strategy, shape_figures, write
+
+    res = run_strategy("explicit", (0.0, 1.0), (360.0,), fields=1, duration=6.0, seed=0, noise_base=0.05,
+                       noise_per_m=0.02)
+    assert res["decisions"].shape == (2, 1) and (res["decisions"] > 20).all()
+    assert res["success"][0, 0] < 0.2 < 0.8 < res["success"][1, 0]
+    rates = {"explicit": np.array([[0.0, 0.0], [1.0, 1.0]]), "implicit": np.array([[0.2, 0.9], [0.2, 0.9]]),
+             "implicit+belief": np.array([[0.2, 0.9], [1.0, 1.0]])}
+    shape = shape_figures(rates, np.array([0.0, 1.0]), np.array([90.0, 360.0]))
+    assert shape["explicit_rise_quality"] == 100.0 and shape["implicit_quality_spread"] == 0.0
+    assert check_shape(shape) == []
+    assert check_shape(dict(shape, belief_margin_min=-20.0))
+    files = write({"qualities": [0.0, 1.0], "fovs": [90.0, 360.0], "fields": 1, "duration": 6.0, "success": rates,
+                   "decisions": {k: np.ones((2, 2), int) for k in rates}}, tmp_path)
+    assert (tmp_path / "grid.csv").read_text().count("\n") == 1 + 3 * 4
+    assert all(p.exists() for p in files)
