@@ -233,9 +233,11 @@ class TeamSenses:
         return self._params
 
     # ------------------------------------------------------------------ per cycle
-    def update(self, fields: np.ndarray | None = None) -> None:
+    def update(self, fields: np.ndarray | None = None, start: bool = True) -> None:
         """Perceive now from every robot: all fields after a control cycle (their ages grow
-        by ``dt``), or only ``fields`` whose episode just started (age 0 where seen)."""
+        by ``dt``), or only ``fields``: with ``start`` their episode just began (memory
+        cleared first), else the situation was rewritten mid-episode (`soccer_env.scenario.place`:
+        seen objects are refreshed, the rest keep their memory and ages)."""
         self._cache = {}
         if fields is None:
             self.now += self.dt
@@ -245,9 +247,10 @@ class TeamSenses:
         noisy = s.noisy
         noise = self._noise.standard_normal(self.seen.shape + (2,)) if noisy else self._no_noise
         rows = self._all_rows if fields is None else np.asarray(fields, dtype=np.int64)
+        dt = self.dt if fields is None else (-1.0 if start else 0.0)  # kernels.sense: < 0 clears, 0 refreshes
         kernels.sense(w.robot_pose(), w.robot_vel(), w.ball_pos(), w.ball_vel(), self._robots, self.n, self._sign,
                       self._yaw_off, p["cos_half"], p["all_round"], p["range"], s.occlusion, s.occluder_radius, noise,
-                      p["noise_base"], p["noise_per_m"], noisy, rows, self.dt if fields is None else -1.0, self.seen,
+                      p["noise_base"], p["noise_per_m"], noisy, rows, dt, self.seen,
                       self.age, self.pos, self.vel, self.yaw)
 
     def set_actions(self, intention: np.ndarray, message: np.ndarray | None) -> None:

@@ -65,7 +65,7 @@ def place(env: Any, field: int = 0, ball: tuple | None = None, ball_vel: tuple |
     ref.pending_kicker[field] = -1
     ref.version += 1
     env.observer.invalidate()
-    for t in getattr(env, "_sensed", ()):  # the sensing section perceives the written situation afresh
-        env.senses[t].update(np.array([field]))
+    for t in getattr(env, "_sensed", ()):  # the robots perceive the written situation (memory kept)
+        env.senses[t].update(np.array([field]), start=False)
     env.rewarder.remember()
 
