@@ -55,7 +55,8 @@ from agents.cambada.coordination import STRATEGIES, knowledge, success
 from agents.cambada.roles import implicit_striker
 from agents.cambada.worldmodel import fuse
 from soccer_env.field import FieldSpec
-from soccer_env.perception import SensorSpec, snapshot
+from soccer_env.perception import snapshot
+from soccer_env.sensing import SensingSpec
 
 QUALITIES = np.linspace(0.0, 1.0, 11)
 FOVS = np.linspace(0.0, 360.0, 9)
@@ -91,7 +92,7 @@ def random_scenes(trials: int, robots: int, field: FieldSpec, rng: np.random.Gen
     return dict(pos=pos, yaw=yaw, vel=vel, ball=ball, noise=noise, loc=loc, u=u)
 
 
-def decide(strategy: str, scene: dict, fov: np.ndarray, quality: np.ndarray, predictor, sensor: SensorSpec,
+def decide(strategy: str, scene: dict, fov: np.ndarray, quality: np.ndarray, predictor, sensor: SensingSpec,
            loc_std: float = 0.05) -> np.ndarray:
     """(B, n) bool: who goes for the ball in each trial (``fov``, ``quality`` per trial, shape (B,)).
 
@@ -107,9 +108,9 @@ def decide(strategy: str, scene: dict, fov: np.ndarray, quality: np.ndarray, pre
     # Each robot's own localisation (what it uses for itself and reports), and its sightings.
     me = pos + scene["loc"] * loc_std
     own = predictor.predict(me, yaw, vel, ball[:, None, :], np.zeros((B, n, 2)))
-    shot = snapshot(pos, yaw, pos, SensorSpec(fov=sensor.fov, range=sensor.range), fov=fov)
+    shot = snapshot(pos, yaw, pos, SensingSpec(fov=sensor.fov, range=sensor.range), fov=fov)
     # A sighting is relative to the observer, so it carries the observer's own localisation error.
-    seen_std = sensor.noise_std(shot.distance)
+    seen_std = sensor.noise_base + sensor.noise_per_m * shot.distance
     seen_pos = shot.pos + (me - pos)[:, :, None, :] + scene["noise"] * seen_std[..., None]
     perceived = predictor.predict(seen_pos, yaw_b, vel_b, ball_b, zero)
     heard = scene["u"] < quality[:, None, None]
@@ -128,7 +129,7 @@ def static(robots: int = 3, trials: int = 200, qualities=QUALITIES, fovs=FOVS, s
     """Run the static grid; returns {"rows": [...], "success": {strategy: (Q, F) array}, ...}."""
     field = FieldSpec()
     model = make_predictor(predictor)
-    sensor = SensorSpec(noise_base=noise_base, noise_per_m=noise_per_m)
+    sensor = SensingSpec(noise_base=noise_base, noise_per_m=noise_per_m)
     qualities, fovs = np.asarray(qualities, float), np.asarray(fovs, float)
     Q, F = len(qualities), len(fovs)
     q_b = np.repeat(np.repeat(qualities, F), trials)

@@ -16,19 +16,13 @@ y) of standard deviation ``noise_base + noise_per_m * distance`` (m); headings a
 velocities of perceived objects are exact. Frames: whatever 2-D frame the caller uses
 (the team's attacking frame in the env); angles in radians, except ``fov`` in degrees.
 
-Three levels of use, all batched over a leading field dimension B (numpy, no loop over
-fields):
-
-* `visible` / `snapshot`: pure functions of one static snapshot (no memory). ``fov`` and
-  ``max_range`` may be scalars or (B,) arrays, one value per field, so a sweep over the
-  field of view runs as one call with the grid folded into B.
-* `PerceptionModel`: a seeded, stateful model that also keeps, per observer and object,
-  the last perceived position and the **age since last seen** (s): 0 while seen, grown by
-  ``dt`` at every call that does not see it, ``inf`` before the first sighting (and after
-  `PerceptionModel.reset`). Never-seen objects have last perceived position (0, 0).
-* `TeamPerception`: the CAMBADA world model's `Perception` (per-observer ball, teammates
-  and opponents with visibility masks) from a team's true state, through a
-  `PerceptionModel`. Equal seeds give equal noise, hence equal perceptions.
+`visible` and `snapshot` are pure functions of one static snapshot (no memory), batched
+over a leading field dimension B; ``fov`` and ``max_range`` may be scalars or (B,) arrays,
+one value per field, so a sweep over the field of view runs as one call with the grid
+folded into B (the static coordination experiment, `benchmarks.coordination`). The env's
+perception with memory and ages, per team and per control cycle, is the same model in
+`soccer_env.partial.TeamSenses` (compiled: `soccer_env.kernels.sense`); what a team
+perceives reaches it as a `Perception` (`TeamView.perception`).
 """
 
 from __future__ import annotations
@@ -39,47 +33,10 @@ from typing import Any
 
 import numpy as np
 
-from soccer_env.checks import Bound, check_bool, check_number, is_number, non_negative, positive
+from soccer_env.sensing import OCCLUDER_RADIUS, SensingSpec
 
-OCCLUDER_RADIUS = 0.26
-"""Default radius of the disc a robot hides things behind, m (0.24 m hull plus a margin)."""
 
 _SAME = 1e-9  # an occluder this close to the observer or the object is that robot itself, m
-
-
-@dataclasses.dataclass(frozen=True)
-class SensorSpec:
-    """A robot's vision (see module doc). Defaults: full information."""
-
-    fov: float = 360.0
-    """Field of view centred on the heading, degrees in [0, 360]."""
-    range: float = math.inf
-    """Largest distance at which an object is perceived, m (>= 0)."""
-    noise_base: float = 0.0
-    """Standard deviation of the position noise at distance 0, m (>= 0)."""
-    noise_per_m: float = 0.0
-    """Growth of the noise standard deviation per metre of distance, m/m (>= 0)."""
-    occlusion: bool = False
-    """Robots hide objects behind them."""
-    occluder_radius: float = OCCLUDER_RADIUS
-    """Radius of an occluding robot disc, m (> 0)."""
-
-    def __post_init__(self) -> None:
-        check_number("fov", self.fov, Bound(0.0, 360.0, "degrees", lo_closed=True))
-        if not (is_number(self.range) and self.range == math.inf):  # inf: no range limit
-            check_number("range", self.range, non_negative("m"))
-        check_number("noise_base", self.noise_base, non_negative("m"))
-        check_number("noise_per_m", self.noise_per_m, non_negative("m/m"))
-        check_bool("occlusion", self.occlusion)
-        check_number("occluder_radius", self.occluder_radius, positive("m"))
-
-    @property
-    def noisy(self) -> bool:
-        return self.noise_base > 0 or self.noise_per_m > 0
-
-    def noise_std(self, distance: np.ndarray) -> np.ndarray:
-        """Position noise standard deviation (m, per axis) at ``distance`` (m)."""
-        return self.noise_base + self.noise_per_m * np.asarray(distance)
 
 
 def _check_fov(fov: Any) -> None:
@@ -163,16 +120,17 @@ class Snapshot:
 
 
 def snapshot(observer_pos: np.ndarray, observer_yaw: np.ndarray, target_pos: np.ndarray,
-             sensor: SensorSpec | None = None, occluders: np.ndarray | None = None,
+             sensor: SensingSpec | None = None, occluders: np.ndarray | None = None,
              rng: np.random.Generator | None = None, fov: Any = None, max_range: Any = None) -> Snapshot:
     """Visibility and noisy positions of one static snapshot (pure given ``rng``).
 
-    Shapes as in `visible`. ``sensor`` (default `SensorSpec()`) gives the noise and
+    Shapes as in `visible`. ``sensor`` (a `soccer_env.sensing.SensingSpec` with numbers
+    for values; default full information) gives the noise and
     whether ``occluders`` are used; ``fov`` / ``max_range`` (scalar or (B,)) override the
     sensor's values, e.g. for a per-field sweep. Noise is drawn from ``rng`` (required
     when the sensor is noisy): one standard normal per observer, object and axis.
     """
-    sensor = SensorSpec() if sensor is None else sensor
+    sensor = SensingSpec() if sensor is None else sensor
     fov = sensor.fov if fov is None else fov
     max_range = sensor.range if max_range is None else max_range
     p = np.asarray(observer_pos, dtype=float)
@@ -185,65 +143,8 @@ def snapshot(observer_pos: np.ndarray, observer_yaw: np.ndarray, target_pos: np.
     if sensor.noisy:
         if rng is None:
             raise ValueError("a noisy sensor needs rng (a numpy Generator)")
-        pos += rng.standard_normal(pos.shape) * sensor.noise_std(dist)[..., None]
+        pos += rng.standard_normal(pos.shape) * (sensor.noise_base + sensor.noise_per_m * dist)[..., None]
     return Snapshot(seen=seen, pos=pos, distance=dist)
-
-
-@dataclasses.dataclass
-class Sighting:
-    """Output of `PerceptionModel.sense` (per observer and object)."""
-
-    seen: np.ndarray  # (B, n, k) bool: perceived at this call
-    pos: np.ndarray   # (B, n, k, 2) perceived now if seen, else last perceived ((0, 0) if never), m
-    age: np.ndarray   # (B, n, k) s since last seen: 0 if seen, inf if never seen
-
-
-class PerceptionModel:
-    """Seeded perception with memory: last perceived positions and ages (see module doc).
-
-        model = PerceptionModel(SensorSpec(fov=180, noise_per_m=0.02), seed=0)
-        s = model.sense(observer_pos, observer_yaw, target_pos, occluders=robots, dt=0.04)
-
-    One model follows one set of observers and objects: the (B, n, k) shape is fixed by
-    the first `sense` after construction or `reset()`.
-    """
-
-    def __init__(self, sensor: SensorSpec | None = None, seed: int | np.random.SeedSequence | None = None) -> None:
-        self.sensor = SensorSpec() if sensor is None else sensor
-        self.rng = np.random.default_rng(seed)
-        self.reset()
-
-    def reseed(self, seed: int | np.random.SeedSequence | None) -> None:
-        """Restart the noise generator from ``seed``."""
-        self.rng = np.random.default_rng(seed)
-
-    def reset(self, fields: np.ndarray | None = None) -> None:
-        """Forget everything (all fields, or the given field indices)."""
-        if fields is None or not hasattr(self, "age"):
-            self.age: np.ndarray | None = None
-            self.pos: np.ndarray | None = None
-        elif self.age is not None:
-            self.age[fields] = np.inf
-            self.pos[fields] = 0.0
-
-    def sense(self, observer_pos: np.ndarray, observer_yaw: np.ndarray, target_pos: np.ndarray,
-              occluders: np.ndarray | None = None, dt: float = 0.0) -> Sighting:
-        """Perceive ``target_pos`` (B, k, 2) from every observer (B, n, 2), (B, n) rad.
-
-        ``dt`` (s) is the time since the previous call: unseen objects age by it.
-        ``occluders`` (B, r, 2) are used when the sensor has occlusion on.
-        """
-        shot = snapshot(observer_pos, observer_yaw, target_pos, self.sensor, occluders, self.rng)
-        if self.age is None:
-            self.age = np.full(shot.seen.shape, np.inf)
-            self.pos = np.zeros(shot.pos.shape)
-        elif self.age.shape != shot.seen.shape:
-            raise ValueError(f"this model follows (fields, observers, objects) = {self.age.shape}, got "
-                             f"{shot.seen.shape}; call reset() first")
-        seen = shot.seen
-        self.age = np.where(seen, 0.0, self.age + dt)
-        self.pos = np.where(seen[..., None], shot.pos, self.pos)
-        return Sighting(seen=seen, pos=self.pos.copy(), age=self.age.copy())
 
 
 @dataclasses.dataclass
@@ -277,86 +178,4 @@ class Perception:
                              for f in dataclasses.fields(self)})
 
 
-class TeamPerception:
-    """A team's `Perception` from its true state through a `PerceptionModel`.
-
-        tp = TeamPerception(SensorSpec(fov=120, occlusion=True), seed=0)
-        seen = tp.perceive(pos, yaw, vel, ball_pos, ball_vel, opp_pos, dt=0.04)
-        seen = tp.perceive_view(view)   # from a `soccer_env.teams.TeamView`; resets started fields
-
-    Each robot knows its own pose and velocity exactly and always "sees" itself (the
-    diagonal of ``mates``). Objects are the ball, the teammates and the opponents;
-    occluders are all robots. Ball and robot velocities and teammate headings are exact
-    when seen and held (last perceived) otherwise.
-    """
-
-    def __init__(self, sensor: SensorSpec | None = None, seed: int | np.random.SeedSequence | None = None) -> None:
-        self.model = PerceptionModel(sensor, seed)
-        self._held: dict[str, np.ndarray] = {}
-
-    @property
-    def sensor(self) -> SensorSpec:
-        return self.model.sensor
-
-    def reset(self, fields: np.ndarray | None = None) -> None:
-        """Forget everything (all fields, or the given field indices)."""
-        self.model.reset(fields)
-        if fields is None:
-            self._held = {}
-        else:
-            for v in self._held.values():
-                v[fields] = 0.0
-
-    def perceive(self, pos: np.ndarray, yaw: np.ndarray, vel: np.ndarray, ball_pos: np.ndarray,
-                 ball_vel: np.ndarray, opp_pos: np.ndarray, dt: float = 0.0) -> Perception:
-        """Perception from the true state (team frame).
-
-        Args:
-            pos: (B, n, 2) own robots, m. yaw: (B, n) rad. vel: (B, n, 2) m/s.
-            ball_pos, ball_vel: (B, 2) (extra columns, e.g. z, are ignored), m and m/s.
-            opp_pos: (B, m, 2) opponents, m.
-            dt: time since the previous call, s (ages grow by it).
-        """
-        pos = np.asarray(pos, dtype=float)[..., :2]
-        vel = np.asarray(vel, dtype=float)[..., :2]
-        yaw = np.asarray(yaw, dtype=float)
-        ball = np.asarray(ball_pos, dtype=float)[:, None, :2]
-        bvel = np.asarray(ball_vel, dtype=float)[:, :2]
-        opp = np.asarray(opp_pos, dtype=float)[..., :2]
-        B, n = pos.shape[0], pos.shape[1]
-        robots = np.concatenate([pos, opp], axis=1)                 # (B, n + m, 2)
-        s = self.model.sense(pos, yaw, np.concatenate([ball, robots], axis=1), robots, dt)
-        sees_ball, sees_mate, sees_opp = s.seen[..., 0], s.seen[..., 1:1 + n].copy(), s.seen[..., 1 + n:]
-        mates, age_mate = s.pos[:, :, 1:1 + n].copy(), s.age[..., 1:1 + n].copy()
-        eye = np.eye(n, dtype=bool)
-        sees_mate[:, eye] = True                                    # a robot knows itself exactly
-        mates[:, eye] = pos
-        age_mate[:, eye] = 0.0
-        ball_vel_seen = self._hold("ball_vel", sees_ball, np.broadcast_to(bvel[:, None], (B, n, 2)))
-        mate_yaw = self._hold("mate_yaw", sees_mate, np.broadcast_to(yaw[:, None], (B, n, n)))
-        mate_vel = self._hold("mate_vel", sees_mate, np.broadcast_to(vel[:, None], (B, n, n, 2)))
-        return Perception(pos=pos, yaw=yaw, vel=vel, ball=s.pos[:, :, 0], ball_vel=ball_vel_seen, sees_ball=sees_ball,
-                          mates=mates, mate_yaw=mate_yaw, mate_vel=mate_vel, sees_mate=sees_mate,
-                          opps=s.pos[:, :, 1 + n:], sees_opp=sees_opp, ball_age=s.age[..., 0],
-                          mate_age=age_mate, opp_age=s.age[..., 1 + n:])
-
-    def perceive_view(self, view: Any) -> Perception:
-        """`perceive` from a TeamView (``dt = view.dt``); fields whose episode just
-        started (``view.episode_start``) are reset first."""
-        start = np.flatnonzero(view.episode_start)
-        if len(start):
-            self.reset(start)
-        return self.perceive(view.pos, view.yaw, view.vel, view.ball_pos, view.ball_vel, view.opp_pos, view.dt)
-
-    def _hold(self, name: str, seen: np.ndarray, value: np.ndarray) -> np.ndarray:
-        last = self._held.get(name)
-        if last is None or last.shape != value.shape:
-            last = np.zeros(value.shape)
-        extra = (1,) * (value.ndim - seen.ndim)
-        out = np.where(seen.reshape(seen.shape + extra), value, last)
-        self._held[name] = out
-        return out.copy()
-
-
-__all__ = ["OCCLUDER_RADIUS", "SensorSpec", "visible", "Snapshot", "snapshot", "Sighting", "PerceptionModel",
-           "Perception", "TeamPerception"]
+__all__ = ["OCCLUDER_RADIUS", "visible", "Snapshot", "snapshot", "Perception"]

@@ -11,7 +11,7 @@ import pytest
 import soccer_env
 from soccer_env.config import BallSpec, EnvConfig, RewardSpec, RobotSpec, RulesSpec
 from soccer_env.field import FieldSpec
-from soccer_env.perception import SensorSpec
+from soccer_env.sensing import SensingSpec
 
 NAN, INF = float("nan"), float("inf")
 
@@ -319,10 +319,10 @@ def test_valid_edge_config_runs():
     (lambda: soccer_env.parallel_env(action_level="role", role={"period": 2}, role_period=3), ValueError, "twice"),
     (lambda: soccer_env.parallel_env(action_level="role", cambada={"hysteresis": float("nan")}), ValueError,
      "hysteresis"),
-    (lambda: SensorSpec(noise_base=float("inf")), ValueError, "noise_base"),
-    (lambda: SensorSpec(occluder_radius=float("inf")), ValueError, "occluder_radius"),
-    (lambda: SensorSpec(fov=True), TypeError, "fov"),
-    (lambda: SensorSpec(range=-1.0), ValueError, "range"),
+    (lambda: SensingSpec(noise_base=float("inf")), ValueError, "noise_base"),
+    (lambda: SensingSpec(occluder_radius=float("inf")), ValueError, "occluder_radius"),
+    (lambda: SensingSpec(fov=True), TypeError, "fov"),
+    (lambda: SensingSpec(range=-1.0), ValueError, "range"),
     (lambda: soccer_env.parallel_env(team_size=2, radio={"period": float("inf")}), ValueError, "radio.period"),
     (lambda: soccer_env.parallel_env(team_size=2, radio={"quality": True}), TypeError, "radio.quality"),
     (lambda: soccer_env.parallel_env(team_size=2, radio={"latency": float("inf")}), ValueError, "radio.latency"),
@@ -338,7 +338,7 @@ def test_role_sensing_and_radio_options_are_validated(make, exc, match):
 def test_an_unlimited_sensor_range_and_numpy_numbers_are_accepted():
     import numpy as np
 
-    assert SensorSpec(range=float("inf")).range == float("inf")
+    assert SensingSpec(range=float("inf")).range == float("inf")
     cfg = soccer_env.EnvConfig.from_dict({"action_level": "role", "role_period": np.int64(3), "team_size": np.int64(2)})
     assert cfg.role.period == 3 and type(cfg.role.period) is int and cfg.sizes == (2, 2)
 

@@ -7,7 +7,8 @@ import pytest
 
 import soccer_env
 from agents.cambada.worldmodel import Perception as WorldModelPerception
-from soccer_env.perception import Perception, PerceptionModel, SensorSpec, TeamPerception, snapshot, visible
+from soccer_env.perception import Perception, snapshot, visible
+from soccer_env.sensing import SensingSpec
 
 
 def _one(observer, yaw, targets):
@@ -63,7 +64,7 @@ def test_large_static_batch_is_vectorised():
     B, n = 200 * 37, 3
     pos = rng.uniform(-9, 9, (B, n, 2))
     shot = snapshot(pos, rng.uniform(-3, 3, (B, n)), np.concatenate([rng.uniform(-9, 9, (B, 1, 2)), pos], 1),
-                    SensorSpec(occlusion=True, noise_per_m=0.02), occluders=pos, rng=rng,
+                    SensingSpec(occlusion=True, noise_per_m=0.02), occluders=pos, rng=rng,
                     fov=np.repeat(np.linspace(0, 360, 37), 200))
     assert shot.seen.shape == (B, n, n + 1) and shot.pos.shape == (B, n, n + 1, 2)
     ball_seen = shot.seen[:, :, 0].reshape(37, 200 * n).mean(1)
@@ -72,7 +73,7 @@ def test_large_static_batch_is_vectorised():
 
 def test_noise_std_grows_with_distance():
     B = 4000
-    sensor = SensorSpec(noise_base=0.02, noise_per_m=0.03)
+    sensor = SensingSpec(noise_base=0.02, noise_per_m=0.03)
     p = np.zeros((B, 1, 2))
     q = np.broadcast_to(np.array([(1.0, 0.0), (5.0, 0.0), (10.0, 0.0)]), (B, 3, 2))
     shot = snapshot(p, np.zeros((B, 1)), q, sensor, rng=np.random.default_rng(3))
@@ -84,48 +85,16 @@ def test_noise_std_grows_with_distance():
     assert std[0] < std[1] < std[2]
 
 
-def test_model_ages_and_memory():
-    model = PerceptionModel(SensorSpec(fov=180))
-    obs, ball = np.zeros((1, 1, 2)), np.array([[(2.0, 0.0)]])
-    s = model.sense(obs, np.array([[np.pi]]), ball, dt=0.04)         # behind: never seen yet
-    assert not s.seen[0, 0, 0] and np.isinf(s.age[0, 0, 0]) and (s.pos == 0).all()
-    s = model.sense(obs, np.zeros((1, 1)), ball, dt=0.04)             # seen
-    assert s.seen[0, 0, 0] and s.age[0, 0, 0] == 0 and np.allclose(s.pos[0, 0, 0], (2, 0))
-    moved = np.array([[(3.0, 1.0)]])
-    for k in range(1, 4):                                             # turned away: ages, keeps the old spot
-        s = model.sense(obs, np.array([[np.pi]]), moved, dt=0.04)
-        assert s.age[0, 0, 0] == pytest.approx(0.04 * k) and np.allclose(s.pos[0, 0, 0], (2, 0))
-    model.reset(np.array([0]))
-    s = model.sense(obs, np.array([[np.pi]]), moved, dt=0.04)
-    assert np.isinf(s.age[0, 0, 0])
-    with pytest.raises(ValueError, match="reset"):
-        model.sense(np.zeros((1, 2, 2)), np.zeros((1, 2)), moved)
-
-
-def test_seeded_noise_is_deterministic():
-    sensor = SensorSpec(fov=200, noise_base=0.1, noise_per_m=0.05, occlusion=True)
-    rng = np.random.default_rng(9)
-    pos, yaw = rng.uniform(-5, 5, (8, 3, 2)), rng.uniform(-3, 3, (8, 3))
-    targets = np.concatenate([rng.uniform(-5, 5, (8, 1, 2)), pos], 1)
-
-    def run(seed):
-        m = PerceptionModel(sensor, seed=seed)
-        return np.stack([m.sense(pos + 0.1 * k, yaw, targets, pos, dt=0.04).pos for k in range(5)])
-
-    assert np.array_equal(run(4), run(4))
-    assert not np.array_equal(run(4), run(5))
-
-
 def test_bad_sensor_arguments():
     for kwargs in (dict(fov=-1), dict(fov=361), dict(fov=np.nan), dict(range=-0.5), dict(noise_base=-0.1),
                    dict(noise_per_m=-1), dict(occluder_radius=0)):
         with pytest.raises(ValueError):
-            SensorSpec(**kwargs)
+            SensingSpec(**kwargs)
     p, yaw, q = _one((0, 0), 0.0, [(1, 0)])
     with pytest.raises(ValueError, match="fov"):
         visible(p, yaw, q, fov=400)
     with pytest.raises(ValueError, match="rng"):
-        snapshot(p, yaw, q, SensorSpec(noise_base=0.1))
+        snapshot(p, yaw, q, SensingSpec(noise_base=0.1))
 
 
 def test_perception_is_shared_with_the_world_model():
@@ -141,10 +110,18 @@ def _view():
     return env
 
 
-def test_team_perception_full_view_equals_full_perception():
-    env = _view()
-    full = env.team_view(0).perception  # the env's, full information without the sensing section
-    mine = TeamPerception(seed=0).perceive_view(env.team_view(0))
+def _sensed_view(**sensing):
+    env = soccer_env.vector_env(num_fields=2, team_size=3, opponent="random", sensing=sensing)
+    env.reset(seed=0)
+    rng = np.random.default_rng(0)
+    for _ in range(10):
+        env.step(rng.uniform(-1, 1, (2, 3, 6)))
+    return env
+
+
+def test_all_round_sensing_perceives_what_full_information_gives():
+    full = _view().team_view(0).perception  # the env's, full information without the sensing section
+    mine = _sensed_view(fov=360.0).team_view(0).perception
     for f in dataclasses.fields(Perception):
         a = getattr(full, f.name)
         if a is not None:
@@ -152,19 +129,19 @@ def test_team_perception_full_view_equals_full_perception():
     assert (mine.ball_age == 0).all() and (mine.mate_age == 0).all() and (mine.opp_age == 0).all()
 
 
-def test_team_perception_limited_view():
-    env = _view()
+def test_limited_sensing_perception():
+    env = _sensed_view(fov=90.0, noise_per_m=0.05)
     view = env.team_view(0)
-    tp = TeamPerception(SensorSpec(fov=90, noise_per_m=0.05), seed=1)
-    seen = tp.perceive_view(view)
+    seen = view.perception
     B, n, m = 2, 3, 3
     assert seen.mates.shape == (B, n, n, 2) and seen.opps.shape == (B, n, m, 2) and seen.sees_ball.shape == (B, n)
     assert seen.sees_mate[:, np.eye(n, dtype=bool)].all()                       # a robot knows itself
     assert np.array_equal(seen.mates[:, np.eye(n, dtype=bool)], view.pos)
-    rel = view.ball_pos[:, None, :2] - view.pos
+    ball = view.true("ball_pos")[:, None, :2]
+    rel = ball - view.pos
     bearing = np.arctan2(rel[..., 1], rel[..., 0]) - view.yaw
     ahead = np.cos(bearing) >= np.cos(np.radians(45))
     assert np.array_equal(seen.sees_ball, ahead)
-    assert np.isinf(seen.ball_age[~ahead]).all() and (seen.ball_age[ahead] == 0).all()
-    err = np.linalg.norm(seen.ball - view.ball_pos[:, None, :2], axis=-1)
+    assert (seen.ball_age[ahead] == 0).all() and (seen.ball_age[~ahead] > 0).all()
+    err = np.linalg.norm(seen.ball - ball, axis=-1)
     assert (err[ahead] > 0).all() and (err[ahead] < 1.0).all()                   # noisy but close
