@@ -208,12 +208,18 @@ class CambadaTeam:
     def _striker_roles(self, c: Cycle, times: np.ndarray, eligible: np.ndarray) -> np.ndarray:
         """(B, n) Striker for the robots that believe themselves fastest, Supporter for the
         rest. Hysteresis credit for the last Striker: its role as heard over the radio, or
-        under pure implicit coordination (no radio) the teammate the robot believed fastest."""
+        under pure implicit coordination (no radio) the teammate the robot believed fastest;
+        implicit+belief takes the heard role where a fresh report exists and the robot's own
+        belief of the last cycle where none does (so a silent radio leaves it the implicit
+        hysteresis, not none)."""
         n, co = self.n, self.params.coordination
+        mine = self._believed[..., None] == np.arange(n)[None, None, :]
         if co.strategy == "implicit":
-            last = self._believed[..., None] == np.arange(n)[None, None, :]
+            last = mine
         else:
             last = self._had_role(R["striker"], c)
+            if co.strategy == "implicit+belief":
+                last = np.where(c.fresh | np.eye(n, dtype=bool)[None], last, mine)
         self._believed = believed_fastest(times, eligible, last, co.hysteresis)
         role = np.full((self.B, n), R["supporter"])
         role[self._believed == np.arange(n)[None, :]] = R["striker"]
