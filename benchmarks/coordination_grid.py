@@ -170,7 +170,8 @@ def write(result: dict, out: pathlib.Path) -> list[pathlib.Path]:
         im = ax.imshow(100 * np.asarray(rate), origin="lower", vmin=0, vmax=100, cmap="viridis")
         for i in range(len(q)):
             for j in range(len(f)):
-                ax.text(j, i, f"{100 * rate[i, j]:.0f}", ha="center", va="center", color="w", fontsize=11)
+                ax.text(j, i, f"{100 * rate[i, j]:.0f}", ha="center", va="center", fontsize=11,
+                        color="k" if rate[i, j] > 0.6 else "w")
         ax.set_xticks(range(len(f)), [f"{x:.0f}" for x in f])
         ax.set_yticks(range(len(q)), [f"{100 * x:.0f}" for x in q])
         ax.set_title(s)
