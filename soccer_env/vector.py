@@ -32,6 +32,12 @@ the cycle it ended in (see `SoccerVectorEnv._held`).
 
 Both teams' observations have the same length (25 + 7 * total robots), also when the
 team sizes differ.
+
+**Partial observability.** The ``sensing`` and ``radio`` sections (docs/sensing.md) add
+per team a `soccer_env.partial.TeamSenses` (``env.senses[t]``): every control cycle it
+perceives, and the team's observations, `TeamView.perception` and `TeamView.radio` come
+from it; the added columns follow the env's own (``observer.features[t]``). With
+``radio.message_dims = k`` the motion actions have 6 + k values, the last k broadcast.
 """
 
 from __future__ import annotations
@@ -313,7 +319,9 @@ class SoccerVectorEnv:
         return self.observer.state()
 
     def team_view(self, t: int | str) -> TeamView:
-        """What team ``t`` ("blue"/"yellow" or 0/1) knows, in its own frame (full information)."""
+        """What team ``t`` ("blue"/"yellow" or 0/1) knows, in its own frame: full information,
+        or under the team's sensing section what its robots perceive (`TeamView.perception`;
+        the true-state arrays then raise)."""
         t = TEAMS.index(t) if isinstance(t, str) else t
         return TeamView(TEAMS[t], self.num_fields, self.sizes[t], self.sizes[1 - t], self.config.field,
                         self.config.control_period, self._view_sources[t],
