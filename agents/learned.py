@@ -34,7 +34,11 @@ or off, another radio.message_dims, ...) raises, naming the sections trained und
 played under; the same layout under other parameters (field of view 90 instead of 120,
 another packet loss) warns once. Checkpoints written before the sections existed were
 trained with them off. At the motion level a policy trained with ``radio.message_dims = k``
-returns (B, n, 6 + k) actions: its learned messages follow the motion values.
+returns (B, n, 6 + k) actions: its learned messages follow the motion values. At the role
+level such a policy's actions are MultiDiscrete([K] + [L] * k) (a role, then k message
+levels, L = ``radio.message_levels``): the team plays the role and also returns (B, n, 6 + k)
+actions, the k message values (``-1 + 2 l / (L - 1)``, held with the role) after the motion
+values the role layer gives, so the env broadcasts them on the team's radio.
 """
 
 from __future__ import annotations
@@ -121,6 +125,9 @@ class PolicyMeta:
         values = {k: v for k, v in data.items() if k in names}
         values["team_size"] = tuple(int(s) for s in values["team_size"])
         values["obs_features"] = tuple(values["obs_features"])
+        for key in ("radio", "opponent_radio"):  # metadata from before radio.message_levels
+            if isinstance(values.get(key), dict):
+                values[key] = {**values[key], "message_levels": values[key].get("message_levels", 3)}
         return cls(**values)
 
     @classmethod
@@ -148,6 +155,11 @@ class PolicyMeta:
     def message_dims(self) -> int:
         """Learned message values after the 6 motion values of each action (``radio.message_dims``)."""
         return int((self.radio or {}).get("message_dims", 0))
+
+    @property
+    def message_levels(self) -> int:
+        """Levels of each message value at the role level (``radio.message_levels``)."""
+        return int((self.radio or {}).get("message_levels", 3))
 
     def sections_text(self) -> str:
         """The sections the policy was trained under, for messages."""
@@ -254,7 +266,14 @@ def check_model(model: Any, meta: PolicyMeta, source: str) -> None:
     if meta.action_level == "role":
         auto = role_spec(meta).auto
         want = len(ROLES) + auto
-        if not isinstance(space, gymnasium.spaces.Discrete) or int(space.n) != want:
+        k = meta.message_dims
+        if k:
+            nvec = [want] + [meta.message_levels] * k
+            if not isinstance(space, gymnasium.spaces.MultiDiscrete) or list(space.nvec) != nvec:
+                raise ValueError(f"{source}: role-level metadata wants MultiDiscrete({nvec}) (role_auto={auto}, "
+                                 f"radio.message_dims={k}, radio.message_levels={meta.message_levels}), the model's "
+                                 f"action space is {space}")
+        elif not isinstance(space, gymnasium.spaces.Discrete) or int(space.n) != want:
             raise ValueError(f"{source}: role-level metadata wants Discrete({want}) (role_auto="
                              f"{auto}), the model's action space is {space}")
     if meta.action_level == "motion":
@@ -387,12 +406,14 @@ class LearnedTeam:
                              f"this match is {sizes[0]}v{sizes[1]} for {team}")
         self.B, self.n = num_fields, sizes[0]
         self._checked = False
+        self._message = np.zeros((num_fields, sizes[0], self.meta.message_dims))
         if self.layer is not None:
             self.layer.reset(seed, team, sizes, num_fields)
 
     def act(self, view: TeamView) -> np.ndarray:
-        """(B, n, 6) motion actions for every robot on every field ((B, n, 6 + k) at the motion
-        level with k = radio.message_dims learned message values)."""
+        """(B, n, 6) motion actions for every robot on every field ((B, n, 6 + k) with k =
+        radio.message_dims learned message values; at the role level the values of the held
+        decision's levels)."""
         if not self._checked:
             self._check_view(view)
         if not self.role_level:
@@ -404,10 +425,21 @@ class LearnedTeam:
         if due.any():
             obs = view.obs[due].reshape(-1, self.meta.obs_dim)
             kwargs = {}
+            k = self.meta.message_dims
             if self.masked:
-                kwargs["action_masks"] = layer.action_mask(view)[due].reshape(len(obs), -1)
-            roles, _ = self.model.predict(obs, deterministic=self.deterministic, **kwargs)
-            layer.decide(np.asarray(roles, dtype=np.int64).reshape(-1, view.n), fields=due)
+                masks = layer.action_mask(view)[due].reshape(len(obs), -1)
+                if k:  # MultiDiscrete: every message level is available
+                    masks = np.concatenate([masks, np.ones((len(obs), k * self.meta.message_levels), bool)], axis=1)
+                kwargs["action_masks"] = masks
+            actions, _ = self.model.predict(obs, deterministic=self.deterministic, **kwargs)
+            actions = np.asarray(actions, dtype=np.int64)
+            if k:
+                levels = actions.reshape(-1, view.n, 1 + k)[..., 1:]
+                self._message[due] = -1.0 + 2.0 * levels / (self.meta.message_levels - 1)
+                actions = actions[..., 0]
+            layer.decide(actions.reshape(-1, view.n), fields=due)
+        if self.meta.message_dims:
+            return np.concatenate([layer.act(view), self._message], axis=-1)
         return layer.act(view)
 
     def _check_view(self, view: TeamView) -> None:

@@ -353,11 +353,6 @@ class EnvConfig:
                        if getattr(self.role, name) != getattr(RoleSpec(), name)]
             raise ValueError(f"{', '.join(changed)} applies to action_level='role' only (the role section; "
                              "action_level is 'motion')")
-        if self.action_level != "motion":
-            for t, r in zip(("blue", "yellow"), (self.radio.blue, self.radio.yellow)):
-                require(r is None or r.message_dims == 0,
-                        f"radio.message_dims (team {t}) needs action_level='motion' (learned messages are extra "
-                        f"motion action dimensions); got action_level={self.action_level!r}")
         ratio = self.control_period / self.physics_step
         if abs(ratio - round(ratio)) > 1e-6 or round(ratio) < 1:
             raise ValueError(

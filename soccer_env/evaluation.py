@@ -563,16 +563,23 @@ def random_actions(env: Any, seed: int | np.random.Generator = 0, pool: int = 0)
     `SoccerVectorEnv` ``env`` on every call: at the motion level uniform in [-1, 1] (with
     ``pool`` > 0 cycling through that many arrays drawn up front, so drawing costs nothing
     in a measurement), at a discrete action level (the role level) a uniformly random
-    available action per robot (drawn against the env's current action masks)."""
+    available action per robot (drawn against the env's current action masks); with
+    ``radio.message_dims = k`` there (MultiDiscrete) (B, A, 1 + k): that action, then k
+    message levels drawn uniformly."""
     rng = seed if isinstance(seed, np.random.Generator) else np.random.default_rng(seed)
     B, A = env.num_fields, len(env.agents)
     if env.action_layers:
-        n = int(env.single_action_space.n)
+        n = int(env.layer_action_space.n)
+        k = env.message_dims
 
         def discrete() -> np.ndarray:
             mask = env.action_masks()
             weights = rng.random((B, A, n))
-            return np.argmax(weights if mask is None else weights * mask, axis=-1)
+            chosen = np.argmax(weights if mask is None else weights * mask, axis=-1)
+            if not k:
+                return chosen
+            levels = rng.integers(0, env.message_levels, (B, A, k))
+            return np.concatenate([chosen[..., None], levels], axis=-1)
 
         return discrete
     dim = int(env.single_action_space.shape[-1])  # 6 motion values (+ radio.message_dims message values)

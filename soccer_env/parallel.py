@@ -34,13 +34,17 @@ class SoccerParallelEnv(ParallelEnv):
     cycles (one step). ``infos[a]["action_mask"]`` (int8, length 8 or 9; 1 = available)
     marks the roles available in the current game state (rules in
     `agents.cambada.role_layer.role_masks`; advisory, a masked role still executes).
+    With ``radio={"message_dims": k}`` at the role level: MultiDiscrete([K] + [L] * k), an
+    int array (1 + k,): the role, then k message levels (L = ``radio.message_levels``, level
+    l sends ``-1 + 2 l / (L - 1)`` to the teammates); ``action_mask`` stays the role mask (K,).
 
     ## Observation Space
     Box float32 per robot, in the team's attacking frame; every feature is listed in the
     docs/api.md table (generated from `soccer_env.observation.observation_features`).
     ``state()`` gives the global state (world frame, `state_features`). With
     ``observation_format="dict"`` (role level only) each observation is
-    ``{"observation": <the Box vector>, "action_mask": <int8 (K,)>}`` in a Dict space.
+    ``{"observation": <the Box vector>, "action_mask": <int8 (K,)>}`` in a Dict space (with
+    learned messages the mask covers the role part of the MultiDiscrete action only).
 
     ## Rewards
     Sum of weighted named terms (`RewardSpec`): by default +1 per goal scored and -1 per
@@ -100,7 +104,8 @@ class SoccerParallelEnv(ParallelEnv):
         self._formats(info_format, observation_format)
         self.state_space = self.vec.state_space
         self.metadata = dict(self.metadata, render_fps=max(1, int(round(1.0 / self.vec.step_period))))
-        shape = (1, len(self.possible_agents)) + (() if self._layered else self.vec.single_action_space.shape)
+        shape = (1, len(self.possible_agents)) + ((1 + self.vec.message_dims,) if self.vec.message_dims else
+                                                   () if self._layered else self.vec.single_action_space.shape)
         self._actions = np.zeros(shape)
         self._live_set = set(self.possible_agents)
         self._viewer3d = None
@@ -112,8 +117,8 @@ class SoccerParallelEnv(ParallelEnv):
         return self._obs_spaces[self._known(agent)]
 
     def action_space(self, agent: str) -> gymnasium.spaces.Space:
-        """Box(-1, 1, (6,)) motion action or Discrete(8) role (9 with role_auto): ``agent``'s own
-        object, the same every call."""
+        """Box(-1, 1, (6,)) motion action or Discrete(8) role (9 with role_auto; MultiDiscrete
+        with learned messages): ``agent``'s own object, the same every call."""
         return self._act_spaces[self._known(agent)]
 
     def reset(self, seed: int | None = None, options: dict | None = None) -> tuple[dict, dict]:
@@ -131,6 +136,8 @@ class SoccerParallelEnv(ParallelEnv):
         if actions.keys() != self._live_set:
             self._explain_keys(actions)
         if self._layered:
+            if self.vec.message_dims:
+                self._explain_multi(actions)
             buf = np.array([actions[a] for a in self.possible_agents])[None]
             if buf.shape != self._actions.shape:
                 raise ValueError(f"role actions must be one integer per agent, got shape {buf.shape[1:]}")
@@ -225,12 +232,12 @@ class SoccerParallelEnv(ParallelEnv):
     def _formats(self, info_format: str, observation_format: str) -> None:
         """Validate the info and observation formats; wrap the observation spaces in Dicts
         for ``observation_format="dict"``."""
-        discrete = isinstance(self.vec.single_action_space, gymnasium.spaces.Discrete)
+        discrete = self._layered and isinstance(self.vec.layer_action_space, gymnasium.spaces.Discrete)
         check_formats(info_format, observation_format, discrete)
         self.info_format, self.observation_format = info_format, observation_format
         self._dict_obs = observation_format == "dict"
         if self._dict_obs:
-            k = self.vec.single_action_space.n
+            k = self.vec.layer_action_space.n  # the role part (also with learned messages)
             self._obs_spaces = {a: gymnasium.spaces.Dict({"observation": box,  # a mask space per agent, too
                                                           "action_mask": gymnasium.spaces.Box(0, 1, (k,), np.int8)})
                                 for a, box in self._obs_spaces.items()}
@@ -255,6 +262,16 @@ class SoccerParallelEnv(ParallelEnv):
             raise KeyError(f"unknown agent(s) {unknown}; live agents: {self.agents}")
         missing = [a for a in self.agents if a not in actions]
         raise KeyError(f"missing actions for agents {missing}")
+
+    def _explain_multi(self, actions: dict[str, Any]) -> None:
+        """Role level with messages: each action must be (1 + k,) integers (the vector env
+        checks the ranges, naming the agent)."""
+        want = (1 + self.vec.message_dims,)
+        for agent, act in actions.items():
+            a = np.asarray(act)
+            if a.shape != want:
+                raise ValueError(f"action of agent {agent!r} must have shape {want} (a role, then "
+                                 f"{self.vec.message_dims} message levels), got {a.shape}")
 
     def _explain_values(self, actions: dict[str, Any]) -> None:
         for agent, act in actions.items():

@@ -197,7 +197,12 @@ class RadioSpec(_Section):
     """Delay of a packet, s (>= 0); per field."""
     message_dims: int = 0
     """Learned message: k action dimensions per robot, values in [-1, 1], broadcast in the
-    packets and observed by the teammates (``msg{k}_m{j}`` columns); motion level only."""
+    packets and observed by the teammates (``msg{k}_m{j}`` columns); at the motion level the
+    last k of 6 + k action values, at the role level k discrete levels after the role
+    (MultiDiscrete, see ``message_levels``)."""
+    message_levels: int = 3
+    """Role level: each message value is one of L levels evenly spaced in [-1, 1] (level l
+    sends -1 + 2 l / (L - 1)); L >= 2. Unused at the motion level."""
     max_age: float = 10.0
     """Cap of the ``msg{k}_age`` observation columns, s (> 0)."""
 
@@ -212,6 +217,10 @@ class RadioSpec(_Section):
             raise TypeError(f"radio.message_dims must be an int, got {self.message_dims!r}")
         check_number("radio.message_dims", self.message_dims, Bound(0, 16, "values", lo_closed=True))
         object.__setattr__(self, "message_dims", int(self.message_dims))
+        if isinstance(self.message_levels, bool) or not isinstance(self.message_levels, (int, np.integer)):
+            raise TypeError(f"radio.message_levels must be an int, got {self.message_levels!r}")
+        check_number("radio.message_levels", self.message_levels, Bound(2, 256, "levels", lo_closed=True))
+        object.__setattr__(self, "message_levels", int(self.message_levels))
         check_number("radio.max_age", self.max_age, positive("s"))
 
 

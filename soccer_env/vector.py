@@ -29,6 +29,10 @@ actions every control cycle. With ``period = k > 1`` one step runs k control cyc
 same decision (the layer and the opponent act every cycle) and returns the rewards, reward
 terms and events summed over them; a field whose episode ends inside the period reports
 the cycle it ended in (see `SoccerVectorEnv._held`).
+With ``radio.message_dims = k > 0`` a layer with a Discrete(K) space (the role level)
+takes MultiDiscrete([K] + [L] * k) actions, (B, A, 1 + k) ints: the layer's action, then
+k message levels (L = ``radio.message_levels``; level l sends ``-1 + 2 l / (L - 1)``); the
+masks stay (B, A, K), over the layer's part.
 
 Both teams' observations have the same length (25 + 7 * total robots), also when the
 team sizes differ.
@@ -91,13 +95,28 @@ class SoccerVectorEnv:
         """Names of the discrete actions of the action layer (the role level: `ROLES`, then
         "auto"), None at the motion level."""
         self.message_dims = 0
-        """Learned message values at the end of every controlled robot's motion action (``radio.message_dims``)."""
+        """Learned message values of every controlled robot (``radio.message_dims``): at the
+        end of its motion action, or at the role level the levels after its role."""
+        self.message_levels = 0
+        """Levels of each message value at an action layer (``radio.message_levels``; 0 without
+        messages or at the motion level)."""
         if cfg.action_level != "motion":
             self.action_layers = {t: make_action_layer(cfg.action_level, cfg) for t in self.controlled_teams}
             first = self.action_layers[self.controlled_teams[0]]
+            self.layer_action_space = first.action_space
+            """The action layer's own space (Discrete(K) at the role level), also with messages."""
             self.single_action_space = first.action_space
             self.action_names = getattr(first, "actions", None)
             self._hold = int(first.period)
+            self.message_dims = self._message_dims()
+            if self.message_dims:
+                self.message_levels = self._message_levels()
+                if not isinstance(first.action_space, gymnasium.spaces.Discrete):
+                    raise ValueError(f"radio.message_dims={self.message_dims} needs the motion level or an action "
+                                     f"layer with a Discrete action space; action_level={cfg.action_level!r} has "
+                                     f"{first.action_space}")
+                self.single_action_space = gymnasium.spaces.MultiDiscrete(
+                    [int(first.action_space.n)] + [self.message_levels] * self.message_dims)
         else:
             self.message_dims = self._message_dims()
             self.single_action_space = gymnasium.spaces.Box(-1.0, 1.0, (ACT_DIM + self.message_dims,),
@@ -137,6 +156,17 @@ class SoccerVectorEnv:
             raise ValueError(f"both teams are controlled: give them the same radio.message_dims, got {sorted(dims)}")
         return dims.pop()
 
+    def _message_levels(self) -> int:
+        """Levels per message value at an action layer (``radio.message_levels``)."""
+        levels = {self.config.radio.of(t).message_levels for t in self.controlled_teams}
+        if len(levels) > 1:
+            raise ValueError(f"both teams are controlled: give them the same radio.message_levels, got {sorted(levels)}")
+        return levels.pop()
+
+    def message_values(self, levels: np.ndarray) -> np.ndarray:
+        """Message values in [-1, 1] of message ``levels`` (ints in [0, L)): ``-1 + 2 l / (L - 1)``."""
+        return -1.0 + 2.0 * np.asarray(levels, dtype=np.float64) / (self.message_levels - 1)
+
     def _make_senses(self, t: int) -> TeamSenses:
         cfg, obs = self.config, self.observer
         return TeamSenses(t, cfg.sensing.of(t), cfg.radio.of(t), self.num_fields, self.sizes[t], self.sizes[1 - t],
@@ -147,7 +177,7 @@ class SoccerVectorEnv:
     def _added_features(self, t: int) -> list:
         """The observation columns team ``t``'s sections add (`soccer_env.partial.added_features`)."""
         if t in self.action_layers:
-            top = float(self.single_action_space.n - 1)
+            top = float(self.layer_action_space.n - 1)
             text = "index of the action chosen (" + ", ".join(self.action_names or ()) + ")"
         else:
             top, text = 1.0, "1 if its dribbler command was on (going for or keeping the ball), else 0"
@@ -199,7 +229,8 @@ class SoccerVectorEnv:
             if t in self.controlled_teams:
                 a = acts[:, self._team_columns(t)]
                 if self.action_layers:
-                    self.senses[t].set_actions(a.astype(np.float64), None)
+                    message = self._message[:, self._team_columns(t)] if self.message_dims else None
+                    self.senses[t].set_actions(a.astype(np.float64), message)
                 else:
                     self.senses[t].set_actions((a[..., 5] > 0).astype(np.float64), a[..., ACT_DIM:])
         if self._hold > 1:
@@ -481,6 +512,10 @@ class SoccerVectorEnv:
                 info["action_mask"] = mask
 
     def _check_actions(self, actions: Any) -> np.ndarray:
+        """The checked actions: (B, A, 6 + k) motion actions, or the layer's (B, A) actions
+        (with messages the mapped message values are left in ``self._message``)."""
+        if self.action_layers and self.message_dims:
+            return self._check_layer_messages(actions)
         if self.action_layers:
             want = (self.num_fields, len(self.agents))
             a = np.asarray(actions)
@@ -499,6 +534,36 @@ class SoccerVectorEnv:
             f, k, _ = np.argwhere(~np.isfinite(a))[0]
             raise ValueError(f"action of agent {self.agents[k]!r} on field {f} is not finite: {a[f, k].tolist()}")
         return a
+
+    def _check_layer_messages(self, actions: Any) -> np.ndarray:
+        """(B, A, 1 + k) integer actions at an action layer with messages: the layer checks
+        column 0; the levels must be integers in [0, L). Returns the layer's (B, A) actions
+        and sets ``self._message`` (B, A, k) to the message values."""
+        k, L = self.message_dims, self.message_levels
+        want = (self.num_fields, len(self.agents), 1 + k)
+        a = np.asarray(actions)
+        if a.shape != want:
+            raise ValueError(f"actions must have shape (fields, agents, 1 + radio.message_dims) = {want} (the "
+                             f"action of the {self.config.action_level} level, then {k} message levels), got "
+                             f"{a.shape}")
+        parts = [layer.check(a[:, self._team_columns(t), 0], self.agents[self._team_columns(t)])
+                 for t, layer in self.action_layers.items()]
+        levels = a[..., 1:]
+        if not np.issubdtype(levels.dtype, np.integer):
+            if levels.dtype == bool or not np.issubdtype(levels.dtype, np.number):
+                raise ValueError(f"message levels must be integers, got dtype {levels.dtype}")
+            bad = ~np.isfinite(levels) | (levels != np.round(levels))
+            if bad.any():
+                f, i, j = np.argwhere(bad)[0]
+                raise ValueError(f"message level {j} of agent {self.agents[i]!r} on field {f} is not an integer: "
+                                 f"{levels[f, i, j]}")
+        bad = (levels < 0) | (levels >= L)
+        if bad.any():
+            f, i, j = np.argwhere(bad)[0]
+            raise ValueError(f"message level {j} of agent {self.agents[i]!r} on field {f} must be in [0, {L}) "
+                             f"(radio.message_levels), got {levels[f, i, j]}")
+        self._message = self.message_values(levels)
+        return parts[0] if len(parts) == 1 else np.concatenate(parts, axis=1)
 
 
 __all__ = ["SoccerVectorEnv", "EVENTS", "PHASES"]

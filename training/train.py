@@ -236,12 +236,15 @@ class TrainConfig:
 def set_auto_prior(model: Any, p: float) -> None:
     """Shift the bias of the last action logit (the "auto" action of ``role_auto``) so that,
     with all k actions available and the other logits equal, auto has probability ``p``.
-    SB3 initialises the action head with gain 0.01, so the logits start close to equal."""
+    SB3 initialises the action head with gain 0.01, so the logits start close to equal.
+    With learned messages (MultiDiscrete: the role, then the message levels) the role's
+    logits come first, and auto is the last of them."""
     import torch
 
-    k = int(model.action_space.n)
+    space = model.action_space
+    k = int(space.n) if hasattr(space, "n") else int(space.nvec[0])
     with torch.no_grad():
-        model.policy.action_net.bias[-1] += float(np.log(p * (k - 1) / (1.0 - p)))
+        model.policy.action_net.bias[k - 1] += float(np.log(p * (k - 1) / (1.0 - p)))
 
 
 # ---------------------------------------------------------------------- configuration

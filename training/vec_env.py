@@ -16,7 +16,9 @@ uncontrolled team is the ``opponent`` TeamPolicy, run inside the vector env as u
 Spaces: ``observation_space`` = the vector env's ``single_observation_space`` (float32,
 ``obs_dim``); ``action_space`` = Box(-1, 1, (6 + k,)) at ``action_level="motion"`` (see
 `soccer_env.actions`; k = ``radio.message_dims`` learned message values, 0 by default) or
-Discrete(8) at ``action_level="role"`` (9 with ``role_auto``) (`agents.cambada.ROLES`).
+Discrete(8) at ``action_level="role"`` (9 with ``role_auto``) (`agents.cambada.ROLES`), or
+with ``radio.message_dims = k`` there MultiDiscrete([K] + [L] * k) (the role, then k message
+levels, L = ``radio.message_levels``; actions (num_envs, 1 + k)).
 
 Episode ends (the vector env autoresets each field): all slots of an ended field are
 ``done`` together and their ``infos[i]`` hold
@@ -31,7 +33,9 @@ Episode ends (the vector env autoresets each field): all slots of an ended field
 
 Role level: `action_masks()` gives the (num_envs, 8 or 9) bool mask of available roles for the
 current observations (rules in `agents.cambada.role_layer.role_masks`) for sb3-contrib's
-MaskablePPO; ``env_method("action_masks")`` gives the same, one row per slot.
+MaskablePPO; ``env_method("action_masks")`` gives the same, one row per slot. With learned
+messages (MultiDiscrete) the mask is what MaskablePPO wants for that space: per slot the
+role mask (K), then all True for each message value (L each), (num_envs, K + k * L).
 
 Speed: use ``torch.set_num_threads(1)`` for small MLP policies; torch's and MuJoCo's thread
 pools compete for the cores (see docs/training.md for figures).
@@ -117,7 +121,8 @@ class SoccerSB3VecEnv(VecEnv):
         return obs.reshape(self.num_envs, -1)
 
     def step_async(self, actions: np.ndarray) -> None:
-        """Remember ``actions``: (num_envs, 6 + message_dims) motion or (num_envs,) role indices."""
+        """Remember ``actions``: (num_envs, 6 + message_dims) motion, (num_envs,) role indices or,
+        with learned messages at the role level, (num_envs, 1 + message_dims)."""
         self._actions = actions
 
     def step_wait(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, list[dict]]:
@@ -153,12 +158,17 @@ class SoccerSB3VecEnv(VecEnv):
 
     def action_masks(self) -> np.ndarray:
         """(num_envs, K) bool: actions available to each slot now (K = 8 roles, 9 with
-        role_auto; levels with masks only)."""
+        role_auto; levels with masks only); with learned messages (num_envs, K + k * L): the
+        role mask, then all True for every level of every message value."""
         masks = self.venv.action_masks() if self.role_level else None
         if masks is None:
             raise AttributeError(f"action_masks: action_level={self.venv.config.action_level!r} has no action masks "
                                  "(the role level has)")
-        return masks.reshape(self.num_envs, -1)
+        masks = masks.reshape(self.num_envs, -1)
+        k, L = self.venv.message_dims, self.venv.message_levels
+        if k:
+            masks = np.concatenate([masks, np.ones((self.num_envs, k * L), dtype=bool)], axis=1)
+        return masks
 
     def seed(self, seed: int | None = None) -> Sequence[int | None]:
         """Seed the next `reset` with ``seed`` (the whole vector env; see module docstring).
@@ -230,6 +240,12 @@ class SoccerSB3VecEnv(VecEnv):
     def _shape_actions(self, actions: Any) -> np.ndarray:
         a = np.asarray(actions)
         N, B, A = self.num_envs, self.num_fields, self.num_agents
+        if self.role_level and self.venv.message_dims:
+            dim = 1 + self.venv.message_dims
+            if a.shape != (N, dim):
+                raise ValueError(f"role actions with messages must have shape (num_envs, 1 + message_dims) = "
+                                 f"({N}, {dim}) (a role, then {dim - 1} message levels), got {a.shape}")
+            return a.reshape(B, A, dim)
         if self.role_level:
             if a.shape not in ((N,), (N, 1)):
                 raise ValueError(f"role actions must have shape (num_envs,) = ({N},), got {a.shape}")
