@@ -30,7 +30,11 @@ cycle on the robot's field, as in `SoccerVectorEnv`.
   for ``role_period`` control cycles (one step, rewards summed); ``role_auto=True`` adds
   action 8 ("auto": CAMBADA's own choice) and ``cambada={...}`` sets the options of the
   executing CAMBADA (`RoleSpec`); `action_masks()` and ``info["action_mask"]`` give the
-  roles available now (`agents.cambada.role_layer.role_masks`).
+  roles available now (`agents.cambada.role_layer.role_masks`). With ``radio={"message_dims":
+  k}`` MultiDiscrete([K] + [L] * k): the role, then k message levels (L =
+  ``radio.message_levels``; level l sends ``-1 + 2 l / (L - 1)``; the scripted teammates send
+  zeros); ``info["action_mask"]`` stays the role mask (K,), `action_masks()` gives
+  MaskablePPO's form for that space (K + k * L: the role mask, then all True).
 * Reward: this robot's reward (`RewardSpec`; by default +1 / -1 per goal for / against).
 * Episode end: truncated at ``duration`` s, terminated at the first goal with
   ``end_on_goal=True``.
@@ -133,14 +137,21 @@ class SingleRobotEnv(gymnasium.Env):
             if self.layer.adopt(self.teammates):
                 self._layer_plays_mates, self.teammates = True, None
         self._keep = np.arange(n) != self.robot
-        if self.role_level:
+        self.message_dims = self.vec.message_dims
+        """The learner's learned message values (``radio.message_dims`` of its team)."""
+        self.message_levels = self.config.radio.of(self.team).message_levels if self.message_dims else 0
+        """Levels of each message value at the role level (``radio.message_levels``)."""
+        if self.role_level and self.message_dims:
+            self.action_space = gymnasium.spaces.MultiDiscrete([int(self.layer.action_space.n)]
+                                                               + [self.message_levels] * self.message_dims)
+        elif self.role_level:
             self.action_space = self.layer.action_space
         else:
             self.action_space = self.vec.single_action_space  # Box(6 + radio.message_dims)
         obs = self.vec.observer
         self.observation_space = gymnasium.spaces.Box(obs.lows[self.team], obs.highs[self.team], dtype=np.float32)
         if observation_format == "dict":
-            mask = gymnasium.spaces.Box(0, 1, (self.action_space.n,), dtype=np.int8)
+            mask = gymnasium.spaces.Box(0, 1, (self.layer.action_space.n,), dtype=np.int8)
             self.observation_space = gymnasium.spaces.Dict({"observation": self.observation_space,
                                                             "action_mask": mask})
         self.metadata = dict(self.metadata, render_fps=max(1, int(round(1.0 / (self.config.control_period
@@ -189,9 +200,17 @@ class SingleRobotEnv(gymnasium.Env):
 
     def action_masks(self) -> np.ndarray:
         """(8,) bool, (9,) with role_auto: roles available to the learner now (role level
-        only; for MaskablePPO)."""
+        only; for MaskablePPO); with learned messages (K + k * L,): the role mask, then all
+        True for every level of every message value (MaskablePPO's MultiDiscrete form)."""
         if not self.role_level:
             raise AttributeError("action_masks: only at action_level='role' (the motion level is a Box)")
+        mask = self._role_mask()
+        if self.message_dims:
+            mask = np.concatenate([mask, np.ones(self.message_dims * self.message_levels, dtype=bool)])
+        return mask
+
+    def _role_mask(self) -> np.ndarray:
+        """(K,) bool: the roles available to the learner now."""
         return self.layer.action_mask(self.vec.team_view(self.team))[0, self.robot]
 
     def render(self) -> np.ndarray | None:
@@ -205,6 +224,19 @@ class SingleRobotEnv(gymnasium.Env):
 
     # ------------------------------------------------------------------ helpers
     def _check(self, action: Any) -> Any:
+        if self.role_level and self.message_dims:
+            a = np.asarray(action)
+            k, L = self.message_dims, self.message_levels
+            if a.shape != (1 + k,) or not np.issubdtype(a.dtype, np.integer):
+                raise ValueError(f"action of {self.agent!r} must be {1 + k} integers (a role, then {k} message "
+                                 f"levels), got {action!r}")
+            role = int(self.layer.check(a[:1].reshape(1, 1), [self.agent])[0, 0])
+            bad = np.flatnonzero((a[1:] < 0) | (a[1:] >= L))
+            if len(bad):
+                raise ValueError(f"message level {bad[0]} of {self.agent!r} must be in [0, {L}) "
+                                 f"(radio.message_levels), got {a[1 + bad[0]]}")
+            self._message = -1.0 + 2.0 * a[1:].astype(np.float64) / (L - 1)
+            return role
         if self.role_level:
             a = np.asarray(action)
             if a.shape not in ((), (1,)) or not np.issubdtype(a.dtype, np.integer):
@@ -239,6 +271,8 @@ class SingleRobotEnv(gymnasium.Env):
             acts[0, k] = own
         elif not self._layer_plays_mates:
             acts[0, k, :ACT_DIM] = self.layer.act(view)[0, k]
+        if self.role_level and self.message_dims:
+            acts[0, k, ACT_DIM:] = self._message
         return acts
 
     def _info(self, events: np.ndarray, terms: dict[str, float]) -> dict:
@@ -252,7 +286,7 @@ class SingleRobotEnv(gymnasium.Env):
             info = numeric_infos(numeric_common(ref.score[0], ref.phase[0], ref.clock[0], events),
                                  reward_matrix(terms, 1))[0]
         if self.role_level:
-            info["action_mask"] = self.action_masks().astype(np.int8)
+            info["action_mask"] = self._role_mask().astype(np.int8)
         return info
 
     def _observe(self, obs: np.ndarray, info: dict) -> np.ndarray | dict:
