@@ -15,6 +15,9 @@ Out-of-range values are clipped to [-1, 1]; NaN or infinite values raise ValueEr
 
 from __future__ import annotations
 
+from typing import Any
+
+import gymnasium
 import numpy as np
 
 from soccer_env import kernels
@@ -37,3 +40,20 @@ def decode(actions: np.ndarray, robot: RobotSpec) -> tuple[np.ndarray, np.ndarra
     dribble = np.empty(shape, dtype=bool)
     kernels.decode(actions, robot.max_speed, robot.max_turn_rate, command, kick, lob, dribble)
     return command, kick, lob, dribble
+
+
+class MessageActionSpace(gymnasium.spaces.MultiDiscrete):
+    """MultiDiscrete([K] + [L] * k): an action layer's Discrete(K) action, then k learned
+    message levels of L each (``radio.message_dims``, ``radio.message_levels``; level l sends
+    ``-1 + 2 l / (L - 1)``). A MultiDiscrete in every respect, except that `sample` also takes
+    the layer's mask alone, (K,) int8 (e.g. ``info["action_mask"]``): the action then comes
+    from that mask and the levels are uniform."""
+
+    def sample(self, mask: Any = None, probability: Any = None) -> np.ndarray:
+        if mask is not None and not isinstance(mask, tuple):
+            m = np.asarray(mask, dtype=np.int8)
+            if m.shape != (int(self.nvec[0]),):
+                raise ValueError(f"mask of {self}: a tuple of one mask per dimension or the layer's mask "
+                                 f"({int(self.nvec[0])},), got shape {m.shape}")
+            mask = (m,) + tuple(np.ones(int(n), dtype=np.int8) for n in self.nvec[1:])
+        return super().sample(mask=mask, probability=probability)

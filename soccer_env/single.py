@@ -58,7 +58,7 @@ import numpy as np
 
 import dataclasses
 
-from soccer_env.actions import ACT_DIM
+from soccer_env.actions import ACT_DIM, MessageActionSpace
 from soccer_env.config import ROLE_SHORTCUTS, TEAMS, EnvConfig, RoleSpec
 from soccer_env.infos import check_formats, numeric_common, numeric_infos, reward_matrix
 from soccer_env.referee import EVENTS, PHASES
@@ -142,7 +142,7 @@ class SingleRobotEnv(gymnasium.Env):
         self.message_levels = self.config.radio.of(self.team).message_levels if self.message_dims else 0
         """Levels of each message value at the role level (``radio.message_levels``)."""
         if self.role_level and self.message_dims:
-            self.action_space = gymnasium.spaces.MultiDiscrete([int(self.layer.action_space.n)]
+            self.action_space = MessageActionSpace([int(self.layer.action_space.n)]
                                                                + [self.message_levels] * self.message_dims)
         elif self.role_level:
             self.action_space = self.layer.action_space

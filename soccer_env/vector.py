@@ -51,7 +51,7 @@ from typing import Any
 import gymnasium
 import numpy as np
 
-from soccer_env.actions import ACT_DIM, decode
+from soccer_env.actions import ACT_DIM, MessageActionSpace, decode
 from soccer_env.config import TEAMS, EnvConfig
 from soccer_env.observation import ObservationBuilder
 from soccer_env.partial import Radio, TeamSenses, added_features, full_perception
@@ -115,7 +115,7 @@ class SoccerVectorEnv:
                     raise ValueError(f"radio.message_dims={self.message_dims} needs the motion level or an action "
                                      f"layer with a Discrete action space; action_level={cfg.action_level!r} has "
                                      f"{first.action_space}")
-                self.single_action_space = gymnasium.spaces.MultiDiscrete(
+                self.single_action_space = MessageActionSpace(
                     [int(first.action_space.n)] + [self.message_levels] * self.message_dims)
         else:
             self.message_dims = self._message_dims()

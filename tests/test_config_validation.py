@@ -374,8 +374,9 @@ def test_an_unlimited_sensor_range_and_numpy_numbers_are_accepted():
     ({"radio": {"max_age": 0.0}}, ValueError, "radio.max_age"),
     ({"radio": {"loss": 0.5}}, TypeError, "unknown key"),
     ({"radio": {"yellow": {"quality": 0.5}, "quality": 0.5}}, ValueError, "mix"),
-    ({"radio": {"message_dims": 2}, "action_level": "role"}, ValueError, "message_dims"),
-    ({"radio": {"blue": {"message_dims": 1}}, "action_level": "role"}, ValueError, "message_dims"),
+    ({"radio": {"message_levels": 1}}, ValueError, "radio.message_levels"),
+    ({"radio": {"message_levels": 2.5}}, TypeError, "radio.message_levels"),
+    ({"radio": {"message_levels": True}}, TypeError, "radio.message_levels"),
 ], ids=lambda o: re.sub(r"\W+", "_", str(o))[:60])
 def test_sensing_and_radio_sections_are_validated(options, exc, match):
     with pytest.raises(exc, match=match):
