@@ -104,8 +104,8 @@ class SoccerParallelEnv(ParallelEnv):
         self._formats(info_format, observation_format)
         self.state_space = self.vec.state_space
         self.metadata = dict(self.metadata, render_fps=max(1, int(round(1.0 / self.vec.step_period))))
-        shape = (1, len(self.possible_agents)) + ((1 + self.vec.message_dims,) if self.vec.message_dims else
-                                                   () if self._layered else self.vec.single_action_space.shape)
+        shape = (1, len(self.possible_agents)) + (self.vec.single_action_space.shape if not self._layered else
+                                                   (1 + self.vec.message_dims,) if self.vec.message_dims else ())
         self._actions = np.zeros(shape)
         self._live_set = set(self.possible_agents)
         self._viewer3d = None
