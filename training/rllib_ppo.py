@@ -16,9 +16,9 @@ with ``soccer-env train --config motion_approach --team-size 2`` (``training/com
 plots both). The PPO hyperparameters mirror that config (lr 3e-4, 4,096 robot-steps per
 iteration, minibatches of 1,024, 5 epochs, 64x64 tanh MLPs, separate value net, entropy 0.01).
 
-Steps: an *env step* advances every field of the batch by one control cycle; a *robot step*
-is one decision of one controlled robot (= SB3 timesteps), robot steps = env steps x
-controlled robots.
+Steps: an *env step* advances one field (one sub-env of an env runner) by one control
+cycle (RLlib's ``num_env_steps_sampled``); a *robot step* is one decision of one controlled
+robot (= SB3 timesteps): robot steps = env steps x controlled robots.
 
 Output (``--out DIR``):
 
@@ -28,8 +28,8 @@ Output (``--out DIR``):
   ``reward_per_robot_step`` (that return / the mean episode length), ``episodes`` (lifetime),
   ``wall_s`` (since the algorithm was built);
 * ``summary.json``: the options, totals, ``env_steps_per_s`` and ``robot_steps_per_s``
-  (overall: sampling and learning, since the algorithm was built), the same for sampling
-  only where RLlib reports its sampling timer, and the first and last curve values.
+  (overall: sampling and learning, since the algorithm was built), ``steady_*_per_s`` (the
+  same without the first iteration: actor start-up), and the first and last curve values.
 
 Ray is imported lazily (the main test suite has no ray).
 """
@@ -84,7 +84,7 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     p.add_argument("--ray", default=None, metavar="ADDRESS",
                    help="join a Ray cluster (an address such as 'auto' or 'ray://head:10001'); default: a local Ray")
     p.add_argument("--env-runners", type=int, default=2, help="env runner actors (0: sample in the driver)")
-    p.add_argument("--num-envs-per-runner", type=int, default=1, help="fields stepped by each env runner")
+    p.add_argument("--num-envs-per-runner", type=int, default=8, help="fields stepped by each env runner")
     p.add_argument("--num-cpus", type=int, default=None,
                    help="CPUs of the local Ray (default: max(cores, env runners)); ignored with --ray")
     stop = p.add_argument_group("stop (whichever comes first; neither: 10 iterations)")
@@ -219,8 +219,6 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
 
     algo = build_config(args, cfg, robots).build_algo()
     rows: list[dict[str, Any]] = []
-    sample_time = 0.0
-    sampled = 0
     t0 = time.perf_counter()
     try:
         with (out / "curve.csv").open("w", newline="") as f:
@@ -228,14 +226,9 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
             it = 0
             while True:
                 it += 1
-                before = rows[-1]["env_steps"] if rows else 0
                 result = algo.train()
                 row = curve_row(result, it, time.perf_counter() - t0, robots)
                 rows.append(row)
-                st = _get(result, "timers", "env_runner_sampling_timer")
-                if _finite(st):
-                    sample_time += float(st)
-                    sampled += row["env_steps"] - before
                 if writer is None:
                     writer = csv.DictWriter(f, fieldnames=list(row))
                     writer.writeheader()
@@ -268,9 +261,11 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
             "batch_robot_steps", "minibatch_size", "num_epochs", "lr", "gamma", "lambda_", "clip", "entropy",
             "vf_coef", "grad_clip", "hidden", "seed")},
     }
-    if sample_time > 0:
-        summary["sample_env_steps_per_s"] = round(sampled / sample_time, 1)
-        summary["sample_robot_steps_per_s"] = round(sampled * robots / sample_time, 1)
+    if len(rows) > 1:  # without the first iteration (actor start-up, first forward passes)
+        dt = rows[-1]["wall_s"] - rows[0]["wall_s"]
+        summary["steady_env_steps_per_s"] = round((rows[-1]["env_steps"] - rows[0]["env_steps"]) / dt, 1)
+        summary["steady_robot_steps_per_s"] = round((rows[-1]["robot_steps"] - rows[0]["robot_steps"]) / dt, 1)
+    summary = {k: (None if isinstance(v, float) and not math.isfinite(v) else v) for k, v in summary.items()}
     (out / "summary.json").write_text(json.dumps(summary, indent=1))
     return summary
 
