@@ -1,7 +1,7 @@
 """Plot an RLlib run (`training.rllib_ppo`) against an SB3 run (`soccer-env train`) of the same task.
 
     python -m training.compare_rllib_sb3 --rllib runs/rllib_approach --sb3 runs/sb3_approach \
-        --out docs/img/rllib_vs_sb3.png
+        --baseline runs/rllib_untrained --out docs/img/rllib_vs_sb3.png
 
 Left: mean episode return per robot against env steps (one field advanced one control
 cycle; SB3's timesteps are robot steps, divided here by the controlled robots per field):
@@ -54,8 +54,12 @@ def _ends(pts: list[tuple[float, float]], k: int = 3) -> tuple[float, float]:
     return sum(ys[:k]) / len(ys[:k]), sum(ys[-k:]) / len(ys[-k:])
 
 
-def compare(rllib_run: str | pathlib.Path, sb3_run: str | pathlib.Path, out: str | pathlib.Path) -> dict[str, Any]:
-    """Write the figure ``out``; return the start/end values and the throughputs."""
+def compare(rllib_run: str | pathlib.Path, sb3_run: str | pathlib.Path, out: str | pathlib.Path,
+            baseline: str | pathlib.Path | None = None) -> dict[str, Any]:
+    """Write the figure ``out``; return the start/end values and the throughputs.
+
+    ``baseline``: optionally a `training.rllib_ppo` run with ``--lr 0 --entropy 0`` (the
+    untrained policy, whose first episodes both curves start from), drawn dotted."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -75,8 +79,14 @@ def compare(rllib_run: str | pathlib.Path, sb3_run: str | pathlib.Path, out: str
     s_lab = f"SB3 PPO ({s_sum.get('fields', '?')} fields, one process)"
     a.plot(*zip(*r_pts), label=r_lab) if r_pts else None
     a.plot(*zip(*s_pts), label=s_lab) if s_pts else None
+    base = None
+    if baseline is not None:
+        b_pts, _ = rllib_curve(pathlib.Path(baseline))
+        if b_pts:
+            base = sum(y for _, y in b_pts) / len(b_pts)
+            a.axhline(base, color="gray", ls=":", label=f"untrained policy ({base:+.2f})")
     a.set_xlabel("env steps (field control cycles)")
-    a.set_ylabel("mean episode return per robot (last 100 episodes)")
+    a.set_ylabel("mean episode return per robot")
     a.set_title("same task, same PPO hyperparameters")
     a.grid(alpha=0.3)
     a.legend(fontsize=8)
@@ -93,7 +103,7 @@ def compare(rllib_run: str | pathlib.Path, sb3_run: str | pathlib.Path, out: str
     out.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(out, dpi=100)
     plt.close(fig)
-    res: dict[str, Any] = {"figure": str(out), "robot_steps_per_s": speeds}
+    res: dict[str, Any] = {"figure": str(out), "robot_steps_per_s": speeds, "untrained": base}
     for name, pts in (("rllib", r_pts), ("sb3", s_pts)):
         if pts:
             start, end = _ends(pts)
@@ -105,9 +115,10 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
     p = argparse.ArgumentParser(prog="python -m training.compare_rllib_sb3", description=__doc__.split("\n")[0])
     p.add_argument("--rllib", required=True, help="output directory of training.rllib_ppo")
     p.add_argument("--sb3", required=True, help="run directory of soccer-env train")
+    p.add_argument("--baseline", default=None, help="optional rllib_ppo run with --lr 0 (the untrained policy)")
     p.add_argument("--out", default="curves.png", help="figure to write")
     args = p.parse_args(argv)
-    res = compare(args.rllib, args.sb3, args.out)
+    res = compare(args.rllib, args.sb3, args.out, args.baseline)
     print(json.dumps(res, indent=1))
     return res
 
