@@ -69,8 +69,7 @@ def make_env(env_config: dict[str, Any]) -> Any:
     import soccer_env
 
     torch.set_num_threads(1)
-    cfg = {k: v for k, v in dict(env_config).items()}
-    return ParallelPettingZooEnv(soccer_env.parallel_env(**cfg))
+    return ParallelPettingZooEnv(soccer_env.parallel_env(**dict(env_config)))
 
 
 def map_to_shared(agent_id: Any, episode: Any = None, **kwargs: Any) -> str:
