@@ -2,6 +2,7 @@
 
     python -m benchmarks.tournament chase static random [--matches 20] [--duration 180] [--json]
     soccer-env bench tournament cambada --vs chase random static [--team-size 3] [--out out/tournament]
+    soccer-env bench tournament chase static random --ray [ADDRESS] [--store out/store]   (docs/cluster.md)
 
 Teams are anything `soccer_env.teams.make_team` accepts (registered names: ``cambada``,
 ``chase``, ``random``, ``static``, ``learned:path.zip``, ...) and, from Python, TeamPolicy
@@ -32,10 +33,12 @@ from typing import Any, Callable, Mapping, Sequence, Union
 
 import numpy as np
 
-from soccer_env.evaluation import (ORIGINS, Entrant, GoingForBall, MatchRecorder, PairingResult, TeamSpec, batches,
-                                   entrant, interval95, play_pairing, t975)
+from soccer_env.evaluation import (ORIGINS, BatchSpec, Entrant, GoingForBall, MatchRecorder, PairingResult, TeamSpec,
+                                   batches, check_portable, combine, entrant, interval95, plan_pairing, play_pairing,
+                                   run_batch, t975)
 from soccer_env.evaluation import team_sizes as _sizes
 from soccer_env.config import parse_overrides
+from soccer_env.plan import RAY_HELP
 
 
 def entrants(teams: Sequence[TeamSpec] | Mapping[str, TeamSpec]) -> list[Entrant]:
@@ -189,11 +192,20 @@ Teams = Union[Sequence[TeamSpec], Mapping[str, TeamSpec]]
 def tournament(teams: Teams, opponents: Teams | None = None, matches: int = 20, duration: float = 180.0,
                team_size: int | tuple[int, int] = 5, fields: int = 32, seed: int = 0, nthread: int = 0,
                criterion: GoingForBall | None = None, progress: Callable[[str, int], None] | None = None,
-               **options: Any) -> TournamentResult:
+               ray: str | None = None, store: str | pathlib.Path | None = None,
+               on_task: Callable[[int, int], None] | None = None, **options: Any) -> TournamentResult:
     """A round robin over ``teams``, or every team of ``teams`` against every one of
     ``opponents``; see `play_pairing` for the arguments (``team_size`` a pair: robots of
     the first and of the second team of every pairing). ``progress(pairing_label, steps)``
-    is called as control steps are played. Team specs are all checked before any match."""
+    is called as control steps are played (in this process only, not with ``ray``).
+    Team specs are all checked before any match.
+
+    All batches of all pairings form one plan (`soccer_env.plan.run_plan`): with ``ray``
+    ("local" or a cluster address) they are Ray tasks shared by all workers, with the same
+    figures as the local run (each batch's seed is fixed by its place in its pairing);
+    ``store`` keeps finished batches for a resume; ``on_task(done, total)`` follows them."""
+    from soccer_env.plan import run_plan
+
     if progress is not None and not callable(progress):
         raise TypeError(f"progress must be None or a callable(pairing_label, steps), got {progress!r}")
     ts = entrants(teams)
@@ -204,13 +216,23 @@ def tournament(teams: Teams, opponents: Teams | None = None, matches: int = 20, 
               "matches": matches, "duration": duration, "team_size": list(_sizes(team_size)), "fields": fields,
               "seed": seed, "criterion": dataclasses.asdict(criterion or GoingForBall()),
               "options": {k: repr(v) for k, v in options.items()}}
+    plans = [plan_pairing(a, b, matches=matches, duration=duration, team_size=team_size, fields=fields, seed=seed,
+                          nthread=nthread, criterion=criterion, **options) for a, b in pairs]
+    specs = [s for plan in plans for s in plan]
+    if ray is not None:
+        check_portable(specs)
     t0 = time.perf_counter()
-    results = []
-    for a, b in pairs:
-        label = f"{a.label} vs {b.label}"
-        cb = None if progress is None else (lambda steps, label=label: progress(label, steps))
-        results.append(play_pairing(a, b, matches=matches, duration=duration, team_size=team_size, fields=fields,
-                                    seed=seed, nthread=nthread, criterion=criterion, progress=cb, **options))
+    if progress is None or ray is not None:
+        fn: Callable[[BatchSpec], dict[str, Any]] = run_batch
+    else:
+        def fn(spec: BatchSpec) -> dict[str, Any]:
+            label = f"{spec.a.label} vs {spec.b.label}"
+            return run_batch(spec, lambda steps: progress(label, steps))
+    parts = run_plan(specs, fn, ray=ray, store=store, progress=on_task)
+    results, i = [], 0
+    for plan in plans:
+        results.append(combine(plan, parts[i:i + len(plan)]))
+        i += len(plan)
     return TournamentResult(results, config, time.perf_counter() - t0)
 
 
@@ -304,7 +326,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--team-size", type=int, default=5, help="robots per side")
     parser.add_argument("--fields", type=int, default=32, help="largest number of matches played at once")
     parser.add_argument("--seed", type=int, default=0)
-    parser.add_argument("--threads", type=int, default=0, help="physics threads (0: all cores)")
+    parser.add_argument("--threads", type=int, default=None,
+                        help="physics threads per batch (0: all cores; default 0, with --ray 1 per task)")
     parser.add_argument("--out", default="out/tournament", help="directory for json, csv and png")
     parser.add_argument("--json", action="store_true", help="print all figures as JSON instead of tables")
     parser.add_argument("--no-plot", action="store_true")
@@ -312,11 +335,15 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--env", action="append", default=[], metavar="KEY=VALUE",
                         help="an env option for every match (dotted for sections, value as YAML), e.g. "
                              "--env sensing.fov=120 --env radio.quality=0.5 (docs/sensing.md)")
+    parser.add_argument("--ray", nargs="?", const="local", default=None, metavar="ADDRESS",
+                        help=RAY_HELP + "; every batch of every pairing is a task; teams by name")
+    parser.add_argument("--store", default=None, metavar="DIR",
+                        help="keep every finished batch in DIR as it arrives; a rerun with the same DIR resumes")
     args = parser.parse_args(argv)
     if args.quick:
         args.matches, args.duration = 4, 30.0
     from rich.console import Console
-    from rich.progress import Progress
+    from rich.progress import MofNCompleteColumn, Progress
 
     try:
         env_options = parse_overrides(args.env)
@@ -325,17 +352,27 @@ def main(argv: list[str] | None = None) -> int:
         n_pairs = len(schedule(ts, os_))
     except (ValueError, TypeError) as err:
         parser.exit(2, f"soccer-env bench tournament: error: {err}\n")
-    with Progress(console=Console(stderr=True), transient=True) as bar:
-        task = bar.add_task("tournament", total=total_steps(n_pairs, args.matches, args.fields, args.duration))
+    columns = (*Progress.get_default_columns(), MofNCompleteColumn())
+    with Progress(*columns, console=Console(stderr=True), transient=True) as bar:
+        n_batches = n_pairs * len(batches(args.matches, args.fields))
+        if args.ray is None:  # control steps played here, and batches done
+            task = bar.add_task("tournament", total=total_steps(n_pairs, args.matches, args.fields, args.duration))
 
-        def advance(label: str, steps: int) -> None:
-            bar.update(task, advance=steps, description=label)
+            def advance(label: str, steps: int) -> None:
+                bar.update(task, advance=steps, description=label)
+        else:  # batches done across the cluster
+            task, advance = bar.add_task(f"tournament on Ray ({n_batches} batches)", total=n_batches), None
+
+        def tasks_done(done: int, total: int) -> None:
+            if args.ray is not None:
+                bar.update(task, completed=done)
 
         try:
             result = tournament(ts, os_, matches=args.matches, duration=args.duration, team_size=args.team_size,
-                                fields=args.fields, seed=args.seed, nthread=args.threads, progress=advance,
-                                **env_options)
-        except ValueError as err:  # e.g. a learned team trained for other team sizes
+                                fields=args.fields, seed=args.seed, progress=advance,
+                                nthread=(0 if args.ray is None else 1) if args.threads is None else args.threads,
+                                ray=args.ray, store=args.store, on_task=tasks_done, **env_options)
+        except (ValueError, TypeError, ImportError) as err:  # e.g. a learned team trained for other team sizes
             parser.exit(2, f"soccer-env bench tournament: error: {err}\n")
     paths = result.write(args.out, plot=not args.no_plot)
     if args.json:

@@ -462,10 +462,111 @@ def _by_colour(options: dict[str, Any], a_blue: bool) -> dict[str, Any]:
     return out
 
 
+@dataclasses.dataclass(frozen=True)
+class BatchSpec:
+    """One batch of a pairing, a task of a plan (`soccer_env.plan`): everything
+    `run_batch` needs, its seed included (fixed by the batch's place in the pairing)."""
+
+    a: Entrant
+    b: Entrant
+    a_blue: bool
+    """A plays blue in this batch."""
+    count: int
+    """Matches (fields) in the batch."""
+    batch_seed: int
+    team_size: tuple[int, int]
+    """Robots of A and of B."""
+    duration: float
+    nthread: int
+    criterion: GoingForBall | None
+    options: dict[str, Any]
+    """Env options with per-team sections for A and B (``{"a": .., "b": ..}``)."""
+
+
+def plan_pairing(a: TeamSpec | Entrant, b: TeamSpec | Entrant, matches: int = 20, duration: float = 180.0,
+                 team_size: int | tuple[int, int] = 5, fields: int = 32, seed: int = 0, nthread: int = 0,
+                 criterion: GoingForBall | None = None, seed_step: int = 1, **options: Any) -> list[BatchSpec]:
+    """The batches of `play_pairing` (same arguments) as task specs, in plan order:
+    batch j (blue batches first, `batches`) seeded ``seed + seed_step * j``."""
+    a, b = entrant(a), entrant(b)
+    for key in ("sensing", "radio"):
+        sec = options.get(key)
+        if isinstance(sec, dict) and set(sec) & {"blue", "yellow"}:
+            raise ValueError(f"play_pairing swaps sides: give {key} for both teams or as {{'a': ..., 'b': ...}} "
+                             f"(A's and B's), not by colour {sorted(sec)}")
+    sizes = team_sizes(team_size)
+    return [BatchSpec(a, b, a_blue, count, seed + seed_step * j, sizes, duration, nthread, criterion, dict(options))
+            for j, (a_blue, count) in enumerate(batches(matches, fields))]
+
+
+def run_batch(spec: BatchSpec, progress: Callable[[int], None] | None = None) -> dict[str, Any]:
+    """Play one batch (`BatchSpec`): its per-match arrays from A's and B's view, the teams'
+    own coordination counts (``own``), ``control_period`` and ``wall_time``."""
+    t0 = time.perf_counter()
+    na, nb = spec.team_size
+    a_blue, count = spec.a_blue, spec.count
+    team_a, team_b = spec.a.make(), spec.b.make()
+    if team_b is team_a:  # one object on both sides: each side needs its own state
+        team_b = copy.deepcopy(team_a)
+    blue, yellow = (team_a, team_b) if a_blue else (team_b, team_a)
+    rec = MatchRecorder(count, spec.criterion, progress)
+    r = play_match(blue, yellow, team_size=(na, nb) if a_blue else (nb, na), duration=spec.duration,
+                   seed=spec.batch_seed, fields=count, nthread=spec.nthread, on_step=rec,
+                   **_by_colour(spec.options, a_blue))
+    rec.flush()
+    order = [0, 1] if a_blue else [1, 0]   # env team index of A, of B
+    return {"a_blue": np.full(count, a_blue), "batch_seed": np.full(count, spec.batch_seed),
+            "field": np.arange(count), "goals": r.goals[:, order],
+            "events": {name: v[:, order] for name, v in r.events.items()},
+            "in_play": rec.in_play, "held": rec.held[:, order], "last_touch": rec.last_touch[:, order],
+            "possession": rec.possession[:, order],
+            "free": rec.free[:, order], "one": rec.one[:, order],
+            "goal_origin": rec.goal_origin[:, order], "deflected": rec.deflected[:, order],
+            "own": [_own_coordination(team, int(rec.free[:, order[k]].sum())) for k, team in
+                    enumerate((team_a, team_b))],
+            "control_period": rec.control_period, "wall_time": time.perf_counter() - t0}
+
+
+def combine(specs: list[BatchSpec], parts: list[dict[str, Any]], wall_time: float | None = None) -> PairingResult:
+    """The `PairingResult` of a pairing from its batches' specs and `run_batch` results in
+    plan order (``wall_time`` None: the sum of the batches' own)."""
+    spec = specs[0]
+    own: list[list[float] | None] = [None, None]
+    for part in parts:
+        for k, got in enumerate(part["own"]):
+            if got is not None:
+                own[k] = [got[0], got[1]] if own[k] is None else [own[k][0] + got[0], own[k][1] + got[1]]
+
+    def cat(key: str) -> np.ndarray:
+        return np.concatenate([p[key] for p in parts])
+
+    return PairingResult(
+        teams=(spec.a.label, spec.b.label), team_size=spec.team_size, duration=spec.duration,
+        control_period=float(parts[-1]["control_period"]),
+        a_blue=cat("a_blue"), batch_seed=cat("batch_seed"), field=cat("field"), goals=cat("goals"),
+        events={name: np.concatenate([p["events"][name] for p in parts]) for name in EVENTS},
+        in_play=cat("in_play"), held=cat("held"), last_touch=cat("last_touch"),
+        possession=cat("possession"), free=cat("free"), one=cat("one"), goal_origin=cat("goal_origin"),
+        deflected=cat("deflected"), own_coordination=own,
+        wall_time=sum(p["wall_time"] for p in parts) if wall_time is None else wall_time)
+
+
+def check_portable(specs: list[BatchSpec]) -> None:
+    """Raise TypeError when a batch's team cannot be sent to another process: on Ray
+    (``--ray``) teams are given by name (``"chase"``, ``"learned:path.zip"``; the path must
+    exist on every machine) or as a class / picklable factory, not as TeamPolicy objects."""
+    for spec in specs:
+        for e in (spec.a, spec.b):
+            if not isinstance(e.spec, str) and isinstance(e.spec, TeamPolicy) and not isinstance(e.spec, type):
+                raise TypeError(f"team {e.label!r} is a TeamPolicy object; on Ray give teams by name "
+                                f"(e.g. 'chase', 'learned:path.zip') or as a class or factory")
+
+
 def play_pairing(a: TeamSpec | Entrant, b: TeamSpec | Entrant, matches: int = 20, duration: float = 180.0,
                  team_size: int | tuple[int, int] = 5, fields: int = 32, seed: int = 0, nthread: int = 0,
                  criterion: GoingForBall | None = None, progress: Callable[[int], None] | None = None,
-                 seed_step: int = 1, **options: Any) -> PairingResult:
+                 seed_step: int = 1, ray: str | None = None, store: str | pathlib.Path | None = None,
+                 on_task: Callable[[int, int], None] | None = None, **options: Any) -> PairingResult:
     """Play ``matches`` matches of A against B, A blue in ceil(matches / 2) of them.
 
     Args:
@@ -477,59 +578,28 @@ def play_pairing(a: TeamSpec | Entrant, b: TeamSpec | Entrant, matches: int = 20
         seed: batch j (blue batches first, `batches`) is played with ``seed + seed_step * j``.
         nthread: physics threads (0: all cores).
         criterion: "going for the ball" for the kinematic coordination (default `GoingForBall()`).
-        progress: called with a number of control steps just played (a progress bar).
+        progress: called with a number of control steps just played (a progress bar; in
+            this process only, not with ``ray``).
         seed_step: see ``seed``; 0 plays every batch with ``seed`` (the blue and the yellow
             batch of a pairing of at most ``fields`` matches a side then start alike).
+        ray: None plays the batches here one after the other; ``"local"`` or a cluster
+            address plays them as Ray tasks (`soccer_env.plan.run_plan`; teams by name or
+            class, `check_portable`), with the same figures.
+        store: a directory keeping finished batches (resume, `soccer_env.plan`).
+        on_task: called with (batches done, total) as batches finish.
         **options: further env options for `play_match` (rules, field, robot, ...). The
             ``sensing`` and ``radio`` sections (docs/sensing.md) apply to both teams, or per
             team as ``{"a": {...}, "b": {...}}`` (A's and B's, whichever colour they play).
     """
-    a, b = entrant(a), entrant(b)
-    for key in ("sensing", "radio"):
-        sec = options.get(key)
-        if isinstance(sec, dict) and set(sec) & {"blue", "yellow"}:
-            raise ValueError(f"play_pairing swaps sides: give {key} for both teams or as {{'a': ..., 'b': ...}} "
-                             f"(A's and B's), not by colour {sorted(sec)}")
-    na, nb = team_sizes(team_size)
-    parts: list[dict[str, Any]] = []
-    own: list[list[float] | None] = [None, None]
-    control_period = None
+    from soccer_env.plan import run_plan
+
+    specs = plan_pairing(a, b, matches, duration, team_size, fields, seed, nthread, criterion, seed_step, **options)
+    if ray is not None:
+        check_portable(specs)
     t0 = time.perf_counter()
-    for j, (a_blue, count) in enumerate(batches(matches, fields)):
-        team_a, team_b = a.make(), b.make()
-        if team_b is team_a:  # one object on both sides: each side needs its own state
-            team_b = copy.deepcopy(team_a)
-        blue, yellow = (team_a, team_b) if a_blue else (team_b, team_a)
-        rec = MatchRecorder(count, criterion, progress)
-        batch_seed = seed + seed_step * j
-        r = play_match(blue, yellow, team_size=(na, nb) if a_blue else (nb, na), duration=duration,
-                       seed=batch_seed, fields=count, nthread=nthread, on_step=rec, **_by_colour(options, a_blue))
-        rec.flush()
-        control_period = rec.control_period
-        order = [0, 1] if a_blue else [1, 0]   # env team index of A, of B
-        parts.append({"a_blue": np.full(count, a_blue), "batch_seed": np.full(count, batch_seed),
-                      "field": np.arange(count), "goals": r.goals[:, order],
-                      "events": {name: v[:, order] for name, v in r.events.items()},
-                      "in_play": rec.in_play, "held": rec.held[:, order], "last_touch": rec.last_touch[:, order],
-                      "possession": rec.possession[:, order],
-                      "free": rec.free[:, order], "one": rec.one[:, order],
-                      "goal_origin": rec.goal_origin[:, order], "deflected": rec.deflected[:, order]})
-        for k, team in enumerate((team_a, team_b)):
-            got = _own_coordination(team, int(rec.free[:, order[k]].sum()))
-            if got is not None:
-                own[k] = [got[0], got[1]] if own[k] is None else [own[k][0] + got[0], own[k][1] + got[1]]
-
-    def cat(key: str) -> np.ndarray:
-        return np.concatenate([p[key] for p in parts])
-
-    return PairingResult(
-        teams=(a.label, b.label), team_size=(na, nb), duration=duration, control_period=float(control_period),
-        a_blue=cat("a_blue"), batch_seed=cat("batch_seed"), field=cat("field"), goals=cat("goals"),
-        events={name: np.concatenate([p["events"][name] for p in parts]) for name in EVENTS},
-        in_play=cat("in_play"), held=cat("held"), last_touch=cat("last_touch"),
-        possession=cat("possession"), free=cat("free"), one=cat("one"), goal_origin=cat("goal_origin"),
-        deflected=cat("deflected"),
-        own_coordination=own, wall_time=time.perf_counter() - t0)
+    fn = run_batch if progress is None or ray is not None else (lambda s: run_batch(s, progress))
+    parts = run_plan(specs, fn, ray=ray, store=store, progress=on_task)
+    return combine(specs, parts, time.perf_counter() - t0)
 
 
 # ---------------------------------------------------------------------- throughput
@@ -631,5 +701,6 @@ def teams_vs_raw(blue: TeamPolicy | str, yellow: TeamPolicy | str, fields: int =
 
 
 __all__ = ["ORIGINS", "TeamSpec", "t975", "interval95", "GoingForBall", "MatchRecorder", "Entrant", "entrant",
-           "PairingResult", "batches", "team_sizes", "play_pairing", "throughput", "random_actions",
+           "PairingResult", "batches", "team_sizes", "BatchSpec", "plan_pairing", "run_batch", "combine",
+           "check_portable", "play_pairing", "throughput", "random_actions",
            "team_actions", "env_throughput", "teams_vs_raw"]
