@@ -1,6 +1,7 @@
 """The seed's implicit-coordination experiments (docs/domain.md §4), reproduced.
 
     python -m benchmarks.coordination [static|dynamic|all] [--quick] [--out out/coordination]
+    python -m benchmarks.coordination static --ray [ADDRESS] [--chunk 5000]   (docs/cluster.md)
     soccer-env bench coordination ...
 
 **Static experiment** (the seed's "simulation experiment", its figure 2): teams of
@@ -44,6 +45,7 @@ from __future__ import annotations
 import argparse
 import contextlib
 import csv
+import dataclasses
 import json
 import pathlib
 import time
@@ -56,6 +58,7 @@ from agents.cambada.roles import implicit_striker
 from agents.cambada.worldmodel import fuse
 from soccer_env.field import FieldSpec
 from soccer_env.perception import snapshot
+from soccer_env.plan import RAY_HELP
 from soccer_env.sensing import SensingSpec
 
 QUALITIES = np.linspace(0.0, 1.0, 11)
@@ -123,42 +126,83 @@ def decide(strategy: str, scene: dict, fov: np.ndarray, quality: np.ndarray, pre
     return implicit_striker(times, known, np.zeros((B, n, n), bool), 0.0)
 
 
+@dataclasses.dataclass(frozen=True)
+class StaticChunk:
+    """A task of the static grid (`static`): rows ``start:stop`` of one strategy's trials
+    (grid point-major: quality, then field of view, then trial), with everything needed to
+    redraw its scenes (``seed``: the common random numbers of the whole grid)."""
+
+    strategy: str
+    start: int
+    stop: int
+    robots: int
+    trials: int
+    qualities: tuple[float, ...]
+    fovs: tuple[float, ...]
+    seed: int
+    predictor: str
+    noise_base: float
+    noise_per_m: float
+    loc_std: float
+
+
+_PREDICTORS: dict[str, Any] = {}
+
+
+def _predictor(name: str):
+    """`make_predictor` once per process (a Ray worker runs many chunks)."""
+    if name not in _PREDICTORS:
+        _PREDICTORS[name] = make_predictor(name)
+    return _PREDICTORS[name]
+
+
+def static_chunk(spec: StaticChunk) -> np.ndarray:
+    """(stop - start,) bool: whether each trial of the chunk succeeded."""
+    Q, F, T = len(spec.qualities), len(spec.fovs), spec.trials
+    rows = np.arange(spec.start, spec.stop)
+    base = random_scenes(T, spec.robots, FieldSpec(), np.random.default_rng(spec.seed))
+    part = {key: v[rows % T] for key, v in base.items()}  # every grid point plays the same T scenes
+    q = np.asarray(spec.qualities, float)[rows // (F * T)]
+    f = np.asarray(spec.fovs, float)[(rows // T) % F]
+    sensor = SensingSpec(noise_base=spec.noise_base, noise_per_m=spec.noise_per_m)
+    return success(decide(spec.strategy, part, f, q, _predictor(spec.predictor), sensor, spec.loc_std))
+
+
 def static(robots: int = 3, trials: int = 200, qualities=QUALITIES, fovs=FOVS, seed: int = 0,
            predictor: str = "learned", noise_base: float = 0.05, noise_per_m: float = 0.02,
-           loc_std: float = 0.05, progress: bool = True) -> dict:
-    """Run the static grid; returns {"rows": [...], "success": {strategy: (Q, F) array}, ...}."""
-    field = FieldSpec()
+           loc_std: float = 0.05, progress: bool = True, chunk: int = 20000, ray: str | None = None,
+           store: str | pathlib.Path | None = None) -> dict:
+    """Run the static grid; returns {"rows": [...], "success": {strategy: (Q, F) array}, ...}.
+
+    The grid is a plan of tasks (`StaticChunk`: ``chunk`` trials of one strategy each) run
+    here one after the other, or with ``ray`` ("local" or a cluster address) as Ray tasks,
+    with the same figures (`soccer_env.plan.run_plan`; ``store`` keeps finished chunks)."""
+    from soccer_env.plan import run_plan
+
     model = make_predictor(predictor)
-    sensor = SensingSpec(noise_base=noise_base, noise_per_m=noise_per_m)
     qualities, fovs = np.asarray(qualities, float), np.asarray(fovs, float)
     Q, F = len(qualities), len(fovs)
-    q_b = np.repeat(np.repeat(qualities, F), trials)
-    f_b = np.repeat(np.tile(fovs, Q), trials)
-    rng = np.random.default_rng(seed)
+    n = Q * F * trials
     # Common random numbers: every grid point and strategy plays the same ``trials`` scenes
     # with the same noise and packet draws, so differences between points come from the
     # quality and field of view alone, not from sampling.
-    base = random_scenes(trials, robots, field, rng)
-    scene = {key: np.tile(v, (Q * F,) + (1,) * (v.ndim - 1)) for key, v in base.items()}
+    specs = [StaticChunk(strategy, a, min(a + chunk, n), robots, trials, tuple(qualities.tolist()),
+                         tuple(fovs.tolist()), seed, predictor, noise_base, noise_per_m, loc_std)
+             for strategy in STRATEGIES for a in range(0, n, chunk)]
     out: dict = {"rows": [], "success": {}, "robots": robots, "trials": trials, "qualities": qualities.tolist(),
                  "fovs": fovs.tolist(), "predictor": type(model).__name__}
     start = time.perf_counter()
-    chunk = 20000
     with _progress(progress) as bar:
-        task = bar.add_task("static grid", total=len(STRATEGIES) * len(q_b)) if bar else None
-        for strategy in STRATEGIES:
-            ok = np.empty(len(q_b), bool)
-            for a in range(0, len(q_b), chunk):
-                sl = slice(a, a + chunk)
-                part = {key: v[sl] for key, v in scene.items()}
-                ok[sl] = success(decide(strategy, part, f_b[sl], q_b[sl], model, sensor, loc_std))
-                if bar:
-                    bar.advance(task, len(ok[sl]))
-            rate = ok.reshape(Q, F, trials).mean(-1)
-            out["success"][strategy] = rate
-            for i, q in enumerate(qualities):
-                for j, f in enumerate(fovs):
-                    out["rows"].append((strategy, float(q), float(f), trials, float(rate[i, j])))
+        task = bar.add_task(f"static grid ({len(specs)} tasks)", total=len(specs)) if bar else None
+        parts = run_plan(specs, static_chunk, ray=ray, store=store,
+                         progress=(lambda done, total: bar.update(task, completed=done)) if bar else None)
+    for strategy in STRATEGIES:
+        ok = np.concatenate([p for s, p in zip(specs, parts) if s.strategy == strategy])
+        rate = ok.reshape(Q, F, trials).mean(-1)
+        out["success"][strategy] = rate
+        for i, q in enumerate(qualities):
+            for j, f in enumerate(fovs):
+                out["rows"].append((strategy, float(q), float(f), trials, float(rate[i, j])))
     out["seconds"] = time.perf_counter() - start
     out["shape"] = shape_figures(out["success"], qualities, fovs)
     return out
@@ -397,6 +441,11 @@ def _parser() -> argparse.ArgumentParser:
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--out", default="out/coordination")
     parser.add_argument("--json", action="store_true", help="print the figures as JSON")
+    parser.add_argument("--chunk", type=int, default=20000, help="static: trials per task (of one strategy)")
+    parser.add_argument("--ray", nargs="?", const="local", default=None, metavar="ADDRESS",
+                        help="static: " + RAY_HELP + "; every chunk of every strategy is a task")
+    parser.add_argument("--store", default=None, metavar="DIR",
+                        help="static: keep finished chunks in DIR; a rerun with the same DIR resumes")
     return parser
 
 
@@ -411,7 +460,8 @@ def run(argv: list[str] | None = None) -> tuple[dict, list[str]]:
     if args.which in ("static", "all"):
         trials = 100 if args.quick else args.trials
         res = static(args.robots, trials, seed=args.seed, predictor=args.predictor, noise_base=args.noise_base,
-                     noise_per_m=args.noise_per_m, loc_std=args.loc_std, progress=not args.json)
+                     noise_per_m=args.noise_per_m, loc_std=args.loc_std, progress=not args.json,
+                     chunk=args.chunk, ray=args.ray, store=args.store)
         files = write_static(res, out)
         report["static"] = {"seconds": res["seconds"], "trials": trials, "robots": args.robots,
                             "predictor": res["predictor"], **res["shape"],
