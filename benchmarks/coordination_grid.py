@@ -1,6 +1,7 @@
 """The seed's communication x field-of-view grid in real play (docs/experiments.md).
 
     python -m benchmarks.coordination_grid [--quick] [--fields 32] [--duration 120] [--out out/coordination]
+    python -m benchmarks.coordination_grid --ray [ADDRESS] [--store DIR]   (one Ray task per strategy, docs/cluster.md)
     soccer-env bench coordination_grid ...
 
 CAMBADA (blue) plays CAMBADA (yellow, the default strategy) 5v5 under the env's own
@@ -35,6 +36,8 @@ import time
 from typing import Any
 
 import numpy as np
+
+from soccer_env.plan import RAY_HELP
 
 QUALITIES = (0.0, 0.5, 1.0)
 FOVS = (90.0, 180.0, 360.0)
@@ -83,35 +86,63 @@ def run_strategy(strategy: str, qualities, fovs, fields: int, duration: float, s
     return {"success": one / np.maximum(dec, 1), "decisions": dec}
 
 
+def strategy_task(spec: dict) -> dict:
+    """A task of the grid's plan: `run_strategy` for ``spec`` (its keyword arguments)."""
+    return run_strategy(**spec)
+
+
 def grid(qualities=QUALITIES, fovs=FOVS, fields: int = 32, duration: float = 120.0, seed: int = 0,
-         noise_base: float = 0.05, noise_per_m: float = 0.02, progress: bool = True) -> dict:
-    """The grid for the three strategies; {"success": {strategy: (Q, F)}, "decisions": ..., "shape": ...}."""
+         noise_base: float = 0.05, noise_per_m: float = 0.02, progress: bool = True, ray: str | None = None,
+         store: str | pathlib.Path | None = None) -> dict:
+    """The grid for the three strategies; {"success": {strategy: (Q, F)}, "decisions": ..., "shape": ...}.
+
+    One task per strategy (all its cells one batch, `run_strategy`), run here one after the
+    other, or with ``ray`` ("local" or a cluster address) as Ray tasks with the same figures
+    (`soccer_env.plan.run_plan`; ``store`` keeps finished strategies). ``seconds`` per
+    strategy is the task's own time."""
     from agents.cambada.coordination import STRATEGIES
     from soccer_env.config import EnvConfig
+    from soccer_env.plan import run_plan
 
     out: dict = {"qualities": list(map(float, qualities)), "fovs": list(map(float, fovs)), "fields": fields,
                  "duration": duration, "success": {}, "decisions": {}, "seconds": {}}
+    specs = [{"strategy": s, "qualities": tuple(map(float, qualities)), "fovs": tuple(map(float, fovs)),
+              "fields": fields, "duration": duration, "seed": seed, "noise_base": noise_base,
+              "noise_per_m": noise_per_m} for s in STRATEGIES]
     steps = int(round(duration / EnvConfig().control_period))
     bar = None
     if progress:
-        from rich.progress import Progress
+        from rich.progress import MofNCompleteColumn, Progress
 
-        bar = Progress(transient=True)
+        bar = Progress(*Progress.get_default_columns(), MofNCompleteColumn(), transient=True)
         bar.start()
     try:
-        for strategy in STRATEGIES:
-            task = bar.add_task(f"{strategy}: {len(qualities) * len(fovs) * fields} fields", total=steps) if bar else None
-            start = time.perf_counter()
-            res = run_strategy(strategy, qualities, fovs, fields, duration, seed, noise_base, noise_per_m,
-                               (lambda: bar.advance(task)) if bar else None)
-            out["seconds"][strategy] = time.perf_counter() - start
-            out["success"][strategy] = res["success"]
-            out["decisions"][strategy] = res["decisions"]
+        if ray is None:
+            def fn(spec: dict) -> dict:
+                task = bar.add_task(f"{spec['strategy']}: {len(qualities) * len(fovs) * fields} fields",
+                                    total=steps) if bar else None
+                return _timed(spec, (lambda: bar.advance(task)) if bar else None)
+            on_task = None
+        else:
+            fn = _timed
+            task = bar.add_task(f"grid on Ray ({len(specs)} strategies)", total=len(specs)) if bar else None
+            on_task = (lambda done, total: bar.update(task, completed=done)) if bar else None
+        parts = run_plan(specs, fn, ray=ray, store=store, progress=on_task)
     finally:
         if bar:
             bar.stop()
+    for spec, res in zip(specs, parts):
+        out["seconds"][spec["strategy"]] = res["seconds"]
+        out["success"][spec["strategy"]] = res["success"]
+        out["decisions"][spec["strategy"]] = res["decisions"]
     out["shape"] = shape_figures(out["success"], np.asarray(qualities, float), np.asarray(fovs, float))
     return out
+
+
+def _timed(spec: dict, advance=None) -> dict:
+    start = time.perf_counter()
+    res = run_strategy(**spec, advance=advance)
+    return {**res, "seconds": time.perf_counter() - start}
 
 
 def shape_figures(rates: dict, qualities: np.ndarray, fovs: np.ndarray) -> dict:
@@ -197,6 +228,10 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--out", default="out/coordination")
     p.add_argument("--json", action="store_true", help="print the figures as JSON")
+    p.add_argument("--ray", nargs="?", const="local", default=None, metavar="ADDRESS",
+                   help=RAY_HELP + "; every strategy is a task")
+    p.add_argument("--store", default=None, metavar="DIR",
+                   help="keep finished strategies in DIR; a rerun with the same DIR resumes")
     return p
 
 
@@ -205,7 +240,7 @@ def run(argv: list[str] | None = None) -> tuple[dict, list[str]]:
     args = _parser().parse_args(argv)
     fields, duration = (2, 10.0) if args.quick else (args.fields, args.duration)
     res = grid(args.qualities, args.fovs, fields, duration, args.seed, args.noise_base, args.noise_per_m,
-               progress=not args.json)
+               progress=not args.json, ray=args.ray, store=args.store)
     files = write(res, pathlib.Path(args.out))
     report = {"fields": fields, "duration": duration, "qualities": res["qualities"], "fovs": res["fovs"],
               "success": {s: np.round(v, 4).tolist() for s, v in res["success"].items()},
