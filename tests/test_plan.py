@@ -96,3 +96,20 @@ def test_ray_refuses_team_objects():
     with pytest.raises(TypeError, match="by name"):
         check_portable(specs)
     check_portable(plan_pairing("chase", "random", matches=2, duration=1.0, team_size=1, fields=1))
+
+
+def test_train_seeds_command_line(tmp_path):
+    from training import train as tr
+
+    rest, seeds, ray = tr._split_seeds(["--config", "motion_smoke", "--seeds", "0", "1", "2", "--ray", "--n-steps",
+                                        "32"])
+    assert rest == ["--config", "motion_smoke", "--n-steps", "32"] and seeds == [0, 1, 2] and ray == "local"
+    assert tr._split_seeds(["--ray", "10.0.0.1:6379", "--seeds", "4"])[1:] == ([4], "10.0.0.1:6379")
+    assert tr.main(["--config", "motion_smoke", "--ray"]) == 2  # --ray needs --seeds
+    cfg, _, _ = tr.parse_args(["--config", "motion_smoke", "--runs-dir", str(tmp_path)])
+    auto = tr.seed_configs(cfg, [3, 4], named=False)
+    assert [c.seed for c in auto] == [3, 4]
+    assert [c.name.split("__")[:2] for c in auto] == [["motion_smoke", "3"], ["motion_smoke", "4"]]
+    cfg.name = "mine"
+    assert [c.name for c in tr.seed_configs(cfg, [3, 4], named=True)] == ["mine__seed3", "mine__seed4"]
+    assert all(c.runs_dir == str(tmp_path.resolve()) for c in auto)

@@ -4,6 +4,7 @@
     soccer-env train --config motion_smoke --total-steps 2000 --name smoke
     soccer-env train --config role_vs_chase --opponent self --seed 3 --env duration=60
     soccer-env train --resume runs/role_vs_chase__0__20250101-120000   # continue a killed run
+    soccer-env train --config motion_smoke --seeds 0 1 2 [--ray [ADDRESS]]   # one run per seed (docs/cluster.md)
 
 (or ``python -m training.train ...``). Precedence: `TrainConfig` defaults < the YAML file
 (``--config``: a path, or a name in ``training/configs/``; default ``role_5v5_vs_chase``) <
@@ -62,6 +63,8 @@ import dataclasses
 import datetime
 import json
 import pathlib
+import re
+import sys
 import time
 import typing
 from typing import Any
@@ -840,10 +843,106 @@ def train(cfg: TrainConfig | None = None, resume: str | pathlib.Path | None = No
     return trainer.finish(time.perf_counter() - t0, trainer.step - s0)
 
 
+def _seed_task(cfg: TrainConfig) -> dict[str, Any]:
+    """A task of a multi-seed plan (``--seeds``): one training run, its summary."""
+    return train(cfg)
+
+
+def seed_configs(cfg: TrainConfig, seeds: list[int], named: bool) -> list[TrainConfig]:
+    """One config per seed: ``seed`` set, the run directory ``<name>__seed<k>`` when a
+    ``--name`` was given, else the default ``<config>__<seed>__<date-time>``, and
+    ``runs_dir`` absolute (a Ray worker may run elsewhere; on a cluster give a shared one)."""
+    out = []
+    for k in seeds:
+        c = dataclasses.replace(cfg, seed=int(k), runs_dir=str(pathlib.Path(cfg.runs_dir).resolve()))
+        parts = (cfg.name or "run").split("__")
+        c.name = f"{cfg.name}__seed{k}" if named else "__".join([parts[0], str(k), *parts[2:]])
+        out.append(c)
+    return out
+
+
+def train_seeds(argv: list[str], seeds: list[int], ray: str | None) -> int:
+    """``soccer-env train ... --seeds 0 1 2 [--ray [ADDRESS]]``: one training run per seed,
+    each its own run directory, as tasks of a plan (`soccer_env.plan.run_plan`): here one
+    after the other, or as Ray tasks (one CPU each) on this machine or a cluster."""
+    from rich.console import Console
+    from rich.progress import MofNCompleteColumn, Progress
+
+    from soccer_env.plan import run_plan
+
+    c = Console()
+    try:
+        cfg, _, args = parse_args(argv)
+        if args.resume:
+            raise ConfigError("--seeds starts new runs; --resume one run directory at a time")
+        named = ("--name" in argv or any(a.startswith("--name=") for a in argv)
+                 or not re.fullmatch(r".*__-?\d+__\d{8}-\d{6}", cfg.name or ""))
+        configs = seed_configs(cfg, seeds, named)
+        for conf in configs:
+            if (pathlib.Path(conf.runs_dir) / conf.name / "checkpoints" / "state.json").exists():
+                raise FileExistsError(f"{conf.runs_dir}/{conf.name} already holds a run; choose another --name")
+        with Progress(*Progress.get_default_columns(), MofNCompleteColumn(), console=c) as bar:
+            task = bar.add_task(f"{len(seeds)} training runs" + ("" if ray is None else " on Ray"), total=len(seeds))
+            summaries = run_plan(configs, _seed_task, ray=ray,
+                                 progress=lambda done, total: bar.update(task, completed=done))
+    except (ConfigError, FileNotFoundError, FileExistsError, ImportError) as e:
+        c.print(f"[red]soccer-env train: {e}[/red]")
+        return 2
+    for conf, summary in zip(configs, summaries):
+        ev = summary.get("last_eval") or {}
+        line = f"seed {conf.seed}: [bold]{summary['run']}[/bold], {summary['steps']:,} steps"
+        if ev:
+            line += f"; last evaluation vs {ev['opponent']}: goal difference {ev['goal_diff']:+.2f} per match"
+        c.print(line)
+    return 0
+
+
+def _split_seeds(argv: list[str]) -> tuple[list[str], list[int] | None, str | None]:
+    """Take ``--seeds K [K ...]`` and ``--ray [ADDRESS]`` out of ``argv``."""
+    rest, seeds, ray = [], None, None
+    i = 0
+    while i < len(argv):
+        a = argv[i]
+        if a == "--seeds":
+            seeds, i = [], i + 1
+            while i < len(argv) and not argv[i].startswith("--"):
+                seeds.append(int(argv[i]))
+                i += 1
+            continue
+        if a == "--ray":
+            ray, i = "local", i + 1
+            if i < len(argv) and not argv[i].startswith("--"):
+                ray, i = argv[i], i + 1
+            continue
+        if a.startswith("--ray="):
+            ray = a.split("=", 1)[1]
+        else:
+            rest.append(a)
+        i += 1
+    return rest, seeds, ray
+
+
 def main(argv: list[str] | None = None) -> int:
     from rich.console import Console
 
     c = Console()
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if "-h" in argv or "--help" in argv:
+        build_parser().print_help()
+        from soccer_env.plan import RAY_HELP
+
+        print("\nseveral seeds: --seeds K [K ...] runs one training per seed (each its own run directory "
+              "<config>__K__<date-time>, or <name>__seedK with --name); --ray [ADDRESS]: " + RAY_HELP)
+        return 0
+    rest, seeds, ray = _split_seeds(argv)
+    if ray is not None and not seeds:
+        c.print("[red]soccer-env train: --ray runs several seeds: give --seeds K [K ...][/red]")
+        return 2
+    if seeds:
+        if "--seed" in rest:
+            c.print("[red]soccer-env train: give --seeds or --seed, not both[/red]")
+            return 2
+        return train_seeds(rest, seeds, ray)
     try:
         cfg, overrides, args = parse_args(argv)
         summary = train(cfg, resume=args.resume, overrides=overrides)
