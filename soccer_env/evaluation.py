@@ -16,7 +16,10 @@ at most ``fields`` fields, `batches`). Batch j (blue batches first) is played wi
 ``seed + seed_step * j`` (``seed_step`` 1 by default: every batch its own seed); the fields
 of a batch are distinct draws from that batch's env generator (kickoff team, placement
 noise, both teams' randomness). The seeds depend only on a batch's place in the plan, not
-on the teams (common random numbers across pairings). Every figure of a team is from its
+on the teams (common random numbers across pairings). The batches are a plan (`plan_pairing` ->
+`run_batch` per `BatchSpec` -> `combine` in plan order, `soccer_env.plan.run_plan`), played
+here one after the other or, with ``ray``, as Ray tasks, with identical figures
+(docs/cluster.md). Every figure of a team is from its
 own perspective, whichever side it played.
 
 **Figures** (`PairingResult.figures`; A's view unless per team; "per match" = mean over
