@@ -10,10 +10,11 @@ needs, its seeds included, so a task's result depends on the spec alone: never o
 worker runs it, in which order, or how often. ``fn(spec)`` returns a picklable result;
 `run_plan` returns the results in plan order, the same list whichever way it ran.
 
-**Ray** (``ray`` not None; the ``cluster`` extra, imported only then): ``"local"`` joins
-the Ray cluster already running on this machine (``ray start --head``) or starts one with
-all its cores; any other string is an address to join (``"HOST:PORT"``, ``"ray://HOST:PORT"``,
-``"auto"``). When Ray is already initialised in this process (a test, a notebook) that
+**Ray** (``ray`` not None; the ``cluster`` extra, imported only then): ``"local"`` starts
+a private Ray instance with all cores of this machine (stopped at the end), or joins the
+cluster of the environment variable ``RAY_ADDRESS`` when it is set; any other string is an
+address to join (``"auto"``: the cluster ``ray start --head`` runs on this machine,
+``"HOST:PORT"``, ``"ray://HOST:PORT"``). When Ray is already initialised in this process (a test, a notebook) that
 session is used as it is. Every task is a Ray task of one CPU, retried up to ``retries``
 times when its worker process dies (a crash, a killed process, a lost node); an exception
 raised by ``fn`` itself is not retried and is raised here. Results are collected as they
@@ -40,8 +41,9 @@ from typing import Any, Callable, Sequence
 
 __all__ = ["run_plan", "task_key", "connect", "RAY_HELP"]
 
-RAY_HELP = ("run the tasks on Ray: without ADDRESS on this machine (join the local cluster of "
-            "`ray start --head`, or start one), with ADDRESS join that cluster (HOST:PORT or ray://HOST:PORT); "
+RAY_HELP = ("run the tasks on Ray: without ADDRESS on a private Ray of this machine's cores (or the "
+            "cluster of $RAY_ADDRESS), with ADDRESS join that cluster (auto: the one `ray start --head` runs here; "
+            "HOST:PORT; ray://HOST:PORT); "
             "needs the `cluster` extra (pip install 'soccer_env[cluster]'), see docs/cluster.md")
 """Help text of the ``--ray [ADDRESS]`` flag of the command lines."""
 
@@ -81,10 +83,10 @@ def connect(address: str | None = "local") -> bool:
     if ray.is_initialized():
         return False
     if address in (None, "", "local"):
-        try:  # a cluster started on this machine with `ray start --head`
-            ray.init(address="auto", log_to_driver=False)
-        except ConnectionError:
-            ray.init(num_cpus=os.cpu_count(), include_dashboard=False, log_to_driver=False)
+        if os.environ.get("RAY_ADDRESS"):  # the cluster this shell points at
+            ray.init(log_to_driver=False)
+        else:  # a private one; not address="auto", which may join another driver's instance as it shuts down
+            ray.init(address="local", num_cpus=os.cpu_count(), include_dashboard=False, log_to_driver=False)
     else:
         ray.init(address=address, log_to_driver=False)
     return True
