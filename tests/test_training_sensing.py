@@ -31,8 +31,7 @@ def _train(argv):
 @pytest.fixture(scope="module")
 def motion(tmp_path_factory):
     """Motion level 2v2 vs chase under sensing fov 120, radio quality 0.5 and a learned
-    message of 2 values (both teams' sections; CAMBADA as the reference is not
-    migrated to sensing yet, so no reference)."""
+    message of 2 values (both teams' sections; no reference evaluation, to stay small)."""
     base = tmp_path_factory.mktemp("sensing_runs")
     return _train(["--config", "motion_smoke", "--runs-dir", str(base), "--name", "motion", "--team-size", "2",
                    "--total-steps", "128", "--opponent", "chase", "--eval-reference", "none",

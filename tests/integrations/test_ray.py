@@ -137,3 +137,20 @@ def test_play_grid_on_ray_equals_local(ray_local):
     for s in local["success"]:
         assert np.array_equal(on_ray["success"][s], local["success"][s])
         assert np.array_equal(on_ray["decisions"][s], local["decisions"][s])
+
+
+def test_training_seeds_as_ray_tasks(ray_local, tmp_path):
+    """``soccer-env train --seeds 0 1 --ray``: one run per seed, each in its own directory,
+    trained by Ray tasks, each for the step budget with the seed it was given."""
+    from training.train import train_seeds
+
+    argv = ["--config", "motion_smoke", "--runs-dir", str(tmp_path), "--name", "tiny", "--team-size", "1",
+            "--total-steps", "64", "--opponent", "static", "--eval-reference", "none", "--eval-every", "0",
+            "--no-progress"]
+    assert train_seeds(argv, [0, 1], ray="local") == 0
+    for k in (0, 1):
+        run = tmp_path / f"tiny__seed{k}"
+        assert (run / "model.zip").stat().st_size > 1000
+        summary = json.loads((run / "summary.json").read_text())
+        assert summary["steps"] >= 64
+        assert f"seed: {k}" in (run / "config.yaml").read_text()
