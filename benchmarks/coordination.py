@@ -214,13 +214,31 @@ def shape_figures(rates: dict, qualities: np.ndarray, fovs: np.ndarray) -> dict:
     Q, F = ex.shape
     qq = np.repeat(qualities, F)
     ff = np.tile(fovs, Q)
+    return {"explicit_r_quality": float(np.corrcoef(qq, ex.ravel())[0, 1]),
+            "implicit_r_fov": float(np.corrcoef(ff, im.ravel())[0, 1]), **independence_figures(ex, im, be)}
+
+
+def independence_figures(ex: np.ndarray, im: np.ndarray, be: np.ndarray) -> dict:
+    """The parts of the figure-2 shape shared by every grid (quality x FOV arrays in points):
+    explicit's largest spread over the field of view, implicit's over quality, and
+    implicit+belief's smallest margin over the better of the other two."""
     return {
-        "explicit_r_quality": float(np.corrcoef(qq, ex.ravel())[0, 1]),
         "explicit_fov_spread": float((ex.max(1) - ex.min(1)).max()),
-        "implicit_r_fov": float(np.corrcoef(ff, im.ravel())[0, 1]),
         "implicit_quality_spread": float((im.max(0) - im.min(0)).max()),
         "belief_margin_min": float((be - np.maximum(ex, im)).min()),
     }
+
+
+def independence_failures(shape: dict, spread_max: float, margin_min: float) -> list[str]:
+    """The `independence_figures` criteria not met."""
+    bad = []
+    if shape["explicit_fov_spread"] > spread_max:
+        bad.append(f"explicit varies with FOV by {shape['explicit_fov_spread']:.1f} > {spread_max} points")
+    if shape["implicit_quality_spread"] > spread_max:
+        bad.append(f"implicit varies with quality by {shape['implicit_quality_spread']:.1f} > {spread_max} points")
+    if shape["belief_margin_min"] < margin_min:
+        bad.append(f"implicit+belief falls {-shape['belief_margin_min']:.1f} points below the better strategy")
+    return bad
 
 
 def check_shape(shape: dict, r_min: float = 0.9, spread_max: float = 5.0, margin_min: float = -3.0) -> list[str]:
@@ -228,15 +246,9 @@ def check_shape(shape: dict, r_min: float = 0.9, spread_max: float = 5.0, margin
     bad = []
     if shape["explicit_r_quality"] < r_min:
         bad.append(f"explicit vs quality r = {shape['explicit_r_quality']:.3f} < {r_min}")
-    if shape["explicit_fov_spread"] > spread_max:
-        bad.append(f"explicit varies with FOV by {shape['explicit_fov_spread']:.1f} > {spread_max} points")
     if shape["implicit_r_fov"] < r_min:
         bad.append(f"implicit vs FOV r = {shape['implicit_r_fov']:.3f} < {r_min}")
-    if shape["implicit_quality_spread"] > spread_max:
-        bad.append(f"implicit varies with quality by {shape['implicit_quality_spread']:.1f} > {spread_max} points")
-    if shape["belief_margin_min"] < margin_min:
-        bad.append(f"implicit+belief falls {-shape['belief_margin_min']:.1f} points below the better strategy")
-    return bad
+    return bad + independence_failures(shape, spread_max, margin_min)
 
 
 def write_static(result: dict, out: pathlib.Path) -> list[pathlib.Path]:

@@ -37,6 +37,7 @@ from typing import Any
 
 import numpy as np
 
+from benchmarks.coordination import independence_failures, independence_figures
 from soccer_env.plan import RAY_HELP
 
 QUALITIES = (0.0, 0.5, 1.0)
@@ -150,13 +151,8 @@ def shape_figures(rates: dict, qualities: np.ndarray, fovs: np.ndarray) -> dict:
     spread over the field of view; implicit's rise with the field of view and its spread
     over quality; implicit+belief's smallest margin over the better of the other two."""
     ex, im, be = (100 * np.asarray(rates[s]) for s in ("explicit", "implicit", "implicit+belief"))
-    return {
-        "explicit_rise_quality": float((ex[-1] - ex[0]).mean()),
-        "explicit_fov_spread": float((ex.max(1) - ex.min(1)).max()),
-        "implicit_rise_fov": float((im[:, -1] - im[:, 0]).mean()),
-        "implicit_quality_spread": float((im.max(0) - im.min(0)).max()),
-        "belief_margin_min": float((be - np.maximum(ex, im)).min()),
-    }
+    return {"explicit_rise_quality": float((ex[-1] - ex[0]).mean()),
+            "implicit_rise_fov": float((im[:, -1] - im[:, 0]).mean()), **independence_figures(ex, im, be)}
 
 
 def check_shape(shape: dict, rise_min: float = 5.0, spread_max: float = 10.0, margin_min: float = -5.0) -> list[str]:
@@ -164,15 +160,9 @@ def check_shape(shape: dict, rise_min: float = 5.0, spread_max: float = 10.0, ma
     bad = []
     if shape["explicit_rise_quality"] < rise_min:
         bad.append(f"explicit rises with quality by {shape['explicit_rise_quality']:.1f} < {rise_min} points")
-    if shape["explicit_fov_spread"] > spread_max:
-        bad.append(f"explicit varies with FOV by {shape['explicit_fov_spread']:.1f} > {spread_max} points")
     if shape["implicit_rise_fov"] < rise_min:
         bad.append(f"implicit rises with FOV by {shape['implicit_rise_fov']:.1f} < {rise_min} points")
-    if shape["implicit_quality_spread"] > spread_max:
-        bad.append(f"implicit varies with quality by {shape['implicit_quality_spread']:.1f} > {spread_max} points")
-    if shape["belief_margin_min"] < margin_min:
-        bad.append(f"implicit+belief falls {-shape['belief_margin_min']:.1f} points below the better strategy")
-    return bad
+    return bad + independence_failures(shape, spread_max, margin_min)
 
 
 def write(result: dict, out: pathlib.Path) -> list[pathlib.Path]:
