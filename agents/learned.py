@@ -48,7 +48,6 @@ import io
 import json
 import os
 import pathlib
-import tempfile
 import warnings
 import zipfile
 from typing import Any
@@ -58,6 +57,7 @@ import numpy as np
 from agents.cambada.role_layer import RoleLayer
 from agents.cambada.roles import ROLES
 from soccer_env.config import EnvConfig, RoleSpec
+from soccer_env.plan import atomic_write
 from soccer_env.teams import TeamView
 
 META_MEMBER = "soccer_env.json"
@@ -191,30 +191,6 @@ def algo_class(algo: str) -> type:
 def sidecar_path(path: str | os.PathLike) -> pathlib.Path:
     """The sidecar JSON of a checkpoint: ``model.zip`` -> ``model.json``."""
     return pathlib.Path(path).with_suffix(".json")
-
-
-def atomic_write(path: str | os.PathLike, data: bytes) -> None:
-    """Write ``data`` to a temporary file beside ``path``, then `os.replace` it onto
-    ``path``: readers see the old file or the whole new one, never a partial one."""
-    path = pathlib.Path(path)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp's 0600 -> what open() would have given
-        with os.fdopen(fd, "wb") as f:
-            f.write(data)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-
-
-def _umask() -> int:
-    mask = os.umask(0)
-    os.umask(mask)
-    return mask
 
 
 def save_policy(model: Any, path: str | os.PathLike, meta: PolicyMeta) -> pathlib.Path:

@@ -112,9 +112,10 @@ class TeamSenses:
         self._low, self._high = low.astype(np.float64), high.astype(np.float64)
         D = len(features)
         self.D = D
-        self._ball = [_column(features, c) for c in _BALL_COLS]
-        self._rel = [_column(features, c) for c in _BALL_REL]
-        self._self = [_column(features, "self_" + c) for c in ("x", "y", "cos_yaw", "sin_yaw")]
+        self._ball = np.array([_column(features, c) for c in _BALL_COLS], dtype=np.int64)
+        self._rel = np.array([_column(features, c) for c in _BALL_REL], dtype=np.int64)
+        self._self = np.array([_column(features, "self_" + c) for c in ("x", "y", "cos_yaw", "sin_yaw")],
+                              dtype=np.int64)
         prefixes = [f"mate{s}_" for s in range(n - 1)] + [f"opp{j}_" for j in range(m)]
         self._blocks = np.array([[_column(features, p + c) for c in _ROBOT_COLS] for p in prefixes],
                                 dtype=int).reshape(len(prefixes), len(_ROBOT_COLS))
@@ -133,10 +134,7 @@ class TeamSenses:
                                         axis=1).astype(int)
         self._mates = mates
         self._recv = np.broadcast_to(np.arange(n)[:, None], mates.shape)
-        self._ball_xy = np.array(self._ball[:2], dtype=np.int64)
         self._block_xy = np.ascontiguousarray(self._blocks[:, :2], dtype=np.int64).reshape(-1, 2)
-        self._self_cols = np.array(self._self, dtype=np.int64)
-        self._rel_cols = np.array(self._rel, dtype=np.int64)
         self._age_objs = np.concatenate([np.zeros((n, 1), int), self._slot_obj], axis=1) if sensing is not None \
             else np.zeros((n, 0), int)
         self._radio_from = D + self._age_objs.shape[1]
@@ -150,23 +148,19 @@ class TeamSenses:
         self._yaw_off = 0.0 if team == 0 else float(np.pi)
         self.intention = np.full((num_fields, n), NO_INTENTION)
         self.message = np.zeros((num_fields, n, 0 if radio is None else radio.message_dims))
-        self._seed = np.random.SeedSequence()
-        self._channels: dict[str, TeamRadio] = {}
-        self._params = {}
-        self.now = 0.0
         self.reseed(np.random.SeedSequence())
 
     # ------------------------------------------------------------------ episodes
     def reseed(self, seed: np.random.SeedSequence) -> None:
         """Restart every generator (noise, per-episode draws, radios) from ``seed``."""
         self._seed = seed
+        self._channels: dict[tuple[str, bytes], tuple[TeamRadio, np.ndarray]] = {}
         noise, draws, radio = seed.spawn(3)
         self._noise = np.random.default_rng(noise)
         self._draws = np.random.default_rng(draws)
         self._radio_seed = radio
         self._params = self._resolve_all(np.arange(self.B), first=True)
         self.now = 0.0
-        self._channels = {}
         self.obs_radio = None
         if self.radio_spec is not None:
             self.obs_radio = self.channel("observation", len(MESSAGE_FIELDS) + self.radio_spec.message_dims)
@@ -269,7 +263,7 @@ class TeamSenses:
         D = self.D
         if self.sensing is not None:
             kernels.sensed_observation(base.astype(np.float64), self._held, self._obj, self.seen, self._last, self.pos,
-                                       self._ball_xy, self._block_xy, self._slot_obj, self._self_cols, self._rel_cols,
+                                       self._ball[:2], self._block_xy, self._slot_obj, self._self, self._rel,
                                        self._low, self._high, self.age, self._age_objs, float(self.sensing.max_age),
                                        out)
         else:
@@ -285,8 +279,8 @@ class TeamSenses:
         spec, n, radio = self.radio_spec, self.n, self.obs_radio
         if radio.due(self.now):
             msg = np.empty((self.B, n, radio.size))
-            msg[:, :, :4] = out[:, :, self._self_cols]
-            msg[:, :, 4:6] = out[:, :, self._ball_xy]
+            msg[:, :, :4] = out[:, :, self._self]
+            msg[:, :, 4:6] = out[:, :, self._ball[:2]]
             msg[:, :, 6] = out[:, :, self.D] if self.sensing is not None else 0.0
             msg[:, :, 7] = self.intention
             msg[:, :, 8:] = self.message

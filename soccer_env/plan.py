@@ -39,7 +39,7 @@ import pickle
 import tempfile
 from typing import Any, Callable, Sequence
 
-__all__ = ["run_plan", "task_key", "connect", "RAY_HELP"]
+__all__ = ["run_plan", "task_key", "connect", "atomic_write", "RAY_HELP"]
 
 RAY_HELP = ("run the tasks on Ray: without ADDRESS on a private Ray of this machine's cores (or the "
             "cluster of $RAY_ADDRESS), with ADDRESS join that cluster (auto: the one `ray start --head` runs here; "
@@ -62,15 +62,29 @@ def _load(path: pathlib.Path) -> tuple[bool, Any]:
         return False, None
 
 
-def _save(path: pathlib.Path, result: Any) -> None:
-    fd, tmp = tempfile.mkstemp(prefix=".tmp-", dir=path.parent)
+def atomic_write(path: str | os.PathLike, data: bytes) -> None:
+    """Write ``data`` to a temporary file beside ``path``, then `os.replace` it onto
+    ``path``: readers see the old file or the whole new one, never a partial one (task
+    results here, checkpoints in `agents.learned` and `training.train`)."""
+    path = pathlib.Path(path)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
-        with os.fdopen(fd, "wb") as fh:
-            pickle.dump(result, fh, protocol=4)
+        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp's 0600 -> what open() would have given
+        with os.fdopen(fd, "wb") as f:
+            f.write(data)
+            f.flush()
+            os.fsync(f.fileno())
         os.replace(tmp, path)
     except BaseException:
-        pathlib.Path(tmp).unlink(missing_ok=True)
+        if os.path.exists(tmp):
+            os.unlink(tmp)
         raise
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
 
 
 def connect(address: str | None = "local") -> bool:
@@ -129,7 +143,7 @@ def run_plan(tasks: Sequence[Any], fn: Callable[[Any], Any], ray: str | None = N
         nonlocal done
         results[i] = value
         if paths[i] is not None:
-            _save(paths[i], value)
+            atomic_write(paths[i], pickle.dumps(value, protocol=4))
         done += 1
         if progress is not None:
             progress(done, total)

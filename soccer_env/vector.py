@@ -385,16 +385,11 @@ class SoccerVectorEnv:
 
     def _sources(self, t: int) -> dict:
         """The `TeamView` arrays of team ``t`` (`soccer_env.teams.VIEW_FIELDS`), each a function
-        of the current state in the team's frame."""
+        of the current state in the team's frame (the true state from `_truth`)."""
         phys, ref, obs = self.physics, self.referee, self.observer
-        sign = 1.0 if t == 0 else -1.0
-        flip = np.array([sign, sign, 1.0])
-        own, opp = obs.members[t], obs.members[1 - t]
+        own = obs.members[t]
         first = int(own[0])
-
-        def yaw(mem: np.ndarray) -> np.ndarray:
-            y = phys.robot_pose()[:, mem, 2]
-            return y if t == 0 else y + np.pi
+        truth = self._truth(t)
 
         def restart_ours() -> np.ndarray:
             live = (ref.phase != 0) & (ref.restart_team >= 0)
@@ -406,14 +401,8 @@ class SoccerVectorEnv:
 
         sources = {
             "obs": lambda: obs.team(t),
-            "pos": lambda: sign * phys.robot_pose()[:, own, :2],
-            "yaw": lambda: yaw(own),
-            "vel": lambda: phys.robot_vel()[:, own] * flip,
+            **{name: truth[name] for name in ("pos", "yaw", "vel", "opp_pos", "opp_yaw", "ball_pos", "ball_vel")},
             "holding": lambda: phys.holding[:, own].copy(),
-            "opp_pos": lambda: sign * phys.robot_pose()[:, opp, :2],
-            "opp_yaw": lambda: yaw(opp),
-            "ball_pos": lambda: phys.ball_pos() * flip,
-            "ball_vel": lambda: phys.ball_vel() * flip,
             "phase": lambda: ref.phase.copy(),
             "restart_ours": restart_ours,
             "last_touch": last_touch,
