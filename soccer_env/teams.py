@@ -223,6 +223,8 @@ TEAMS_BUILTIN: dict[str, str] = {
     "shipped": "agents.learned:shipped_team",
     "mix": "agents.mix:team_from_spec",
     "schema": "agents.schema:SchemaTeam",
+    "keeper": "agents.styles:KeeperTeam.from_spec",
+    "zonal": "agents.styles:ZonalTeam.from_spec",
 }
 """Built-in team names -> ``"module:attribute"`` of a factory (imported on first use).
 ``"name:argument"`` calls ``factory(argument)``."""

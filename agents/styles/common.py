@@ -1,0 +1,1056 @@
+"""What the opponent styles `keeper` and `zonal` share (docs/styles.md): beliefs, the team
+picture their coordination reads, the goalkeeper, ball play, set pieces and the rule filters.
+
+Everything is in the team's attacking frame (x towards the goal attacked, our goal at
+x = -half_length), metres, seconds, radians; arrays have a leading field dimension B and
+are computed for all fields at once (loops only over the <= 5 robots).
+
+**Beliefs.** Without the env's sensing section every robot perceives everything exactly,
+and the styles read the view's state directly. Under sensing each robot believes its own
+sighting of the ball while it is fresher than what its teammates report over the team's
+radio (``view.radio``: each robot broadcasts only its own sighting and its age, so beliefs
+cannot echo), teammates where it sees them and their radio pose otherwise, opponents where
+it saw them in the last `OPP_MEMORY` s.
+
+**The team picture.** The coordination of a style (who goes for the ball, who holds which
+spot) is a function of a picture: the ball, the teammates and the opponents. Without
+sensing every robot's picture is the same, so it is computed once per field (F = B rows);
+under sensing each robot computes it from its own belief (F = B * n rows, one per field and
+observer) and acts on its own row, so robots may disagree as real robots do.
+
+**Per cycle** (`StyleTeam.act`): beliefs and picture; the set-piece memory (taker,
+receiver, the taker barred from a second touch); the style's roles (`StyleTeam.assign`,
+per picture row); each robot's command for its role; the rule filters last (our half until
+a kickoff is in play, the goal and penalty areas, their set piece's circle).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from agents.cambada import behaviours as bh
+from agents.cambada.kernels import keep_out_boxes
+from agents.cambada.passing import kick_power
+from agents.cambada.setplays import respect_their_circle
+from soccer_env.config import RobotSpec
+from soccer_env.referee import CORNER, DROPPED_BALL, GOAL_KICK, KICKOFF, PLAY
+from soccer_env.teams import TeamView
+
+ACT_DIM = 6
+KEEPER, CHASER, SWEEPER, SUPPORT, SHAPE, TAKER, RECEIVER, BLOCK = range(8)
+ROLE_NAMES = ("keeper", "chaser", "sweeper", "support", "shape", "taker", "receiver", "block")
+"""Role indices (`StyleTeam.role`): the goalkeeper; the robot going for the ball; the
+keeper style's sweeper and supporters; the zonal style's robots holding shape; our set
+piece's taker and receiver; the robot standing off the ball at their set piece."""
+
+BALL_DECEL = 0.5
+"""Rolling deceleration of the ball assumed in predictions, m/s^2 (`BallSpec`: about 0.5)."""
+SAMPLES = np.array([0.0, 0.2, 0.4, 0.6, 0.8, 1.0, 1.3, 1.6, 2.0, 2.5, 3.0, 4.0])
+"""Times at which a robot's interception of the rolling ball is checked, s."""
+CIRCLE = 3.5
+"""Radius of the circle round the ball kept at their set pieces, m (the rule: 3 m)."""
+KICKOFF_LINE = -0.3
+"""Until a kickoff is in play no robot heads past this x, m (the taker: `TAKER_LINE`)."""
+TAKER_LINE = -0.12
+"""Our kickoff taker keeps its centre at x <= this until the ball is in play, m."""
+AREA_MARGIN = 0.3
+"""Robots keep their centres this far outside the areas they may not be in, m."""
+AREA_STAY = 8.0
+"""A robot leaves a penalty area after this long in it, s (the rule: 10 s)."""
+DRIBBLE_MARGIN = 0.7
+"""A holder lets the ball go this far (plus its braking distance) before the dribble limit, m."""
+OPP_MEMORY = 2.0
+"""Under sensing an opponent seen within this long is an obstacle and a threat, s."""
+BALL_LOST = 3.0
+"""Under sensing a ball nobody saw for this long is lost: robots turn to look for it, s."""
+MSG = 8
+"""Radio payload: own ball sighting (x, y, vx, vy, age) and own pose (x, y, yaw)."""
+SHOT, PASS, CLEAR, DRIBBLE = range(4)
+"""What a robot means to do with the ball (`BallPlan.kind`)."""
+
+
+def roll_power(distance: np.ndarray | float, robot: RobotSpec) -> np.ndarray:
+    """Flat-kick power that makes the ball stop after ``distance`` m (rolling at `BALL_DECEL`)."""
+    v0 = np.sqrt(2 * BALL_DECEL * np.asarray(distance, float))
+    return np.clip((v0 - robot.min_kick_speed) / (robot.flat_kick_speed - robot.min_kick_speed), 0.02, 1.0)
+
+
+def norm(v: np.ndarray) -> np.ndarray:
+    """Length of planar vectors (..., 2)."""
+    return np.hypot(v[..., 0], v[..., 1])
+
+
+def unit(v: np.ndarray) -> np.ndarray:
+    return v / np.maximum(norm(v), 1e-9)[..., None]
+
+
+def roll(p: np.ndarray, v: np.ndarray, t: np.ndarray | float, decel: float = BALL_DECEL) -> np.ndarray:
+    """Where a ball at ``p`` (..., 2) rolling at ``v`` (..., 2) m/s is after ``t`` s (broadcast
+    with p's leading shape), decelerating at ``decel`` until it stops."""
+    speed = norm(v)
+    tt = np.minimum(t, speed / decel)
+    s = speed * tt - 0.5 * decel * tt * tt
+    return p + unit(v) * s[..., None]
+
+
+def segment_clearance(a: np.ndarray, b: np.ndarray, pts: np.ndarray, ok: np.ndarray) -> np.ndarray:
+    """Smallest distance from the points ``pts`` (..., K, 2) (those with ``ok`` (..., K)) to the
+    segments a -> b (..., 2), m; the points behind ``a`` count only within 0.5 m of it
+    (inf: no point)."""
+    ab = b - a
+    L = np.maximum(norm(ab), 1e-9)
+    u = ab / L[..., None]
+    rel = pts - a[..., None, :]
+    t = (rel * u[..., None, :]).sum(-1)
+    tc = np.clip(t, 0.0, L[..., None])
+    d = norm(rel - u[..., None, :] * tc[..., None])
+    return np.where(ok & (t > -0.5), d, np.inf).min(-1)
+
+
+def point_to_segment(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Distance from ``p`` to the segment a -> b (all (..., 2)), m."""
+    ab = b - a
+    t = np.clip(((p - a) * ab).sum(-1) / np.maximum((ab * ab).sum(-1), 1e-12), 0.0, 1.0)
+    return norm(a + ab * t[..., None] - p)
+
+
+def drive(pos: np.ndarray, yaw: np.ndarray, target: np.ndarray, face: np.ndarray, robot: RobotSpec,
+          max_speed: float | np.ndarray = 1.0, brake: float = 4.0) -> np.ndarray:
+    """(..., 3) normalised robot-frame command straight to ``target`` (..., 2), slowing as
+    sqrt(2 brake d) near it (m/s^2), turning to ``face`` (...) rad without overshoot."""
+    to = target - pos
+    d = norm(to)
+    speed = np.minimum(np.asarray(max_speed) * robot.max_speed, np.sqrt(2 * brake * d)) / robot.max_speed
+    v = to / np.maximum(d, 1e-9)[..., None] * speed[..., None]
+    c, s = np.cos(yaw), np.sin(yaw)
+    out = np.empty(yaw.shape + (3,))
+    out[..., 0] = c * v[..., 0] + s * v[..., 1]
+    out[..., 1] = -s * v[..., 0] + c * v[..., 1]
+    err = bh.wrap(face - yaw)
+    rate = np.minimum(np.minimum(6.0 * np.abs(err), 0.8 * np.sqrt(2 * robot.max_turn_accel * np.abs(err))),
+                      robot.max_turn_rate)
+    out[..., 2] = np.sign(err) * rate / robot.max_turn_rate
+    return out
+
+
+def out_of_box(p: np.ndarray, lo: np.ndarray, hi: np.ndarray, side_x: float) -> np.ndarray:
+    """Points ``p`` (..., 2) inside the box [lo, hi] moved out of it: through its front side
+    (x = hi or lo, whichever faces the field centre, ``side_x`` = its sign) or its nearer
+    long side, whichever is nearer."""
+    inside = (p[..., 0] > lo[0]) & (p[..., 0] < hi[0]) & (p[..., 1] > lo[1]) & (p[..., 1] < hi[1])
+    front = hi[0] if side_x > 0 else lo[0]
+    dx = np.abs(p[..., 0] - front)
+    y_side = np.where(p[..., 1] > 0, hi[1], lo[1])
+    dy = np.abs(p[..., 1] - y_side)
+    moved = p.copy()
+    moved[..., 0] = np.where(dx <= dy, front, p[..., 0])
+    moved[..., 1] = np.where(dx <= dy, p[..., 1], y_side)
+    return np.where(inside[..., None], moved, p)
+
+
+@dataclasses.dataclass
+class Picture:
+    """What the coordination reads, F rows (module doc); n own robots, m opponents."""
+
+    ball: np.ndarray        # (F, 2)
+    ball_vel: np.ndarray    # (F, 2)
+    ball_known: np.ndarray  # (F,) bool
+    mates: np.ndarray       # (F, n, 2) own robots (the observer at its own exact pose)
+    opps: np.ndarray        # (F, m, 2)
+    opp_ok: np.ndarray      # (F, m) bool
+    holding: np.ndarray     # (F, n) bool
+    phase: np.ndarray       # (F,) int
+    own_sp: np.ndarray      # (F,) bool: our set piece (not play, not a dropped ball)
+    opp_sp: np.ndarray      # (F,) bool: their set piece
+    last_touch: np.ndarray  # (F,) int
+    observer: np.ndarray | None  # (F,) which robot's picture (None: the team's, one row per field)
+
+    @property
+    def F(self) -> int:
+        return len(self.phase)
+
+
+@dataclasses.dataclass
+class Belief:
+    """Each robot's belief, (B, n, ...) (module doc)."""
+
+    ball: np.ndarray       # (B, n, 2)
+    ball_vel: np.ndarray   # (B, n, 2)
+    ball_age: np.ndarray   # (B, n) s
+    mates: np.ndarray      # (B, n, n, 2)
+    opps: np.ndarray       # (B, n, m, 2)
+    opp_ok: np.ndarray     # (B, n, m) bool
+
+
+class StyleTeam:
+    """The skeleton both styles share (module doc); a style implements `assign` and
+    `pass_choice` (and may change `keeper_clear_target`).
+
+    Args (all styles):
+        shot_range: a robot shoots from at most this far from the goal centre, m.
+        pass_range: (shortest, longest) pass, m.
+        lane: least clearance of a pass or shot lane from any opponent, m (grows by 5 % of
+            the pass length).
+        keeper_depth, keeper_width: the keeper's arc before the goal centre: an ellipse of
+            these semi-axes along x and y, m.
+        keeper_out: the keeper clears a ball slower than this in its penalty area, m/s,
+            when it is nearer to the ball than any opponent by ``keeper_margin`` m.
+        keeper_margin: see ``keeper_out``, m.
+        hysteresis: credit of last cycle's ball robot in the choice of the next, s.
+        robot: the robots' `RobotSpec`.
+        radio_channel: the team radio channel's name (under the sensing section).
+    """
+
+    name = "style"
+
+    def __init__(self, shot_range: float = 7.5, pass_range: tuple[float, float] = (1.5, 10.0), lane: float = 0.6,
+                 keeper_depth: float = 0.45, keeper_width: float = 0.8, keeper_out: float = 1.2,
+                 keeper_margin: float = 1.0, hysteresis: float = 0.4, robot: RobotSpec | None = None,
+                 radio_channel: str | None = None) -> None:
+        self.shot_range, self.pass_range, self.lane = float(shot_range), tuple(pass_range), float(lane)
+        self.keeper_depth, self.keeper_width = float(keeper_depth), float(keeper_width)
+        self.keeper_out, self.keeper_margin, self.hysteresis = float(keeper_out), float(keeper_margin), float(hysteresis)
+        self.robot = robot or RobotSpec()
+        self.radio_channel = radio_channel or self.name
+
+    @classmethod
+    def from_spec(cls, spec: str | None = None) -> "StyleTeam":
+        """The style from ``"name=value,..."`` (``make_team("keeper:shot_range=6,lane=0.7")``);
+        numbers as floats, a pair as ``a/b`` (``pass_range=2/9``)."""
+        if not spec:
+            return cls()
+        kwargs = {}
+        for item in spec.split(","):
+            key, eq, value = item.partition("=")
+            if not eq:
+                raise ValueError(f"{cls.name} options are name=value pairs, got {item!r}")
+            kwargs[key.strip()] = tuple(float(v) for v in value.split("/")) if "/" in value else float(value)
+        return cls(**kwargs)
+
+    # ------------------------------------------------------------------ TeamPolicy
+    def reset(self, seed: int | None, team: str, sizes: tuple[int, int], num_fields: int) -> None:
+        n, m = sizes
+        self.B, self.n, self.m = num_fields, n, m
+        self.keeper = 0 if n >= 2 else -1
+        self.field_player = np.arange(n) != self.keeper
+        self.F = 0                       # picture rows, set at the first act
+        self.now = 0.0
+        B = num_fields
+        self.pa_clock = np.zeros((B, n))          # s in a penalty area without a break
+        self.commit = np.full((B, n), -1)         # the kind of ball play a holder committed to
+        self.commit_to = np.full((B, n), -1)      # its pass receiver
+        self.commit_aim = np.zeros((B, n, 2))     # its shot or clearance point
+        self.commit_clock = np.zeros((B, n))      # s since the commitment
+        self.role = np.full((B, n), SUPPORT)
+        self.last_plan = None
+
+    def _memory(self, F: int) -> None:
+        """Picture-row memory for F rows (fresh)."""
+        n = self.n
+        self.F = F
+        self.prev_phase = np.full(F, -1)
+        self.prev_ours = np.zeros(F)
+        self.sp_taker = np.full(F, -1)
+        self.sp_receiver = np.full(F, -1)
+        self.sp_spot = np.zeros((F, 2))
+        self.sp_clock = np.zeros(F)
+        self.barred = np.full(F, -1)
+        self.engager = np.full(F, -1)    # last cycle's ball robot
+        self.prev_role = np.full((F, n), SUPPORT)
+        self.style_memory(F)
+
+    def style_memory(self, F: int) -> None:
+        """A style's own picture-row memory (fresh)."""
+
+    def style_reset_rows(self, rows: np.ndarray) -> None:
+        """Forget a style's own memory of picture rows ``rows``."""
+
+    def _rows(self, fields: np.ndarray) -> np.ndarray:
+        """Picture rows of ``fields``."""
+        if self.F == self.B:
+            return fields
+        return (fields[:, None] * self.n + np.arange(self.n)[None]).ravel()
+
+    def act(self, view: TeamView) -> np.ndarray:
+        B, n = view.num_fields, view.n
+        self.fs, self.rules = view.field, view.rules
+        F = B * n if view.sensed else B
+        if self.F != F:
+            self._memory(F)
+        start = np.flatnonzero(view.episode_start)
+        if len(start):
+            rows = self._rows(start)
+            self.prev_phase[rows] = -1
+            self.prev_ours[rows] = 0
+            self.sp_taker[rows] = self.sp_receiver[rows] = self.barred[rows] = self.engager[rows] = -1
+            self.prev_role[rows] = SUPPORT
+            self.style_reset_rows(rows)
+            self.pa_clock[start] = 0.0
+            self.commit[start] = -1
+        self.view = view
+        self.belief = self._believe(view)
+        pic = self._picture(view, self.belief)
+        self._set_pieces(pic, view.dt)
+        role, target = self.plan(pic)
+        self.prev_role = role
+        self.last_plan = (role, target)
+        role, target = self._mine(role), self._mine(target)
+        self.role = role
+        out = self._command(view, role, target)
+        self.now += view.dt
+        return out
+
+    # ------------------------------------------------------------------ beliefs and picture
+    def _believe(self, view: TeamView) -> Belief:
+        B, n, m = view.num_fields, view.n, view.m
+        if not view.sensed:
+            ball = np.broadcast_to(view.ball_pos[:, None, :2], (B, n, 2))
+            bvel = np.broadcast_to(view.ball_vel[:, None, :2], (B, n, 2))
+            mates = np.broadcast_to(view.pos[:, None], (B, n, n, 2))
+            opps = np.broadcast_to(view.opp_pos[:, None], (B, n, m, 2))
+            return Belief(ball, bvel, np.zeros((B, n)), mates, opps, np.ones((B, n, m), bool))
+        seen = view.perception
+        age = np.where(seen.sees_ball, 0.0, np.inf) if seen.ball_age is None else seen.ball_age
+        radio = view.radio.channel(self.radio_channel, MSG)
+        inbox, packet_age = radio.receive(self.now)
+        heard_age = inbox[..., 4] + packet_age                  # (B, recv, send)
+        heard_age = np.where(np.eye(n, dtype=bool)[None], np.inf, heard_age)
+        best = np.argmin(heard_age, axis=2)                     # (B, n)
+        rows, obs = np.arange(B)[:, None], np.arange(n)[None, :]
+        h_age = heard_age[rows, obs, best]
+        h_msg = inbox[rows, obs, best]
+        use_heard = h_age < age
+        ball = np.where(use_heard[..., None], roll(h_msg[..., 0:2], h_msg[..., 2:4], np.minimum(h_age, 2.0)), seen.ball)
+        bvel = np.where(use_heard[..., None], h_msg[..., 2:4], seen.ball_vel)
+        b_age = np.where(use_heard, h_age, age)
+        # Teammates: seen recently, else their radio pose.
+        mate_age = np.where(seen.sees_mate, 0.0, np.inf) if seen.mate_age is None else seen.mate_age
+        radio_pose = inbox[..., 5:7]
+        mates = np.where(((mate_age > 0.3) & np.isfinite(packet_age) & (packet_age < mate_age))[..., None],
+                         radio_pose, seen.mates)
+        eye = np.eye(n, dtype=bool)[None, :, :, None]
+        mates = np.where(eye, view.pos[:, :, None, :], mates)
+        opp_age = np.where(seen.sees_opp, 0.0, np.inf) if seen.opp_age is None else seen.opp_age
+        opp_ok = opp_age < OPP_MEMORY
+        msg = np.concatenate([seen.ball, seen.ball_vel, np.minimum(age, 1e3)[..., None], view.pos,
+                              view.yaw[..., None]], -1)
+        radio.send(self.now, msg)
+        return Belief(ball, bvel, b_age, mates, seen.opps, opp_ok)
+
+    def _picture(self, view: TeamView, b: Belief) -> Picture:
+        B, n, m = view.num_fields, view.n, view.m
+        phase, ours = view.phase, view.restart_ours
+        setpiece = (phase != PLAY) & (phase != DROPPED_BALL)
+        own_sp, opp_sp = setpiece & (ours > 0), setpiece & (ours < 0)
+        if not view.sensed:
+            return Picture(b.ball[:, 0], b.ball_vel[:, 0], np.ones(B, bool), view.pos, b.opps[:, 0], b.opp_ok[:, 0],
+                           view.holding, phase, own_sp, opp_sp, view.last_touch, None)
+        F = B * n
+
+        def rep(x):
+            return np.repeat(x, n, axis=0)
+
+        return Picture(b.ball.reshape(F, 2), b.ball_vel.reshape(F, 2), b.ball_age.reshape(F) < BALL_LOST,
+                       b.mates.reshape(F, n, 2), b.opps.reshape(F, m, 2), b.opp_ok.reshape(F, m), rep(view.holding),
+                       rep(phase), rep(own_sp), rep(opp_sp), rep(view.last_touch), np.tile(np.arange(n), B))
+
+    def _mine(self, x: np.ndarray) -> np.ndarray:
+        """Each robot's own entry of a (F, n, ...) plan: (B, n, ...)."""
+        if self.F == self.B:
+            return x
+        B, n = self.B, self.n
+        x = x.reshape((B, n, n) + x.shape[2:])
+        return x[:, np.arange(n), np.arange(n)]
+
+    # ------------------------------------------------------------------ set-piece memory
+    def _set_pieces(self, pic: Picture, dt: float) -> None:
+        """Taker, receiver and spot of our set pieces; the taker barred from a second touch
+        once its set piece is in play, until another robot (of either team) touches the ball."""
+        fs = self.fs
+        went_live = (self.prev_phase != PLAY) & (self.prev_phase != DROPPED_BALL) & (self.prev_ours > 0) & (
+            pic.phase == PLAY)
+        self.barred = np.where(went_live, self.sp_taker, self.barred)
+        restart = pic.phase != PLAY
+        self.barred = np.where(restart | (pic.last_touch != self.barred), -1, self.barred)
+        started = pic.own_sp & ((pic.phase != self.prev_phase) | (self.prev_ours <= 0))
+        self.sp_clock = np.where(started, 0.0, self.sp_clock + dt)
+        if started.any():
+            f = np.flatnonzero(started)
+            self._choose_set_piece(pic, f)
+        over = ~pic.own_sp
+        self.sp_taker = np.where(over, -1, self.sp_taker)
+        self.sp_receiver = np.where(over, -1, self.sp_receiver)
+        self.prev_phase = pic.phase.copy()
+        self.prev_ours = np.where(pic.own_sp, 1.0, np.where(pic.opp_sp, -1.0, 0.0))
+
+    def _choose_set_piece(self, pic: Picture, f: np.ndarray) -> None:
+        fs, n = self.fs, self.n
+        ball, mates = pic.ball[f], pic.mates[f]
+        d = norm(mates - ball[:, None])
+        field = np.broadcast_to(self.field_player, d.shape)
+        taker = np.argmin(np.where(field, d, np.inf), 1)
+        if self.keeper >= 0:
+            taker = np.where(pic.phase[f] == GOAL_KICK, self.keeper, taker)
+        spot = self.receiver_spot(ball, pic.phase[f], pic.opps[f], pic.opp_ok[f])
+        others = field & (np.arange(n)[None] != taker[:, None])
+        dr = norm(mates - spot[:, None])
+        receiver = np.where(others.any(1), np.argmin(np.where(others, dr, np.inf), 1), -1)
+        self.sp_taker[f], self.sp_receiver[f], self.sp_spot[f] = taker, receiver, spot
+
+    def receiver_spot(self, ball: np.ndarray, phase: np.ndarray, opps: np.ndarray, opp_ok: np.ndarray
+                      ) -> np.ndarray:
+        """(k, 2) where our set piece's receiver waits for ``ball`` (k, 2) at ``phase`` (k,):
+        of the spots 3, 5 and 7 m from the ball towards the goal and up to 75 degrees aside
+        (deep in our half up to 105 degrees), inside the field and out of the penalty areas, the
+        one furthest from the opponents ``opps`` (k, m, 2) with some credit for progress;
+        at a corner before the penalty area on the ball's side; at a kickoff (-0.5, 1.4)."""
+        fs = self.fs
+        hl, hw = fs.half_length, fs.half_width
+        goal = np.array([hl, 0.0])
+        base = np.arctan2(goal[1] - ball[:, 1], goal[0] - ball[:, 0])
+        deep = ball[:, 0] < -0.5 * hl
+        spread = np.where(deep, np.radians(105), np.radians(75))
+        offs = np.tile(np.linspace(-1.0, 1.0, 7), 3)
+        reach = np.repeat([3.0, 5.0, 7.0], 7)
+        ang = base[:, None] + offs[None] * spread[:, None]                       # (k, C)
+        cand = ball[:, None] + reach[None, :, None] * np.stack([np.cos(ang), np.sin(ang)], -1)
+        cand = self.outside_areas(np.clip(cand, [-hl + 0.8, -hw + 0.8], [hl - 0.8, hw - 0.8]))
+        d_ball = norm(cand - ball[:, None])
+        d_opp = np.where(opp_ok[:, None], norm(cand[:, :, None] - opps[:, None]), np.inf).min(-1)
+        score = np.minimum(d_opp, 5.0) + 0.2 * (cand[..., 0] - ball[:, None, 0]) - 0.3 * np.abs(offs)[None]
+        score = np.where((d_ball > 2.0) & (d_ball < 8.0), score, score - 100.0)
+        spot = cand[np.arange(len(ball)), np.argmax(score, 1)]
+        corner = phase == CORNER
+        spot = np.where(corner[:, None], np.stack([np.full(len(ball), hl - fs.penalty_area_depth - 1.0),
+                                                   np.sign(ball[:, 1]) * 1.5], -1), spot)
+        kick = phase == KICKOFF
+        return np.where(kick[:, None], np.array([-0.5, 1.4]), spot)
+
+    def outside_areas(self, p: np.ndarray, margin: float = 0.5) -> np.ndarray:
+        """Points ``p`` (..., 2) moved out of both penalty areas (plus ``margin`` m)."""
+        fs = self.fs
+        hl = fs.half_length
+        w = fs.penalty_area_width / 2 + margin
+        d = fs.penalty_area_depth + margin
+        p = out_of_box(p, np.array([hl - d, -w]), np.array([hl + 5.0, w]), -1.0)
+        return out_of_box(p, np.array([-hl - 5.0, -w]), np.array([-hl + d, w]), 1.0)
+
+    # ------------------------------------------------------------------ coordination
+    def reach(self, pic: Picture) -> tuple[np.ndarray, np.ndarray]:
+        """(F, n) time each robot needs to reach the rolling ball, s, and (F, n, 2) where:
+        the first sampled time (`SAMPLES`) by which it can be where the ball will be (at
+        2.6 m/s after 0.2 s), plus up to 0.5 s to get round a ball it would meet from its
+        goal side."""
+        bp = roll(pic.ball[:, None, :], pic.ball_vel[:, None, :], SAMPLES[None, :])   # (F, T, 2)
+        rel = bp[:, None, :, :] - pic.mates[:, :, None, :]                            # (F, n, T, 2)
+        d = norm(rel)
+        need = d / 2.6 + 0.2
+        ok = need <= SAMPLES
+        first = np.where(ok.any(-1), np.argmax(ok, -1), len(SAMPLES) - 1)
+        t = np.take_along_axis(np.maximum(need, SAMPLES), first[..., None], -1)[..., 0]
+        point = np.take_along_axis(bp[:, None], first[..., None, None], 2)[:, :, 0]
+        towards = unit(point - pic.mates)
+        around = 0.25 * (1.0 - towards[..., 0]) * (d[..., 0] > 0.6)
+        return t + around, point
+
+    def eligible(self, pic: Picture) -> np.ndarray:
+        """(F, n) field players that may go for the ball (not our barred set-piece taker, not
+        the robot whose pass is rolling away from it)."""
+        F, n = pic.F, self.n
+        ok = np.broadcast_to(self.field_player, (F, n)).copy()
+        ok &= np.arange(n)[None] != self.barred[:, None]
+        # The passer lets its pass go: the ball moving fast away from the robot that kicked it.
+        rel = pic.ball[:, None] - pic.mates
+        away = (rel * pic.ball_vel[:, None]).sum(-1) > 0
+        passer = (np.arange(n)[None] == pic.last_touch[:, None]) & away & (norm(pic.ball_vel) > 1.5)[:, None] & \
+            ~pic.holding & (norm(rel) > 0.5)
+        return ok & ~passer
+
+    def plan(self, pic: Picture) -> tuple[np.ndarray, np.ndarray]:
+        """(F, n) roles and (F, n, 2) targets of every robot in every picture row."""
+        F, n = pic.F, self.n
+        role = np.full((F, n), SUPPORT)
+        target = pic.mates.copy()                                 # a robot without a spot stays
+        times, point = self.reach(pic)
+        ok = self.eligible(pic)
+        engager = self.choose_engager(pic, times, ok)
+        engager = np.where(pic.own_sp | ~pic.ball_known, -1, engager)
+        self.keeper_go = self.keeper_takes(pic, engager)
+        engager = np.where(self.keeper_go, -1, engager)
+        live = ~pic.own_sp & ~pic.opp_sp
+        rows = np.arange(F)
+        has = engager >= 0
+        role[rows[has], engager[has]] = CHASER
+        target[rows[has], engager[has]] = point[rows[has], engager[has]]
+        self.engager = np.where(live, engager, -1)
+        self.assign(pic, role, target, engager, times, point)
+        # Our set piece: the taker and the receiver.
+        sp = pic.own_sp & (self.sp_taker >= 0)
+        if sp.any():
+            f = np.flatnonzero(sp)
+            role[f, self.sp_taker[f]] = TAKER
+            target[f, self.sp_taker[f]] = pic.ball[f]
+            rf = f[self.sp_receiver[f] >= 0]
+            role[rf, self.sp_receiver[rf]] = RECEIVER
+            target[rf, self.sp_receiver[rf]] = self.sp_spot[rf]
+        if pic.opp_sp.any():  # their set piece: nobody goes for the ball, one blocks its way to our goal
+            f = np.flatnonzero(pic.opp_sp & has)
+            goal = np.array([-self.fs.half_length, 0.0])
+            block = pic.ball[f] + unit(goal - pic.ball[f]) * (CIRCLE + 0.3)
+            role[f, engager[f]] = BLOCK
+            target[f, engager[f]] = block
+            g = np.flatnonzero(pic.opp_sp)
+            tg = target[g]
+            out = tg - pic.ball[g, None]
+            dist = norm(out)
+            tg = np.where((dist < CIRCLE + 0.2)[..., None], pic.ball[g, None] + unit(out) * (CIRCLE + 0.25), tg)
+            target[g] = tg
+        if self.keeper >= 0:
+            role[:, self.keeper] = np.where(role[:, self.keeper] == TAKER, TAKER, KEEPER)
+        return role, target
+
+    def keeper_takes(self, pic: Picture, engager: np.ndarray) -> np.ndarray:
+        """(F,) bool: the keeper goes out for the ball (and the field players leave it): in
+        play, the ball in our penalty area, slower than ``keeper_out`` (or at the keeper),
+        the keeper nearer to it than any opponent by ``keeper_margin`` and not further than
+        the field player going for it; always when the ball is in our goal area."""
+        F = pic.F
+        if self.keeper < 0:
+            return np.zeros(F, bool)
+        fs = self.fs
+        hl = fs.half_length
+        ball = pic.ball
+        live = ((pic.phase == PLAY) | (pic.phase == DROPPED_BALL)) & pic.ball_known
+        in_pa = (ball[:, 0] < -hl + fs.penalty_area_depth) & (np.abs(ball[:, 1]) < fs.penalty_area_width / 2)
+        in_ga = (ball[:, 0] < -hl + fs.goal_area_depth + 0.1) & (np.abs(ball[:, 1]) < fs.goal_area_width / 2 + 0.1)
+        d_k = norm(ball - pic.mates[:, self.keeper])
+        d_opp = np.where(pic.opp_ok, norm(pic.opps - ball[:, None]), np.inf).min(1)
+        d_field = np.where(engager >= 0, norm(ball - pic.mates[np.arange(F), np.maximum(engager, 0)]), np.inf)
+        slow = (norm(pic.ball_vel) < self.keeper_out) | (d_k < 0.6)
+        first = (d_k + self.keeper_margin < d_opp) | (d_k < 0.5)
+        return live & ((in_pa & slow & first & (d_k < d_field + 0.5)) | in_ga)
+
+    def choose_engager(self, pic: Picture, times: np.ndarray, ok: np.ndarray) -> np.ndarray:
+        """(F,) the robot that goes for the ball (-1: none); a style's rule."""
+        raise NotImplementedError
+
+    def assign(self, pic: Picture, role: np.ndarray, target: np.ndarray, engager: np.ndarray, times: np.ndarray,
+               point: np.ndarray) -> None:
+        """Fill ``role`` and ``target`` (F, n) of the robots that do not go for the ball."""
+        raise NotImplementedError
+
+    def greedy(self, mates: np.ndarray, free: np.ndarray, spots: np.ndarray, role: np.ndarray, target: np.ndarray,
+               code: int, prefer: np.ndarray | None = None, credit: float = 1.0) -> np.ndarray:
+        """Give each of the spots (F, k, 2), in order, to the nearest robot still ``free``
+        (F, n) bool (the robot ``prefer`` (F, k) held last cycle gets ``credit`` m);
+        writes ``role`` = code and ``target``; returns (F, k) who got it (-1 none)."""
+        F, k = spots.shape[:2]
+        rows = np.arange(F)
+        who = np.full((F, k), -1)
+        free = free.copy()
+        for s in range(k):
+            d = norm(mates - spots[:, s, None])
+            if prefer is not None:
+                d = d - credit * (np.arange(self.n)[None] == prefer[:, s, None])
+            d = np.where(free, d, np.inf)
+            j = np.argmin(d, 1)
+            got = np.isfinite(d[rows, j])
+            r = rows[got]
+            role[r, j[got]] = code
+            target[r, j[got]] = spots[got, s]
+            free[r, j[got]] = False
+            who[got, s] = j[got]
+        return who
+
+    # ------------------------------------------------------------------ ball play
+    def goal_counts(self, view: TeamView) -> np.ndarray:
+        """(B, n) a goal robot i scored now would count (``rules.goal_touches``)."""
+        r = self.rules
+        need = 0 if r is None else min(r.goal_touches, self.n)
+        if need <= 1:
+            return np.ones((self.B, self.n), bool)
+        touched = np.asarray(view.touched, bool)
+        return touched.sum(1, keepdims=True) + ~touched >= need
+
+    def near_limit(self, view: TeamView) -> np.ndarray:
+        r = self.rules
+        if r is None or r.dribble_limit <= 0:
+            return np.zeros((self.B, self.n), bool)
+        brake = norm(view.vel[..., :2]) ** 2 / (2 * 3.0)
+        return np.asarray(view.carried) > r.dribble_limit - DRIBBLE_MARGIN - brake
+
+    def shot_choice(self, pos: np.ndarray, opps: np.ndarray, opp_ok: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(B, n, 2) the point of the goal mouth with the widest lane from ``pos`` and (B, n)
+        that lane's clearance from the opponents, m."""
+        fs = self.fs
+        ys = np.array([-0.7, -0.35, 0.0, 0.35, 0.7]) * (fs.goal_width / 2)
+        pts = np.stack([np.full(5, fs.half_length + 0.2), ys], -1)                   # (5, 2)
+        a = np.broadcast_to(pos[..., None, :], pos.shape[:-1] + (5, 2))
+        clear = segment_clearance(a, np.broadcast_to(pts, a.shape), opps[..., None, :, :], opp_ok[..., None, :])
+        clear = clear - 0.05 * np.abs(ys)            # ties to the centre
+        best = np.argmax(clear, -1)
+        return pts[best], np.take_along_axis(clear, best[..., None], -1)[..., 0]
+
+    def pass_lanes(self, pos: np.ndarray, mates: np.ndarray, opps: np.ndarray, opp_ok: np.ndarray
+                   ) -> tuple[np.ndarray, np.ndarray]:
+        """(B, n, n) lane clearance of a pass from robot i to teammate j (its belief) and
+        its length, m."""
+        a = np.broadcast_to(pos[:, :, None, :], mates.shape)
+        clear = segment_clearance(a, mates, opps[:, :, None], opp_ok[:, :, None])
+        return clear, norm(mates - a)
+
+    def pass_valid(self, pos: np.ndarray, mates: np.ndarray, opps: np.ndarray, opp_ok: np.ndarray
+                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(B, n, n) bool: robot i may pass to field player j (a clear lane of the right
+        length, j outside the areas it may not take the ball in, no opponent at it), and
+        the lanes' clearance and length."""
+        fs, n = self.fs, self.n
+        clear, length = self.pass_lanes(pos, mates, opps, opp_ok)
+        lo, hi = self.pass_range
+        ok = (length > lo) & (length < hi) & (clear > self.lane + 0.05 * length)
+        ok &= ~np.eye(n, dtype=bool)[None] & self.field_player[None, None, :]
+        marked = np.where(opp_ok[:, :, None], norm(opps[:, :, None] - mates[:, :, :, None]), np.inf).min(-1)
+        ok &= marked > 0.9
+        x, y = mates[..., 0], mates[..., 1]
+        in_pa = (np.abs(x) > fs.half_length - fs.penalty_area_depth) & (np.abs(y) < fs.penalty_area_width / 2)
+        return ok & ~in_pa, clear, length
+
+    def pass_choice(self, pos: np.ndarray, mates: np.ndarray, opps: np.ndarray, opp_ok: np.ndarray,
+                    need: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(B, n) the teammate robot i would pass to (-1: none) and whether it should pass
+        now rather than keep the ball; ``need`` (B, n) bool: it has to let the ball go. A
+        style's rule."""
+        raise NotImplementedError
+
+    def clear_choice(self, src: np.ndarray, mates: np.ndarray, opps: np.ndarray, opp_ok: np.ndarray,
+                     need: np.ndarray, pressure: np.ndarray
+                     ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """(B, n) whether robot i would kick the ball at ``src`` (B, n, 2) upfield rather than
+        keep it (it does anyway near the dribble limit without a pass), (B, n, 2) where to,
+        (B, n) power and lob. Default: when an opponent is at the ball (``pressure``) and no
+        pass is on, a lob over it: to just ahead of our most advanced field player if it is
+        2 m further up, else 7 m straight ahead."""
+        return pressure, *self.lob_upfield(src, mates, 7.0)
+
+    def lob_upfield(self, src: np.ndarray, mates: np.ndarray, length: float
+                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(B, n, 2) a lob's landing point from ``src``: 1 m ahead of our most advanced field
+        player if it is at least 2 m further up (and at most ``length`` + 3 m away), else
+        ``length`` m ahead; its (B, n) power and lob flag."""
+        fs = self.fs
+        x = np.where(self.field_player[None, None], mates[..., 0], -np.inf)
+        top = np.argmax(x, -1)
+        mate = np.take_along_axis(mates, top[..., None, None], 2)[:, :, 0]
+        ahead = (mate[..., 0] > src[..., 0] + 2.0) & (norm(mate - src) < length + 3.0)
+        straight = np.stack([src[..., 0] + length, src[..., 1] * 0.7], -1)
+        pt = np.where(ahead[..., None], mate + np.array([1.0, 0.0]), straight)
+        lim = np.array([fs.half_length - fs.penalty_area_depth - 0.5, fs.half_width - 1.0])
+        pt = np.clip(pt, -lim, lim)
+        return pt, bh.lob_power(norm(pt - src), self.robot), np.ones(pt.shape[:-1], bool)
+
+    def keeper_clear_target(self, pos: np.ndarray, ball: np.ndarray) -> np.ndarray:
+        """(..., 2) where the keeper clears the ball to: long and wide, away from the centre."""
+        fs = self.fs
+        side = np.where(ball[..., 1] >= 0, 1.0, -1.0)
+        return np.stack([np.full(side.shape, -fs.half_length + 10.0), side * (fs.half_width - 1.5)], -1)
+
+    def ball_plan(self, view: TeamView, b: Belief) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """What every robot would do with the ball: (B, n) kind (`SHOT`, `PASS`, `CLEAR`,
+        `DRIBBLE`), (B, n, 2) the point, (B, n) power and (B, n) lob; commitments of
+        holders kept (a pass re-aimed at its receiver), up to 1.5 s."""
+        fs, rb = self.fs, self.robot
+        pos = view.pos
+        B, n = self.B, self.n
+        rows, cols = np.arange(B)[:, None], np.arange(n)[None, :]
+        opps, opp_ok = b.opps, b.opp_ok
+        src = b.ball                                              # the ball leaves from where it is
+        shot_pt, shot_clear = self.shot_choice(src, opps, opp_ok)
+        goal = np.array([fs.half_length, 0.0])
+        gdist = norm(goal - src)
+        counts = self.goal_counts(view)
+        shoot = counts & (gdist < self.shot_range) & ((shot_clear > 0.35) | (gdist < 2.5))
+        limit = self.near_limit(view)
+        pressure = np.where(opp_ok, norm(opps - src[:, :, None]), np.inf).min(-1) < 1.2
+        need = limit | ~counts | pressure
+        to, now = self.pass_choice(src, b.mates, opps, opp_ok, need)
+        want_clear, clear_pt, clear_power, clear_lob = self.clear_choice(src, b.mates, opps, opp_ok, need, pressure)
+        kind = np.where(shoot, SHOT, np.where((to >= 0) & now, PASS, np.where(limit | want_clear, CLEAR, DRIBBLE)))
+        mate_pt = b.mates[rows, cols, np.maximum(to, 0)]
+        # Dribble towards the goal, short of the penalty area's front.
+        drib = np.stack([np.minimum(pos[..., 0] + 2.0, fs.half_length - fs.penalty_area_depth - 0.6),
+                         pos[..., 1] * 0.7], -1)
+        point = np.where((kind == SHOT)[..., None], shot_pt, np.where((kind == PASS)[..., None], mate_pt,
+                                                                     np.where((kind == CLEAR)[..., None], clear_pt, drib)))
+        # Commitments of holders.
+        hold = view.holding
+        keep = hold & (self.commit >= 0) & (self.commit_clock < 1.5)
+        keep &= (self.commit != PASS) | (self.commit_to >= 0)
+        keep &= (self.commit != SHOT) | counts
+        kept_mate = b.mates[rows, cols, np.maximum(self.commit_to, 0)]
+        kept_pt = np.where((self.commit == PASS)[..., None], kept_mate, self.commit_aim)
+        # A committed dribble gives way to a shot or a needed release.
+        keep &= (self.commit != DRIBBLE) | ((kind == DRIBBLE) & ~limit)
+        kind = np.where(keep, self.commit, kind)
+        point = np.where(keep[..., None], np.where((kind == DRIBBLE)[..., None], drib, kept_pt), point)
+        to = np.where(keep, self.commit_to, to)
+        fresh = hold & ~keep
+        self.commit = np.where(hold, kind, -1)
+        self.commit_to = np.where(hold, np.where(kind == PASS, to, -1), -1)
+        self.commit_aim = np.where(fresh[..., None], point, self.commit_aim)
+        self.commit_clock = np.where(fresh | ~hold, 0.0, self.commit_clock + view.dt)
+        dist = norm(point - pos)
+        power = np.where(kind == SHOT, 1.0, np.where(kind == PASS, kick_power(dist, rb.min_kick_speed,
+                                                                             rb.flat_kick_speed, arrive=1.8),
+                                                     np.where(kind == CLEAR, clear_power, 0.0)))
+        lob = (kind == CLEAR) & clear_lob
+        return kind, point, power, lob
+
+    # ------------------------------------------------------------------ commands
+    def _command(self, view: TeamView, role: np.ndarray, target: np.ndarray) -> np.ndarray:
+        b, rb, fs = self.belief, self.robot, self.fs
+        B, n, m = self.B, self.n, self.m
+        pos, yaw, hold = view.pos, view.yaw, view.holding
+        vel2 = view.vel[..., :2]
+        others = ~np.eye(n, dtype=bool)[None]
+        obstacles = np.concatenate([b.mates, b.opps], axis=2)
+        obstacle_ok = np.concatenate([np.broadcast_to(others, (B, n, n)), b.opp_ok], axis=2)
+        ball, bvel = b.ball, b.ball_vel
+        vel = np.zeros((B, n, 3))
+        kick = np.full((B, n), -1.0)
+        lob = np.zeros((B, n), bool)
+        drib = np.zeros((B, n), bool)
+        face_ball = bh.heading_to(pos, ball)
+        # Positioning roles.
+        placing = (role == SUPPORT) | (role == SWEEPER) | (role == SHAPE) | (role == RECEIVER) | (role == BLOCK)
+        if placing.any():
+            target = self.clamp_field(target)
+            v = bh.move(pos, yaw, target, face_ball, obstacles, obstacle_ok, rb, ball=ball, ball_radius=0.6,
+                        max_speed=1.0, mask=placing)
+            vel = np.where(placing[..., None], v, vel)
+        # The ball robot.
+        chasing = role == CHASER
+        if chasing.any():
+            kind, point, power, lobbed = self.ball_plan(view, b)
+            face = bh.heading_to(pos, point)
+            err = np.abs(bh.wrap(face - yaw))
+            tol = np.where(kind == SHOT, np.clip(np.arctan2(0.3, norm(point - pos)), 0.04, 0.12),
+                           np.where(kind == PASS, np.radians(5.0), np.radians(15.0)))
+            lane_ok = bh.line_clear(pos, yaw, b.opps, b.opp_ok, length=0.8) | (kind == CLEAR)
+            approach = chasing & ~hold
+            coming = np.zeros((B, n), bool)
+            if approach.any():
+                aim = np.where((kind == DRIBBLE)[..., None], np.array([fs.half_length, 0.0]), point)
+                c = bh.approach_and_catch(pos, yaw, ball, bvel, aim, obstacles, obstacle_ok, rb, mask=approach)
+                vel = np.where(approach[..., None], c.vel, vel)
+                drib = np.where(approach, c.dribble, drib)
+                # A ball rolling at the robot (a pass): onto its path, facing it, dribbler on.
+                to_me = pos - ball
+                speed = norm(bvel)
+                coming = approach & (speed > 1.0) & ((bvel * to_me).sum(-1) > 0.8 * speed * norm(to_me)) & (
+                    norm(to_me) < 6.0)
+                if coming.any():
+                    catch = bh.passive_intercept(pos, yaw, ball, bvel, obstacles, obstacle_ok, rb)
+                    vel = np.where(coming[..., None], catch, vel)
+                    drib = np.where(coming, norm(to_me) < 2.0, drib)
+                # Kick on contact when the approach ends facing the aim (no turn with the ball).
+                first = approach & ~coming & (kind != DRIBBLE) & (err < tol) & lane_ok & (norm(ball - pos) < 0.6)
+                kick = np.where(first, power, kick)
+                lob = np.where(first, lobbed, lob)
+            have = chasing & hold
+            if have.any():
+                kicking = have & (kind != DRIBBLE)
+                k = bh.kick_at(pos, yaw, point, kicking, power, obstacles, obstacle_ok, rb, tolerance=0.0, vel=vel2)
+                fire = kicking & (err < tol) & lane_ok
+                vel = np.where(kicking[..., None], k.vel, vel)
+                kick = np.where(fire, power, kick)
+                lob = np.where(fire, lobbed, lob)
+                drib = np.where(kicking, ~fire, drib)
+                carry = have & (kind == DRIBBLE)
+                if carry.any():
+                    d = bh.dribble(pos, yaw, point, bh.heading_to(pos, np.array([fs.half_length, 0.0])), obstacles,
+                                   obstacle_ok, rb, speed=0.6, mask=carry)
+                    vel = np.where(carry[..., None], d.vel, vel)
+                    drib = np.where(carry, True, drib)
+                # At the dribble limit whatever the plan: let the ball go (a soft kick if not
+                # facing our goal, else the dribbler off), standing still.
+                r = self.rules
+                if r is not None and r.dribble_limit > 0:
+                    last = have & (np.asarray(view.carried) > r.dribble_limit - 0.35) & ~fire
+                    if last.any():
+                        upfield = np.abs(bh.wrap(yaw)) < np.radians(100)
+                        kick = np.where(last & upfield, 0.3, kick)
+                        drib = np.where(last, False, drib)
+                        vel = np.where(last[..., None], 0.0, vel)
+        if self.keeper >= 0:
+            kv, kk, kl, kd = self.keeper_command(view, b)
+            kcol = self.keeper
+            is_k = role[:, kcol] == KEEPER
+            vel[:, kcol] = np.where(is_k[:, None], kv, vel[:, kcol])
+            kick[:, kcol] = np.where(is_k, kk, kick[:, kcol])
+            lob[:, kcol] = np.where(is_k, kl, lob[:, kcol])
+            drib[:, kcol] = np.where(is_k, kd, drib[:, kcol])
+        taking = role == TAKER
+        if taking.any():
+            tv, tk, td = self.taker_command(view, b, taking)
+            vel = np.where(taking[..., None], tv, vel)
+            kick = np.where(taking, tk, kick)
+            drib = np.where(taking, td, drib)
+            lob = np.where(taking, False, lob)
+        # Lost ball (sensing): turn to look for it.
+        lost = b.ball_age > BALL_LOST
+        if lost.any():
+            vel[..., 2] = np.where(lost, 0.4, vel[..., 2])
+        vel = self.obey_rules(view, vel, role)
+        out = np.empty((B, n, ACT_DIM))
+        out[..., :3] = vel
+        out[..., 3] = kick
+        out[..., 4] = np.where(lob, 1.0, -1.0)
+        out[..., 5] = np.where(drib, 1.0, -1.0)
+        return out
+
+    def clamp_field(self, p: np.ndarray, margin: float = 0.5) -> np.ndarray:
+        fs = self.fs
+        hi = np.array([fs.half_length - margin, fs.half_width - margin])
+        return np.clip(p, -hi, hi)
+
+    def keeper_command(self, view: TeamView, b: Belief) -> tuple[np.ndarray, ...]:
+        """The goalkeeper's (B, 3) command, (B,) kick, lob and dribbler (robot ``keeper``):
+        on an elliptic arc before the goal centre on the ball-goal line; on the ball's path
+        when it rolls at the goal; out to clear a slow ball in the penalty area it reaches
+        first (kicked on contact, long and wide; or a pass to a free teammate)."""
+        fs, rb, k = self.fs, self.robot, self.keeper
+        hl = fs.half_length
+        pos, yaw = view.pos[:, k], view.yaw[:, k]
+        hold = view.holding[:, k]
+        ball, bvel = b.ball[:, k], b.ball_vel[:, k]
+        goal = np.array([-hl, 0.0])
+        rel = ball - goal
+        ang = np.clip(np.arctan2(rel[:, 1], np.maximum(rel[:, 0], 1e-3)), -1.35, 1.35)
+        spot = goal + np.stack([self.keeper_depth * np.cos(ang), self.keeper_width * np.sin(ang)], -1)
+        # A ball rolling at the goal: where its path crosses the keeper's line, within reach.
+        line_x = -hl + self.keeper_depth
+        towards = bvel[:, 0] < -0.5
+        t_line = (line_x - ball[:, 0]) / np.minimum(bvel[:, 0], -1e-3)
+        y_line = ball[:, 1] + bvel[:, 1] * t_line
+        y_goal = ball[:, 1] + bvel[:, 1] * (-hl - ball[:, 0]) / np.minimum(bvel[:, 0], -1e-3)
+        at_goal = towards & (t_line > 0) & (np.abs(y_goal) < fs.goal_width / 2 + 0.4)
+        cut = np.stack([np.full(len(ball), line_x), np.clip(y_line, -fs.goal_width / 2 - 0.1, fs.goal_width / 2 + 0.1)], -1)
+        # Step out towards a fast ball: the nearest point of its path inside the goal area.
+        u = unit(bvel)
+        along = ((pos - ball) * u).sum(-1)
+        near = ball + u * np.maximum(along, 0.0)[:, None]
+        near = np.clip(near, [-hl + 0.15, -fs.goal_area_width / 2], [-hl + fs.goal_area_depth + 0.4, fs.goal_area_width / 2])
+        quick = at_goal & (norm(near - pos) < norm(cut - pos))
+        target = np.where(at_goal[:, None], np.where(quick[:, None], near, cut), spot)
+        v = drive(pos, yaw, target, bh.heading_to(pos, ball), rb, brake=6.0)
+        kick = np.full(len(pos), -1.0)
+        lob = np.zeros(len(pos), bool)
+        drib = np.zeros(len(pos), bool)
+        # Clearing a slow ball in our penalty area that the keeper reaches first.
+        in_pa = (ball[:, 0] < -hl + fs.penalty_area_depth) & (np.abs(ball[:, 1]) < fs.penalty_area_width / 2)
+        live = (view.phase == PLAY) | (view.phase == DROPPED_BALL)
+        d_me = norm(ball - pos)
+        go = self._mine(np.broadcast_to(self.keeper_go[:, None], (self.F, self.n)))[:, k] | (
+            live & in_pa & (d_me < 0.45))
+        if (go | hold).any():
+            clear_pt = self.keeper_clear_target(pos, ball)
+            # A free field player ahead of the keeper takes a pass instead.
+            mates = b.mates[:, k]
+            ok, lane, length = self.pass_valid(view.pos, b.mates, b.opps, b.opp_ok)
+            ok = ok[:, k] & (length[:, k] > 3.0) & (mates[..., 0] > pos[:, None, 0] + 2.0)
+            score = np.where(ok, lane[:, k] + 0.1 * mates[..., 0], -np.inf)
+            j = np.argmax(score, -1)
+            has = np.isfinite(score[np.arange(len(j)), j])
+            pass_pt = mates[np.arange(len(j)), j]
+            aim = np.where(has[:, None], pass_pt, clear_pt)
+            power = np.where(has, kick_power(norm(pass_pt - pos), rb.min_kick_speed, rb.flat_kick_speed, arrive=2.0), 1.0)
+            c = bh.approach_and_catch(pos[:, None], yaw[:, None], ball[:, None], bvel[:, None], aim[:, None],
+                                      np.zeros((len(pos), 1, 1, 2)), np.zeros((len(pos), 1, 1), bool), rb)
+            # Kick on contact once facing anywhere away from our goal, within 35 degrees of the aim.
+            face_err = bh.wrap(bh.heading_to(pos, aim) - yaw)
+            upfield = np.abs(bh.wrap(yaw)) < np.radians(75)
+            fire = (go | hold) & (np.abs(face_err) < np.radians(35)) & upfield & (d_me < 0.5)
+            kk = bh.kick_at(pos[:, None], yaw[:, None], aim[:, None], hold[:, None], power[:, None],
+                            np.zeros((len(pos), 1, 1, 2)), np.zeros((len(pos), 1, 1), bool), rb, tolerance=0.0)
+            v = np.where(go[:, None], c.vel[:, 0], v)
+            v = np.where(hold[:, None], kk.vel[:, 0], v)
+            drib = np.where(go, c.dribble[:, 0] & ~fire, drib) | (hold & ~fire)
+            kick = np.where(fire, power, kick)
+            lob = fire & ~has
+        # The keeper stays in its penalty area.
+        box_lo = np.array([-hl + 0.1, -fs.penalty_area_width / 2 + 0.3])
+        box_hi = np.array([-hl + fs.penalty_area_depth - 0.3, fs.penalty_area_width / 2 - 0.3])
+        v = self._keep_in(pos, yaw, v, box_lo, box_hi, view.vel[:, k, :2])
+        return v, kick, lob, drib
+
+    def _keep_in(self, pos, yaw, v, lo, hi, actual) -> np.ndarray:
+        """(B, 3) command ``v`` with no part out of the box [lo, hi] near its sides."""
+        c, s = np.cos(yaw), np.sin(yaw)
+        wx, wy = c * v[:, 0] - s * v[:, 1], s * v[:, 0] + c * v[:, 1]
+        for axis, w in ((0, wx), (1, wy)):
+            room_hi = hi[axis] - pos[:, axis]
+            room_lo = pos[:, axis] - lo[axis]
+            cap_hi = np.sqrt(2 * 3.0 * np.maximum(room_hi, 0.0)) / self.robot.max_speed
+            cap_lo = np.sqrt(2 * 3.0 * np.maximum(room_lo, 0.0)) / self.robot.max_speed
+            w[:] = np.clip(w, -cap_lo, cap_hi)
+            w[:] = np.where(room_hi < 0, -0.3, np.where(room_lo < 0, 0.3, w))
+        out = v.copy()
+        out[:, 0] = c * wx + s * wy
+        out[:, 1] = -s * wx + c * wy
+        return out
+
+    def taker_command(self, view: TeamView, b: Belief, taking: np.ndarray) -> tuple[np.ndarray, ...]:
+        """Our set piece's taker: round the ball (avoiding it) to a spot 0.5 m behind it,
+        facing where the ball goes: 1.2 m past the receiver towards the goal (it runs onto
+        it), without a receiver towards the goal, at a kickoff forwards and aside; once the
+        receiver is at its spot (or after 4 s) in onto the ball, kicker armed, dribbler
+        off: one kick, never a carry. While the ball moves it backs off to 1.2 m."""
+        fs, rb = self.fs, self.robot
+        pos, yaw = view.pos, view.yaw
+        ball = b.ball
+        B, n = self.B, self.n
+        row = self._mine_rows()
+        recv = self.sp_receiver[row]                              # (B, n) the receiver each robot knows of
+        spot, clock = self.sp_spot[row], self.sp_clock[row]
+        mate = b.mates[np.arange(B)[:, None], np.arange(n)[None], np.maximum(recv, 0)]
+        has = recv >= 0
+        kickoff = np.broadcast_to((view.phase == KICKOFF)[:, None], (B, n))
+        corner = np.broadcast_to((view.phase == CORNER)[:, None], (B, n))
+        goal = np.array([fs.half_length, 0.0])
+        lead = np.where((corner | (mate[..., 0] > fs.half_length - 4.0))[..., None], 0.0, 1.2) * unit(goal - mate)
+        tgt = np.where(has[..., None], mate + lead, goal)
+        tgt = np.where((kickoff & has)[..., None], ball + np.array([1.0, 1.2]), tgt)
+        dist = norm(tgt - ball)
+        power = np.where(has, roll_power(dist + 1.0, rb), 0.5)
+        power = np.where(kickoff, roll_power(1.8, rb), power)
+        u = unit(tgt - ball)
+        face = bh.heading_to(ball, tgt)
+        ready = ~has | (norm(mate - spot) < 0.7) | (clock > 4.0) | kickoff
+        moving = norm(b.ball_vel) > 0.2
+        v, engaged = self.line_up(pos, yaw, ball, u, face, ready & ~moving)
+        rel = pos - ball
+        retreat = drive(pos, yaw, ball + unit(rel) * 1.2, bh.heading_to(pos, ball), rb, max_speed=0.6)
+        v = np.where(moving[..., None], retreat, v)
+        kick = np.where(engaged, power, -1.0)
+        return v, kick, np.zeros((B, n), bool)
+
+    def line_up(self, pos: np.ndarray, yaw: np.ndarray, ball: np.ndarray, u: np.ndarray, face: np.ndarray,
+                go: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(B, n, 3) command that brings a robot behind the still ``ball`` for a kick along
+        ``u`` (B, n, 2, unit), facing ``face`` (rad), and (B, n) whether it is lined up and
+        stepping in (``go``): to a spot 0.8 m behind the ball, round it by a waypoint 0.9 m
+        beside it when the way passes within 0.7 m; once there and facing the kick, in
+        along the line at 0.9 m/s."""
+        rb = self.robot
+        rel = pos - ball
+        back = -(rel * u).sum(-1)                                 # how far behind the ball along the kick
+        lateral = np.abs(rel[..., 0] * u[..., 1] - rel[..., 1] * u[..., 0])
+        pre = ball - u * 0.8
+        side = np.stack([-u[..., 1], u[..., 0]], -1)
+        sgn = np.sign((rel * side).sum(-1) + 1e-9)[..., None]
+        way = np.where((point_to_segment(ball, pos, pre) < 0.7)[..., None] & (back < 0.3)[..., None],
+                       ball + side * sgn * 0.9 - u * 0.3, pre)
+        v = drive(pos, yaw, way, face, rb, max_speed=1.0, brake=3.0)
+        aligned = np.abs(bh.wrap(face - yaw)) < np.radians(5)
+        in_line = (back > 0.2) & (back < 1.0) & (lateral < 0.08 + 0.05 * np.maximum(back - 0.3, 0.0))
+        engaged = in_line & aligned & go
+        # On the line but not yet facing: hold there and turn.
+        hold = in_line & ~aligned
+        v = np.where(hold[..., None], drive(pos, yaw, ball - u * np.maximum(back, 0.5)[..., None], face, rb,
+                                            max_speed=0.3), v)
+        step = drive(pos, yaw, ball - u * 0.1, face, rb, max_speed=0.3, brake=3.0)
+        return np.where(engaged[..., None], step, v), engaged
+
+    def _mine_rows(self) -> np.ndarray:
+        """(B, n) each robot's picture row."""
+        B, n = self.B, self.n
+        if self.F == B:
+            return np.broadcast_to(np.arange(B)[:, None], (B, n))
+        return np.arange(B)[:, None] * n + np.arange(n)[None]
+
+    @staticmethod
+    def _side_step(pos: np.ndarray, ball: np.ndarray, behind: np.ndarray) -> np.ndarray:
+        """A waypoint 0.7 m beside the ball, on the robot's side, to go round it."""
+        u = unit(behind - ball)
+        side = np.stack([-u[..., 1], u[..., 0]], -1)
+        s = np.sign(((pos - ball) * side).sum(-1) + 1e-9)[..., None]
+        return ball + side * s * 0.7 + u * 0.3
+
+    # ------------------------------------------------------------------ rule filters
+    def obey_rules(self, view: TeamView, vel: np.ndarray, role: np.ndarray) -> np.ndarray:
+        """The rule filters, last: our half until a kickoff is in play, the goal and penalty
+        areas, their set piece's circle."""
+        r, fs = self.rules, self.fs
+        B, n = self.B, self.n
+        pos = view.pos
+        los, his = [], []
+        if r is not None and r.kickoff_positions and (view.phase == KICKOFF).any():
+            line = np.where((role == TAKER) & (view.restart_ours > 0)[:, None], TAKER_LINE, KICKOFF_LINE)
+            lo = np.stack([line, np.full((B, n), -1e3)], -1)
+            lo = np.where((view.phase == KICKOFF)[:, None, None], lo, 1e4)
+            los.append(lo)
+            his.append(np.full((B, n, 2), 1e4 + 1.0))
+        hl = fs.half_length
+        for side in (-1.0, 1.0):  # never behind a goal line (round the back of a goal)
+            lo = np.array([hl - 0.05, -1e3]) if side > 0 else np.array([-hl - 10.0, -1e3])
+            hi = np.array([hl + 10.0, 1e3]) if side > 0 else np.array([-hl + 0.05, 1e3])
+            los.append(np.broadcast_to(lo, (B, n, 2)))
+            his.append(np.broadcast_to(hi, (B, n, 2)))
+        if r is not None and r.area_rules:
+            lo, hi = self._area_boxes(view, role, r)
+            los += lo
+            his += hi
+        if los:
+            lo, hi = np.ascontiguousarray(np.stack(los)), np.ascontiguousarray(np.stack(his))
+            out = np.empty(vel.shape)
+            keep_out_boxes(pos, np.ascontiguousarray(vel), np.cos(view.yaw), np.sin(view.yaw),
+                           np.ascontiguousarray(view.vel[..., :2]), lo, hi, 2.0, self.robot.max_speed,
+                           self.robot.max_accel, out)
+            vel = out
+        opp_sp = ((view.phase != PLAY) & (view.phase != DROPPED_BALL) & (view.restart_ours < 0))
+        if opp_sp.any():
+            f = np.flatnonzero(opp_sp)
+            vel = vel.copy()
+            vel[f] = respect_their_circle(pos[f], view.yaw[f], vel[f], view.vel[f, :, :2],
+                                          np.ascontiguousarray(self.belief.ball[f]), self.robot)
+        return vel
+
+    def _area_boxes(self, view: TeamView, role: np.ndarray, r) -> tuple[list, list]:
+        """Boxes (lo, hi) (B, n, 2) each robot keeps out of: both goal areas for the field
+        players (the keeper may be in its own), the opponents' for the keeper too; a penalty
+        area for all field players but the ball robot (the robot nearest the ball while no
+        robot goes for it), and for a robot that has been in it `AREA_STAY` s. Our set
+        piece's taker is exempt until the ball is in play."""
+        fs, B, n = self.fs, self.B, self.n
+        pos = view.pos
+        hl = fs.half_length
+        m = AREA_MARGIN
+        in_pa = (np.abs(pos[..., 0]) > hl - fs.penalty_area_depth) & (np.abs(pos[..., 1]) < fs.penalty_area_width / 2)
+        keeper = (np.arange(n) == self.keeper)[None] & (pos[..., 0] < 0)
+        self.pa_clock = np.where(in_pa & ~keeper, self.pa_clock + view.dt, 0.0)
+        field = np.broadcast_to(self.field_player, (B, n))
+        exempt = (role == TAKER) & (view.phase != PLAY)[:, None]
+        ball_robot = role == CHASER
+        nobody = ~ball_robot.any(1)
+        d_ball = norm(pos - self.belief.ball)
+        nearest = np.argmin(np.where(field, d_ball, np.inf), 1)
+        ball_robot = ball_robot | (nobody[:, None] & (np.arange(n)[None] == nearest[:, None]) & field)
+        fresh = self.pa_clock < AREA_STAY
+        los, his = [], []
+        for side in (-1.0, 1.0):
+            for depth, width, who in ((fs.goal_area_depth, fs.goal_area_width, field | (side > 0)),
+                                      (fs.penalty_area_depth, fs.penalty_area_width, field & ~(ball_robot & fresh))):
+                lo = np.array([hl - depth - m, -width / 2 - m])
+                hi = np.array([hl + 3.0, width / 2 + m])
+                if side < 0:
+                    lo, hi = np.array([-hi[0], lo[1]]), np.array([-lo[0], hi[1]])
+                apply = who & ~exempt
+                los.append(np.where(apply[..., None], lo, 1e4))
+                his.append(np.where(apply[..., None], hi, 1e4 + 1.0))
+        return los, his
+
+
+__all__ = ["StyleTeam", "Picture", "Belief", "ROLE_NAMES", "KEEPER", "CHASER", "SWEEPER", "SUPPORT", "SHAPE", "TAKER",
+           "RECEIVER", "BLOCK", "SHOT", "PASS", "CLEAR", "DRIBBLE", "roll", "norm", "unit"]

@@ -1,0 +1,113 @@
+"""The "keeper" style: a goalkeeper, a sweeper, and the rest on the ball and ahead of it.
+
+Team frame (x towards the goal attacked), metres, seconds. Roles per picture row
+(`common.StyleTeam.plan`), every cycle:
+
+* robot 0 (of a team of >= 2) is the goalkeeper (`StyleTeam.keeper_command`);
+* the field player that reaches the rolling ball first (`StyleTeam.reach`, last cycle's
+  ball robot credited ``hysteresis`` s) goes for it;
+* of the other field players (if any) the one nearest its spot (last cycle's sweeper
+  credited 1 m) is the sweeper, on the line from the ball to the centre of our
+  goal ``sweeper_share`` of the way out from the goal, at least ``sweeper_gap`` behind the
+  ball, outside our penalty area;
+* the others take supporting spots ``support_ahead`` m ahead of the ball, ``support_wide``
+  m to either side (one supporter: towards the middle), outside the penalty areas.
+
+The robot with the ball shoots when a goal would count and the lane is open; passes when
+it has to let the ball go (the goal would not count yet, the dribble limit is near, an
+opponent is on it) or when a teammate is clearly better placed (``better`` m further
+forward with a wide lane); otherwise it dribbles towards the goal.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from agents.styles.common import SUPPORT, SWEEPER, Picture, StyleTeam, norm
+
+
+class KeeperTeam(StyleTeam):
+    """The keeper style (see module doc). Options besides `StyleTeam`'s:
+
+    Args:
+        sweeper_share: where the sweeper stands on the line from our goal centre to the
+            ball, as a fraction of that line (0: at the goal, 1: at the ball).
+        sweeper_gap: the sweeper stays at least this far behind the ball (x), m.
+        support_ahead: supporters stand this far ahead of the ball (x), m.
+        support_wide: and this far to either side of it (y), m.
+        better: a holder passes by choice to a teammate at least this much further forward
+            (x) with a lane of at least 1.5 m, m.
+        **common: `StyleTeam` options (shot_range, pass_range, lane, keeper_*, hysteresis,
+            robot, radio_channel).
+    """
+
+    name = "keeper"
+
+    def __init__(self, sweeper_share: float = 0.4, sweeper_gap: float = 2.0, support_ahead: float = 3.5,
+                 support_wide: float = 3.0, better: float = 2.5, **common) -> None:
+        super().__init__(**common)
+        self.sweeper_share, self.sweeper_gap = float(sweeper_share), float(sweeper_gap)
+        self.support_ahead, self.support_wide, self.better = float(support_ahead), float(support_wide), float(better)
+
+    def style_memory(self, F: int) -> None:
+        self.sweeper = np.full(F, -1)
+
+    def style_reset_rows(self, rows: np.ndarray) -> None:
+        self.sweeper[rows] = -1
+
+    def choose_engager(self, pic: Picture, times: np.ndarray, ok: np.ndarray) -> np.ndarray:
+        F, n = pic.F, self.n
+        t = times - self.hysteresis * (np.arange(n)[None] == self.engager[:, None])
+        # A teammate holding the ball keeps it.
+        t = np.where(pic.holding & ok, -1.0, t)
+        t = np.where(ok, t, np.inf)
+        j = np.argmin(t, 1)
+        return np.where(np.isfinite(t[np.arange(F), j]), j, -1)
+
+    def assign(self, pic: Picture, role: np.ndarray, target: np.ndarray, engager: np.ndarray, times: np.ndarray,
+               point: np.ndarray) -> None:
+        fs, n = self.fs, self.n
+        F = pic.F
+        hl, hw = fs.half_length, fs.half_width
+        free = np.broadcast_to(self.field_player, (F, n)) & (np.arange(n)[None] != engager[:, None])
+        k = int(self.field_player.sum())
+        ball = pic.ball
+        if k >= 2:
+            goal = np.array([-hl, 0.0])
+            s = goal + (ball - goal) * self.sweeper_share
+            x_lo = -hl + fs.penalty_area_depth + 0.6
+            s[:, 0] = np.maximum(np.minimum(s[:, 0], ball[:, 0] - self.sweeper_gap), x_lo)
+            s[:, 1] = np.clip(s[:, 1], -fs.penalty_area_width / 2, fs.penalty_area_width / 2)
+            got = self.greedy(pic.mates, free, s[:, None], role, target, SWEEPER, prefer=self.sweeper[:, None])
+            self.sweeper = got[:, 0]
+            free &= np.arange(n)[None] != got[:, :1]
+        supporters = k - 1 if k >= 2 else 0  # as many spots as can be free (no ball robot: one more)
+        if supporters:
+            x = np.clip(ball[:, 0] + self.support_ahead, -hl + 4.0, hl - 1.0)
+            # In order of importance: towards the middle, the other side, further up the middle.
+            side = np.where(ball[:, 1] >= 0, -1.0, 1.0)
+            w = self.support_wide
+            ys = np.stack([ball[:, 1] + side * w, ball[:, 1] - side * w, ball[:, 1] + side * 0.3 * w], -1)
+            xs = np.stack([x, x, x + 2.5], -1)
+            # Near a side line the line shifts in.
+            lim = hw - 1.0
+            ys = ys - np.maximum(ys[:, :2].max(1, keepdims=True) - lim, 0) + np.maximum(-lim - ys[:, :2].min(1, keepdims=True), 0)
+            spots = np.stack([np.minimum(xs, hl - 1.0), np.clip(ys, -hw + 1.0, hw - 1.0)], -1)[:, :supporters]
+            spots = self.outside_areas(spots)
+            self.greedy(pic.mates, free, spots, role, target, SUPPORT)
+
+    def pass_choice(self, pos: np.ndarray, mates: np.ndarray, opps: np.ndarray, opp_ok: np.ndarray,
+                    need: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        ok, lane, length = self.pass_valid(pos, mates, opps, opp_ok)
+        ahead = mates[..., 0] - pos[:, :, None, 0]
+        score = np.where(ok, np.minimum(lane, 2.0) + 0.35 * ahead - 0.05 * length, -np.inf)
+        j = np.argmax(score, -1)
+        best = np.take_along_axis(score, j[..., None], -1)[..., 0]
+        has = np.isfinite(best)
+        lane_j = np.take_along_axis(lane, j[..., None], -1)[..., 0]
+        ahead_j = np.take_along_axis(ahead, j[..., None], -1)[..., 0]
+        now = need | ((ahead_j > self.better) & (lane_j > 1.5))
+        return np.where(has, j, -1), now
+
+
+__all__ = ["KeeperTeam"]
