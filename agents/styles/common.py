@@ -39,11 +39,14 @@ from soccer_env.referee import CORNER, DROPPED_BALL, GOAL_KICK, KICKOFF, PLAY
 from soccer_env.teams import TeamView
 
 ACT_DIM = 6
-KEEPER, CHASER, SWEEPER, SUPPORT, SHAPE, TAKER, RECEIVER, BLOCK = range(8)
-ROLE_NAMES = ("keeper", "chaser", "sweeper", "support", "shape", "taker", "receiver", "block")
+KEEPER, CHASER, SWEEPER, SUPPORT, SHAPE, TAKER, RECEIVER, BLOCK, VOLLEY = range(9)
+ROLE_NAMES = ("keeper", "chaser", "sweeper", "support", "shape", "taker", "receiver", "block", "volley")
 """Role indices (`StyleTeam.role`): the goalkeeper; the robot going for the ball; the
 keeper style's sweeper and supporters; the zonal style's robots holding shape; our set
-piece's taker and receiver; the robot standing off the ball at their set piece."""
+piece's taker and receiver; the robot standing off the ball at their set piece; the
+receiver of a volley set play once the pass is under way (`StyleTeam.volley_spot`)."""
+VOLLEY_TIME = 2.5
+"""Longest a volley set play's receiver waits for the pass once the ball is in play, s."""
 
 BALL_DECEL = 0.5
 """Rolling deceleration of the ball assumed in predictions, m/s^2 (`BallSpec`: about 0.5)."""
@@ -256,6 +259,10 @@ class StyleTeam:
         self.sp_receiver = np.full(F, -1)
         self.sp_spot = np.zeros((F, 2))
         self.sp_clock = np.zeros(F)
+        self.sp_volley = np.zeros(F, bool)  # our set piece is a volley set play
+        self.sp_aim = np.zeros((F, 2))      # where its receiver shoots
+        self.volley = np.full(F, -1)        # the volleying receiver once the ball is in play
+        self.volley_clock = np.zeros(F)
         self.barred = np.full(F, -1)
         self.engager = np.full(F, -1)    # last cycle's ball robot
         self.prev_role = np.full((F, n), SUPPORT)
@@ -285,6 +292,8 @@ class StyleTeam:
             self.prev_phase[rows] = -1
             self.prev_ours[rows] = 0
             self.sp_taker[rows] = self.sp_receiver[rows] = self.barred[rows] = self.engager[rows] = -1
+            self.volley[rows] = -1
+            self.sp_volley[rows] = False
             self.prev_role[rows] = SUPPORT
             self.style_reset_rows(rows)
             self.pa_clock[start] = 0.0
@@ -374,6 +383,18 @@ class StyleTeam:
         self.barred = np.where(went_live, self.sp_taker, self.barred)
         restart = pic.phase != PLAY
         self.barred = np.where(restart | (pic.last_touch != self.barred), -1, self.barred)
+        # The volley: from the moment the set piece goes into play until the receiver touched
+        # the ball, an opponent did, the ball stopped or passed it, or `VOLLEY_TIME`.
+        live_volley = went_live & self.sp_volley & (self.sp_receiver >= 0)
+        self.volley = np.where(live_volley, self.sp_receiver, self.volley)
+        self.volley_clock = np.where(live_volley, 0.0, self.volley_clock + dt)
+        v = np.maximum(self.volley, 0)
+        rel = pic.mates[np.arange(pic.F), v] - pic.ball
+        speed = norm(pic.ball_vel)
+        passed = (rel * pic.ball_vel).sum(-1) < -0.3 * speed
+        done = restart | (self.volley_clock > VOLLEY_TIME) | ((pic.last_touch != self.barred) & ~live_volley) | (
+            (speed < 0.3) & ~live_volley) | passed
+        self.volley = np.where(done, -1, self.volley)
         started = pic.own_sp & ((pic.phase != self.prev_phase) | (self.prev_ours <= 0))
         self.sp_clock = np.where(started, 0.0, self.sp_clock + dt)
         if started.any():
@@ -394,6 +415,10 @@ class StyleTeam:
         if self.keeper >= 0:
             taker = np.where(pic.phase[f] == GOAL_KICK, self.keeper, taker)
         spot = self.receiver_spot(ball, pic.phase[f], pic.opps[f], pic.opp_ok[f])
+        vspot, aim, volley = self.volley_spot(ball, pic.opps[f], pic.opp_ok[f])
+        volley &= (pic.phase[f] != KICKOFF) & (pic.phase[f] != GOAL_KICK) & (int(self.field_player.sum()) >= 2)
+        spot = np.where(volley[:, None], vspot, spot)
+        self.sp_volley[f], self.sp_aim[f] = volley, aim
         others = field & (np.arange(n)[None] != taker[:, None])
         dr = norm(mates - spot[:, None])
         receiver = np.where(others.any(1), np.argmin(np.where(others, dr, np.inf), 1), -1)
@@ -427,6 +452,39 @@ class StyleTeam:
                                                    np.sign(ball[:, 1]) * 1.5], -1), spot)
         kick = phase == KICKOFF
         return np.where(kick[:, None], np.array([-0.5, 1.4]), spot)
+
+    def volley_spot(self, ball: np.ndarray, opps: np.ndarray, opp_ok: np.ndarray
+                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The volley set play for our set piece at ``ball`` (k, 2): (k, 2) a spot 2.5-4.5 m
+        from the ball, 2.5-6.5 m from the goal centre, out of the goal area, with an open
+        lane to its aim in the goal mouth (``lane`` m) and the pass arriving across its
+        front (not from behind: it would hit the robot's back); (k, 2) the aim; (k,) bool
+        whether there is one. The receiver waits there facing the aim, kicker armed, and the
+        taker passes into its kick zone: a shot at the first touch, the goal's second."""
+        fs = self.fs
+        hl = fs.half_length
+        ang = np.linspace(-np.pi, np.pi, 16, endpoint=False)
+        dist = np.repeat([2.5, 3.5, 4.5], 16)
+        a = np.tile(ang, 3)
+        cand = ball[:, None] + dist[None, :, None] * np.stack([np.cos(a), np.sin(a)], -1)   # (k, C, 2)
+        k, C = cand.shape[:2]
+        aims, clear = self.shot_choice(cand, opps[:, None], opp_ok[:, None])
+        h = unit(aims - cand)
+        front = cand + 0.3 * h
+        p = unit(front - ball[:, None])
+        across = (p * h).sum(-1) < 0.2
+        gd = norm(np.array([hl, 0.0]) - cand)
+        in_field = (np.abs(cand[..., 0]) < hl - 0.5) & (np.abs(cand[..., 1]) < fs.half_width - 0.5)
+        ga = (cand[..., 0] > hl - fs.goal_area_depth - 0.6) & (np.abs(cand[..., 1]) < fs.goal_area_width / 2 + 0.6)
+        pass_lane = segment_clearance(np.broadcast_to(ball[:, None], cand.shape), front, opps[:, None], opp_ok[:, None])
+        d_opp = np.where(opp_ok[:, None], norm(cand[:, :, None] - opps[:, None]), np.inf).min(-1)
+        angle_ok = hl - cand[..., 0] > 0.6 * np.abs(cand[..., 1])   # within 60 degrees of the goal's axis
+        ok = across & in_field & ~ga & angle_ok & (gd > 2.5) & (gd < 6.5) & (clear > self.lane) & (
+            pass_lane > self.lane) & (d_opp > 1.5)
+        score = np.where(ok, np.minimum(clear, 2.0) - 0.3 * gd + 0.2 * np.minimum(d_opp, 3.0), -np.inf)
+        best = np.argmax(score, 1)
+        rows = np.arange(k)
+        return cand[rows, best], aims[rows, best], np.isfinite(score[rows, best])
 
     def outside_areas(self, p: np.ndarray, margin: float = 0.5) -> np.ndarray:
         """Points ``p`` (..., 2) moved out of both penalty areas (plus ``margin`` m)."""
@@ -477,6 +535,7 @@ class StyleTeam:
         ok = self.eligible(pic)
         engager = self.choose_engager(pic, times, ok)
         engager = np.where(pic.own_sp | ~pic.ball_known, -1, engager)
+        engager = np.where(self.volley >= 0, -1, engager)
         self.keeper_go = self.keeper_takes(pic, engager)
         engager = np.where(self.keeper_go, -1, engager)
         live = ~pic.own_sp & ~pic.opp_sp
@@ -495,6 +554,10 @@ class StyleTeam:
             rf = f[self.sp_receiver[f] >= 0]
             role[rf, self.sp_receiver[rf]] = RECEIVER
             target[rf, self.sp_receiver[rf]] = self.sp_spot[rf]
+        vf = np.flatnonzero(self.volley >= 0)
+        if len(vf):
+            role[vf, self.volley[vf]] = VOLLEY
+            target[vf, self.volley[vf]] = self.sp_spot[vf]
         if pic.opp_sp.any():  # their set piece: nobody goes for the ball, one blocks its way to our goal
             f = np.flatnonzero(pic.opp_sp & has)
             goal = np.array([-self.fs.half_length, 0.0])
@@ -724,11 +787,29 @@ class StyleTeam:
         face_ball = bh.heading_to(pos, ball)
         # Positioning roles.
         placing = (role == SUPPORT) | (role == SWEEPER) | (role == SHAPE) | (role == RECEIVER) | (role == BLOCK)
+        placing &= ~((role == RECEIVER) & self.sp_volley[self._mine_rows()])
         if placing.any():
             target = self.clamp_field(target)
             v = bh.move(pos, yaw, target, face_ball, obstacles, obstacle_ok, rb, ball=ball, ball_radius=0.6,
                         max_speed=1.0, mask=placing)
             vel = np.where(placing[..., None], v, vel)
+        # A volley set play's receiver: at its spot (once the pass is under way, where the
+        # ball's path crosses its kick point), facing its aim, kicker armed.
+        row = self._mine_rows()
+        volleying = ((role == RECEIVER) & self.sp_volley[row]) | (role == VOLLEY)
+        if volleying.any():
+            aim = self.sp_aim[row]
+            h = unit(aim - pos)
+            spot = target
+            moving = (role == VOLLEY) & (norm(bvel) > 0.5)
+            u = unit(bvel)
+            kp = spot + 0.3 * unit(aim - spot)
+            on_path = ball + u * ((kp - ball) * u).sum(-1, keepdims=True)
+            spot = np.where(moving[..., None], on_path - 0.3 * h, spot)
+            v = drive(pos, yaw, spot, bh.heading_to(pos, aim), rb, max_speed=1.0, brake=2.5)
+            vel = np.where(volleying[..., None], v, vel)
+            kick = np.where(volleying, 1.0, kick)
+            drib = np.where(volleying, False, drib)
         # The ball robot.
         chasing = role == CHASER
         if chasing.any():
@@ -922,12 +1003,21 @@ class StyleTeam:
         lead = np.where((corner | (mate[..., 0] > fs.half_length - 4.0))[..., None], 0.0, 1.2) * unit(goal - mate)
         tgt = np.where(has[..., None], mate + lead, goal)
         tgt = np.where((kickoff & has)[..., None], ball + np.array([1.0, 1.2]), tgt)
+        volley = self.sp_volley[row] & has
+        aim = self.sp_aim[row]
+        kick_point = spot + 0.3 * unit(aim - spot)
+        tgt = np.where(volley[..., None], kick_point, tgt)
         dist = norm(tgt - ball)
         power = np.where(has, roll_power(dist + 1.0, rb), 0.5)
         power = np.where(kickoff, roll_power(1.8, rb), power)
+        v_arrive = np.sqrt(2.0 ** 2 + 2 * BALL_DECEL * dist)
+        power = np.where(volley, np.clip((v_arrive - rb.min_kick_speed) / (rb.flat_kick_speed - rb.min_kick_speed),
+                                         0.02, 1.0), power)
         u = unit(tgt - ball)
         face = bh.heading_to(ball, tgt)
-        ready = ~has | (norm(mate - spot) < 0.7) | (clock > 4.0) | kickoff
+        r_yaw = view.yaw[np.arange(B)[:, None], np.maximum(recv, 0)]
+        set_up = (norm(mate - spot) < 0.3) & (np.abs(bh.wrap(bh.heading_to(spot, aim) - r_yaw)) < np.radians(10))
+        ready = ~has | np.where(volley, set_up, norm(mate - spot) < 0.7) | (clock > 4.0) | kickoff
         moving = norm(b.ball_vel) > 0.2
         v, engaged = self.line_up(pos, yaw, ball, u, face, ready & ~moving)
         rel = pos - ball
@@ -940,7 +1030,7 @@ class StyleTeam:
                 go: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(B, n, 3) command that brings a robot behind the still ``ball`` for a kick along
         ``u`` (B, n, 2, unit), facing ``face`` (rad), and (B, n) whether it is lined up and
-        stepping in (``go``): to a spot 0.8 m behind the ball, round it by a waypoint 0.9 m
+        stepping in (on ``go``; once within 0.6 m it goes on): to a spot 0.8 m behind the ball, round it by a waypoint 0.9 m
         beside it when the way passes within 0.7 m; once there and facing the kick, in
         along the line at 0.9 m/s."""
         rb = self.robot
@@ -950,12 +1040,12 @@ class StyleTeam:
         pre = ball - u * 0.8
         side = np.stack([-u[..., 1], u[..., 0]], -1)
         sgn = np.sign((rel * side).sum(-1) + 1e-9)[..., None]
-        way = np.where((point_to_segment(ball, pos, pre) < 0.7)[..., None] & (back < 0.3)[..., None],
-                       ball + side * sgn * 0.9 - u * 0.3, pre)
-        v = drive(pos, yaw, way, face, rb, max_speed=1.0, brake=3.0)
+        detour = (point_to_segment(ball, pos, pre) < 0.7) & (back < 0.3)
+        way = np.where(detour[..., None], ball + side * sgn * 0.9 - u * 0.3, pre)
+        v = drive(pos, yaw, way, face, rb, max_speed=1.0, brake=np.where(detour, 20.0, 3.0))
         aligned = np.abs(bh.wrap(face - yaw)) < np.radians(5)
         in_line = (back > 0.2) & (back < 1.0) & (lateral < 0.08 + 0.05 * np.maximum(back - 0.3, 0.0))
-        engaged = in_line & aligned & go
+        engaged = in_line & aligned & (go | (back < 0.6))
         # On the line but not yet facing: hold there and turn.
         hold = in_line & ~aligned
         v = np.where(hold[..., None], drive(pos, yaw, ball - u * np.maximum(back, 0.5)[..., None], face, rb,
@@ -1034,6 +1124,7 @@ class StyleTeam:
         exempt = (role == TAKER) & (view.phase != PLAY)[:, None]
         ball_robot = role == CHASER
         nobody = ~ball_robot.any(1)
+        ball_robot = ball_robot | (role == VOLLEY) | (role == RECEIVER)
         d_ball = norm(pos - self.belief.ball)
         nearest = np.argmin(np.where(field, d_ball, np.inf), 1)
         ball_robot = ball_robot | (nobody[:, None] & (np.arange(n)[None] == nearest[:, None]) & field)
