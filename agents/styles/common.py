@@ -817,7 +817,7 @@ class StyleTeam:
             face = bh.heading_to(pos, point)
             err = np.abs(bh.wrap(face - yaw))
             tol = np.where(kind == SHOT, np.clip(np.arctan2(0.3, norm(point - pos)), 0.04, 0.12),
-                           np.where(kind == PASS, np.radians(5.0), np.radians(15.0)))
+                           np.where(kind == PASS, np.radians(5.0), np.radians(40.0)))
             lane_ok = bh.line_clear(pos, yaw, b.opps, b.opp_ok, length=0.8) | (kind == CLEAR)
             approach = chasing & ~hold
             coming = np.zeros((B, n), bool)
@@ -854,16 +854,23 @@ class StyleTeam:
                                    obstacle_ok, rb, speed=0.6, mask=carry)
                     vel = np.where(carry[..., None], d.vel, vel)
                     drib = np.where(carry, True, drib)
-                # At the dribble limit whatever the plan: let the ball go (a soft kick if not
-                # facing our goal, else the dribbler off), standing still.
-                r = self.rules
-                if r is not None and r.dribble_limit > 0:
-                    last = have & (np.asarray(view.carried) > r.dribble_limit - 0.35) & ~fire
-                    if last.any():
-                        upfield = np.abs(bh.wrap(yaw)) < np.radians(100)
-                        kick = np.where(last & upfield, 0.3, kick)
-                        drib = np.where(last, False, drib)
-                        vel = np.where(last[..., None], 0.0, vel)
+            # Near the dribble limit (in contact, held or not): let the ball go, a soft kick
+            # if not facing our goal, and step back off it, whatever the plan.
+            r = self.rules
+            if r is not None and r.dribble_limit > 0:
+                last = chasing & (np.asarray(view.carried) > r.dribble_limit - 0.9) & (kick <= 0)
+                if last.any():
+                    upfield = np.abs(bh.wrap(yaw)) < np.radians(100)
+                    kick = np.where(last & upfield, 0.3, kick)
+                    drib = np.where(last, False, drib)
+                    # Off sideways, to the side with the nearer opponent further away.
+                    back = unit(pos - ball)
+                    side = np.stack([-back[..., 1], back[..., 0]], -1)
+                    near = np.argmin(np.where(b.opp_ok, norm(b.opps - pos[:, :, None]), np.inf), -1)
+                    opp = np.take_along_axis(b.opps, near[..., None, None], 2)[:, :, 0]
+                    sgn = -np.sign(((opp - pos) * side).sum(-1) + 1e-9)[..., None]
+                    away = drive(pos, yaw, pos + (back + 1.5 * sgn * side) * 1.0, yaw, rb)
+                    vel = np.where(last[..., None], away, vel)
         if self.keeper >= 0:
             kv, kk, kl, kd = self.keeper_command(view, b)
             kcol = self.keeper
@@ -1083,9 +1090,10 @@ class StyleTeam:
             los.append(lo)
             his.append(np.full((B, n, 2), 1e4 + 1.0))
         hl = fs.half_length
-        for side in (-1.0, 1.0):  # never behind a goal line (round the back of a goal)
-            lo = np.array([hl - 0.05, -1e3]) if side > 0 else np.array([-hl - 10.0, -1e3])
-            hi = np.array([hl + 10.0, 1e3]) if side > 0 else np.array([-hl + 0.05, 1e3])
+        w = fs.goal_width / 2 + 0.8
+        for side in (-1.0, 1.0):  # never behind a goal (round its back)
+            lo = np.array([hl - 0.05, -w]) if side > 0 else np.array([-hl - 10.0, -w])
+            hi = np.array([hl + 10.0, w]) if side > 0 else np.array([-hl + 0.05, w])
             los.append(np.broadcast_to(lo, (B, n, 2)))
             his.append(np.broadcast_to(hi, (B, n, 2)))
         if r is not None and r.area_rules:
