@@ -34,6 +34,7 @@ from agents.cambada import behaviours as bh
 from agents.cambada.kernels import keep_out_boxes
 from agents.cambada.passing import kick_power
 from agents.cambada.setplays import respect_their_circle
+from agents.styles import kernels as K
 from soccer_env.config import RobotSpec
 from soccer_env.referee import CORNER, DROPPED_BALL, GOAL_KICK, KICKOFF, PLAY
 from soccer_env.teams import TeamView
@@ -70,6 +71,8 @@ BALL_LOST = 3.0
 """Under sensing a ball nobody saw for this long is lost: robots turn to look for it, s."""
 MSG = 8
 """Radio payload: own ball sighting (x, y, vx, vy, age) and own pose (x, y, yaw)."""
+SHOT_YS = np.array([-0.7, -0.35, 0.0, 0.35, 0.7])
+"""Shot targets across the goal mouth, fractions of half the goal width."""
 SHOT, PASS, CLEAR, DRIBBLE = range(4)
 """What a robot means to do with the ball (`BallPlan.kind`)."""
 
@@ -101,7 +104,19 @@ def roll(p: np.ndarray, v: np.ndarray, t: np.ndarray | float, decel: float = BAL
 def segment_clearance(a: np.ndarray, b: np.ndarray, pts: np.ndarray, ok: np.ndarray) -> np.ndarray:
     """Smallest distance from the points ``pts`` (..., K, 2) (those with ``ok`` (..., K)) to the
     segments a -> b (..., 2), m; the points behind ``a`` count only within 0.5 m of it
-    (inf: no point)."""
+    (inf: no point). Compiled (`kernels.clearance_rows`), equal to `segment_clearance_numpy`."""
+    lead = np.broadcast_shapes(a.shape[:-1], b.shape[:-1], pts.shape[:-2], ok.shape[:-1])
+    Kp = pts.shape[-2]
+    R = int(np.prod(lead))
+    out = np.empty(R)
+    K.clearance_rows(K.rows(a, lead + (2,)).reshape(R, 2), K.rows(b, lead + (2,)).reshape(R, 2),
+                     K.rows(pts, lead + (Kp, 2)).reshape(R, Kp, 2), K.rows(ok, lead + (Kp,), np.bool_).reshape(R, Kp),
+                     out)
+    return out.reshape(lead)
+
+
+def segment_clearance_numpy(a: np.ndarray, b: np.ndarray, pts: np.ndarray, ok: np.ndarray) -> np.ndarray:
+    """The numpy reference of `segment_clearance`."""
     ab = b - a
     L = np.maximum(norm(ab), 1e-9)
     u = ab / L[..., None]
@@ -120,15 +135,29 @@ def point_to_segment(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 
 def drive(pos: np.ndarray, yaw: np.ndarray, target: np.ndarray, face: np.ndarray, robot: RobotSpec,
-          max_speed: float | np.ndarray = 1.0, brake: float = 4.0) -> np.ndarray:
+          max_speed: float | np.ndarray = 1.0, brake: float | np.ndarray = 4.0) -> np.ndarray:
     """(..., 3) normalised robot-frame command straight to ``target`` (..., 2), slowing as
-    sqrt(2 brake d) near it (m/s^2), turning to ``face`` (...) rad without overshoot."""
+    sqrt(2 brake d) near it (m/s^2), turning to ``face`` (...) rad without overshoot.
+    Compiled (`kernels.drive_rows`), equal to `drive_numpy`."""
+    lead = yaw.shape
+    R = int(np.prod(lead))
+    out = np.empty((R, 3))
+    K.drive_rows(K.rows(pos, lead + (2,)).reshape(R, 2), K.rows(yaw, lead).reshape(R),
+                 K.rows(target, lead + (2,)).reshape(R, 2), K.rows(face, lead).reshape(R),
+                 K.rows(max_speed, lead).reshape(R), K.rows(brake, lead).reshape(R),
+                 float(robot.max_speed), float(robot.max_turn_rate), float(robot.max_turn_accel), out)
+    return out.reshape(lead + (3,))
+
+
+def drive_numpy(pos: np.ndarray, yaw: np.ndarray, target: np.ndarray, face: np.ndarray, robot: RobotSpec,
+                max_speed: float | np.ndarray = 1.0, brake: float | np.ndarray = 4.0) -> np.ndarray:
+    """The numpy reference of `drive`."""
     to = target - pos
     d = norm(to)
-    speed = np.minimum(np.asarray(max_speed) * robot.max_speed, np.sqrt(2 * brake * d)) / robot.max_speed
+    speed = np.minimum(np.asarray(max_speed) * robot.max_speed, np.sqrt(2 * np.asarray(brake) * d)) / robot.max_speed
     v = to / np.maximum(d, 1e-9)[..., None] * speed[..., None]
     c, s = np.cos(yaw), np.sin(yaw)
-    out = np.empty(yaw.shape + (3,))
+    out = np.empty(np.broadcast_shapes(yaw.shape, d.shape) + (3,))
     out[..., 0] = c * v[..., 0] + s * v[..., 1]
     out[..., 1] = -s * v[..., 0] + c * v[..., 1]
     err = bh.wrap(face - yaw)
@@ -377,34 +406,35 @@ class StyleTeam:
     def _set_pieces(self, pic: Picture, dt: float) -> None:
         """Taker, receiver and spot of our set pieces; the taker barred from a second touch
         once its set piece is in play, until another robot (of either team) touches the ball."""
-        fs = self.fs
         went_live = (self.prev_phase != PLAY) & (self.prev_phase != DROPPED_BALL) & (self.prev_ours > 0) & (
             pic.phase == PLAY)
-        self.barred = np.where(went_live, self.sp_taker, self.barred)
         restart = pic.phase != PLAY
-        self.barred = np.where(restart | (pic.last_touch != self.barred), -1, self.barred)
+        if went_live.any() or (self.barred >= 0).any():
+            self.barred = np.where(went_live, self.sp_taker, self.barred)
+            self.barred = np.where(restart | (pic.last_touch != self.barred), -1, self.barred)
         # The volley: from the moment the set piece goes into play until the receiver touched
         # the ball, an opponent did, the ball stopped or passed it, or `VOLLEY_TIME`.
         live_volley = went_live & self.sp_volley & (self.sp_receiver >= 0)
-        self.volley = np.where(live_volley, self.sp_receiver, self.volley)
-        self.volley_clock = np.where(live_volley, 0.0, self.volley_clock + dt)
-        v = np.maximum(self.volley, 0)
-        rel = pic.mates[np.arange(pic.F), v] - pic.ball
-        speed = norm(pic.ball_vel)
-        passed = (rel * pic.ball_vel).sum(-1) < -0.3 * speed
-        done = restart | (self.volley_clock > VOLLEY_TIME) | ((pic.last_touch != self.barred) & ~live_volley) | (
-            (speed < 0.3) & ~live_volley) | passed
-        self.volley = np.where(done, -1, self.volley)
+        if live_volley.any() or (self.volley >= 0).any():
+            self.volley = np.where(live_volley, self.sp_receiver, self.volley)
+            self.volley_clock = np.where(live_volley, 0.0, self.volley_clock + dt)
+            v = np.maximum(self.volley, 0)
+            rel = pic.mates[np.arange(pic.F), v] - pic.ball
+            speed = norm(pic.ball_vel)
+            passed = (rel * pic.ball_vel).sum(-1) < -0.3 * speed
+            done = restart | (self.volley_clock > VOLLEY_TIME) | ((pic.last_touch != self.barred) & ~live_volley) | (
+                (speed < 0.3) & ~live_volley) | passed
+            self.volley = np.where(done, -1, self.volley)
         started = pic.own_sp & ((pic.phase != self.prev_phase) | (self.prev_ours <= 0))
         self.sp_clock = np.where(started, 0.0, self.sp_clock + dt)
         if started.any():
             f = np.flatnonzero(started)
             self._choose_set_piece(pic, f)
         over = ~pic.own_sp
-        self.sp_taker = np.where(over, -1, self.sp_taker)
-        self.sp_receiver = np.where(over, -1, self.sp_receiver)
+        self.sp_taker[over] = -1
+        self.sp_receiver[over] = -1
         self.prev_phase = pic.phase.copy()
-        self.prev_ours = np.where(pic.own_sp, 1.0, np.where(pic.opp_sp, -1.0, 0.0))
+        self.prev_ours = pic.own_sp * 1.0 - pic.opp_sp
 
     def _choose_set_piece(self, pic: Picture, f: np.ndarray) -> None:
         fs, n = self.fs, self.n
@@ -487,7 +517,16 @@ class StyleTeam:
         return cand[rows, best], aims[rows, best], np.isfinite(score[rows, best])
 
     def outside_areas(self, p: np.ndarray, margin: float = 0.5) -> np.ndarray:
-        """Points ``p`` (..., 2) moved out of both penalty areas (plus ``margin`` m)."""
+        """Points ``p`` (..., 2) moved out of both penalty areas (plus ``margin`` m).
+        Compiled (`kernels.outside_boxes_rows`), equal to `outside_areas_numpy`."""
+        fs = self.fs
+        out = np.empty((int(np.prod(p.shape[:-1])), 2))
+        K.outside_boxes_rows(K.rows(p, p.shape).reshape(-1, 2), float(fs.half_length), fs.penalty_area_width / 2 + margin,
+                             fs.penalty_area_depth + margin, out)
+        return out.reshape(p.shape)
+
+    def outside_areas_numpy(self, p: np.ndarray, margin: float = 0.5) -> np.ndarray:
+        """The numpy reference of `outside_areas`."""
         fs = self.fs
         hl = fs.half_length
         w = fs.penalty_area_width / 2 + margin
@@ -500,7 +539,15 @@ class StyleTeam:
         """(F, n) time each robot needs to reach the rolling ball, s, and (F, n, 2) where:
         the first sampled time (`SAMPLES`) by which it can be where the ball will be (at
         2.6 m/s after 0.2 s), plus up to 0.5 s to get round a ball it would meet from its
-        goal side."""
+        goal side. Compiled (`kernels.reach_rows`), equal to `reach_numpy`."""
+        F, n = pic.F, self.n
+        t, point = np.empty((F, n)), np.empty((F, n, 2))
+        K.reach_rows(np.ascontiguousarray(pic.mates, dtype=float), np.ascontiguousarray(pic.ball, dtype=float),
+                     np.ascontiguousarray(pic.ball_vel, dtype=float), SAMPLES, BALL_DECEL, 2.6, 0.2, t, point)
+        return t, point
+
+    def reach_numpy(self, pic: Picture) -> tuple[np.ndarray, np.ndarray]:
+        """The numpy reference of `reach`."""
         bp = roll(pic.ball[:, None, :], pic.ball_vel[:, None, :], SAMPLES[None, :])   # (F, T, 2)
         rel = bp[:, None, :, :] - pic.mates[:, :, None, :]                            # (F, n, T, 2)
         d = norm(rel)
@@ -517,14 +564,18 @@ class StyleTeam:
         """(F, n) field players that may go for the ball (not our barred set-piece taker, not
         the robot whose pass is rolling away from it)."""
         F, n = pic.F, self.n
-        ok = np.broadcast_to(self.field_player, (F, n)).copy()
-        ok &= np.arange(n)[None] != self.barred[:, None]
+        idx = np.arange(n)[None]
+        ok = self.field_player[None] & (idx != self.barred[:, None])
         # The passer lets its pass go: the ball moving fast away from the robot that kicked it.
-        rel = pic.ball[:, None] - pic.mates
-        away = (rel * pic.ball_vel[:, None]).sum(-1) > 0
-        passer = (np.arange(n)[None] == pic.last_touch[:, None]) & away & (norm(pic.ball_vel) > 1.5)[:, None] & \
-            ~pic.holding & (norm(rel) > 0.5)
-        return ok & ~passer
+        fast = norm(pic.ball_vel) > 1.5
+        if fast.any():
+            rows = np.arange(F)
+            lt = np.maximum(pic.last_touch, 0)
+            rel = pic.ball - pic.mates[rows, lt]
+            away = fast & (pic.last_touch >= 0) & ((rel * pic.ball_vel).sum(-1) > 0) & (norm(rel) > 0.5) & \
+                ~pic.holding[rows, lt]
+            ok = ok & ~(away[:, None] & (idx == lt[:, None]))
+        return ok
 
     def plan(self, pic: Picture) -> tuple[np.ndarray, np.ndarray]:
         """(F, n) roles and (F, n, 2) targets of every robot in every picture row."""
@@ -534,10 +585,8 @@ class StyleTeam:
         times, point = self.reach(pic)
         ok = self.eligible(pic)
         engager = self.choose_engager(pic, times, ok)
-        engager = np.where(pic.own_sp | ~pic.ball_known, -1, engager)
-        engager = np.where(self.volley >= 0, -1, engager)
         self.keeper_go = self.keeper_takes(pic, engager)
-        engager = np.where(self.keeper_go, -1, engager)
+        engager[pic.own_sp | ~pic.ball_known | (self.volley >= 0) | self.keeper_go] = -1
         live = ~pic.own_sp & ~pic.opp_sp
         rows = np.arange(F)
         has = engager >= 0
@@ -585,8 +634,10 @@ class StyleTeam:
         fs = self.fs
         hl = fs.half_length
         ball = pic.ball
-        live = ((pic.phase == PLAY) | (pic.phase == DROPPED_BALL)) & pic.ball_known
         in_pa = (ball[:, 0] < -hl + fs.penalty_area_depth) & (np.abs(ball[:, 1]) < fs.penalty_area_width / 2)
+        if not in_pa.any():
+            return in_pa
+        live = ((pic.phase == PLAY) | (pic.phase == DROPPED_BALL)) & pic.ball_known
         in_ga = (ball[:, 0] < -hl + fs.goal_area_depth + 0.1) & (np.abs(ball[:, 1]) < fs.goal_area_width / 2 + 0.1)
         d_k = norm(ball - pic.mates[:, self.keeper])
         d_opp = np.where(pic.opp_ok, norm(pic.opps - ball[:, None]), np.inf).min(1)
@@ -605,107 +656,125 @@ class StyleTeam:
         raise NotImplementedError
 
     def greedy(self, mates: np.ndarray, free: np.ndarray, spots: np.ndarray, role: np.ndarray, target: np.ndarray,
-               code: int, prefer: np.ndarray | None = None, credit: float = 1.0) -> np.ndarray:
+               code: int | np.ndarray, prefer: np.ndarray | None = None, credit: float = 1.0) -> np.ndarray:
         """Give each of the spots (F, k, 2), in order, to the nearest robot still ``free``
         (F, n) bool (the robot ``prefer`` (F, k) held last cycle gets ``credit`` m);
-        writes ``role`` = code and ``target``; returns (F, k) who got it (-1 none)."""
+        writes ``role`` = code (one, or (k,) per spot) and ``target``; returns (F, k) who
+        got it (-1 none).
+        Compiled (`kernels.greedy_rows`)."""
         F, k = spots.shape[:2]
-        rows = np.arange(F)
-        who = np.full((F, k), -1)
-        free = free.copy()
-        for s in range(k):
-            d = norm(mates - spots[:, s, None])
-            if prefer is not None:
-                d = d - credit * (np.arange(self.n)[None] == prefer[:, s, None])
-            d = np.where(free, d, np.inf)
-            j = np.argmin(d, 1)
-            got = np.isfinite(d[rows, j])
-            r = rows[got]
-            role[r, j[got]] = code
-            target[r, j[got]] = spots[got, s]
-            free[r, j[got]] = False
-            who[got, s] = j[got]
+        who = np.empty((F, k), np.int64)
+        pref = np.full((F, k), -1, np.int64) if prefer is None else np.ascontiguousarray(prefer, np.int64)
+        K.greedy_rows(np.ascontiguousarray(mates, float), np.array(free, bool), np.ascontiguousarray(spots, float),
+                      pref, float(credit), who)
+        r, s = np.nonzero(who >= 0)
+        role[r, who[r, s]] = code if np.isscalar(code) else np.asarray(code)[s]
+        target[r, who[r, s]] = spots[r, s]
         return who
 
     # ------------------------------------------------------------------ ball play
-    def goal_counts(self, view: TeamView) -> np.ndarray:
-        """(B, n) a goal robot i scored now would count (``rules.goal_touches``)."""
+    def goal_counts(self, view: TeamView, f: np.ndarray, i: np.ndarray) -> np.ndarray:
+        """(M,) a goal robot i of field f scored now would count (``rules.goal_touches``)."""
         r = self.rules
         need = 0 if r is None else min(r.goal_touches, self.n)
         if need <= 1:
-            return np.ones((self.B, self.n), bool)
-        touched = np.asarray(view.touched, bool)
-        return touched.sum(1, keepdims=True) + ~touched >= need
+            return np.ones(len(f), bool)
+        touched = np.asarray(view.touched, bool)[f]
+        return touched.sum(1) + ~touched[np.arange(len(f)), i] >= need
 
-    def near_limit(self, view: TeamView) -> np.ndarray:
+    def near_limit(self, view: TeamView, f: np.ndarray, i: np.ndarray) -> np.ndarray:
+        """(M,) robot i of field f is within `DRIBBLE_MARGIN` and its braking distance of
+        the dribble limit."""
         r = self.rules
         if r is None or r.dribble_limit <= 0:
-            return np.zeros((self.B, self.n), bool)
-        brake = norm(view.vel[..., :2]) ** 2 / (2 * 3.0)
-        return np.asarray(view.carried) > r.dribble_limit - DRIBBLE_MARGIN - brake
+            return np.zeros(len(f), bool)
+        brake = norm(view.vel[f, i, :2]) ** 2 / (2 * 3.0)
+        return np.asarray(view.carried)[f, i] > r.dribble_limit - DRIBBLE_MARGIN - brake
 
     def shot_choice(self, pos: np.ndarray, opps: np.ndarray, opp_ok: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """(B, n, 2) the point of the goal mouth with the widest lane from ``pos`` and (B, n)
-        that lane's clearance from the opponents, m."""
+        """(..., 2) the point of the goal mouth (of 5 across it, 0.2 m behind the line) with
+        the widest lane from ``pos`` (..., 2) past the opponents ``opps`` (..., m, 2) and
+        (...) that lane's clearance, m (less 0.05 |y|: ties to the centre). Compiled
+        (`kernels.shot_rows`), equal to `shot_choice_numpy`."""
         fs = self.fs
-        ys = np.array([-0.7, -0.35, 0.0, 0.35, 0.7]) * (fs.goal_width / 2)
+        lead = np.broadcast_shapes(pos.shape[:-1], opps.shape[:-2], opp_ok.shape[:-1])
+        m = opps.shape[-2]
+        R = int(np.prod(lead))
+        pt, clear = np.empty((R, 2)), np.empty(R)
+        K.shot_rows(K.rows(pos, lead + (2,)).reshape(R, 2), K.rows(opps, lead + (m, 2)).reshape(R, m, 2),
+                    K.rows(opp_ok, lead + (m,), np.bool_).reshape(R, m), SHOT_YS * (fs.goal_width / 2),
+                    float(fs.half_length + 0.2), pt, clear)
+        return pt.reshape(lead + (2,)), clear.reshape(lead)
+
+    def shot_choice_numpy(self, pos: np.ndarray, opps: np.ndarray, opp_ok: np.ndarray
+                          ) -> tuple[np.ndarray, np.ndarray]:
+        """The numpy reference of `shot_choice`."""
+        fs = self.fs
+        ys = SHOT_YS * (fs.goal_width / 2)
         pts = np.stack([np.full(5, fs.half_length + 0.2), ys], -1)                   # (5, 2)
         a = np.broadcast_to(pos[..., None, :], pos.shape[:-1] + (5, 2))
-        clear = segment_clearance(a, np.broadcast_to(pts, a.shape), opps[..., None, :, :], opp_ok[..., None, :])
-        clear = clear - 0.05 * np.abs(ys)            # ties to the centre
+        clear = segment_clearance_numpy(a, np.broadcast_to(pts, a.shape), opps[..., None, :, :], opp_ok[..., None, :])
+        clear = clear - 0.05 * np.abs(ys)
         best = np.argmax(clear, -1)
         return pts[best], np.take_along_axis(clear, best[..., None], -1)[..., 0]
 
-    def pass_lanes(self, pos: np.ndarray, mates: np.ndarray, opps: np.ndarray, opp_ok: np.ndarray
-                   ) -> tuple[np.ndarray, np.ndarray]:
-        """(B, n, n) lane clearance of a pass from robot i to teammate j (its belief) and
-        its length, m."""
-        a = np.broadcast_to(pos[:, :, None, :], mates.shape)
-        clear = segment_clearance(a, mates, opps[:, :, None], opp_ok[:, :, None])
-        return clear, norm(mates - a)
-
-    def pass_valid(self, pos: np.ndarray, mates: np.ndarray, opps: np.ndarray, opp_ok: np.ndarray
+    def pass_valid(self, src: np.ndarray, mates: np.ndarray, opps: np.ndarray, opp_ok: np.ndarray, me: np.ndarray
                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(B, n, n) bool: robot i may pass to field player j (a clear lane of the right
-        length, j outside the areas it may not take the ball in, no opponent at it), and
-        the lanes' clearance and length."""
+        """(M, n) bool: a pass from ``src`` (M, 2) by robot ``me`` (M,) to field player j at
+        ``mates`` (M, n, 2) is on (a clear lane of the right length past ``opps`` (M, m, 2),
+        j out of the penalty areas, no opponent within 0.9 m of it); (M, n) the lanes'
+        clearance and length, m. Compiled (`kernels.pass_rows`), equal to
+        `pass_valid_numpy`."""
+        fs = self.fs
+        M, n = mates.shape[:2]
+        ok, clear, length = np.empty((M, n), bool), np.empty((M, n)), np.empty((M, n))
+        lo, hi = self.pass_range
+        K.pass_rows(np.ascontiguousarray(src, float), np.ascontiguousarray(mates, float),
+                    np.ascontiguousarray(opps, float), np.ascontiguousarray(opp_ok, bool),
+                    np.ascontiguousarray(me, np.int64), self.field_player, float(lo), float(hi), self.lane, 0.05, 0.9,
+                    float(fs.half_length), float(fs.penalty_area_depth), fs.penalty_area_width / 2, ok, clear, length)
+        return ok, clear, length
+
+    def pass_valid_numpy(self, src: np.ndarray, mates: np.ndarray, opps: np.ndarray, opp_ok: np.ndarray,
+                         me: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The numpy reference of `pass_valid`."""
         fs, n = self.fs, self.n
-        clear, length = self.pass_lanes(pos, mates, opps, opp_ok)
+        a = np.broadcast_to(src[:, None, :], mates.shape)
+        clear = segment_clearance_numpy(a, mates, opps[:, None], opp_ok[:, None])
+        length = norm(mates - a)
         lo, hi = self.pass_range
         ok = (length > lo) & (length < hi) & (clear > self.lane + 0.05 * length)
-        ok &= ~np.eye(n, dtype=bool)[None] & self.field_player[None, None, :]
-        marked = np.where(opp_ok[:, :, None], norm(opps[:, :, None] - mates[:, :, :, None]), np.inf).min(-1)
+        ok &= (np.arange(n)[None] != me[:, None]) & self.field_player[None]
+        marked = np.where(opp_ok[:, None], norm(opps[:, None] - mates[:, :, None]), np.inf).min(-1)
         ok &= marked > 0.9
         x, y = mates[..., 0], mates[..., 1]
         in_pa = (np.abs(x) > fs.half_length - fs.penalty_area_depth) & (np.abs(y) < fs.penalty_area_width / 2)
         return ok & ~in_pa, clear, length
 
-    def pass_choice(self, pos: np.ndarray, mates: np.ndarray, opps: np.ndarray, opp_ok: np.ndarray,
-                    need: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """(B, n) the teammate robot i would pass to (-1: none) and whether it should pass
-        now rather than keep the ball; ``need`` (B, n) bool: it has to let the ball go. A
-        style's rule."""
+    def pass_choice(self, src: np.ndarray, mates: np.ndarray, opps: np.ndarray, opp_ok: np.ndarray,
+                    need: np.ndarray, me: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(M,) the teammate robot ``me`` (M,) with the ball at ``src`` (M, 2) would pass to
+        (-1: none) and (M,) whether it should pass now rather than keep the ball; ``need``
+        (M,) bool: it has to let the ball go. A style's rule."""
         raise NotImplementedError
 
     def clear_choice(self, src: np.ndarray, mates: np.ndarray, opps: np.ndarray, opp_ok: np.ndarray,
                      need: np.ndarray, pressure: np.ndarray
                      ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """(B, n) whether robot i would kick the ball at ``src`` (B, n, 2) upfield rather than
-        keep it (it does anyway near the dribble limit without a pass), (B, n, 2) where to,
-        (B, n) power and lob. Default: when an opponent is at the ball (``pressure``) and no
-        pass is on, a lob over it: to just ahead of our most advanced field player if it is
-        2 m further up, else 7 m straight ahead."""
+        """(M,) whether the robot with the ball at ``src`` (M, 2) would kick it upfield rather
+        than keep it (it does anyway near the dribble limit without a pass), (M, 2) where
+        to, (M,) power and lob. Default: when an opponent is at the ball (``pressure``) and
+        no pass is on, a lob over it (`lob_upfield`, 7 m)."""
         return pressure, *self.lob_upfield(src, mates, 7.0)
 
     def lob_upfield(self, src: np.ndarray, mates: np.ndarray, length: float
                     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(B, n, 2) a lob's landing point from ``src``: 1 m ahead of our most advanced field
-        player if it is at least 2 m further up (and at most ``length`` + 3 m away), else
-        ``length`` m ahead; its (B, n) power and lob flag."""
+        """(M, 2) a lob's landing point from ``src`` (M, 2): 1 m ahead of our most advanced
+        field player (``mates`` (M, n, 2)) if it is at least 2 m further up (and at most
+        ``length`` + 3 m away), else ``length`` m ahead; (M,) its power and lob flag."""
         fs = self.fs
-        x = np.where(self.field_player[None, None], mates[..., 0], -np.inf)
-        top = np.argmax(x, -1)
-        mate = np.take_along_axis(mates, top[..., None, None], 2)[:, :, 0]
+        x = np.where(self.field_player[None], mates[..., 0], -np.inf)
+        mate = mates[np.arange(len(src)), np.argmax(x, -1)]
         ahead = (mate[..., 0] > src[..., 0] + 2.0) & (norm(mate - src) < length + 3.0)
         straight = np.stack([src[..., 0] + length, src[..., 1] * 0.7], -1)
         pt = np.where(ahead[..., None], mate + np.array([1.0, 0.0]), straight)
@@ -719,50 +788,51 @@ class StyleTeam:
         side = np.where(ball[..., 1] >= 0, 1.0, -1.0)
         return np.stack([np.full(side.shape, -fs.half_length + 10.0), side * (fs.half_width - 1.5)], -1)
 
-    def ball_plan(self, view: TeamView, b: Belief) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """What every robot would do with the ball: (B, n) kind (`SHOT`, `PASS`, `CLEAR`,
-        `DRIBBLE`), (B, n, 2) the point, (B, n) power and (B, n) lob; commitments of
-        holders kept (a pass re-aimed at its receiver), up to 1.5 s."""
+    def ball_plan(self, view: TeamView, b: Belief, f: np.ndarray, i: np.ndarray
+                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """What robot i of field f (M rows) does with the ball: (M,) kind (`SHOT`, `PASS`,
+        `CLEAR`, `DRIBBLE`), (M, 2) the point, (M,) power and lob. A holder keeps its
+        commitment (a pass re-aimed at its receiver) up to 1.5 s."""
         fs, rb = self.fs, self.robot
-        pos = view.pos
-        B, n = self.B, self.n
-        rows, cols = np.arange(B)[:, None], np.arange(n)[None, :]
-        opps, opp_ok = b.opps, b.opp_ok
-        src = b.ball                                              # the ball leaves from where it is
+        M = len(f)
+        rows = np.arange(M)
+        pos = view.pos[f, i]
+        mates, opps, opp_ok = b.mates[f, i], b.opps[f, i], b.opp_ok[f, i]
+        src = b.ball[f, i]                                        # the ball leaves from where it is
         shot_pt, shot_clear = self.shot_choice(src, opps, opp_ok)
-        goal = np.array([fs.half_length, 0.0])
-        gdist = norm(goal - src)
-        counts = self.goal_counts(view)
+        gdist = norm(np.array([fs.half_length, 0.0]) - src)
+        counts = self.goal_counts(view, f, i)
         shoot = counts & (gdist < self.shot_range) & ((shot_clear > 0.35) | (gdist < 2.5))
-        limit = self.near_limit(view)
-        pressure = np.where(opp_ok, norm(opps - src[:, :, None]), np.inf).min(-1) < 1.2
+        limit = self.near_limit(view, f, i)
+        pressure = np.where(opp_ok, norm(opps - src[:, None]), np.inf).min(-1) < 1.2
         need = limit | ~counts | pressure
-        to, now = self.pass_choice(src, b.mates, opps, opp_ok, need)
-        want_clear, clear_pt, clear_power, clear_lob = self.clear_choice(src, b.mates, opps, opp_ok, need, pressure)
+        to, now = self.pass_choice(src, mates, opps, opp_ok, need, i)
+        want_clear, clear_pt, clear_power, clear_lob = self.clear_choice(src, mates, opps, opp_ok, need, pressure)
         kind = np.where(shoot, SHOT, np.where((to >= 0) & now, PASS, np.where(limit | want_clear, CLEAR, DRIBBLE)))
-        mate_pt = b.mates[rows, cols, np.maximum(to, 0)]
+        mate_pt = mates[rows, np.maximum(to, 0)]
         # Dribble towards the goal, short of the penalty area's front.
-        drib = np.stack([np.minimum(pos[..., 0] + 2.0, fs.half_length - fs.penalty_area_depth - 0.6),
-                         pos[..., 1] * 0.7], -1)
-        point = np.where((kind == SHOT)[..., None], shot_pt, np.where((kind == PASS)[..., None], mate_pt,
-                                                                     np.where((kind == CLEAR)[..., None], clear_pt, drib)))
+        drib = np.stack([np.minimum(pos[:, 0] + 2.0, fs.half_length - fs.penalty_area_depth - 0.6),
+                         pos[:, 1] * 0.7], -1)
+        point = np.where((kind == SHOT)[:, None], shot_pt, np.where((kind == PASS)[:, None], mate_pt,
+                                                                   np.where((kind == CLEAR)[:, None], clear_pt, drib)))
         # Commitments of holders.
-        hold = view.holding
-        keep = hold & (self.commit >= 0) & (self.commit_clock < 1.5)
-        keep &= (self.commit != PASS) | (self.commit_to >= 0)
-        keep &= (self.commit != SHOT) | counts
-        kept_mate = b.mates[rows, cols, np.maximum(self.commit_to, 0)]
-        kept_pt = np.where((self.commit == PASS)[..., None], kept_mate, self.commit_aim)
+        hold = view.holding[f, i]
+        commit, commit_to, aim, clock = self.commit[f, i], self.commit_to[f, i], self.commit_aim[f, i], \
+            self.commit_clock[f, i]
+        keep = hold & (commit >= 0) & (clock < 1.5)
+        keep &= (commit != PASS) | (commit_to >= 0)
+        keep &= (commit != SHOT) | counts
+        kept_pt = np.where((commit == PASS)[:, None], mates[rows, np.maximum(commit_to, 0)], aim)
         # A committed dribble gives way to a shot or a needed release.
-        keep &= (self.commit != DRIBBLE) | ((kind == DRIBBLE) & ~limit)
-        kind = np.where(keep, self.commit, kind)
-        point = np.where(keep[..., None], np.where((kind == DRIBBLE)[..., None], drib, kept_pt), point)
-        to = np.where(keep, self.commit_to, to)
+        keep &= (commit != DRIBBLE) | ((kind == DRIBBLE) & ~limit)
+        kind = np.where(keep, commit, kind)
+        point = np.where(keep[:, None], np.where((kind == DRIBBLE)[:, None], drib, kept_pt), point)
+        to = np.where(keep, commit_to, to)
         fresh = hold & ~keep
-        self.commit = np.where(hold, kind, -1)
-        self.commit_to = np.where(hold, np.where(kind == PASS, to, -1), -1)
-        self.commit_aim = np.where(fresh[..., None], point, self.commit_aim)
-        self.commit_clock = np.where(fresh | ~hold, 0.0, self.commit_clock + view.dt)
+        self.commit[f, i] = np.where(hold, kind, -1)
+        self.commit_to[f, i] = np.where(hold & (kind == PASS), to, -1)
+        self.commit_aim[f, i] = np.where(fresh[:, None], point, aim)
+        self.commit_clock[f, i] = np.where(fresh | ~hold, 0.0, clock + view.dt)
         dist = norm(point - pos)
         power = np.where(kind == SHOT, 1.0, np.where(kind == PASS, kick_power(dist, rb.min_kick_speed,
                                                                              rb.flat_kick_speed, arrive=1.8),
@@ -810,82 +880,24 @@ class StyleTeam:
             vel = np.where(volleying[..., None], v, vel)
             kick = np.where(volleying, 1.0, kick)
             drib = np.where(volleying, False, drib)
-        # The ball robot.
-        chasing = role == CHASER
-        if chasing.any():
-            kind, point, power, lobbed = self.ball_plan(view, b)
-            face = bh.heading_to(pos, point)
-            err = np.abs(bh.wrap(face - yaw))
-            tol = np.where(kind == SHOT, np.clip(np.arctan2(0.3, norm(point - pos)), 0.04, 0.12),
-                           np.where(kind == PASS, np.radians(5.0), np.radians(40.0)))
-            lane_ok = bh.line_clear(pos, yaw, b.opps, b.opp_ok, length=0.8) | (kind == CLEAR)
-            approach = chasing & ~hold
-            coming = np.zeros((B, n), bool)
-            if approach.any():
-                aim = np.where((kind == DRIBBLE)[..., None], np.array([fs.half_length, 0.0]), point)
-                c = bh.approach_and_catch(pos, yaw, ball, bvel, aim, obstacles, obstacle_ok, rb, mask=approach)
-                vel = np.where(approach[..., None], c.vel, vel)
-                drib = np.where(approach, c.dribble, drib)
-                # A ball rolling at the robot (a pass): onto its path, facing it, dribbler on.
-                to_me = pos - ball
-                speed = norm(bvel)
-                coming = approach & (speed > 1.0) & ((bvel * to_me).sum(-1) > 0.8 * speed * norm(to_me)) & (
-                    norm(to_me) < 6.0)
-                if coming.any():
-                    catch = bh.passive_intercept(pos, yaw, ball, bvel, obstacles, obstacle_ok, rb)
-                    vel = np.where(coming[..., None], catch, vel)
-                    drib = np.where(coming, norm(to_me) < 2.0, drib)
-                # Kick on contact when the approach ends facing the aim (no turn with the ball).
-                first = approach & ~coming & (kind != DRIBBLE) & (err < tol) & lane_ok & (norm(ball - pos) < 0.6)
-                kick = np.where(first, power, kick)
-                lob = np.where(first, lobbed, lob)
-            have = chasing & hold
-            if have.any():
-                kicking = have & (kind != DRIBBLE)
-                k = bh.kick_at(pos, yaw, point, kicking, power, obstacles, obstacle_ok, rb, tolerance=0.0, vel=vel2)
-                fire = kicking & (err < tol) & lane_ok
-                vel = np.where(kicking[..., None], k.vel, vel)
-                kick = np.where(fire, power, kick)
-                lob = np.where(fire, lobbed, lob)
-                drib = np.where(kicking, ~fire, drib)
-                carry = have & (kind == DRIBBLE)
-                if carry.any():
-                    d = bh.dribble(pos, yaw, point, bh.heading_to(pos, np.array([fs.half_length, 0.0])), obstacles,
-                                   obstacle_ok, rb, speed=0.6, mask=carry)
-                    vel = np.where(carry[..., None], d.vel, vel)
-                    drib = np.where(carry, True, drib)
-            # Near the dribble limit (in contact, held or not): let the ball go, a soft kick
-            # if not facing our goal, and step back off it, whatever the plan.
-            r = self.rules
-            if r is not None and r.dribble_limit > 0:
-                last = chasing & (np.asarray(view.carried) > r.dribble_limit - 0.9) & (kick <= 0)
-                if last.any():
-                    upfield = np.abs(bh.wrap(yaw)) < np.radians(100)
-                    kick = np.where(last & upfield, 0.3, kick)
-                    drib = np.where(last, False, drib)
-                    # Off sideways, to the side with the nearer opponent further away.
-                    back = unit(pos - ball)
-                    side = np.stack([-back[..., 1], back[..., 0]], -1)
-                    near = np.argmin(np.where(b.opp_ok, norm(b.opps - pos[:, :, None]), np.inf), -1)
-                    opp = np.take_along_axis(b.opps, near[..., None, None], 2)[:, :, 0]
-                    sgn = -np.sign(((opp - pos) * side).sum(-1) + 1e-9)[..., None]
-                    away = drive(pos, yaw, pos + (back + 1.5 * sgn * side) * 1.0, yaw, rb)
-                    vel = np.where(last[..., None], away, vel)
+        # The ball robot (one per field at most): rows (f, i).
+        f, i = np.nonzero(role == CHASER)
+        self.commit[~hold] = -1
+        if len(f):
+            self._ball_robot(view, b, f, i, vel, kick, lob, drib)
         if self.keeper >= 0:
             kv, kk, kl, kd = self.keeper_command(view, b)
             kcol = self.keeper
             is_k = role[:, kcol] == KEEPER
-            vel[:, kcol] = np.where(is_k[:, None], kv, vel[:, kcol])
-            kick[:, kcol] = np.where(is_k, kk, kick[:, kcol])
-            lob[:, kcol] = np.where(is_k, kl, lob[:, kcol])
-            drib[:, kcol] = np.where(is_k, kd, drib[:, kcol])
-        taking = role == TAKER
-        if taking.any():
-            tv, tk, td = self.taker_command(view, b, taking)
-            vel = np.where(taking[..., None], tv, vel)
-            kick = np.where(taking, tk, kick)
-            drib = np.where(taking, td, drib)
-            lob = np.where(taking, False, lob)
+            if is_k.all():
+                vel[:, kcol], kick[:, kcol], lob[:, kcol], drib[:, kcol] = kv, kk, kl, kd
+            else:
+                vel[is_k, kcol], kick[is_k, kcol], lob[is_k, kcol], drib[is_k, kcol] = kv[is_k], kk[is_k], kl[is_k], \
+                    kd[is_k]
+        f, i = np.nonzero(role == TAKER)
+        if len(f):
+            vel[f, i], kick[f, i] = self.taker_command(view, b, f, i)
+            drib[f, i] = lob[f, i] = False
         # Lost ball (sensing): turn to look for it.
         lost = b.ball_age > BALL_LOST
         if lost.any():
@@ -897,6 +909,96 @@ class StyleTeam:
         out[..., 4] = np.where(lob, 1.0, -1.0)
         out[..., 5] = np.where(drib, 1.0, -1.0)
         return out
+
+    def _ball_robot(self, view: TeamView, b: Belief, f: np.ndarray, i: np.ndarray, vel: np.ndarray,
+                    kick: np.ndarray, lob: np.ndarray, drib: np.ndarray) -> None:
+        """The commands of the robots going for the ball (rows f, i), written into ``vel``
+        (B, n, 3), ``kick``, ``lob`` and ``drib`` (B, n): approach it from behind with
+        respect to where it will go (a pass rolling at the robot: onto its path, facing it),
+        kick on contact when already facing there; with the ball turn and kick, or dribble;
+        near the dribble limit let it go and step off it."""
+        fs, rb = self.fs, self.robot
+        M = len(f)
+        pos, yaw, hold = view.pos[f, i], view.yaw[f, i], view.holding[f, i]
+        ball, bvel = b.ball[f, i], b.ball_vel[f, i]
+        others = np.arange(self.n)[None] != i[:, None]
+        obstacles = np.concatenate([b.mates[f, i], b.opps[f, i]], axis=1)[:, None]          # (M, 1, K, 2)
+        obstacle_ok = np.concatenate([others, b.opp_ok[f, i]], axis=1)[:, None]
+        # A robot still far from the ball heads for behind it with respect to the goal; the
+        # plan (`ball_plan`) is made within 2.5 m.
+        kind = np.full(M, DRIBBLE)
+        point = np.broadcast_to(np.array([fs.half_length, 0.0]), (M, 2)).copy()
+        power, lobbed = np.zeros(M), np.zeros(M, bool)
+        near = hold | (norm(ball - pos) < 2.5)
+        if near.all():
+            kind, point, power, lobbed = self.ball_plan(view, b, f, i)
+        elif near.any():
+            kind[near], point[near], power[near], lobbed[near] = self.ball_plan(view, b, f[near], i[near])
+        err = np.abs(bh.wrap(bh.heading_to(pos, point) - yaw))
+        tol = np.where(kind == SHOT, np.clip(np.arctan2(0.3, norm(point - pos)), 0.04, 0.12),
+                       np.where(kind == PASS, np.radians(5.0), np.radians(40.0)))
+        lane_ok = bh.line_clear(pos[:, None], yaw[:, None], obstacles[:, :, self.n:], obstacle_ok[:, :, self.n:],
+                                length=0.8)[:, 0] | (kind == CLEAR)
+        v = np.zeros((M, 3))
+        k = np.full(M, -1.0)
+        lb = np.zeros(M, bool)
+        d = np.zeros(M, bool)
+        approach = ~hold
+        coming = np.zeros(M, bool)
+        if approach.any():
+            aim = np.where((kind == DRIBBLE)[:, None], np.array([fs.half_length, 0.0]), point)
+            c = bh.approach_and_catch(pos[:, None], yaw[:, None], ball[:, None], bvel[:, None], aim[:, None],
+                                      obstacles, obstacle_ok, rb, mask=approach[:, None])
+            v, d = c.vel[:, 0], c.dribble[:, 0]
+            # A ball rolling at the robot (a pass): onto its path, facing it, dribbler on.
+            to_me = pos - ball
+            speed = norm(bvel)
+            coming = approach & (speed > 1.0) & ((bvel * to_me).sum(-1) > 0.8 * speed * norm(to_me)) & (
+                norm(to_me) < 6.0)
+            if coming.any():
+                catch = bh.passive_intercept(pos[:, None], yaw[:, None], ball[:, None], bvel[:, None], obstacles,
+                                             obstacle_ok, rb)[:, 0]
+                v = np.where(coming[:, None], catch, v)
+                d = np.where(coming, norm(to_me) < 2.0, d)
+            # Kick on contact when the approach ends facing the aim (no turn with the ball).
+            first = approach & ~coming & (kind != DRIBBLE) & (err < tol) & lane_ok & (norm(ball - pos) < 0.6)
+            k = np.where(first, power, k)
+            lb = first & lobbed
+        fire = np.zeros(M, bool)
+        if hold.any():
+            kicking = hold & (kind != DRIBBLE)
+            kk = bh.kick_at(pos[:, None], yaw[:, None], point[:, None], kicking[:, None], power[:, None], obstacles,
+                            obstacle_ok, rb, tolerance=0.0, vel=view.vel[f, i, None, :2])
+            fire = kicking & (err < tol) & lane_ok
+            v = np.where(kicking[:, None], kk.vel[:, 0], v)
+            k = np.where(fire, power, k)
+            lb = np.where(fire, lobbed, lb)
+            d = np.where(kicking, ~fire, d)
+            carry = hold & (kind == DRIBBLE)
+            if carry.any():
+                dr = bh.dribble(pos[:, None], yaw[:, None], point[:, None],
+                                bh.heading_to(pos, np.array([fs.half_length, 0.0]))[:, None], obstacles, obstacle_ok,
+                                rb, speed=0.6, mask=carry[:, None])
+                v = np.where(carry[:, None], dr.vel[:, 0], v)
+                d = d | carry
+        # Near the dribble limit (in contact, held or not): let the ball go, a soft kick if
+        # not facing our goal, and step off it sideways (to the side with the nearer
+        # opponent further away), whatever the plan.
+        r = self.rules
+        if r is not None and r.dribble_limit > 0:
+            last = (np.asarray(view.carried)[f, i] > r.dribble_limit - 0.9) & (k <= 0)
+            if last.any():
+                upfield = np.abs(bh.wrap(yaw)) < np.radians(100)
+                k = np.where(last & upfield, 0.3, k)
+                d = d & ~last
+                back = unit(pos - ball)
+                side = np.stack([-back[:, 1], back[:, 0]], -1)
+                opps = b.opps[f, i]
+                near = np.argmin(np.where(b.opp_ok[f, i], norm(opps - pos[:, None]), np.inf), -1)
+                sgn = -np.sign(((opps[np.arange(M), near] - pos) * side).sum(-1) + 1e-9)[:, None]
+                away = drive(pos, yaw, pos + back + 1.5 * sgn * side, yaw, rb)
+                v = np.where(last[:, None], away, v)
+        vel[f, i], kick[f, i], lob[f, i], drib[f, i] = v, k, lb, d
 
     def clamp_field(self, p: np.ndarray, margin: float = 0.5) -> np.ndarray:
         fs = self.fs
@@ -913,25 +1015,10 @@ class StyleTeam:
         pos, yaw = view.pos[:, k], view.yaw[:, k]
         hold = view.holding[:, k]
         ball, bvel = b.ball[:, k], b.ball_vel[:, k]
-        goal = np.array([-hl, 0.0])
-        rel = ball - goal
-        ang = np.clip(np.arctan2(rel[:, 1], np.maximum(rel[:, 0], 1e-3)), -1.35, 1.35)
-        spot = goal + np.stack([self.keeper_depth * np.cos(ang), self.keeper_width * np.sin(ang)], -1)
-        # A ball rolling at the goal: where its path crosses the keeper's line, within reach.
-        line_x = -hl + self.keeper_depth
-        towards = bvel[:, 0] < -0.5
-        t_line = (line_x - ball[:, 0]) / np.minimum(bvel[:, 0], -1e-3)
-        y_line = ball[:, 1] + bvel[:, 1] * t_line
-        y_goal = ball[:, 1] + bvel[:, 1] * (-hl - ball[:, 0]) / np.minimum(bvel[:, 0], -1e-3)
-        at_goal = towards & (t_line > 0) & (np.abs(y_goal) < fs.goal_width / 2 + 0.4)
-        cut = np.stack([np.full(len(ball), line_x), np.clip(y_line, -fs.goal_width / 2 - 0.1, fs.goal_width / 2 + 0.1)], -1)
-        # Step out towards a fast ball: the nearest point of its path inside the goal area.
-        u = unit(bvel)
-        along = ((pos - ball) * u).sum(-1)
-        near = ball + u * np.maximum(along, 0.0)[:, None]
-        near = np.clip(near, [-hl + 0.15, -fs.goal_area_width / 2], [-hl + fs.goal_area_depth + 0.4, fs.goal_area_width / 2])
-        quick = at_goal & (norm(near - pos) < norm(cut - pos))
-        target = np.where(at_goal[:, None], np.where(quick[:, None], near, cut), spot)
+        target = np.empty((len(pos), 2))
+        K.keeper_rows(np.ascontiguousarray(pos), np.ascontiguousarray(ball), np.ascontiguousarray(bvel), float(hl),
+                      self.keeper_depth, self.keeper_width, float(fs.goal_width), float(fs.goal_area_depth),
+                      float(fs.goal_area_width), target)
         v = drive(pos, yaw, target, bh.heading_to(pos, ball), rb, brake=6.0)
         kick = np.full(len(pos), -1.0)
         lob = np.zeros(len(pos), bool)
@@ -946,9 +1033,9 @@ class StyleTeam:
             clear_pt = self.keeper_clear_target(pos, ball)
             # A free field player ahead of the keeper takes a pass instead.
             mates = b.mates[:, k]
-            ok, lane, length = self.pass_valid(view.pos, b.mates, b.opps, b.opp_ok)
-            ok = ok[:, k] & (length[:, k] > 3.0) & (mates[..., 0] > pos[:, None, 0] + 2.0)
-            score = np.where(ok, lane[:, k] + 0.1 * mates[..., 0], -np.inf)
+            ok, lane, length = self.pass_valid(ball, mates, b.opps[:, k], b.opp_ok[:, k], np.full(len(pos), k))
+            ok = ok & (length > 3.0) & (mates[..., 0] > pos[:, None, 0] + 2.0)
+            score = np.where(ok, lane + 0.1 * mates[..., 0], -np.inf)
             j = np.argmax(score, -1)
             has = np.isfinite(score[np.arange(len(j)), j])
             pass_pt = mates[np.arange(len(j)), j]
@@ -974,91 +1061,85 @@ class StyleTeam:
         return v, kick, lob, drib
 
     def _keep_in(self, pos, yaw, v, lo, hi, actual) -> np.ndarray:
-        """(B, 3) command ``v`` with no part out of the box [lo, hi] near its sides."""
-        c, s = np.cos(yaw), np.sin(yaw)
-        wx, wy = c * v[:, 0] - s * v[:, 1], s * v[:, 0] + c * v[:, 1]
-        for axis, w in ((0, wx), (1, wy)):
-            room_hi = hi[axis] - pos[:, axis]
-            room_lo = pos[:, axis] - lo[axis]
-            cap_hi = np.sqrt(2 * 3.0 * np.maximum(room_hi, 0.0)) / self.robot.max_speed
-            cap_lo = np.sqrt(2 * 3.0 * np.maximum(room_lo, 0.0)) / self.robot.max_speed
-            w[:] = np.clip(w, -cap_lo, cap_hi)
-            w[:] = np.where(room_hi < 0, -0.3, np.where(room_lo < 0, 0.3, w))
-        out = v.copy()
-        out[:, 0] = c * wx + s * wy
-        out[:, 1] = -s * wx + c * wy
+        """(B, 3) command ``v`` with no part out of the box [lo, hi] near its sides
+        (`kernels.keep_in_rows`)."""
+        out = np.empty(v.shape)
+        K.keep_in_rows(np.ascontiguousarray(pos), np.ascontiguousarray(yaw), np.ascontiguousarray(v), lo, hi,
+                       float(self.robot.max_speed), out)
         return out
 
-    def taker_command(self, view: TeamView, b: Belief, taking: np.ndarray) -> tuple[np.ndarray, ...]:
-        """Our set piece's taker: round the ball (avoiding it) to a spot 0.5 m behind it,
-        facing where the ball goes: 1.2 m past the receiver towards the goal (it runs onto
-        it), without a receiver towards the goal, at a kickoff forwards and aside; once the
-        receiver is at its spot (or after 4 s) in onto the ball, kicker armed, dribbler
-        off: one kick, never a carry. While the ball moves it backs off to 1.2 m."""
+    def taker_command(self, view: TeamView, b: Belief, f: np.ndarray, i: np.ndarray) -> tuple[np.ndarray, ...]:
+        """Our set piece's taker (robot i of field f, M rows): (M, 3) command, (M,) kick.
+        Round the ball (`line_up`) to behind it, facing where the ball goes: 1.2 m past the
+        receiver towards the goal (it runs onto it), a volley receiver's kick point, without
+        a receiver the goal, at a kickoff forwards and aside; once the receiver is ready
+        (at its spot; a volley receiver also facing its aim) or after 4 s, in onto the ball,
+        kicker armed, dribbler off: one kick, never a carry. While the ball moves it backs
+        off to 1.2 m."""
         fs, rb = self.fs, self.robot
-        pos, yaw = view.pos, view.yaw
-        ball = b.ball
-        B, n = self.B, self.n
-        row = self._mine_rows()
-        recv = self.sp_receiver[row]                              # (B, n) the receiver each robot knows of
-        spot, clock = self.sp_spot[row], self.sp_clock[row]
-        mate = b.mates[np.arange(B)[:, None], np.arange(n)[None], np.maximum(recv, 0)]
+        M = len(f)
+        pos, yaw, ball = view.pos[f, i], view.yaw[f, i], b.ball[f, i]
+        row = self._mine_rows()[f, i]
+        recv = self.sp_receiver[row]
+        spot, clock, aim = self.sp_spot[row], self.sp_clock[row], self.sp_aim[row]
         has = recv >= 0
-        kickoff = np.broadcast_to((view.phase == KICKOFF)[:, None], (B, n))
-        corner = np.broadcast_to((view.phase == CORNER)[:, None], (B, n))
+        r = np.maximum(recv, 0)
+        mate = b.mates[f, i, r]
+        phase = view.phase[f]
+        kickoff, corner = phase == KICKOFF, phase == CORNER
         goal = np.array([fs.half_length, 0.0])
-        lead = np.where((corner | (mate[..., 0] > fs.half_length - 4.0))[..., None], 0.0, 1.2) * unit(goal - mate)
-        tgt = np.where(has[..., None], mate + lead, goal)
-        tgt = np.where((kickoff & has)[..., None], ball + np.array([1.0, 1.2]), tgt)
+        lead = np.where((corner | (mate[:, 0] > fs.half_length - 4.0))[:, None], 0.0, 1.2) * unit(goal - mate)
+        tgt = np.where(has[:, None], mate + lead, goal)
+        tgt = np.where((kickoff & has)[:, None], ball + np.array([1.0, 1.2]), tgt)
         volley = self.sp_volley[row] & has
-        aim = self.sp_aim[row]
-        kick_point = spot + 0.3 * unit(aim - spot)
-        tgt = np.where(volley[..., None], kick_point, tgt)
+        tgt = np.where(volley[:, None], spot + 0.3 * unit(aim - spot), tgt)
         dist = norm(tgt - ball)
-        power = np.where(has, roll_power(dist + 1.0, rb), 0.5)
-        power = np.where(kickoff, roll_power(1.8, rb), power)
         v_arrive = np.sqrt(2.0 ** 2 + 2 * BALL_DECEL * dist)
         power = np.where(volley, np.clip((v_arrive - rb.min_kick_speed) / (rb.flat_kick_speed - rb.min_kick_speed),
-                                         0.02, 1.0), power)
+                                         0.02, 1.0), np.where(has, roll_power(dist + 1.0, rb), 0.5))
+        power = np.where(kickoff, roll_power(1.8, rb), power)
         u = unit(tgt - ball)
-        face = bh.heading_to(ball, tgt)
-        r_yaw = view.yaw[np.arange(B)[:, None], np.maximum(recv, 0)]
+        r_yaw = view.yaw[f, r]
         set_up = (norm(mate - spot) < 0.3) & (np.abs(bh.wrap(bh.heading_to(spot, aim) - r_yaw)) < np.radians(10))
         ready = ~has | np.where(volley, set_up, norm(mate - spot) < 0.7) | (clock > 4.0) | kickoff
-        moving = norm(b.ball_vel) > 0.2
-        v, engaged = self.line_up(pos, yaw, ball, u, face, ready & ~moving)
+        moving = norm(b.ball_vel[f, i]) > 0.2
+        target, face, speed, brake, engaged = self.line_up(pos, yaw, ball, u, bh.heading_to(ball, tgt),
+                                                           ready & ~moving)
         rel = pos - ball
-        retreat = drive(pos, yaw, ball + unit(rel) * 1.2, bh.heading_to(pos, ball), rb, max_speed=0.6)
-        v = np.where(moving[..., None], retreat, v)
-        kick = np.where(engaged, power, -1.0)
-        return v, kick, np.zeros((B, n), bool)
+        target = np.where(moving[:, None], ball + unit(rel) * 1.2, target)
+        face = np.where(moving, bh.heading_to(pos, ball), face)
+        speed = np.where(moving, 0.6, speed)
+        v = drive(pos, yaw, target, face, rb, max_speed=speed, brake=brake)
+        return v, np.where(engaged, power, -1.0)
 
-    def line_up(self, pos: np.ndarray, yaw: np.ndarray, ball: np.ndarray, u: np.ndarray, face: np.ndarray,
-                go: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """(B, n, 3) command that brings a robot behind the still ``ball`` for a kick along
-        ``u`` (B, n, 2, unit), facing ``face`` (rad), and (B, n) whether it is lined up and
-        stepping in (on ``go``; once within 0.6 m it goes on): to a spot 0.8 m behind the ball, round it by a waypoint 0.9 m
-        beside it when the way passes within 0.7 m; once there and facing the kick, in
-        along the line at 0.9 m/s."""
-        rb = self.robot
+    @staticmethod
+    def line_up(pos: np.ndarray, yaw: np.ndarray, ball: np.ndarray, u: np.ndarray, face: np.ndarray, go: np.ndarray
+                ) -> tuple[np.ndarray, ...]:
+        """How a robot gets behind the still ``ball`` (M, 2) for a kick along ``u`` (M, 2,
+        unit), facing ``face`` (M,) rad: to a spot 0.8 m behind the ball, round it by a
+        waypoint 0.9 m beside it when the way passes within 0.7 m of it; on the line but not
+        yet facing the kick, it holds and turns; lined up and facing, on ``go`` (once within
+        0.6 m it goes on) in along the line at 0.9 m/s. Returns the `drive` target (M, 2),
+        face, max_speed, brake (M,) and (M,) whether it is stepping in."""
         rel = pos - ball
         back = -(rel * u).sum(-1)                                 # how far behind the ball along the kick
-        lateral = np.abs(rel[..., 0] * u[..., 1] - rel[..., 1] * u[..., 0])
+        lateral = np.abs(rel[:, 0] * u[:, 1] - rel[:, 1] * u[:, 0])
         pre = ball - u * 0.8
-        side = np.stack([-u[..., 1], u[..., 0]], -1)
-        sgn = np.sign((rel * side).sum(-1) + 1e-9)[..., None]
+        side = np.stack([-u[:, 1], u[:, 0]], -1)
+        sgn = np.sign((rel * side).sum(-1) + 1e-9)[:, None]
         detour = (point_to_segment(ball, pos, pre) < 0.7) & (back < 0.3)
-        way = np.where(detour[..., None], ball + side * sgn * 0.9 - u * 0.3, pre)
-        v = drive(pos, yaw, way, face, rb, max_speed=1.0, brake=np.where(detour, 20.0, 3.0))
+        target = np.where(detour[:, None], ball + side * sgn * 0.9 - u * 0.3, pre)
+        speed = np.ones(len(pos))
+        brake = np.where(detour, 20.0, 3.0)
         aligned = np.abs(bh.wrap(face - yaw)) < np.radians(5)
         in_line = (back > 0.2) & (back < 1.0) & (lateral < 0.08 + 0.05 * np.maximum(back - 0.3, 0.0))
         engaged = in_line & aligned & (go | (back < 0.6))
-        # On the line but not yet facing: hold there and turn.
         hold = in_line & ~aligned
-        v = np.where(hold[..., None], drive(pos, yaw, ball - u * np.maximum(back, 0.5)[..., None], face, rb,
-                                            max_speed=0.3), v)
-        step = drive(pos, yaw, ball - u * 0.1, face, rb, max_speed=0.3, brake=3.0)
-        return np.where(engaged[..., None], step, v), engaged
+        target = np.where(hold[:, None], ball - u * np.maximum(back, 0.5)[:, None], target)
+        target = np.where(engaged[:, None], ball - u * 0.1, target)
+        speed = np.where(hold | engaged, 0.3, speed)
+        brake = np.where(hold | engaged, 3.0, brake)
+        return target, face, speed, brake, engaged
 
     def _mine_rows(self) -> np.ndarray:
         """(B, n) each robot's picture row."""
@@ -1077,78 +1158,80 @@ class StyleTeam:
 
     # ------------------------------------------------------------------ rule filters
     def obey_rules(self, view: TeamView, vel: np.ndarray, role: np.ndarray) -> np.ndarray:
-        """The rule filters, last: our half until a kickoff is in play, the goal and penalty
-        areas, their set piece's circle."""
+        """The rule filters, last (`_boxes`, then their set piece's circle)."""
+        pos = view.pos
+        lo, hi = self._boxes(view, role)
+        out = np.empty(vel.shape)
+        keep_out_boxes(pos, vel, np.cos(view.yaw), np.sin(view.yaw), np.ascontiguousarray(view.vel[..., :2]), lo, hi,
+                       2.0, self.robot.max_speed, self.robot.max_accel, out)
+        opp_sp = (view.phase != PLAY) & (view.phase != DROPPED_BALL) & (view.restart_ours < 0)
+        if opp_sp.any():
+            f = np.flatnonzero(opp_sp)
+            out[f] = respect_their_circle(pos[f], view.yaw[f], out[f], view.vel[f, :, :2],
+                                          np.ascontiguousarray(self.belief.ball[f]), self.robot)
+        return out
+
+    def _geometry(self) -> np.ndarray:
+        """(8, 2, 2) [lo, hi] corners of the boxes of `_boxes` (m, team frame), cached per field."""
+        fs = self.fs
+        if getattr(self, "_geom_key", None) == fs:
+            return self._geom
+        hl, m = fs.half_length, AREA_MARGIN
+        w = fs.goal_width / 2 + 0.8
+        boxes = [[[KICKOFF_LINE, -1e3], [1e4, 1e4]], [[TAKER_LINE, -1e3], [1e4, 1e4]],
+                 [[-hl - 10.0, -w], [-hl + 0.05, w]], [[hl - 0.05, -w], [hl + 10.0, w]]]
+        for side in (-1.0, 1.0):
+            for depth, width in ((fs.goal_area_depth, fs.goal_area_width), (fs.penalty_area_depth, fs.penalty_area_width)):
+                lo, hi = [hl - depth - m, -width / 2 - m], [hl + 3.0, width / 2 + m]
+                if side < 0:
+                    lo, hi = [-hi[0], lo[1]], [-lo[0], hi[1]]
+                boxes.append([lo, hi])
+        self._geom, self._geom_key = np.array(boxes, float), fs
+        return self._geom
+
+    def _boxes(self, view: TeamView, role: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(8, B, n, 2) lo and hi corners of the boxes each robot keeps out of (far away where
+        one does not apply): until a kickoff is in play the opponents' half (beyond
+        `KICKOFF_LINE`; our kickoff's taker `TAKER_LINE`); behind either goal; with the area
+        rules both goal areas for the field players (the keeper may be in its own), the
+        opponents' for the keeper too; a penalty area for all field players but the ball
+        robot (the one going for it, a set piece's receiver, or while nobody goes for it the
+        nearest), and for a robot that has been in it `AREA_STAY` s. Our set piece's taker
+        is exempt from the areas until the ball is in play."""
         r, fs = self.rules, self.fs
         B, n = self.B, self.n
         pos = view.pos
-        los, his = [], []
-        if r is not None and r.kickoff_positions and (view.phase == KICKOFF).any():
-            line = np.where((role == TAKER) & (view.restart_ours > 0)[:, None], TAKER_LINE, KICKOFF_LINE)
-            lo = np.stack([line, np.full((B, n), -1e3)], -1)
-            lo = np.where((view.phase == KICKOFF)[:, None, None], lo, 1e4)
-            los.append(lo)
-            his.append(np.full((B, n, 2), 1e4 + 1.0))
-        hl = fs.half_length
-        w = fs.goal_width / 2 + 0.8
-        for side in (-1.0, 1.0):  # never behind a goal (round its back)
-            lo = np.array([hl - 0.05, -w]) if side > 0 else np.array([-hl - 10.0, -w])
-            hi = np.array([hl + 10.0, w]) if side > 0 else np.array([-hl + 0.05, w])
-            los.append(np.broadcast_to(lo, (B, n, 2)))
-            his.append(np.broadcast_to(hi, (B, n, 2)))
+        apply = np.zeros((8, B, n), bool)
+        apply[2:4] = True
+        if r is not None and r.kickoff_positions:
+            kick = (view.phase == KICKOFF)[:, None]
+            taker = (role == TAKER) & (view.restart_ours > 0)[:, None]
+            apply[0] = kick & ~taker
+            apply[1] = kick & taker
         if r is not None and r.area_rules:
-            lo, hi = self._area_boxes(view, role, r)
-            los += lo
-            his += hi
-        if los:
-            lo, hi = np.ascontiguousarray(np.stack(los)), np.ascontiguousarray(np.stack(his))
-            out = np.empty(vel.shape)
-            keep_out_boxes(pos, np.ascontiguousarray(vel), np.cos(view.yaw), np.sin(view.yaw),
-                           np.ascontiguousarray(view.vel[..., :2]), lo, hi, 2.0, self.robot.max_speed,
-                           self.robot.max_accel, out)
-            vel = out
-        opp_sp = ((view.phase != PLAY) & (view.phase != DROPPED_BALL) & (view.restart_ours < 0))
-        if opp_sp.any():
-            f = np.flatnonzero(opp_sp)
-            vel = vel.copy()
-            vel[f] = respect_their_circle(pos[f], view.yaw[f], vel[f], view.vel[f, :, :2],
-                                          np.ascontiguousarray(self.belief.ball[f]), self.robot)
-        return vel
-
-    def _area_boxes(self, view: TeamView, role: np.ndarray, r) -> tuple[list, list]:
-        """Boxes (lo, hi) (B, n, 2) each robot keeps out of: both goal areas for the field
-        players (the keeper may be in its own), the opponents' for the keeper too; a penalty
-        area for all field players but the ball robot (the robot nearest the ball while no
-        robot goes for it), and for a robot that has been in it `AREA_STAY` s. Our set
-        piece's taker is exempt until the ball is in play."""
-        fs, B, n = self.fs, self.B, self.n
-        pos = view.pos
-        hl = fs.half_length
-        m = AREA_MARGIN
-        in_pa = (np.abs(pos[..., 0]) > hl - fs.penalty_area_depth) & (np.abs(pos[..., 1]) < fs.penalty_area_width / 2)
-        keeper = (np.arange(n) == self.keeper)[None] & (pos[..., 0] < 0)
-        self.pa_clock = np.where(in_pa & ~keeper, self.pa_clock + view.dt, 0.0)
-        field = np.broadcast_to(self.field_player, (B, n))
-        exempt = (role == TAKER) & (view.phase != PLAY)[:, None]
-        ball_robot = role == CHASER
-        nobody = ~ball_robot.any(1)
-        ball_robot = ball_robot | (role == VOLLEY) | (role == RECEIVER)
-        d_ball = norm(pos - self.belief.ball)
-        nearest = np.argmin(np.where(field, d_ball, np.inf), 1)
-        ball_robot = ball_robot | (nobody[:, None] & (np.arange(n)[None] == nearest[:, None]) & field)
-        fresh = self.pa_clock < AREA_STAY
-        los, his = [], []
-        for side in (-1.0, 1.0):
-            for depth, width, who in ((fs.goal_area_depth, fs.goal_area_width, field | (side > 0)),
-                                      (fs.penalty_area_depth, fs.penalty_area_width, field & ~(ball_robot & fresh))):
-                lo = np.array([hl - depth - m, -width / 2 - m])
-                hi = np.array([hl + 3.0, width / 2 + m])
-                if side < 0:
-                    lo, hi = np.array([-hi[0], lo[1]]), np.array([-lo[0], hi[1]])
-                apply = who & ~exempt
-                los.append(np.where(apply[..., None], lo, 1e4))
-                his.append(np.where(apply[..., None], hi, 1e4 + 1.0))
-        return los, his
+            hl = fs.half_length
+            in_pa = (np.abs(pos[..., 0]) > hl - fs.penalty_area_depth) & (
+                np.abs(pos[..., 1]) < fs.penalty_area_width / 2)
+            field = self.field_player[None]
+            keeper = ~field & (pos[..., 0] < 0)
+            self.pa_clock = np.where(in_pa & ~keeper, self.pa_clock + view.dt, 0.0)
+            exempt = (role == TAKER) & (view.phase != PLAY)[:, None]
+            ball_robot = role == CHASER
+            nobody = ~ball_robot.any(1)
+            if nobody.any():
+                d_ball = np.where(field, norm(pos - self.belief.ball), np.inf)
+                nearest = np.arange(n)[None] == np.argmin(d_ball, 1)[:, None]
+                ball_robot = ball_robot | (nobody[:, None] & nearest & field)
+            ball_robot = ball_robot | (role == VOLLEY) | (role == RECEIVER)
+            free = (ball_robot & (self.pa_clock < AREA_STAY)) | exempt
+            apply[4] = field & ~exempt
+            apply[5] = field & ~free
+            apply[6] = ~exempt
+            apply[7] = field & ~free
+        g = self._geometry()
+        lo = np.where(apply[..., None], g[:, None, None, 0], 1e4)
+        hi = np.where(apply[..., None], g[:, None, None, 1], 1e4 + 1.0)
+        return lo, hi
 
 
 __all__ = ["StyleTeam", "Picture", "Belief", "ROLE_NAMES", "KEEPER", "CHASER", "SWEEPER", "SUPPORT", "SHAPE", "TAKER",

@@ -67,46 +67,50 @@ class KeeperTeam(StyleTeam):
     def assign(self, pic: Picture, role: np.ndarray, target: np.ndarray, engager: np.ndarray, times: np.ndarray,
                point: np.ndarray) -> None:
         fs, n = self.fs, self.n
+        k = int(self.field_player.sum())
+        if k < 2:
+            return
         F = pic.F
         hl, hw = fs.half_length, fs.half_width
-        free = np.broadcast_to(self.field_player, (F, n)) & (np.arange(n)[None] != engager[:, None])
-        k = int(self.field_player.sum())
-        ball = pic.ball
-        if k >= 2:
-            goal = np.array([-hl, 0.0])
-            s = goal + (ball - goal) * self.sweeper_share
-            x_lo = -hl + fs.penalty_area_depth + 0.6
-            s[:, 0] = np.maximum(np.minimum(s[:, 0], ball[:, 0] - self.sweeper_gap), x_lo)
-            s[:, 1] = np.clip(s[:, 1], -fs.penalty_area_width / 2, fs.penalty_area_width / 2)
-            got = self.greedy(pic.mates, free, s[:, None], role, target, SWEEPER, prefer=self.sweeper[:, None])
-            self.sweeper = got[:, 0]
-            free &= np.arange(n)[None] != got[:, :1]
-        supporters = k - 1 if k >= 2 else 0  # as many spots as can be free (no ball robot: one more)
-        if supporters:
-            x = np.clip(ball[:, 0] + self.support_ahead, -hl + 4.0, hl - 1.0)
-            # In order of importance: towards the middle, the other side, further up the middle.
-            side = np.where(ball[:, 1] >= 0, -1.0, 1.0)
+        free = self.field_player[None] & (np.arange(n)[None] != engager[:, None])
+        bx, by = pic.ball[:, 0], pic.ball[:, 1]
+        # Spots in order of importance: the sweeper's, then the supporters' (as many as can
+        # be free: with no robot on the ball one more): towards the middle, the other side,
+        # further up the middle.
+        spots = np.empty((F, k, 2))
+        s = self.sweeper_share
+        spots[:, 0, 0] = np.maximum(np.minimum(-hl + (bx + hl) * s, bx - self.sweeper_gap),
+                                    -hl + fs.penalty_area_depth + 0.6)
+        spots[:, 0, 1] = np.clip(by * s, -fs.penalty_area_width / 2, fs.penalty_area_width / 2)
+        if k > 1:
+            x = np.clip(bx + self.support_ahead, -hl + 4.0, hl - 1.0)
+            side = np.where(by >= 0, -1.0, 1.0)
             w = self.support_wide
-            ys = np.stack([ball[:, 1] + side * w, ball[:, 1] - side * w, ball[:, 1] + side * 0.3 * w], -1)
-            xs = np.stack([x, x, x + 2.5], -1)
-            # Near a side line the line shifts in.
             lim = hw - 1.0
-            ys = ys - np.maximum(ys[:, :2].max(1, keepdims=True) - lim, 0) + np.maximum(-lim - ys[:, :2].min(1, keepdims=True), 0)
-            spots = np.stack([np.minimum(xs, hl - 1.0), np.clip(ys, -hw + 1.0, hw - 1.0)], -1)[:, :supporters]
-            spots = self.outside_areas(spots)
-            self.greedy(pic.mates, free, spots, role, target, SUPPORT)
+            y1, y2 = by + side * w, by - side * w
+            shift = np.maximum(np.maximum(y1, y2) - lim, 0) - np.maximum(-lim - np.minimum(y1, y2), 0)
+            sup = np.stack([np.stack([x, y1 - shift], -1), np.stack([x, y2 - shift], -1),
+                            np.stack([np.minimum(x + 2.5, hl - 1.0), by + side * 0.3 * w - shift], -1)], 1)
+            sup[..., 1] = np.clip(sup[..., 1], -hw + 1.0, hw - 1.0)
+            spots[:, 1:] = self.outside_areas(sup[:, :k - 1])
+        codes = np.full(k, SUPPORT)
+        codes[0] = SWEEPER
+        prefer = np.full((F, k), -1)
+        prefer[:, 0] = self.sweeper
+        got = self.greedy(pic.mates, free, spots, role, target, codes, prefer=prefer)
+        self.sweeper = got[:, 0]
 
-    def pass_choice(self, pos: np.ndarray, mates: np.ndarray, opps: np.ndarray, opp_ok: np.ndarray,
-                    need: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        ok, lane, length = self.pass_valid(pos, mates, opps, opp_ok)
-        ahead = mates[..., 0] - pos[:, :, None, 0]
+    def pass_choice(self, src: np.ndarray, mates: np.ndarray, opps: np.ndarray, opp_ok: np.ndarray,
+                    need: np.ndarray, me: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The widest, most forward pass on; now when the ball has to go or when the
+        receiver is ``better`` m further forward with a lane of 1.5 m."""
+        ok, lane, length = self.pass_valid(src, mates, opps, opp_ok, me)
+        ahead = mates[..., 0] - src[:, None, 0]
         score = np.where(ok, np.minimum(lane, 2.0) + 0.35 * ahead - 0.05 * length, -np.inf)
         j = np.argmax(score, -1)
-        best = np.take_along_axis(score, j[..., None], -1)[..., 0]
-        has = np.isfinite(best)
-        lane_j = np.take_along_axis(lane, j[..., None], -1)[..., 0]
-        ahead_j = np.take_along_axis(ahead, j[..., None], -1)[..., 0]
-        now = need | ((ahead_j > self.better) & (lane_j > 1.5))
+        rows = np.arange(len(j))
+        has = np.isfinite(score[rows, j])
+        now = need | ((ahead[rows, j] > self.better) & (lane[rows, j] > 1.5))
         return np.where(has, j, -1), now
 
 

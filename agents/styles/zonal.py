@@ -149,19 +149,18 @@ class ZonalTeam(StyleTeam):
         target[hold] = spots[hold]
 
     # ------------------------------------------------------------------ ball play
-    def pass_choice(self, pos: np.ndarray, mates: np.ndarray, opps: np.ndarray, opp_ok: np.ndarray,
-                    need: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        ok, lane, length = self.pass_valid(pos, mates, opps, opp_ok)
-        ahead = mates[..., 0] - pos[:, :, None, 0]
-        fwd = ok & (ahead > self.forward)
-        score = np.where(fwd, mates[..., 0], -np.inf)
-        j = np.argmax(score, -1)
-        has = np.isfinite(np.take_along_axis(score, j[..., None], -1)[..., 0])
-        # Needing to let the ball go: any valid pass, the most advanced.
-        any_score = np.where(ok, mates[..., 0], -np.inf)
-        j_any = np.argmax(any_score, -1)
-        has_any = np.isfinite(np.take_along_axis(any_score, j_any[..., None], -1)[..., 0])
-        to = np.where(has, j, np.where(need & has_any, j_any, -1))
+    def pass_choice(self, src: np.ndarray, mates: np.ndarray, opps: np.ndarray, opp_ok: np.ndarray,
+                    need: np.ndarray, me: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The most advanced teammate at least ``forward`` m further up with a pass on, at
+        once; having to let the ball go, the most advanced with any pass on."""
+        ok, lane, length = self.pass_valid(src, mates, opps, opp_ok, me)
+        ahead = mates[..., 0] - src[:, None, 0]
+        rows = np.arange(len(src))
+        fwd = np.where(ok & (ahead > self.forward), mates[..., 0], -np.inf)
+        j = np.argmax(fwd, -1)
+        any_ok = np.where(ok, mates[..., 0], -np.inf)
+        j_any = np.argmax(any_ok, -1)
+        to = np.where(np.isfinite(fwd[rows, j]), j, np.where(need & np.isfinite(any_ok[rows, j_any]), j_any, -1))
         return to, to >= 0
 
     def clear_choice(self, src: np.ndarray, mates: np.ndarray, opps: np.ndarray, opp_ok: np.ndarray,
