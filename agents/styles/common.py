@@ -937,8 +937,13 @@ class StyleTeam:
         err = np.abs(bh.wrap(bh.heading_to(pos, point) - yaw))
         tol = np.where(kind == SHOT, np.clip(np.arctan2(0.3, norm(point - pos)), 0.04, 0.12),
                        np.where(kind == PASS, np.radians(5.0), np.radians(40.0)))
-        lane_ok = bh.line_clear(pos[:, None], yaw[:, None], obstacles[:, :, self.n:], obstacle_ok[:, :, self.n:],
-                                length=0.8)[:, 0] | (kind == CLEAR)
+        # No opponent in the ball's first metre (a clearance: its first half metre, a lob rises).
+        rel = b.opps[f, i] - pos[:, None]
+        c, sn = np.cos(yaw)[:, None], np.sin(yaw)[:, None]
+        fwd = c * rel[..., 0] + sn * rel[..., 1]
+        lat = np.abs(c * rel[..., 1] - sn * rel[..., 0])
+        reach = np.where(kind == CLEAR, 0.75, 1.1)[:, None]
+        lane_ok = ~(b.opp_ok[f, i] & (fwd > 0.1) & (fwd < reach) & (lat < 0.6)).any(-1)
         v = np.zeros((M, 3))
         k = np.full(M, -1.0)
         lb = np.zeros(M, bool)
