@@ -31,7 +31,7 @@ import dataclasses
 import numpy as np
 
 from agents.cambada import behaviours as bh
-from agents.cambada.kernels import keep_out_boxes
+from agents.cambada.kernels import keep_out_boxes, keep_out_circles
 from agents.cambada.passing import kick_power
 from agents.cambada.setplays import respect_their_circle
 from agents.styles import kernels as K
@@ -59,6 +59,9 @@ KICKOFF_LINE = -0.3
 """Until a kickoff is in play no robot heads past this x, m (the taker: `TAKER_LINE`)."""
 TAKER_LINE = -0.12
 """Our kickoff taker keeps its centre at x <= this until the ball is in play, m."""
+OFF_BALL = 1.0
+"""At our set piece every robot but the taker, and in play the taker until another robot
+touched the ball, keep this far from it, m."""
 AREA_MARGIN = 0.3
 """Robots keep their centres this far outside the areas they may not be in, m."""
 AREA_STAY = 8.0
@@ -410,7 +413,9 @@ class StyleTeam:
             pic.phase == PLAY)
         restart = pic.phase != PLAY
         if went_live.any() or (self.barred >= 0).any():
-            self.barred = np.where(went_live, self.sp_taker, self.barred)
+            # Barred: the robot that put our set piece in play (the referee's taker: the last
+            # toucher then, normally our taker).
+            self.barred = np.where(went_live, pic.last_touch, self.barred)
             self.barred = np.where(restart | (pic.last_touch != self.barred), -1, self.barred)
         # The volley: from the moment the set piece goes into play until the receiver touched
         # the ball, an opponent did, the ball stopped or passed it, or `VOLLEY_TIME`.
@@ -603,6 +608,11 @@ class StyleTeam:
             rf = f[self.sp_receiver[f] >= 0]
             role[rf, self.sp_receiver[rf]] = RECEIVER
             target[rf, self.sp_receiver[rf]] = self.sp_spot[rf]
+        if sp.any():  # nobody but the taker near the ball
+            f = np.flatnonzero(sp)
+            out = target[f] - pic.ball[f, None]
+            near = (norm(out) < OFF_BALL + 0.3) & (role[f] != TAKER)
+            target[f] = np.where(near[..., None], pic.ball[f, None] + unit(out) * (OFF_BALL + 0.3), target[f])
         vf = np.flatnonzero(self.volley >= 0)
         if len(vf):
             role[vf, self.volley[vf]] = VOLLEY
@@ -898,6 +908,7 @@ class StyleTeam:
         if len(f):
             vel[f, i], kick[f, i] = self.taker_command(view, b, f, i)
             drib[f, i] = lob[f, i] = False
+        self._release(view, b, role, vel, kick, drib)
         # Lost ball (sensing): turn to look for it.
         lost = b.ball_age > BALL_LOST
         if lost.any():
@@ -986,24 +997,32 @@ class StyleTeam:
                                 rb, speed=0.6, mask=carry[:, None])
                 v = np.where(carry[:, None], dr.vel[:, 0], v)
                 d = d | carry
-        # Near the dribble limit (in contact, held or not): let the ball go, a soft kick if
-        # not facing our goal, and step off it sideways (to the side with the nearer
-        # opponent further away), whatever the plan.
-        r = self.rules
-        if r is not None and r.dribble_limit > 0:
-            last = (np.asarray(view.carried)[f, i] > r.dribble_limit - 0.9) & (k <= 0)
-            if last.any():
-                upfield = np.abs(bh.wrap(yaw)) < np.radians(100)
-                k = np.where(last & upfield, 0.3, k)
-                d = d & ~last
-                back = unit(pos - ball)
-                side = np.stack([-back[:, 1], back[:, 0]], -1)
-                opps = b.opps[f, i]
-                near = np.argmin(np.where(b.opp_ok[f, i], norm(opps - pos[:, None]), np.inf), -1)
-                sgn = -np.sign(((opps[np.arange(M), near] - pos) * side).sum(-1) + 1e-9)[:, None]
-                away = drive(pos, yaw, pos + back + 1.5 * sgn * side, yaw, rb)
-                v = np.where(last[:, None], away, v)
         vel[f, i], kick[f, i], lob[f, i], drib[f, i] = v, k, lb, d
+
+    def _release(self, view: TeamView, b: Belief, role: np.ndarray, vel: np.ndarray, kick: np.ndarray,
+                 drib: np.ndarray) -> None:
+        """Any field robot near the dribble limit (``view.carried`` within 0.9 m of it, in
+        contact with the ball whether it holds it or is pushed along with it) lets the ball
+        go, whatever its role: dribbler off, a soft kick if it is not facing our goal (and
+        not kicking anyway), and it steps off sideways, to the side with the nearer
+        opponent further away. Written into ``vel``, ``kick``, ``drib`` (B, n)."""
+        r = self.rules
+        if r is None or r.dribble_limit <= 0:
+            return
+        last = (np.asarray(view.carried) > r.dribble_limit - 0.9) & self.field_player[None] & (role != TAKER)
+        if not last.any():
+            return
+        f, i = np.nonzero(last)
+        pos, yaw, ball = view.pos[f, i], view.yaw[f, i], b.ball[f, i]
+        upfield = np.abs(bh.wrap(yaw)) < np.radians(100)
+        kick[f, i] = np.where(upfield & (kick[f, i] <= 0), 0.3, kick[f, i])
+        drib[f, i] = False
+        back = unit(pos - ball)
+        side = np.stack([-back[:, 1], back[:, 0]], -1)
+        opps = b.opps[f, i]
+        near = np.argmin(np.where(b.opp_ok[f, i], norm(opps - pos[:, None]), np.inf), -1)
+        sgn = -np.sign(((opps[np.arange(len(f)), near] - pos) * side).sum(-1) + 1e-9)[:, None]
+        vel[f, i] = drive(pos, yaw, pos + back + 1.5 * sgn * side, yaw, self.robot)
 
     def clamp_field(self, p: np.ndarray, margin: float = 0.5) -> np.ndarray:
         fs = self.fs
@@ -1169,6 +1188,18 @@ class StyleTeam:
         out = np.empty(vel.shape)
         keep_out_boxes(pos, vel, np.cos(view.yaw), np.sin(view.yaw), np.ascontiguousarray(view.vel[..., :2]), lo, hi,
                        2.0, self.robot.max_speed, self.robot.max_accel, out)
+        # Off the ball: at our set piece everyone but the taker (nobody else puts it in play),
+        # in play the barred taker (no second touch), `OFF_BALL` m.
+        own_sp = (view.phase != PLAY) & (view.phase != DROPPED_BALL) & (view.restart_ours > 0)
+        row = self._mine_rows()
+        off = (own_sp[:, None] & (role != TAKER)) | (np.arange(self.n)[None] == self.barred[row])
+        if off.any():
+            f = np.flatnonzero(off.any(1))
+            centre = np.where(off[f, :, None], self.belief.ball[f], 1e6)
+            sub = np.empty((len(f), self.n, 3))
+            keep_out_circles(pos[f], out[f], np.cos(view.yaw[f]), np.sin(view.yaw[f]),
+                             np.ascontiguousarray(view.vel[f, :, :2]), centre, OFF_BALL, self.robot.max_accel, sub)
+            out[f] = sub
         opp_sp = (view.phase != PLAY) & (view.phase != DROPPED_BALL) & (view.restart_ours < 0)
         if opp_sp.any():
             f = np.flatnonzero(opp_sp)
