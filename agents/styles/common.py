@@ -762,10 +762,10 @@ class StyleTeam:
         return ok & ~in_pa, clear, length
 
     def pass_choice(self, src: np.ndarray, mates: np.ndarray, opps: np.ndarray, opp_ok: np.ndarray,
-                    need: np.ndarray, me: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """(M,) the teammate robot ``me`` (M,) with the ball at ``src`` (M, 2) would pass to
-        (-1: none) and (M,) whether it should pass now rather than keep the ball; ``need``
-        (M,) bool: it has to let the ball go. A style's rule."""
+                    need: np.ndarray, me: np.ndarray, yaw: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(M,) the teammate robot ``me`` (M,) heading ``yaw`` (M,) with the ball at ``src``
+        (M, 2) would pass to (-1: none) and (M,) whether it should pass now rather than keep
+        the ball; ``need`` (M,) bool: it has to let the ball go. A style's rule."""
         raise NotImplementedError
 
     def clear_choice(self, src: np.ndarray, mates: np.ndarray, opps: np.ndarray, opp_ok: np.ndarray,
@@ -815,8 +815,10 @@ class StyleTeam:
         shoot = counts & (gdist < self.shot_range) & ((shot_clear > 0.35) | (gdist < 2.5))
         limit = self.near_limit(view, f, i)
         pressure = np.where(opp_ok, norm(opps - src[:, None]), np.inf).min(-1) < 1.2
-        need = limit | ~counts | pressure
-        to, now = self.pass_choice(src, mates, opps, opp_ok, need, i)
+        # The ball has to go: near the dribble limit, an opponent at it, or a goal would not
+        # count yet and we are within reach of a shot (further out it is carried on).
+        need = limit | pressure | (~counts & (gdist < self.shot_range + 1.0))
+        to, now = self.pass_choice(src, mates, opps, opp_ok, need, i, view.yaw[f, i])
         want_clear, clear_pt, clear_power, clear_lob = self.clear_choice(src, mates, opps, opp_ok, need, pressure)
         kind = np.where(shoot, SHOT, np.where((to >= 0) & now, PASS, np.where(limit | want_clear, CLEAR, DRIBBLE)))
         mate_pt = mates[rows, np.maximum(to, 0)]

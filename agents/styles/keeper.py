@@ -23,7 +23,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from agents.styles.common import SUPPORT, SWEEPER, Picture, StyleTeam, norm
+from agents.cambada import behaviours as bh
+from agents.styles.common import SUPPORT, SWEEPER, Picture, StyleTeam
 
 
 class KeeperTeam(StyleTeam):
@@ -101,12 +102,16 @@ class KeeperTeam(StyleTeam):
         self.sweeper = got[:, 0]
 
     def pass_choice(self, src: np.ndarray, mates: np.ndarray, opps: np.ndarray, opp_ok: np.ndarray,
-                    need: np.ndarray, me: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """The widest, most forward pass on; now when the ball has to go or when the
-        receiver is ``better`` m further forward with a lane of 1.5 m."""
+                    need: np.ndarray, me: np.ndarray, yaw: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The pass on with the best score: its lane's clearance (up to 2 m), 0.35 per metre
+        the receiver is further forward, less 0.05 per metre of length and 0.5 per radian
+        the robot has to turn; now when the ball has to go or when the receiver is
+        ``better`` m further forward with a lane of 1.5 m."""
         ok, lane, length = self.pass_valid(src, mates, opps, opp_ok, me)
         ahead = mates[..., 0] - src[:, None, 0]
-        score = np.where(ok, np.minimum(lane, 2.0) + 0.35 * ahead - 0.05 * length, -np.inf)
+        to = mates - src[:, None]
+        turn = np.abs(bh.wrap(np.arctan2(to[..., 1], to[..., 0]) - yaw[:, None]))
+        score = np.where(ok, np.minimum(lane, 2.0) + 0.35 * ahead - 0.05 * length - 0.5 * turn, -np.inf)
         j = np.argmax(score, -1)
         rows = np.arange(len(j))
         has = np.isfinite(score[rows, j])

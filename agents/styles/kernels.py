@@ -239,15 +239,17 @@ def shot_rows(src, opps, opp_ok, ys, x_goal, pt_out, clear_out):
 @_jit
 def keeper_rows(pos, ball, ball_vel, half_length, depth, width, goal_width, ga_depth, ga_width, target_out):
     """`common.StyleTeam.keeper_command`'s target for B keepers: pos, ball, ball_vel (B, 2);
-    the arc spot (ellipse of semi-axes depth, width before the goal centre, on the line to
-    the ball), or where a ball rolling at the goal crosses the arc's front line (or the
+    the arc spot (where the line from the goal centre to the ball crosses the ellipse of
+    semi-axes depth, width round the goal centre), or where a ball rolling at the goal crosses the arc's front line (or the
     nearest point of its path in the goal area when that is nearer); writes target_out (B, 2)."""
     gx = -half_length
     for b in range(pos.shape[0]):
         rx, ry = ball[b, 0] - gx, ball[b, 1]
         ang = math.atan2(ry, max(rx, 1e-3))
         ang = min(max(ang, -1.35), 1.35)
-        tx, ty = gx + depth * math.cos(ang), width * math.sin(ang)
+        c, s = math.cos(ang), math.sin(ang)
+        rr = 1.0 / math.sqrt((c / depth) ** 2 + (s / width) ** 2)  # the ellipse along the ray to the ball
+        tx, ty = gx + rr * c, rr * s
         vx, vy = ball_vel[b, 0], ball_vel[b, 1]
         line_x = gx + depth
         vxn = min(vx, -1e-3)

@@ -150,7 +150,7 @@ class ZonalTeam(StyleTeam):
 
     # ------------------------------------------------------------------ ball play
     def pass_choice(self, src: np.ndarray, mates: np.ndarray, opps: np.ndarray, opp_ok: np.ndarray,
-                    need: np.ndarray, me: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+                    need: np.ndarray, me: np.ndarray, yaw: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """The most advanced teammate at least ``forward`` m further up with a pass on, at
         once; having to let the ball go, the most advanced with any pass on."""
         ok, lane, length = self.pass_valid(src, mates, opps, opp_ok, me)
