@@ -834,13 +834,17 @@ class StyleTeam:
         keep = hold & (commit >= 0) & (clock < 1.5)
         keep &= (commit != PASS) | (commit_to >= 0)
         keep &= (commit != SHOT) | counts
-        kept_pt = np.where((commit == PASS)[:, None], mates[rows, np.maximum(commit_to, 0)], aim)
+        # A committed pass keeps its aim while the receiver stays within 1 m of it (a
+        # holder turning with the ball needs a still target), else re-aims at the receiver.
+        receiver = mates[rows, np.maximum(commit_to, 0)]
+        moved = norm(receiver - aim) > 1.0
+        kept_pt = np.where(((commit == PASS) & moved)[:, None], receiver, aim)
         # A committed dribble gives way to a shot or a needed release.
         keep &= (commit != DRIBBLE) | ((kind == DRIBBLE) & ~limit)
         kind = np.where(keep, commit, kind)
         point = np.where(keep[:, None], np.where((kind == DRIBBLE)[:, None], drib, kept_pt), point)
         to = np.where(keep, commit_to, to)
-        fresh = hold & ~keep
+        fresh = hold & (~keep | ((kind == PASS) & moved))
         self.commit[f, i] = np.where(hold, kind, -1)
         self.commit_to[f, i] = np.where(hold & (kind == PASS), to, -1)
         self.commit_aim[f, i] = np.where(fresh[:, None], point, aim)
@@ -949,7 +953,7 @@ class StyleTeam:
             kind[near], point[near], power[near], lobbed[near] = self.ball_plan(view, b, f[near], i[near])
         err = np.abs(bh.wrap(bh.heading_to(pos, point) - yaw))
         tol = np.where(kind == SHOT, np.clip(np.arctan2(0.3, norm(point - pos)), 0.04, 0.12),
-                       np.where(kind == PASS, np.radians(5.0), np.radians(40.0)))
+                       np.where(kind == PASS, np.radians(7.0), np.radians(40.0)))
         # No opponent in the ball's first metre (a clearance: its first half metre, a lob rises).
         rel = b.opps[f, i] - pos[:, None]
         c, sn = np.cos(yaw)[:, None], np.sin(yaw)[:, None]
