@@ -66,6 +66,11 @@ AREA_MARGIN = 0.3
 """Robots keep their centres this far outside the areas they may not be in, m."""
 AREA_STAY = 8.0
 """A robot leaves a penalty area after this long in it, s (the rule: 10 s)."""
+RELEASE_HOLDING = 0.9
+"""A holder this close to the dribble limit lets the ball go whatever it planned, m."""
+RELEASE_CONTACT = 1.6
+"""A robot in contact with the ball without holding it (pushed along with it by an
+opponent) lets it go this far before the dribble limit, m: being pushed, it cannot stop."""
 DRIBBLE_MARGIN = 0.7
 """A holder lets the ball go this far (plus its braking distance) before the dribble limit, m."""
 OPP_MEMORY = 2.0
@@ -1007,15 +1012,16 @@ class StyleTeam:
 
     def _release(self, view: TeamView, b: Belief, role: np.ndarray, vel: np.ndarray, kick: np.ndarray,
                  drib: np.ndarray) -> None:
-        """Any field robot near the dribble limit (``view.carried`` within 0.9 m of it, in
-        contact with the ball whether it holds it or is pushed along with it) lets the ball
-        go, whatever its role: dribbler off, a soft kick if it is not facing our goal (and
-        not kicking anyway), and it steps off sideways, to the side with the nearer
-        opponent further away. Written into ``vel``, ``kick``, ``drib`` (B, n)."""
+        """Any field robot near the dribble limit (``view.carried`` within `RELEASE_HOLDING`
+        of it while it holds the ball, `RELEASE_CONTACT` while it is in contact without
+        holding it: pushed along with it in a contest) lets the ball go, whatever its role:
+        dribbler off, a soft kick if it is not facing our goal (and not kicking anyway),
+        and it backs straight off the ball. Written into ``vel``, ``kick``, ``drib`` (B, n)."""
         r = self.rules
         if r is None or r.dribble_limit <= 0:
             return
-        last = (np.asarray(view.carried) > r.dribble_limit - 0.9) & self.field_player[None] & (role != TAKER)
+        margin = np.where(view.holding, RELEASE_HOLDING, RELEASE_CONTACT)
+        last = (np.asarray(view.carried) > r.dribble_limit - margin) & self.field_player[None] & (role != TAKER)
         if not last.any():
             return
         f, i = np.nonzero(last)
@@ -1023,12 +1029,7 @@ class StyleTeam:
         upfield = np.abs(bh.wrap(yaw)) < np.radians(100)
         kick[f, i] = np.where(upfield & (kick[f, i] <= 0), 0.3, kick[f, i])
         drib[f, i] = False
-        back = unit(pos - ball)
-        side = np.stack([-back[:, 1], back[:, 0]], -1)
-        opps = b.opps[f, i]
-        near = np.argmin(np.where(b.opp_ok[f, i], norm(opps - pos[:, None]), np.inf), -1)
-        sgn = -np.sign(((opps[np.arange(len(f)), near] - pos) * side).sum(-1) + 1e-9)[:, None]
-        vel[f, i] = drive(pos, yaw, pos + back + 1.5 * sgn * side, yaw, self.robot)
+        vel[f, i] = drive(pos, yaw, pos + unit(pos - ball), yaw, self.robot)
 
     def clamp_field(self, p: np.ndarray, margin: float = 0.5) -> np.ndarray:
         fs = self.fs
