@@ -59,6 +59,11 @@ KICKOFF_LINE = -0.3
 """Until a kickoff is in play no robot heads past this x, m (the taker: `TAKER_LINE`)."""
 TAKER_LINE = -0.12
 """Our kickoff taker keeps its centre at x <= this until the ball is in play, m."""
+HOLD_STILL = 0.3
+"""While a teammate holds the ball the robots placing themselves move at most at this
+fraction of the top speed (a pass needs a still receiver)."""
+KICK_AWAY = 0.4
+"""Dribbler off this long after a kick (the ball is still in the kick zone next cycle), s."""
 OFF_BALL = 1.0
 """At our set piece every robot but the taker, and in play the taker until another robot
 touched the ball, keep this far from it, m."""
@@ -284,6 +289,8 @@ class StyleTeam:
         self.commit_aim = np.zeros((B, n, 2))     # its shot or clearance point
         self.commit_clock = np.zeros((B, n))      # s since the commitment
         self.role = np.full((B, n), SUPPORT)
+        self.kick_clock = np.full((B, n), np.inf)  # s since the robot last kicked the ball
+        self.prev_kick = np.zeros((B, n), bool)    # it commanded a kick last cycle
         self.last_plan = None
 
     def _memory(self, F: int) -> None:
@@ -335,6 +342,8 @@ class StyleTeam:
             self.style_reset_rows(rows)
             self.pa_clock[start] = 0.0
             self.commit[start] = -1
+            self.kick_clock[start] = np.inf
+            self.prev_kick[start] = False
         self.view = view
         self.belief = self._believe(view)
         pic = self._picture(view, self.belief)
@@ -582,8 +591,7 @@ class StyleTeam:
             rows = np.arange(F)
             lt = np.maximum(pic.last_touch, 0)
             rel = pic.ball - pic.mates[rows, lt]
-            away = fast & (pic.last_touch >= 0) & ((rel * pic.ball_vel).sum(-1) > 0) & (norm(rel) > 0.5) & \
-                ~pic.holding[rows, lt]
+            away = fast & (pic.last_touch >= 0) & ((rel * pic.ball_vel).sum(-1) > 0) & ~pic.holding[rows, lt]
             ok = ok & ~(away[:, None] & (idx == lt[:, None]))
         return ok
 
@@ -839,10 +847,10 @@ class StyleTeam:
         keep = hold & (commit >= 0) & (clock < 1.5)
         keep &= (commit != PASS) | (commit_to >= 0)
         keep &= (commit != SHOT) | counts
-        # A committed pass keeps its aim while the receiver stays within 1 m of it (a
+        # A committed pass keeps its aim while the receiver stays within 0.6 m of it (a
         # holder turning with the ball needs a still target), else re-aims at the receiver.
         receiver = mates[rows, np.maximum(commit_to, 0)]
-        moved = norm(receiver - aim) > 1.0
+        moved = norm(receiver - aim) > 0.6
         kept_pt = np.where(((commit == PASS) & moved)[:, None], receiver, aim)
         # A committed dribble gives way to a shot or a needed release.
         keep &= (commit != DRIBBLE) | ((kind == DRIBBLE) & ~limit)
@@ -881,8 +889,11 @@ class StyleTeam:
         placing &= ~((role == RECEIVER) & self.sp_volley[self._mine_rows()])
         if placing.any():
             target = self.clamp_field(target)
+            # While a teammate holds the ball the others move slowly: a pass needs a still
+            # receiver (the holder turns with the ball towards where it is).
+            slow = hold.any(1, keepdims=True) & ~hold & (view.phase == PLAY)[:, None]
             v = bh.move(pos, yaw, target, face_ball, obstacles, obstacle_ok, rb, ball=ball, ball_radius=0.6,
-                        max_speed=1.0, mask=placing)
+                        max_speed=np.where(slow, HOLD_STILL, 1.0), mask=placing)
             vel = np.where(placing[..., None], v, vel)
         # A volley set play's receiver: at its spot (once the pass is under way, where the
         # ball's path crosses its kick point), facing its aim, kicker armed.
@@ -924,6 +935,14 @@ class StyleTeam:
         lost = b.ball_age > BALL_LOST
         if lost.any():
             vel[..., 2] = np.where(lost, 0.4, vel[..., 2])
+        # A kicked ball is still in the kicker's zone at the next cycle: no dribbler for
+        # `KICK_AWAY` s after a kick, or the robot would catch it again.
+        # (Kicked: it commanded a kick last cycle and the ball now leaves it fast.)
+        rel = ball - pos
+        fired = self.prev_kick & (norm(bvel) > 1.2) & ((rel * bvel).sum(-1) > 0) & (norm(rel) < 0.8)
+        self.kick_clock = np.where(fired, 0.0, self.kick_clock + view.dt)
+        drib &= self.kick_clock >= KICK_AWAY
+        self.prev_kick = kick > 0
         vel = self.obey_rules(view, vel, role)
         out = np.empty((B, n, ACT_DIM))
         out[..., :3] = vel
