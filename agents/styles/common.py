@@ -603,6 +603,19 @@ class StyleTeam:
         times, point = self.reach(pic)
         ok = self.eligible(pic)
         engager = self.choose_engager(pic, times, ok)
+        # In a penalty area the ball robot does not change while the ball stays there: a
+        # second robot of ours in it would be one too many.
+        last = self.engager
+        if (last >= 0).any():
+            fs = self.fs
+            rows = np.arange(F)
+            lp = pic.mates[rows, np.maximum(last, 0)]
+            pa_x, pa_y = fs.half_length - fs.penalty_area_depth - 0.5, fs.penalty_area_width / 2 + 0.5
+            in_pa = (np.abs(lp[:, 0]) > pa_x) & (np.abs(lp[:, 1]) < pa_y)
+            ball_there = (np.abs(pic.ball[:, 0]) > pa_x) & (np.abs(pic.ball[:, 1]) < pa_y) & (
+                np.sign(pic.ball[:, 0]) == np.sign(lp[:, 0]))
+            stay = (last >= 0) & in_pa & ball_there & ok[rows, np.maximum(last, 0)]
+            engager = np.where(stay, last, engager)
         self.keeper_go = self.keeper_takes(pic, engager)
         engager[pic.own_sp | ~pic.ball_known | (self.volley >= 0) | self.keeper_go] = -1
         live = ~pic.own_sp & ~pic.opp_sp
