@@ -46,6 +46,8 @@ ROLE_NAMES = ("keeper", "chaser", "sweeper", "support", "shape", "taker", "recei
 keeper style's sweeper and supporters; the zonal style's robots holding shape; our set
 piece's taker and receiver; the robot standing off the ball at their set piece; the
 receiver of a volley set play once the pass is under way (`StyleTeam.volley_spot`)."""
+PLACES = np.isin(np.arange(9), [SWEEPER, SUPPORT, SHAPE, RECEIVER, BLOCK])
+"""Roles that place themselves at their target (`StyleTeam.plan`), by role index."""
 VOLLEY_TIME = 2.5
 """Longest a volley set play's receiver waits for the pass once the ball is in play, s."""
 
@@ -888,9 +890,8 @@ class StyleTeam:
         B, n, m = self.B, self.n, self.m
         pos, yaw, hold = view.pos, view.yaw, view.holding
         vel2 = view.vel[..., :2]
-        others = ~np.eye(n, dtype=bool)[None]
         obstacles = np.concatenate([b.mates, b.opps], axis=2)
-        obstacle_ok = np.concatenate([np.broadcast_to(others, (B, n, n)), b.opp_ok], axis=2)
+        obstacle_ok = np.concatenate([self._others(), b.opp_ok], axis=2)
         ball, bvel = b.ball, b.ball_vel
         vel = np.zeros((B, n, 3))
         kick = np.full((B, n), -1.0)
@@ -898,20 +899,19 @@ class StyleTeam:
         drib = np.zeros((B, n), bool)
         face_ball = bh.heading_to(pos, ball)
         # Positioning roles.
-        placing = (role == SUPPORT) | (role == SWEEPER) | (role == SHAPE) | (role == RECEIVER) | (role == BLOCK)
-        placing &= ~((role == RECEIVER) & self.sp_volley[self._mine_rows()])
+        row = self._mine_rows()
+        vol = self.sp_volley[row]
+        placing = PLACES[role] & ~((role == RECEIVER) & vol)
         if placing.any():
             target = self.clamp_field(target)
             # While a teammate holds the ball the others move slowly: a pass needs a still
             # receiver (the holder turns with the ball towards where it is).
             slow = hold.any(1, keepdims=True) & ~hold & (view.phase == PLAY)[:, None]
-            v = bh.move(pos, yaw, target, face_ball, obstacles, obstacle_ok, rb, ball=ball, ball_radius=0.6,
-                        max_speed=np.where(slow, HOLD_STILL, 1.0), mask=placing)
-            vel = np.where(placing[..., None], v, vel)
+            vel = bh.move(pos, yaw, target, face_ball, obstacles, obstacle_ok, rb, ball=ball, ball_radius=0.6,
+                          max_speed=np.where(slow, HOLD_STILL, 1.0), mask=placing)  # zeros elsewhere
         # A volley set play's receiver: at its spot (once the pass is under way, where the
         # ball's path crosses its kick point), facing its aim, kicker armed.
-        row = self._mine_rows()
-        volleying = ((role == RECEIVER) & self.sp_volley[row]) | (role == VOLLEY)
+        volleying = ((role == RECEIVER) & vol) | (role == VOLLEY)
         if volleying.any():
             aim = self.sp_aim[row]
             h = unit(aim - pos)
@@ -1204,12 +1204,22 @@ class StyleTeam:
         brake = np.where(hold | engaged, 3.0, brake)
         return target, face, speed, brake, engaged
 
+    def _others(self) -> np.ndarray:
+        """(B, n, n) bool: robot j is not robot i (cached)."""
+        if getattr(self, "_others_shape", None) != (self.B, self.n):
+            self._others_cache = np.broadcast_to(~np.eye(self.n, dtype=bool)[None], (self.B, self.n, self.n))
+            self._others_shape = (self.B, self.n)
+        return self._others_cache
+
     def _mine_rows(self) -> np.ndarray:
-        """(B, n) each robot's picture row."""
-        B, n = self.B, self.n
-        if self.F == B:
-            return np.broadcast_to(np.arange(B)[:, None], (B, n))
-        return np.arange(B)[:, None] * n + np.arange(n)[None]
+        """(B, n) each robot's picture row (cached per picture layout)."""
+        key = (self.B, self.n, self.F)
+        if getattr(self, "_rows_key", None) != key:
+            B, n = self.B, self.n
+            rows = np.arange(B)[:, None] * n + np.arange(n)[None] if self.F != B else \
+                np.broadcast_to(np.arange(B)[:, None], (B, n))
+            self._rows_cache, self._rows_key = rows, key
+        return self._rows_cache
 
     @staticmethod
     def _side_step(pos: np.ndarray, ball: np.ndarray, behind: np.ndarray) -> np.ndarray:
