@@ -608,8 +608,8 @@ class StyleTeam:
         # In a penalty area the ball robot does not change while the ball stays there: a
         # second robot of ours in it would be one too many.
         last = self.engager
-        if (last >= 0).any():
-            fs = self.fs
+        fs = self.fs
+        if ((last >= 0) & (np.abs(pic.ball[:, 0]) > fs.half_length - fs.penalty_area_depth - 0.5)).any():
             rows = np.arange(F)
             lp = pic.mates[rows, np.maximum(last, 0)]
             pa_x, pa_y = fs.half_length - fs.penalty_area_depth - 0.5, fs.penalty_area_width / 2 + 0.5
@@ -951,10 +951,12 @@ class StyleTeam:
         # A kicked ball is still in the kicker's zone at the next cycle: no dribbler for
         # `KICK_AWAY` s after a kick, or the robot would catch it again.
         # (Kicked: it commanded a kick last cycle and the ball now leaves it fast.)
-        rel = ball - pos
-        fired = self.prev_kick & (norm(bvel) > 1.2) & ((rel * bvel).sum(-1) > 0) & (norm(rel) < 0.8)
-        self.kick_clock = np.where(fired, 0.0, self.kick_clock + view.dt)
-        drib &= self.kick_clock >= KICK_AWAY
+        self.kick_clock += view.dt
+        if self.prev_kick.any():
+            rel = ball - pos
+            fired = self.prev_kick & (norm(bvel) > 1.2) & ((rel * bvel).sum(-1) > 0) & (norm(rel) < 0.8)
+            self.kick_clock[fired] = 0.0
+            drib &= self.kick_clock >= KICK_AWAY
         self.prev_kick = kick > 0
         vel = self.obey_rules(view, vel, role)
         out = np.empty((B, n, ACT_DIM))
@@ -1078,11 +1080,14 @@ class StyleTeam:
         pos, yaw = view.pos[:, k], view.yaw[:, k]
         hold = view.holding[:, k]
         ball, bvel = b.ball[:, k], b.ball_vel[:, k]
-        target = np.empty((len(pos), 2))
-        K.keeper_rows(np.ascontiguousarray(pos), np.ascontiguousarray(ball), np.ascontiguousarray(bvel), float(hl),
-                      self.keeper_depth, self.keeper_width, float(fs.goal_width), float(fs.goal_area_depth),
-                      float(fs.goal_area_width), target)
-        v = drive(pos, yaw, target, bh.heading_to(pos, ball), rb, brake=6.0)
+        # The keeper stays in its penalty area.
+        box_lo = np.array([-hl + 0.1, -fs.penalty_area_width / 2 + 0.3])
+        box_hi = np.array([-hl + fs.penalty_area_depth - 0.3, fs.penalty_area_width / 2 - 0.3])
+        target, v = np.empty((len(pos), 2)), np.empty((len(pos), 3))
+        K.keeper_rows(np.ascontiguousarray(pos), np.ascontiguousarray(yaw), np.ascontiguousarray(ball),
+                      np.ascontiguousarray(bvel), float(hl), self.keeper_depth, self.keeper_width, float(fs.goal_width),
+                      float(fs.goal_area_depth), float(fs.goal_area_width), box_lo, box_hi, float(rb.max_speed),
+                      float(rb.max_turn_rate), float(rb.max_turn_accel), target, v)
         kick = np.full(len(pos), -1.0)
         lob = np.zeros(len(pos), bool)
         drib = np.zeros(len(pos), bool)
@@ -1117,10 +1122,7 @@ class StyleTeam:
             drib = np.where(go, c.dribble[:, 0] & ~fire, drib) | (hold & ~fire)
             kick = np.where(fire, power, kick)
             lob = fire & ~has
-        # The keeper stays in its penalty area.
-        box_lo = np.array([-hl + 0.1, -fs.penalty_area_width / 2 + 0.3])
-        box_hi = np.array([-hl + fs.penalty_area_depth - 0.3, fs.penalty_area_width / 2 - 0.3])
-        v = self._keep_in(pos, yaw, v, box_lo, box_hi, view.vel[:, k, :2])
+            v = self._keep_in(pos, yaw, v, box_lo, box_hi, view.vel[:, k, :2])
         return v, kick, lob, drib
 
     def _keep_in(self, pos, yaw, v, lo, hi, actual) -> np.ndarray:
@@ -1239,17 +1241,20 @@ class StyleTeam:
                        2.0, self.robot.max_speed, self.robot.max_accel, out)
         # Off the ball: at our set piece everyone but the taker (nobody else puts it in play),
         # in play the barred taker (no second touch), `OFF_BALL` m.
-        own_sp = (view.phase != PLAY) & (view.phase != DROPPED_BALL) & (view.restart_ours > 0)
-        row = self._mine_rows()
-        off = (own_sp[:, None] & (role != TAKER)) | (np.arange(self.n)[None] == self.barred[row])
-        if off.any():
+        setpiece = (view.phase != PLAY) & (view.phase != DROPPED_BALL)
+        own_sp = setpiece & (view.restart_ours > 0)
+        barred = self.barred >= 0
+        off = None
+        if own_sp.any() or barred.any():
+            off = (own_sp[:, None] & (role != TAKER)) | (np.arange(self.n)[None] == self.barred[self._mine_rows()])
+        if off is not None and off.any():
             f = np.flatnonzero(off.any(1))
             centre = np.where(off[f, :, None], self.belief.ball[f], 1e6)
             sub = np.empty((len(f), self.n, 3))
             keep_out_circles(pos[f], out[f], np.cos(view.yaw[f]), np.sin(view.yaw[f]),
                              np.ascontiguousarray(view.vel[f, :, :2]), centre, OFF_BALL, self.robot.max_accel, sub)
             out[f] = sub
-        opp_sp = (view.phase != PLAY) & (view.phase != DROPPED_BALL) & (view.restart_ours < 0)
+        opp_sp = setpiece & (view.restart_ours < 0)
         if opp_sp.any():
             f = np.flatnonzero(opp_sp)
             out[f] = respect_their_circle(pos[f], view.yaw[f], out[f], view.vel[f, :, :2],

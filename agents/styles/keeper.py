@@ -24,6 +24,7 @@ from __future__ import annotations
 import numpy as np
 
 from agents.cambada import behaviours as bh
+from agents.styles import kernels as K
 from agents.styles.common import SUPPORT, SWEEPER, Picture, StyleTeam
 
 
@@ -72,28 +73,14 @@ class KeeperTeam(StyleTeam):
         if k < 2:
             return
         F = pic.F
-        hl, hw = fs.half_length, fs.half_width
         free = self.field_player[None] & (np.arange(n)[None] != engager[:, None])
-        bx, by = pic.ball[:, 0], pic.ball[:, 1]
         # Spots in order of importance: the sweeper's, then the supporters' (as many as can
         # be free: with no robot on the ball one more): towards the middle, the other side,
-        # further up the middle.
+        # further up the middle (`kernels.keeper_spots_rows`).
         spots = np.empty((F, k, 2))
-        s = self.sweeper_share
-        spots[:, 0, 0] = np.maximum(np.minimum(-hl + (bx + hl) * s, bx - self.sweeper_gap),
-                                    -hl + fs.penalty_area_depth + 0.6)
-        spots[:, 0, 1] = np.clip(by * s, -fs.penalty_area_width / 2, fs.penalty_area_width / 2)
-        if k > 1:
-            x = np.clip(bx + self.support_ahead, -hl + 4.0, hl - 1.0)
-            side = np.where(by >= 0, -1.0, 1.0)
-            w = self.support_wide
-            lim = hw - 1.0
-            y1, y2 = by + side * w, by - side * w
-            shift = np.maximum(np.maximum(y1, y2) - lim, 0) - np.maximum(-lim - np.minimum(y1, y2), 0)
-            sup = np.stack([np.stack([x, y1 - shift], -1), np.stack([x, y2 - shift], -1),
-                            np.stack([np.minimum(x + 2.5, hl - 1.0), by + side * 0.3 * w - shift], -1)], 1)
-            sup[..., 1] = np.clip(sup[..., 1], -hw + 1.0, hw - 1.0)
-            spots[:, 1:] = self.outside_areas(sup[:, :k - 1])
+        K.keeper_spots_rows(np.ascontiguousarray(pic.ball, float), k, float(fs.half_length), float(fs.half_width),
+                            float(fs.penalty_area_depth), fs.penalty_area_width / 2, self.sweeper_share,
+                            self.sweeper_gap, self.support_ahead, self.support_wide, 0.5, spots)
         codes = np.full(k, SUPPORT)
         codes[0] = SWEEPER
         prefer = np.full((F, k), -1)

@@ -237,12 +237,21 @@ def shot_rows(src, opps, opp_ok, ys, x_goal, pt_out, clear_out):
 
 
 @_jit
-def keeper_rows(pos, ball, ball_vel, half_length, depth, width, goal_width, ga_depth, ga_width, target_out):
-    """`common.StyleTeam.keeper_command`'s target for B keepers: pos, ball, ball_vel (B, 2);
-    the arc spot (where the line from the goal centre to the ball crosses the ellipse of
-    semi-axes depth, width round the goal centre), or where a ball rolling at the goal crosses the arc's front line (or the
-    nearest point of its path in the goal area when that is nearer); writes target_out (B, 2)."""
+def keeper_rows(pos, yaw, ball, ball_vel, half_length, depth, width, goal_width, ga_depth, ga_width, lo, hi, v_max,
+                w_max, turn_accel, target_out, vel_out):
+    """`common.StyleTeam.keeper_command`'s positioning for B keepers: pos, ball, ball_vel
+    (B, 2), yaw (B,). The target: where the line from the goal centre to the ball crosses
+    the ellipse of semi-axes depth, width round the goal centre, or where a ball rolling
+    at the goal crosses the ellipse's front line (or the nearest point of its path in the
+    goal area when that is nearer); writes target_out (B, 2) and vel_out (B, 3), the
+    command there (`drive_rows` at 6 m/s^2, facing the ball) kept in the box [lo, hi]
+    (`keep_in_rows`)."""
     gx = -half_length
+    speed = np.ones(1)
+    brake = np.full(1, 6.0)
+    face = np.empty(1)
+    tgt = np.empty((1, 2))
+    one = np.empty((1, 3))
     for b in range(pos.shape[0]):
         rx, ry = ball[b, 0] - gx, ball[b, 1]
         ang = math.atan2(ry, max(rx, 1e-3))
@@ -272,6 +281,10 @@ def keeper_rows(pos, ball, ball_vel, half_length, depth, width, goal_width, ga_d
                 tx, ty = cx, cy
         target_out[b, 0] = tx
         target_out[b, 1] = ty
+        tgt[0, 0], tgt[0, 1] = tx, ty
+        face[0] = math.atan2(ball[b, 1] - pos[b, 1], ball[b, 0] - pos[b, 0])
+        drive_rows(pos[b:b + 1], yaw[b:b + 1], tgt, face, speed, brake, v_max, w_max, turn_accel, one)
+        keep_in_rows(pos[b:b + 1], yaw[b:b + 1], one, lo, hi, v_max, vel_out[b:b + 1])
 
 
 @_jit
@@ -301,3 +314,46 @@ def keep_in_rows(pos, yaw, vel, lo, hi, v_max, out):
         out[b, 0] = c * w0 + s * w1
         out[b, 1] = -s * w0 + c * w1
         out[b, 2] = vel[b, 2]
+
+
+@_jit
+def keeper_spots_rows(ball, k, half_length, half_width, pa_depth, pa_half_width, share, gap, ahead, wide, margin,
+                      spots):
+    """`keeper.KeeperTeam.assign`'s spots for k field players, F rows: ball (F, 2); writes
+    spots (F, k, 2): the sweeper's (on the line from our goal centre to the ball, ``share``
+    of the way, at least ``gap`` behind the ball, outside our penalty area), then up to
+    three supporters' ``ahead`` m ahead of the ball: ``wide`` m towards the middle, to the
+    other side, and 2.5 m further up the middle (the line shifted in near a side line; out
+    of the penalty areas grown by ``margin``)."""
+    hl, hw = half_length, half_width
+    lim = hw - 1.0
+    for f in range(ball.shape[0]):
+        bx, by = ball[f, 0], ball[f, 1]
+        spots[f, 0, 0] = max(min(-hl + (bx + hl) * share, bx - gap), -hl + pa_depth + 0.6)
+        spots[f, 0, 1] = min(max(by * share, -pa_half_width), pa_half_width)
+        if k < 2:
+            continue
+        x = min(max(bx + ahead, -hl + 4.0), hl - 1.0)
+        side = -1.0 if by >= 0 else 1.0
+        y1, y2 = by + side * wide, by - side * wide
+        shift = max(max(y1, y2) - lim, 0.0) - max(-lim - min(y1, y2), 0.0)
+        for s in range(1, k):
+            if s == 1:
+                sx, sy = x, y1 - shift
+            elif s == 2:
+                sx, sy = x, y2 - shift
+            else:
+                sx, sy = min(x + 2.5, hl - 1.0), by + side * 0.3 * wide - shift
+            sy = min(max(sy, -hw + 1.0), hw - 1.0)
+            # Out of the penalty areas (as `outside_boxes_rows`).
+            front = hl - pa_depth - margin
+            w = pa_half_width + margin
+            if abs(sx) > front and abs(sy) < w:
+                fx = math.copysign(front, sx)
+                ys = w if sy > 0.0 else -w
+                if abs(sx - fx) <= abs(sy - ys):
+                    sx = fx
+                else:
+                    sy = ys
+            spots[f, s, 0] = sx
+            spots[f, s, 1] = sy

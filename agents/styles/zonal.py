@@ -72,7 +72,15 @@ class ZonalTeam(StyleTeam):
 
     # ------------------------------------------------------------------ zones
     def zones(self) -> np.ndarray:
-        """(n, 4) each robot's zone (x_lo, x_hi, y_lo, y_hi), m (the keeper's row: none)."""
+        """(n, 4) each robot's zone (x_lo, x_hi, y_lo, y_hi), m (the keeper's row: none);
+        cached per field and team size."""
+        key = (self.fs, self.n, self.band)
+        if getattr(self, "_zones_key", None) != key:
+            self._zones, self._zones_key = self._make_zones(), key
+            self._anchors = None
+        return self._zones
+
+    def _make_zones(self) -> np.ndarray:
         fs, n = self.fs, self.n
         k = int(self.field_player.sum())
         grid = ZONES[min(max(k, 1), 4)]
@@ -91,9 +99,14 @@ class ZonalTeam(StyleTeam):
 
     def anchors(self) -> tuple[np.ndarray, np.ndarray]:
         """(n, 2) each robot's anchor point, m, and (n,) bool whether its zone is in the front
-        band (reaches the opponents' half)."""
-        fs = self.fs
+        band (reaches the opponents' half); cached with the zones."""
         z = self.zones()
+        if self._anchors is None:
+            self._anchors = self._make_anchors(z)
+        return self._anchors
+
+    def _make_anchors(self, z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        fs = self.fs
         k = int(self.field_player.sum())
         front = z[:, 1] > 0.5 * fs.half_length
         back = z[:, 0] < -0.5 * fs.half_length
