@@ -39,6 +39,8 @@ class KeeperTeam(StyleTeam):
         support_wide: and this far to either side of it (y), m.
         better: a holder passes by choice to a teammate at least this much further forward
             (x) with a lane of at least 1.5 m, m.
+        shot_range: as `StyleTeam`'s, here 9 m by default (the keeper style shoots from
+            further out than the zonal one).
         **common: `StyleTeam` options (shot_range, pass_range, lane, keeper_*, hysteresis,
             robot, radio_channel).
     """
@@ -46,8 +48,8 @@ class KeeperTeam(StyleTeam):
     name = "keeper"
 
     def __init__(self, sweeper_share: float = 0.4, sweeper_gap: float = 2.0, support_ahead: float = 3.5,
-                 support_wide: float = 3.0, better: float = 2.5, **common) -> None:
-        super().__init__(**common)
+                 support_wide: float = 3.0, better: float = 2.5, shot_range: float = 9.0, **common) -> None:
+        super().__init__(shot_range=shot_range, **common)
         self.sweeper_share, self.sweeper_gap = float(sweeper_share), float(sweeper_gap)
         self.support_ahead, self.support_wide, self.better = float(support_ahead), float(support_wide), float(better)
 
