@@ -619,7 +619,7 @@ class StyleTeam:
             stay = (last >= 0) & in_pa & ball_there & ok[rows, np.maximum(last, 0)]
             engager = np.where(stay, last, engager)
         self.keeper_go = self.keeper_takes(pic, engager)
-        engager[pic.own_sp | ~pic.ball_known | (self.volley >= 0) | self.keeper_go] = -1
+        engager[pic.own_sp | ~pic.ball_known | (self.volley >= 0) | self.keeper_go | self.our_shot(pic)] = -1
         live = ~pic.own_sp & ~pic.opp_sp
         rows = np.arange(F)
         has = engager >= 0
@@ -660,6 +660,17 @@ class StyleTeam:
         if self.keeper >= 0:
             role[:, self.keeper] = np.where(role[:, self.keeper] == TAKER, TAKER, KEEPER)
         return role, target
+
+    def our_shot(self, pic: Picture) -> np.ndarray:
+        """(F,) bool: our robot touched the ball last and it flies at the goal mouth faster
+        than 2 m/s (nobody of ours gets in its way)."""
+        fs = self.fs
+        vx, vy = pic.ball_vel[:, 0], pic.ball_vel[:, 1]
+        going = (pic.last_touch >= 0) & (vx > 1.5) & (vx * vx + vy * vy > 4.0)
+        if not going.any():
+            return going
+        y_line = pic.ball[:, 1] + vy * (fs.half_length - pic.ball[:, 0]) / np.maximum(vx, 1e-3)
+        return going & (np.abs(y_line) < fs.goal_width / 2 + 0.3)
 
     def keeper_takes(self, pic: Picture, engager: np.ndarray) -> np.ndarray:
         """(F,) bool: the keeper goes out for the ball (and the field players leave it): in
