@@ -47,8 +47,8 @@ TEAMS_TIMED = ("keeper", "zonal", "cambada", "chase")
 def pairing(a: str, b: str, matches: int, duration: float, team_size: int, seed: int = 0) -> dict[str, Any]:
     """One pairing's figures (module doc)."""
     t0 = time.perf_counter()
-    r = play_pairing(a, b, matches=matches, duration=duration, team_size=team_size, fields=max(1, min(32, matches // 2)),
-                     seed=seed)
+    r = play_pairing(a, b, matches=matches, duration=duration, team_size=team_size,
+                     fields=max(1, min(32, matches // 2)), seed=seed)
     f = r.figures()
 
     def team(k: str) -> dict[str, Any]:

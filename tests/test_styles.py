@@ -13,7 +13,7 @@ from agents.styles import common as C
 from soccer_env.config import RobotSpec
 from soccer_env.field import FieldSpec
 from soccer_env.match import play_match
-from soccer_env.referee import KICKOFF, PLAY
+from soccer_env.referee import KICKOFF
 from soccer_env.scenario import place
 from soccer_env.teams import TEAMS_BUILTIN, make_team
 from soccer_env.vector import SoccerVectorEnv
@@ -67,7 +67,6 @@ def test_pettingzoo_opponent():
     for style in STYLES:
         env = soccer_env.parallel_env(opponent=style, team_size=3)
         obs, _ = env.reset(seed=1)
-        rng = np.random.default_rng(0)
         for _ in range(30):
             obs, rewards, term, trunc, infos = env.step({a: env.action_space(a).sample() for a in env.agents})
         assert set(obs) == set(env.agents)
@@ -289,7 +288,8 @@ def test_kernels_equal_their_numpy_references():
     for got, want in zip(team.pass_valid(src, mates, opps, opp_ok, me),
                          team.pass_valid_numpy(src, mates, opps, opp_ok, me)):
         np.testing.assert_allclose(got, want)
-    pic = C.Picture(ball=rng.uniform(-8, 8, (40, 2)), ball_vel=rng.uniform(-4, 4, (40, 2)), ball_known=np.ones(40, bool),
+    pic = C.Picture(ball=rng.uniform(-8, 8, (40, 2)), ball_vel=rng.uniform(-4, 4, (40, 2)),
+                    ball_known=np.ones(40, bool),
                     mates=rng.uniform(-10, 10, (40, 5, 2)), opps=opps, opp_ok=opp_ok, holding=np.zeros((40, 5), bool),
                     phase=np.zeros(40, int), own_sp=np.zeros(40, bool), opp_sp=np.zeros(40, bool),
                     last_touch=np.full(40, -1), observer=None)

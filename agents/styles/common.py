@@ -258,7 +258,8 @@ class StyleTeam:
                  radio_channel: str | None = None) -> None:
         self.shot_range, self.pass_range, self.lane = float(shot_range), tuple(pass_range), float(lane)
         self.keeper_depth, self.keeper_width = float(keeper_depth), float(keeper_width)
-        self.keeper_out, self.keeper_margin, self.hysteresis = float(keeper_out), float(keeper_margin), float(hysteresis)
+        self.keeper_out, self.keeper_margin = float(keeper_out), float(keeper_margin)
+        self.hysteresis = float(hysteresis)
         self.robot = robot or RobotSpec()
         self.radio_channel = radio_channel or self.name
 
@@ -542,7 +543,8 @@ class StyleTeam:
         Compiled (`kernels.outside_boxes_rows`), equal to `outside_areas_numpy`."""
         fs = self.fs
         out = np.empty((int(np.prod(p.shape[:-1])), 2))
-        K.outside_boxes_rows(K.rows(p, p.shape).reshape(-1, 2), float(fs.half_length), fs.penalty_area_width / 2 + margin,
+        K.outside_boxes_rows(K.rows(p, p.shape).reshape(-1, 2), float(fs.half_length),
+                             fs.penalty_area_width / 2 + margin,
                              fs.penalty_area_depth + margin, out)
         return out.reshape(p.shape)
 
@@ -1119,7 +1121,8 @@ class StyleTeam:
             has = np.isfinite(score[np.arange(len(j)), j])
             pass_pt = mates[np.arange(len(j)), j]
             aim = np.where(has[:, None], pass_pt, clear_pt)
-            power = np.where(has, kick_power(norm(pass_pt - pos), rb.min_kick_speed, rb.flat_kick_speed, arrive=2.0), 1.0)
+            power = np.where(has, kick_power(norm(pass_pt - pos), rb.min_kick_speed, rb.flat_kick_speed, arrive=2.0),
+                             1.0)
             c = bh.approach_and_catch(pos[:, None], yaw[:, None], ball[:, None], bvel[:, None], aim[:, None],
                                       np.zeros((len(pos), 1, 1, 2)), np.zeros((len(pos), 1, 1), bool), rb)
             # Kick on contact once facing anywhere away from our goal, within 35 degrees of the aim.
@@ -1234,14 +1237,6 @@ class StyleTeam:
             self._rows_cache, self._rows_key = rows, key
         return self._rows_cache
 
-    @staticmethod
-    def _side_step(pos: np.ndarray, ball: np.ndarray, behind: np.ndarray) -> np.ndarray:
-        """A waypoint 0.7 m beside the ball, on the robot's side, to go round it."""
-        u = unit(behind - ball)
-        side = np.stack([-u[..., 1], u[..., 0]], -1)
-        s = np.sign(((pos - ball) * side).sum(-1) + 1e-9)[..., None]
-        return ball + side * s * 0.7 + u * 0.3
-
     # ------------------------------------------------------------------ rule filters
     def obey_rules(self, view: TeamView, vel: np.ndarray, role: np.ndarray) -> np.ndarray:
         """The rule filters, last (`_boxes`, then their set piece's circle)."""
@@ -1282,7 +1277,8 @@ class StyleTeam:
         boxes = [[[KICKOFF_LINE, -1e3], [1e4, 1e4]], [[TAKER_LINE, -1e3], [1e4, 1e4]],
                  [[-hl - 10.0, -w], [-hl + 0.05, w]], [[hl - 0.05, -w], [hl + 10.0, w]]]
         for side in (-1.0, 1.0):
-            for depth, width in ((fs.goal_area_depth, fs.goal_area_width), (fs.penalty_area_depth, fs.penalty_area_width)):
+            for depth, width in ((fs.goal_area_depth, fs.goal_area_width),
+                                 (fs.penalty_area_depth, fs.penalty_area_width)):
                 lo, hi = [hl - depth - m, -width / 2 - m], [hl + 3.0, width / 2 + m]
                 if side < 0:
                     lo, hi = [-hi[0], lo[1]], [-lo[0], hi[1]]

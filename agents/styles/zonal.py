@@ -25,7 +25,6 @@ dribbles on.
 from __future__ import annotations
 
 import numpy as np
-from agents.cambada import behaviours as bh
 
 from agents.styles.common import SHAPE, Picture, StyleTeam, norm, roll
 
