@@ -101,7 +101,8 @@ class TrainConfig:
     """Robots per side (1-5)."""
     opponent: str = "chase"
     """Training opponent: a team name ("chase", "cambada", "random", "static",
-    "learned:path.zip") or "self" (pool of the policy's past checkpoints)."""
+    "learned:path.zip"), "self" (pool of the policy's past checkpoints) or "league:a+b+..."
+    (a league: the teams a, b, ... and the self-play pool, each on its own block of fields)."""
     seed: int = 0
     """Seed of the policy initialisation, the matches and the self-play draws."""
     total_steps: int = 4_000_000
@@ -150,7 +151,12 @@ class TrainConfig:
     eval_duration: float = 60.0
     """Simulated seconds per evaluation match."""
     eval_opponent: str | None = None
-    """Evaluation opponent (None: the training opponent; "self": the oldest pool member)."""
+    """Evaluation opponent (None: the training opponent, for a league its first team; "self":
+    the oldest pool member)."""
+    eval_env: dict = dataclasses.field(default_factory=dict)
+    """Env options that override ``env`` in evaluation matches, e.g. the sensing and radio
+    sections to evaluate under (needed when ``env`` gives per-field values, whose length
+    fits the training fields only)."""
     eval_reference: str | None = "cambada"
     """A team evaluated once, at the start, in the same matches (same opponent, sides and
     seeds) as a yardstick for the curves: "cambada" = CAMBADA's own coordination (None: none)."""
@@ -160,6 +166,12 @@ class TrainConfig:
     """Self-play: the most recent checkpoints the opponent is drawn from."""
     opponent_deterministic: bool = False
     """Self-play: the pool opponent plays its most likely actions (else it samples)."""
+    imitation_samples: int = 0
+    """Role level, plain roles: before PPO, clone CAMBADA's role choices from about this many
+    robot decisions (`training.imitation`: actor by cross-entropy, critic on the returns), so
+    the policy starts as CAMBADA (0: off)."""
+    imitation_epochs: int = 5
+    """Passes over the cloning samples."""
     raw_bench_seconds: float = 5.0
     """Seconds of random-action stepping of the vector env before training, for the raw
     speed figure (0: skip)."""
@@ -201,9 +213,11 @@ class TrainConfig:
         # A mix of k teams needs k fields wherever it plays: training fields, and evaluation
         # matches per side (the smaller side has eval_matches // 2).
         def members(spec: str | None) -> int:
+            if spec and spec.startswith("league:"):
+                return len(league_members(spec)) + 1
             return len([m for m in spec[4:].split("+") if m]) if spec and spec.startswith("mix:") else 0
 
-        k_train, k_eval = members(self.opponent), members(self.eval_opponent or self.opponent)
+        k_train, k_eval = members(self.opponent), members(self.evaluation_opponent)
         if k_train > self.num_fields:
             raise ConfigError(f"opponent {self.opponent!r} mixes {k_train} teams: num_fields must be >= {k_train}")
         if k_eval > self.eval_matches // 2:
@@ -216,6 +230,21 @@ class TrainConfig:
             raise ConfigError(f"env options: {e}") from None
         if self.auto_prior is not None and not env_cfg.role.auto:
             raise ConfigError("auto_prior needs env: {role_auto: true} (or env: {role: {auto: true}}; the auto action)")
+        if self.imitation_samples < 0 or self.imitation_epochs < 1:
+            raise ConfigError("imitation_samples must be >= 0 and imitation_epochs >= 1")
+        if self.imitation_samples and (self.action_level != "role" or env_cfg.role.auto):
+            raise ConfigError("imitation_samples clones CAMBADA's roles into a plain-role policy: it needs "
+                              "action_level 'role' without role_auto")
+        if self.opponent.startswith("league:"):
+            league_members(self.opponent)  # raises on an empty league
+
+    @property
+    def evaluation_opponent(self) -> str:
+        """The evaluation opponent's spec (`eval_opponent`, else the training opponent; for a
+        league its first team)."""
+        if self.eval_opponent:
+            return self.eval_opponent
+        return league_members(self.opponent)[0] if self.opponent.startswith("league:") else self.opponent
 
     # ------------------------------------------------------------------ derived
     @property
@@ -234,6 +263,16 @@ class TrainConfig:
         if isinstance(opts.get("rules"), dict):
             opts["rules"] = {k: v for k, v in opts["rules"].items() if k not in ("duration", "end_on_goal")}
         return opts
+
+
+def league_members(spec: str) -> list[str]:
+    """The fixed teams of a ``"league:a+b+..."`` opponent (the self-play pool is the league's
+    last member, not listed). Raises ConfigError if there are none or one is "self"."""
+    members = [m for m in spec[len("league:"):].split("+") if m]
+    if not members or "self" in members:
+        raise ConfigError(f"a league needs its fixed teams, e.g. 'league:cambada+chase' (the self-play pool is "
+                          f"added), got {spec!r}")
+    return members
 
 
 def set_auto_prior(model: Any, p: float) -> None:
@@ -460,9 +499,10 @@ def side_options(cfg: TrainConfig, learner_blue: bool) -> dict[str, Any]:
     from soccer_env.config import EnvConfig
 
     opts = cfg.eval_options
-    if not any(k in cfg.env for k in SECTIONS):
+    merged = _merge(cfg.env, cfg.eval_env)
+    if not any(k in merged for k in SECTIONS):
         return opts
-    env = EnvConfig.from_dict({k: v for k, v in cfg.env.items() if k in SECTIONS})
+    env = EnvConfig.from_dict({k: v for k, v in merged.items() if k in SECTIONS})
     for name in SECTIONS:
         per_team = getattr(env, name)
         if not per_team.any:
@@ -583,7 +623,8 @@ class Trainer:
         self.collect_time = 0.0
         self.collect_steps = 0
         step = state["step"] if state else 0
-        self.self_play = cfg.opponent == "self"
+        self.league = cfg.opponent.startswith("league:")
+        self.self_play = cfg.opponent == "self" or self.league
         # The opponent of a self-play run is built once a pool checkpoint exists.
         options = cfg.env_options
         if self.self_play:
@@ -611,6 +652,8 @@ class Trainer:
                              policy_kwargs={"net_arch": list(cfg.net_arch)}, seed=cfg.seed, device="cpu", verbose=0)
             if cfg.auto_prior is not None:
                 set_auto_prior(self.model, cfg.auto_prior)
+            if cfg.imitation_samples:
+                self.imitation = self.clone_cambada()
         self.venv.seed(cfg.seed + step)
         from stable_baselines3.common.logger import configure
 
@@ -625,18 +668,44 @@ class Trainer:
         if self.self_play:
             if not self.pool:
                 self.checkpoint()
-            self.opponent_team = _opponent("self", self.meta, self.ckpt_dir / self.pool[-1],
-                                           cfg.opponent_deterministic)
+            self.pool_team = _opponent("self", self.meta, self.ckpt_dir / self.pool[-1], cfg.opponent_deterministic)
+            if self.league:
+                from agents.mix import MixTeam
+
+                self.opponent_team = MixTeam(league_members(cfg.opponent) + [self.pool_team])
+            else:
+                self.opponent_team = self.pool_team
             self.venv.venv.opponent = self.opponent_team
         if not state and cfg.eval_reference:
             self.reference()
+
+    def clone_cambada(self) -> dict[str, Any]:
+        """`training.imitation.imitate` on the training env (a league's or a self-play run's
+        fixed teams as the opponent: CAMBADA for plain self-play); writes ``imitation.json``."""
+        from training.imitation import imitate
+
+        cfg = self.cfg
+        options = cfg.env_options
+        if self.league:
+            options["opponent"] = "mix:" + "+".join(league_members(cfg.opponent))
+        elif cfg.opponent == "self":
+            options["opponent"] = "cambada"
+        from rich.progress import Progress
+
+        with Progress(disable=not cfg.progress, transient=True) as bar:
+            task = bar.add_task("cloning CAMBADA's roles", total=None)
+            fig = imitate(self.model, options, cfg.num_fields, cfg.imitation_samples, cfg.imitation_epochs,
+                          cfg.seed + 4_242, cfg.gamma, cfg.role_period, nthread=cfg.nthread,
+                          progress=lambda done, total: bar.update(task, completed=done, total=total))
+        (self.run / "imitation.json").write_text(json.dumps(fig, indent=1))
+        return fig
 
     def reference(self) -> None:
         """Evaluate ``eval_reference`` once in the evaluation matches: ``reference.json``."""
         from soccer_env.teams import make_team
 
         cfg = self.cfg
-        spec = cfg.eval_opponent or cfg.opponent
+        spec = cfg.evaluation_opponent
         if spec == "self":
             name = self.pool[0]
             opp = lambda: _opponent("self", self.meta, self.ckpt_dir / name, True)  # noqa: E731
@@ -658,8 +727,8 @@ class Trainer:
 
     def _swap_opponent(self) -> None:
         name = self._pool_draw()
-        self.opponent_team.load(self.ckpt_dir / name)
-        self.opp_label = f"self:{name}"
+        self.pool_team.load(self.ckpt_dir / name)
+        self.opp_label = f"{self.cfg.opponent}+self:{name}" if self.league else f"self:{name}"
 
     def checkpoint(self) -> None:
         """Write the model, then the training state (the commit point), atomically."""
@@ -681,7 +750,7 @@ class Trainer:
 
     def evaluate(self) -> dict[str, Any]:
         cfg = self.cfg
-        spec = cfg.eval_opponent or cfg.opponent
+        spec = cfg.evaluation_opponent
         if spec == "self":  # the oldest pool member: progress against the policy of pool_size checkpoints ago
             name = self.pool[0]
             label = f"self:{name}"
@@ -786,6 +855,8 @@ class Trainer:
                    "algo": self.cfg.algo, "action_level": self.cfg.action_level,
                    "slots": self.venv.num_envs, "fields": self.cfg.num_fields, "resumes": self.resumes,
                    "last_eval": getattr(self, "last_row", None)} | self.speed
+        if (self.run / "imitation.json").exists():
+            summary["imitation"] = json.loads((self.run / "imitation.json").read_text())
         if (self.run / "reference.json").exists():
             summary["reference"] = json.loads((self.run / "reference.json").read_text())
         if self.collect_time > 0:

@@ -1,0 +1,66 @@
+"""League opponents and the CAMBADA-cloned start of a plain-role policy (training.imitation)."""
+
+import csv
+import json
+
+import numpy as np
+import pytest
+import torch
+
+from training import train as tr
+from training.imitation import collect, fit
+
+torch.set_num_threads(1)
+TINY = dict(num_fields=3, n_steps=16, batch_size=48, n_epochs=1, net_arch=[32], eval_matches=2, eval_duration=2.0,
+            raw_bench_seconds=0.0, progress=False, team_size=2, role_period=3, env={"duration": 4.0})
+
+
+def test_cloned_policy_predicts_cambadas_roles_far_better_than_chance():
+    opts = {"team_size": 3, "controlled": "blue", "opponent": "chase", "action_level": "role", "duration": 20.0,
+            "reward": {"goal": 1.0, "ball_progress": 0.05}}
+    data = collect(opts, num_fields=4, samples=3000, stride=1, seed=3, gamma_cycle=0.99)
+    assert data["obs"].shape[0] == len(data["role"]) == len(data["ret"]) and data["obs"].shape[0] > 0
+    assert data["mask"][np.arange(len(data["role"])), data["role"]].all()  # labels the mask allows
+    assert data["obs"].shape[0] > 2000
+    from sb3_contrib import MaskablePPO
+    from training.vec_env import SoccerSB3VecEnv
+
+    venv = SoccerSB3VecEnv(num_fields=1, **opts)
+    model = MaskablePPO("MlpPolicy", venv, n_steps=16, batch_size=16, seed=0, device="cpu",
+                        policy_kwargs={"net_arch": [64, 64]})
+    fig = fit(model, data, epochs=15, batch_size=256, seed=0)
+    # Most decisions have 2-3 allowed roles, so a policy that ignores the observation and picks
+    # uniformly among them is right on well under half; the clone must use the observation.
+    chance = float(np.mean(1.0 / data["mask"].sum(1)))
+    assert fig["accuracy"] > chance + 0.2, (fig, chance)
+    assert fig["value_error_rel"] < 1.0
+
+
+def test_league_run_clones_then_plays_its_teams_and_its_own_pool(tmp_path):
+    cfg = tr.make_config({}, TINY | dict(name="league", runs_dir=str(tmp_path), opponent="league:chase+static",
+                                         total_steps=96, checkpoint_every=48, imitation_samples=300,
+                                         imitation_epochs=2))
+    assert cfg.evaluation_opponent == "chase"
+    summary = tr.train(cfg)
+    run = tmp_path / "league"
+    fig = json.loads((run / "imitation.json").read_text())
+    assert fig["samples"] >= 250 and 0.0 <= fig["accuracy"] <= 1.0 and summary["imitation"] == fig
+    with open(run / "train.csv", newline="") as f:
+        opponents = [r["opponent"] for r in csv.DictReader(f)]
+    assert opponents and all(o.startswith("league:chase+static+self:step_") for o in opponents)
+    with open(run / "eval.csv", newline="") as f:
+        assert {r["opponent"] for r in csv.DictReader(f)} == {"chase"}
+    state = json.loads((run / "checkpoints" / "state.json").read_text())
+    assert state["pool"][0] == "step_0000000000.zip"  # the cloned start is the pool's first member
+
+
+@pytest.mark.parametrize("bad, message", [
+    (dict(opponent="league:"), "a league needs its fixed teams"),
+    (dict(opponent="league:chase+self"), "a league needs its fixed teams"),
+    (dict(opponent="league:chase+static", num_fields=2), "num_fields must be >= 3"),
+    (dict(imitation_samples=100, env={"role_auto": True}), "without role_auto"),
+    (dict(imitation_samples=-1), "imitation_samples must be >= 0"),
+])
+def test_bad_league_and_imitation_options_are_rejected(bad, message):
+    with pytest.raises(tr.ConfigError, match=message):
+        tr.make_config({}, TINY | dict(name="bad") | bad)
