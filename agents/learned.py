@@ -372,6 +372,34 @@ class LearnedTeam:
         """Role decisions taken so far, per action index (ROLES, then "auto"), over all matches."""
         return self.layer.decisions if self.layer is not None else np.zeros(0, dtype=np.int64)
 
+    @property
+    def sections_needed(self) -> dict[str, dict | None] | None:
+        """The sections this policy's side needs when the caller gives none: its trained
+        ``sensing`` and ``radio`` sections at full information (360 deg, no noise, unlimited
+        range, no occlusion; every packet arrives, no latency), so it plays with the
+        observation layout it was trained on (`soccer_env.teams.fill_sections`). None for a
+        policy trained with both sections off."""
+        m = self.meta
+        if m.sensing is None and m.radio is None:
+            return None
+        sensing = None if m.sensing is None else dict(m.sensing) | {
+            "fov": 360.0, "range": "inf", "noise_base": 0.0, "noise_per_m": 0.0, "occlusion": False}
+        radio = None if m.radio is None else dict(m.radio) | {"quality": 1.0, "latency": 0.0}
+        return {"sensing": sensing, "radio": radio}
+
+    def _is_full_information(self, sections: dict) -> bool:
+        """``sections`` (a view's plain form) are `sections_needed` (perfect sensing, lossless radio)."""
+        from soccer_env.sensing import RadioSpec, SensingSpec
+
+        needed = self.sections_needed or {}
+        for name, cls in (("sensing", SensingSpec), ("radio", RadioSpec)):
+            want, got = needed.get(name), sections.get(name)
+            if (want is None) != (got is None):
+                return False
+            if want is not None and _plain(cls(**want).to_dict()) != _plain(got):
+                return False
+        return True
+
     def roles_now(self) -> Any:
         """At the role level the roles played this cycle (`RoleLayer.roles_now`, for the
         role-level coordination figure); None for a motion-level policy."""
@@ -454,6 +482,8 @@ class LearnedTeam:
         if sections is not None:
             trained = {"sensing": self.meta.sensing, "radio": self.meta.radio}
             differ = [k for k in ("sensing", "radio") if _plain(sections.get(k)) != _plain(trained[k])]
+            if differ and self._is_full_information(sections):
+                differ = []  # its own full-information sections (`sections_needed`): nothing to warn about
             key = json.dumps(_plain(sections), sort_keys=True)
             if differ and key not in self._warned:
                 self._warned.add(key)

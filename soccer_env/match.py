@@ -9,7 +9,7 @@ import numpy as np
 
 from soccer_env.actions import ACT_DIM
 from soccer_env.referee import EVENTS
-from soccer_env.teams import TeamPolicy, make_team
+from soccer_env.teams import TeamPolicy, fill_sections, make_team
 from soccer_env.vector import SoccerVectorEnv
 
 
@@ -61,6 +61,7 @@ def play_match(blue: str | TeamPolicy, yellow: str | TeamPolicy, team_size: int 
         MatchResult with ``goals`` (fields, 2) and ``events`` name -> (fields, 2).
     """
     blue_team = make_team(blue)
+    options = fill_sections(options, "blue", blue_team)  # a team's own sections where none are given
     env = SoccerVectorEnv(num_fields=fields, nthread=nthread, autoreset=False, team_size=team_size,
                           controlled="blue", opponent=make_team(yellow), duration=duration, **options)
     env.reset(seed=seed)

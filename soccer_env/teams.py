@@ -214,6 +214,26 @@ def team_roles(team: Any) -> TeamRoles | None:
     return got
 
 
+def fill_sections(options: dict[str, Any], side: str, team: Any) -> dict[str, Any]:
+    """``options`` (env options) with ``team``'s ``sections_needed`` (e.g. a `LearnedTeam`
+    trained under sensing: its sections at full information) filled in for ``side`` ("blue"
+    or "yellow") where the caller gave that side no section; the caller's sections win.
+    Returns ``options`` itself when there is nothing to fill."""
+    needed = getattr(team, "sections_needed", None)
+    if not needed:
+        return options
+    from soccer_env.sensing import RadioSpec, SensingSpec, per_team
+
+    t = 0 if side == "blue" else 1
+    out = dict(options)
+    for name, spec_cls in (("sensing", SensingSpec), ("radio", RadioSpec)):
+        given = per_team(name, options.get(name), spec_cls)
+        if needed.get(name) is None or given.of(t) is not None:
+            continue
+        out[name] = {side: needed[name], ("yellow" if t == 0 else "blue"): given.of(1 - t)}
+    return out
+
+
 TEAMS_BUILTIN: dict[str, str] = {
     "random": "agents.simple:RandomTeam",
     "static": "agents.simple:StaticTeam",
@@ -301,6 +321,6 @@ def make_action_layer(name: str, config: Any) -> ActionLayer:
     return layer
 
 
-__all__ = ["TeamView", "TeamPolicy", "ActionLayer", "TeamRoles", "team_roles", "VIEW_FIELDS", "TRUE_STATE", "make_team", "register_team", "team_names",
+__all__ = ["TeamView", "TeamPolicy", "ActionLayer", "TeamRoles", "team_roles", "fill_sections", "VIEW_FIELDS", "TRUE_STATE", "make_team", "register_team", "team_names",
            "make_action_layer", "register_action_layer", "action_levels", "TEAMS_BUILTIN",
            "ACTION_LAYERS_BUILTIN"]

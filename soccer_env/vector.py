@@ -46,6 +46,8 @@ from it; the added columns follow the env's own (``observer.features[t]``). With
 
 from __future__ import annotations
 
+import dataclasses
+
 from typing import Any
 
 import gymnasium
@@ -58,7 +60,7 @@ from soccer_env.partial import Radio, TeamSenses, added_features, full_perceptio
 from soccer_env.physics import Physics
 from soccer_env.referee import EVENTS, PHASES, Referee
 from soccer_env.reward import Reward
-from soccer_env.teams import ActionLayer, TeamPolicy, TeamView, make_action_layer, make_team
+from soccer_env.teams import ActionLayer, TeamPolicy, TeamView, fill_sections, make_action_layer, make_team
 
 
 class SoccerVectorEnv:
@@ -71,6 +73,11 @@ class SoccerVectorEnv:
         cfg = config if config is not None else EnvConfig.from_dict(options)
         if not isinstance(num_fields, (int, np.integer)) or num_fields < 1:
             raise ValueError(f"num_fields must be a positive int, got {num_fields!r}")
+        opponent_side = None if cfg.controlled == "both" else TEAMS[1 - TEAMS.index(cfg.controlled)]
+        opponent = None if opponent_side is None else make_team(cfg.opponent)
+        if getattr(opponent, "sections_needed", None):  # e.g. a policy trained under sensing
+            filled = fill_sections({"sensing": cfg.sensing, "radio": cfg.radio}, opponent_side, opponent)
+            cfg = dataclasses.replace(cfg, sensing=filled["sensing"], radio=filled["radio"])
         self.config = cfg
         self.num_fields = int(num_fields)
         self.autoreset = autoreset
@@ -83,7 +90,7 @@ class SoccerVectorEnv:
         self.rewarder = Reward(cfg.reward, self.physics, self.referee)
         self.controlled_teams = (0, 1) if cfg.controlled == "both" else (TEAMS.index(cfg.controlled),)
         self.opponent_team = None if cfg.controlled == "both" else 1 - self.controlled_teams[0]
-        self.opponent: TeamPolicy | None = None if self.opponent_team is None else make_team(cfg.opponent)
+        self.opponent: TeamPolicy | None = opponent
         members = self.observer.members
         self.agents: list[str] = [f"{TEAMS[t]}_{i}" for t in self.controlled_teams for i in range(self.sizes[t])]
         self.agent_robot = np.concatenate([members[t] for t in self.controlled_teams])

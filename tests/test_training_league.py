@@ -64,3 +64,34 @@ def test_league_run_clones_then_plays_its_teams_and_its_own_pool(tmp_path):
 def test_bad_league_and_imitation_options_are_rejected(bad, message):
     with pytest.raises(tr.ConfigError, match=message):
         tr.make_config({}, TINY | dict(name="bad") | bad)
+
+
+def test_a_policy_trained_under_per_field_sensing_plays_anywhere_at_full_information(tmp_path):
+    import warnings
+
+    import soccer_env
+    from agents.learned import LearnedTeam
+
+    env = {"duration": 2.0,
+           "sensing": {"blue": {"fov": {"per_field": [60, 180, 360]}, "noise_base": 0.05}, "yellow": {"fov": 360}},
+           "radio": {"blue": {"quality": {"per_field": [0.0, 0.5, 1.0]}}, "yellow": {"quality": 1.0}}}
+    cfg = tr.make_config({}, TINY | dict(name="sensed", runs_dir=str(tmp_path), opponent="chase", total_steps=48,
+                                         eval_env={"sensing": {"blue": {"fov": 360, "noise_base": 0}},
+                                                   "radio": {"blue": {"quality": 1.0}}}, env=env))
+    tr.train(cfg)
+    path = tmp_path / "sensed" / "model.zip"
+    team = LearnedTeam(path)
+    need = team.sections_needed
+    assert need["sensing"]["fov"] == 360.0 and need["sensing"]["noise_base"] == 0.0
+    assert need["radio"]["quality"] == 1.0
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # its own full-information sections: no warning either
+        for blue, yellow in ((f"learned:{path}", "chase"), ("chase", f"learned:{path}")):
+            r = soccer_env.play_match(blue, yellow, team_size=2, duration=1.0, fields=2)
+            assert r.goals.shape == (2, 2)
+        penv = soccer_env.parallel_env(team_size=2, opponent=f"learned:{path}")
+        penv.reset(seed=0)
+    # The caller's sections win: degraded sensing is played as given (same layout: a warning only).
+    with pytest.warns(UserWarning, match="other sensing"):
+        soccer_env.play_match(f"learned:{path}", "chase", team_size=2, duration=1.0, fields=2,
+                              sensing={"blue": {"fov": 90}, "yellow": None}, radio={"blue": {"quality": 0.5}})

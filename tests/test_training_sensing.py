@@ -64,9 +64,18 @@ def test_learned_team_plays_under_its_sections_and_refuses_another_layout(motion
         assert r.goals.shape == (2, 2)
         r = play_match("chase", model, team_size=2, duration=0.4, fields=2, seed=1, **sections)  # as yellow
         assert r.goals.shape == (2, 2)
+        # No sections given: the policy's side gets its own at full information (sections_needed).
+        r = play_match(model, "chase", team_size=2, duration=0.2)
+        assert r.goals.shape == (1, 2)
+    from soccer_env.vector import SoccerVectorEnv
+
+    env = SoccerVectorEnv(num_fields=1, team_size=2, opponent="chase")  # a raw env with the sections off
+    env.reset(seed=0)
     with pytest.raises(ValueError, match=r"observation layout differs .* trained under sensing \{.*\"fov\": 120\.0.*"
                                          r"playing blue under sensing off, radio off"):
-        play_match(model, "chase", team_size=2, duration=0.2)
+        team = LearnedTeam(run / "model.zip")
+        team.reset(0, "blue", (2, 2), 1)
+        team.act(env.team_view(0))
     with pytest.raises(ValueError, match="observation layout differs"):  # no learned message
         play_match(model, "chase", team_size=2, duration=0.2, sensing={"fov": 120}, radio={"quality": 0.5})
 
@@ -108,8 +117,12 @@ def test_role_run_under_radio(tmp_path):
     assert meta.sensing is None and meta.radio["quality"] == 0.5 and "msg0_intention" in meta.obs_features
     r = play_match(f"learned:{run / 'model.zip'}", "chase", team_size=2, duration=0.4, radio={"quality": 0.5})
     assert r.goals.shape == (1, 2)
-    with pytest.raises(ValueError, match="trained under sensing off, radio"):
-        play_match(f"learned:{run / 'model.zip'}", "chase", team_size=2, duration=0.2)
+    # No sections given: its radio at full quality is filled in (LearnedTeam.sections_needed).
+    assert LearnedTeam(run / "model.zip").sections_needed == {"sensing": None, "radio": dict(meta.radio) | {
+        "quality": 1.0, "latency": 0.0}}
+    play_match(f"learned:{run / 'model.zip'}", "chase", team_size=2, duration=0.2)
+    with pytest.raises(ValueError, match="trained under sensing off, radio"):  # another layout given: refused
+        play_match(f"learned:{run / 'model.zip'}", "chase", team_size=2, duration=0.2, sensing={"fov": 120})
 
 
 def test_adapters_take_message_values():
