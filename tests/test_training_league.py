@@ -39,7 +39,7 @@ def test_cloned_policy_predicts_cambadas_roles_far_better_than_chance():
 def test_league_run_clones_then_plays_its_teams_and_its_own_pool(tmp_path):
     cfg = tr.make_config({}, TINY | dict(name="league", runs_dir=str(tmp_path), opponent="league:chase+static",
                                          total_steps=96, checkpoint_every=48, imitation_samples=300,
-                                         imitation_epochs=2))
+                                         imitation_epochs=2, imitation_anchor=2))
     assert cfg.evaluation_opponent == "chase"
     summary = tr.train(cfg)
     run = tmp_path / "league"
@@ -48,6 +48,12 @@ def test_league_run_clones_then_plays_its_teams_and_its_own_pool(tmp_path):
     with open(run / "train.csv", newline="") as f:
         opponents = [r["opponent"] for r in csv.DictReader(f)]
     assert opponents and all(o.startswith("league:chase+static+self:step_") for o in opponents)
+    with open(run / "train.csv", newline="") as f:
+        anchor = [r["anchor_cross_entropy"] for r in csv.DictReader(f)]
+    assert anchor[0] == "nan" and all(float(a) >= 0 for a in anchor[1:])  # after every PPO update
+    assert (run / "imitation.npz").is_file()
+    resumed = tr.train(resume=run, overrides={"total_steps": 144})  # anchors on the saved samples
+    assert resumed["steps"] >= 144
     with open(run / "eval.csv", newline="") as f:
         assert {r["opponent"] for r in csv.DictReader(f)} == {"chase"}
     state = json.loads((run / "checkpoints" / "state.json").read_text())

@@ -16,6 +16,9 @@ about coordination. `imitate` gives it CAMBADA's coordination as a starting poin
    control cycle ``gamma ** (1 / role_period)``, so the horizon matches the training's per
    decision ``gamma``; returns are cut at each episode end).
 
+3. **Anchor** (optional, `Anchor`): during PPO, a few cross-entropy minibatches on the same
+   samples after every update keep the policy near CAMBADA where PPO's advantages are noise.
+
 The observation does not depend on the action layer's options, so the cloned policy plays
 in the training env (role period 5, plain roles) as it was fitted. It is not CAMBADA: it
 holds a role for ``role_period`` cycles where CAMBADA re-decides every cycle, and it sees
@@ -128,7 +131,8 @@ def fit(model: Any, data: dict[str, np.ndarray], epochs: int, batch_size: int = 
 def imitate(model: Any, options: dict[str, Any], num_fields: int, samples: int, epochs: int, seed: int,
             gamma: float, role_period: int, stride: int = 5, nthread: int = 0, progress: Any = None) -> dict[str, Any]:
     """Collect ``samples`` CAMBADA role decisions and fit ``model`` to them (module doc).
-    Returns the figures of `fit` plus the sample counts and the seconds each part took."""
+    Returns (the figures of `fit` plus the sample counts and the seconds each part took,
+    the samples of `collect`)."""
     t0 = time.perf_counter()
     data = collect(options, num_fields, samples, stride, seed, gamma ** (1.0 / role_period), nthread, progress)
     t1 = time.perf_counter()
@@ -136,7 +140,61 @@ def imitate(model: Any, options: dict[str, Any], num_fields: int, samples: int, 
     counts = np.bincount(data["role"], minlength=data["mask"].shape[1])
     return fig | {"samples": int(len(data["role"])), "dropped": data["dropped"],
                   "role_share": (counts / max(counts.sum(), 1)).round(4).tolist(),
-                  "collect_s": round(t1 - t0, 1), "fit_s": round(time.perf_counter() - t1, 1)}
+                  "collect_s": round(t1 - t0, 1), "fit_s": round(time.perf_counter() - t1, 1)}, data
 
 
-__all__ = ["collect", "fit", "imitate"]
+class Anchor:
+    """Keeps a policy near the cloned CAMBADA during PPO: after every PPO update, ``steps``
+    minibatches (``batch_size`` samples of ``data``) of masked cross-entropy on CAMBADA's
+    roles, actor only, with an Adam of its own at step ``lr``. Where PPO's advantage for
+    another role is consistent the policy still moves; elsewhere it is pulled back, so the
+    start is not lost to the noise of the first updates (docs/training.md)."""
+
+    def __init__(self, model: Any, data: dict[str, np.ndarray], steps: int, batch_size: int = 2048,
+                 lr: float = 1e-4, seed: int = 0) -> None:
+        import torch
+
+        self.model, self.steps, self.batch_size = model, steps, batch_size
+        self.obs = torch.as_tensor(data["obs"])
+        self.mask = data["mask"]
+        self.role = torch.as_tensor(data["role"])
+        self.rng = np.random.default_rng(seed)
+        policy = model.policy
+        params = list(policy.mlp_extractor.policy_net.parameters()) + list(policy.action_net.parameters())
+        self.params = params
+        self.opt = torch.optim.Adam(params, lr=lr)
+        self.last_loss = float("nan")
+
+    def __call__(self) -> float:
+        """One anchoring pass; returns its mean cross-entropy."""
+        import torch
+
+        policy = self.model.policy
+        policy.set_training_mode(True)
+        losses = []
+        for _ in range(self.steps):
+            idx = self.rng.integers(len(self.role), size=self.batch_size)
+            dist = policy.get_distribution(self.obs[idx], action_masks=self.mask[idx])
+            loss = -dist.log_prob(self.role[idx]).mean()
+            self.opt.zero_grad()
+            loss.backward()
+            torch.nn.utils.clip_grad_norm_(self.params, 0.5)
+            self.opt.step()
+            losses.append(float(loss))
+        policy.set_training_mode(False)
+        self.last_loss = float(np.mean(losses)) if losses else float("nan")
+        return self.last_loss
+
+
+__all__ = ["collect", "fit", "imitate", "Anchor", "save_samples", "load_samples"]
+
+
+def save_samples(path: Any, data: dict[str, np.ndarray]) -> None:
+    """The cloning samples to ``path`` (.npz), so a resumed run anchors on the same ones."""
+    np.savez(path, **{k: v for k, v in data.items() if k != "dropped"}, dropped=np.int64(data["dropped"]))
+
+
+def load_samples(path: Any) -> dict[str, np.ndarray]:
+    """The samples `save_samples` wrote."""
+    with np.load(path) as z:
+        return {k: (int(z[k]) if k == "dropped" else z[k]) for k in z.files}

@@ -172,6 +172,10 @@ class TrainConfig:
     the policy starts as CAMBADA (0: off)."""
     imitation_epochs: int = 5
     """Passes over the cloning samples."""
+    imitation_anchor: int = 0
+    """With ``imitation_samples``: minibatches (2,048 cloning samples each, actor only) of
+    cross-entropy on CAMBADA's roles after every PPO update, keeping the policy near
+    CAMBADA unless PPO's advantage says otherwise (`training.imitation.Anchor`; 0: off)."""
     raw_bench_seconds: float = 5.0
     """Seconds of random-action stepping of the vector env before training, for the raw
     speed figure (0: skip)."""
@@ -653,7 +657,18 @@ class Trainer:
             if cfg.auto_prior is not None:
                 set_auto_prior(self.model, cfg.auto_prior)
             if cfg.imitation_samples:
-                self.imitation = self.clone_cambada()
+                self.imitation, data = self.clone_cambada()
+                from training.imitation import save_samples
+
+                if cfg.imitation_anchor:
+                    save_samples(self.run / "imitation.npz", data)
+        self.anchor = None
+        if cfg.imitation_samples and cfg.imitation_anchor:
+            from training.imitation import Anchor, load_samples
+
+            if state:
+                data = load_samples(self.run / "imitation.npz")
+            self.anchor = Anchor(self.model, data, cfg.imitation_anchor, lr=cfg.learning_rate, seed=cfg.seed + step)
         self.venv.seed(cfg.seed + step)
         from stable_baselines3.common.logger import configure
 
@@ -679,9 +694,10 @@ class Trainer:
         if not state and cfg.eval_reference:
             self.reference()
 
-    def clone_cambada(self) -> dict[str, Any]:
+    def clone_cambada(self) -> tuple[dict[str, Any], dict[str, np.ndarray]]:
         """`training.imitation.imitate` on the training env (a league's or a self-play run's
-        fixed teams as the opponent: CAMBADA for plain self-play); writes ``imitation.json``."""
+        fixed teams as the opponent: CAMBADA for plain self-play); writes ``imitation.json``;
+        returns its figures and the samples."""
         from training.imitation import imitate
 
         cfg = self.cfg
@@ -694,11 +710,11 @@ class Trainer:
 
         with Progress(disable=not cfg.progress, transient=True) as bar:
             task = bar.add_task("cloning CAMBADA's roles", total=None)
-            fig = imitate(self.model, options, cfg.num_fields, cfg.imitation_samples, cfg.imitation_epochs,
+            fig, data = imitate(self.model, options, cfg.num_fields, cfg.imitation_samples, cfg.imitation_epochs,
                           cfg.seed + 4_242, cfg.gamma, cfg.role_period, nthread=cfg.nthread,
                           progress=lambda done, total: bar.update(task, completed=done, total=total))
         (self.run / "imitation.json").write_text(json.dumps(fig, indent=1))
-        return fig
+        return fig, data
 
     def reference(self) -> None:
         """Evaluate ``eval_reference`` once in the evaluation matches: ``reference.json``."""
@@ -776,6 +792,9 @@ class Trainer:
 
     def on_rollout_start(self) -> None:
         cfg = self.cfg
+        if self.anchor is not None and self.step > getattr(self, "_anchored", self.step if self.resumes else 0):
+            self._anchored = self.step  # a PPO update happened since the last rollout
+            self.model.logger.record("train/anchor_cross_entropy", self.anchor())
         if self.step >= self.next_ckpt and self.step != self.last_ckpt:
             while self.next_ckpt <= self.step:
                 self.next_ckpt += cfg.checkpoint_every
@@ -797,6 +816,8 @@ class Trainer:
         row = {"step": self.step, "wall_s": round(elapsed, 1), "ep_rew_mean": round(rew, 5),
                "ep_len_mean": round(length, 1), "collect_steps_per_s": round(steps / max(seconds, 1e-9), 1),
                "opponent": self.opp_label}
+        if self.anchor is not None:
+            row["anchor_cross_entropy"] = round(self.anchor.last_loss, 4)
         _csv_append(self.run / "train.csv", row)
         self.model.logger.record("speed/collect_robot_steps_per_s", row["collect_steps_per_s"])
 

@@ -1,7 +1,9 @@
 # The learned coordination layer of issue 18: 8 plain CAMBADA roles (no "auto"), 5v5, trained
 # under the sensing and radio of the coordination grid (docs/experiments.md), in a league.
 # - Start: CAMBADA's role choices cloned into the policy (training.imitation, 300k decisions),
-#   then MaskablePPO with a small step and clip so the start is not thrown away.
+#   then MaskablePPO with a small step and clip, anchored on the cloned roles after every update
+#   (without the anchor the first try fell from -0.13 to -0.50 goals per match vs CAMBADA in
+#   500k steps: the early updates' noise undid the start).
 # - Sensing of the learner (blue), fixed per field: the 25 cells of the grid, radio quality
 #   {0, .25, .5, .75, 1} x field of view {60, 120, 180, 270, 360} deg with position noise
 #   0.05 + 0.02 d m, plus 7 fields of full information (360 deg, no noise, every packet).
@@ -18,7 +20,8 @@ total_steps: 4_000_000
 num_fields: 32               # 160 SB3 slots
 role_period: 5               # a role is held 5 x 40 ms = 0.2 s
 imitation_samples: 300_000
-imitation_epochs: 5
+imitation_epochs: 4
+imitation_anchor: 8          # 8 x 2,048 samples of CAMBADA's roles after every PPO update
 env:
   duration: 120.0
   sensing:
@@ -40,11 +43,11 @@ eval_env:                    # evaluations at full information (the layout of tr
 learning_rate: 1.0e-4
 n_steps: 128                 # x 160 slots = 20,480 timesteps per rollout
 batch_size: 4096
-n_epochs: 5
+n_epochs: 4
 gamma: 0.99
 gae_lambda: 0.95
 clip_range: 0.1
-ent_coef: 0.002
+ent_coef: 0.001
 vf_coef: 0.5
 max_grad_norm: 0.5
 net_arch: [128, 128]
