@@ -204,6 +204,52 @@ class CambadaParams:
                 _put(sections[section], leaf, value, key)
         return cls(**top, **{name: _SECTIONS[name](**kw) for name, kw in sections.items()})
 
+    @classmethod
+    def parse(cls, text: str) -> CambadaParams:
+        """Parameters from a ``"key=value,key=value"`` string, the argument of the
+        ``"cambada:..."`` team spec (``make_team("cambada:strategy=explicit,formation=defensive")``).
+
+        A key is dotted into its section (``coordination.strategy``, ``striker.tackle``) or
+        any flat name `from_dict` accepts (``formation``, ``tackle``, ``striker_tackle``).
+        A value is ``true``/``false``, a number, a bracketed list of numbers
+        (``support.guard_distances=[1.0,2.0]``) or else a string. An empty string gives
+        the defaults. ValueError for anything wrong, naming the valid options (a value of
+        the wrong type, TypeError from the checks, is reported as ValueError too)."""
+        if not isinstance(text, str):
+            raise ValueError(f"cambada spec must be a string, got {text!r}")
+        options: dict[str, Any] = {}
+        seen: set[str] = set()
+        for item in _split_items(text):
+            key, eq, value = (s.strip() for s in item.partition("="))
+            if not eq or not key:
+                raise ValueError(f"cambada spec item {item!r}: write key=value (e.g. strategy=explicit); valid keys: "
+                                 f"{_dotted_names()}")
+            if key in seen:
+                raise ValueError(f"cambada spec key {key!r} given twice")
+            seen.add(key)
+            section, dot, leaf = key.partition(".")
+            if dot:
+                if section not in _SECTIONS or "." in leaf:
+                    raise ValueError(f"unknown cambada option {key!r}; valid keys: {_dotted_names()}")
+                if leaf not in _leaves(section):
+                    raise ValueError(f"unknown cambada option {key!r}; {section} has {_leaves(section)}")
+                options.setdefault(section, {})
+                if not isinstance(options[section], dict):
+                    raise ValueError(f"cambada spec key {key!r}: {section} given as a value too")
+                options[section][leaf] = _spec_value(value)
+            else:
+                if key in _SECTIONS:
+                    raise ValueError(f"cambada option {key!r} is a section: give its options as {key}.<option>, one "
+                                     f"of {_leaves(key)}")
+                if key not in CambadaParams.option_names():
+                    raise ValueError(f"unknown cambada option {key!r}; valid keys: {_dotted_names()} (or a leaf "
+                                     f"name alone when unique, e.g. tackle, or <section>_<leaf>)")
+                options[key] = _spec_value(value)
+        try:
+            return cls.from_dict(options)
+        except TypeError as err:
+            raise ValueError(f"cambada spec {text!r}: {err}") from None
+
     def to_dict(self) -> dict:
         """Nested dict of every option (sections as dicts, guard distances as a list), the
         inverse of `from_dict`."""
@@ -259,6 +305,43 @@ def _locate(key: str) -> tuple[str, str]:
         if key.startswith(prefix) and key[len(prefix):] in _leaves(section):
             return section, key[len(prefix):]
     raise ValueError(f"unknown cambada option {key!r}; valid options: {CambadaParams.option_names()}")
+
+
+def _dotted_names() -> list[str]:
+    """Every option as ``section.leaf`` (and ``formation``): the keys of `CambadaParams.parse`."""
+    return ["formation", *(f"{s}.{leaf}" for s in _SECTIONS for leaf in _leaves(s))]
+
+
+def _split_items(text: str) -> list[str]:
+    """``text`` split at commas outside brackets; empty items dropped."""
+    items, depth, start = [], 0, 0
+    for i, ch in enumerate(text):
+        if ch == "[":
+            depth += 1
+        elif ch == "]":
+            depth -= 1
+            if depth < 0:
+                raise ValueError(f"cambada spec {text!r}: unbalanced ']'")
+        elif ch == "," and depth == 0:
+            items.append(text[start:i])
+            start = i + 1
+    if depth:
+        raise ValueError(f"cambada spec {text!r}: unbalanced '['")
+    items.append(text[start:])
+    return [s.strip() for s in items if s.strip()]
+
+
+def _spec_value(text: str) -> Any:
+    """A spec value: true/false, a number, a bracketed list of numbers, else the string."""
+    low = text.lower()
+    if low in ("true", "false"):
+        return low == "true"
+    if text.startswith("[") and text.endswith("]"):
+        return [_spec_value(s.strip()) for s in text[1:-1].split(",") if s.strip()]
+    try:
+        return float(text)
+    except ValueError:
+        return text
 
 
 def _put(section: dict, leaf: str, value: Any, given_as: str) -> None:

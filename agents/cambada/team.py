@@ -94,8 +94,9 @@ class CambadaTeam:
     """CAMBADA's coordination as a batched TeamPolicy (see module doc).
 
     Args:
-        params: the tunables (`CambadaParams`, or a dict for `CambadaParams.from_dict`;
-            None: the defaults).
+        params: the tunables (`CambadaParams`, a dict for `CambadaParams.from_dict`, or a
+            ``"key=value,..."`` string for `CambadaParams.parse`, the ``"cambada:..."`` team
+            spec: ``make_team("cambada:strategy=explicit")``; None: the defaults).
         robot: the robots' `RobotSpec` (limits used by behaviours and prediction).
         predictor: a `TimeToBall` model for the Striker choice (default: the analytic one,
             `prediction.AnalyticTimeToBall`; the Toucher choice always uses the analytic one).
@@ -108,13 +109,15 @@ class CambadaTeam:
     keywords raise TypeError.
     """
 
-    def __init__(self, params: CambadaParams | dict | None = None, *, robot: RobotSpec | None = None,
+    def __init__(self, params: CambadaParams | dict | str | None = None, *, robot: RobotSpec | None = None,
                  predictor: TimeToBall | None = None, radio_channel: str = "cambada", **removed) -> None:
         if removed:
             raise TypeError(f"CambadaTeam got unexpected keyword(s) {sorted(removed)}: a CambadaTeam perceives and "
                             "talks through the env's sections now; give sensing={'fov': ..., 'noise_base': ...} and "
                             "radio={'quality': ...} to the env (soccer_env.vector_env, play_match, EnvConfig)")
         self.radio_channel = radio_channel
+        if isinstance(params, str):
+            params = CambadaParams.parse(params)
         self.params = params if isinstance(params, CambadaParams) else CambadaParams.from_dict(params)
         p = self.params
         self.robot = robot or RobotSpec()
