@@ -57,13 +57,25 @@ def entrants(teams: Sequence[TeamSpec] | Mapping[str, TeamSpec]) -> list[Entrant
     return out
 
 
-def schedule(teams: Sequence[Entrant], opponents: Sequence[Entrant] | None = None) -> list[tuple[Entrant, Entrant]]:
+def schedule(teams: Sequence[Entrant], opponents: Sequence[Entrant] | None = None,
+             round_robin: bool = False) -> list[tuple[Entrant, Entrant]]:
     """Pairings: every unordered pair of ``teams`` (round robin), or with ``opponents``
-    every team against every opponent (a team never meets its own label)."""
-    if opponents is None:
-        if len(teams) < 2:
+    every team against every opponent (a team never meets its own label); with both
+    ``opponents`` and ``round_robin``, the round robin first, then every team against every
+    opponent (a pair of labels meets once)."""
+    if opponents is None or round_robin:
+        if len(teams) < 2 and not opponents:
             raise ValueError("a round robin needs at least two teams (or give opponents)")
-        return list(itertools.combinations(teams, 2))
+        pairs = list(itertools.combinations(teams, 2))
+        if opponents:
+            met = {frozenset((a.label, b.label)) for a, b in pairs}
+            for t in teams:
+                for o in opponents:
+                    key = frozenset((t.label, o.label))
+                    if t.label != o.label and key not in met:
+                        met.add(key)
+                        pairs.append((t, o))
+        return pairs
     pairs = [(t, o) for t in teams for o in opponents if t.label != o.label]
     if not pairs:
         raise ValueError("no pairings: every opponent has the team's label")
@@ -205,9 +217,11 @@ def tournament(teams: Teams, opponents: Teams | None = None, matches: int = 20, 
                team_size: int | tuple[int, int] = 5, fields: int = 32, seed: int = 0, nthread: int = 0,
                criterion: Criterion | None = None, progress: Callable[[str, int], None] | None = None,
                ray: str | None = None, store: str | pathlib.Path | None = None,
-               on_task: Callable[[int, int], None] | None = None, **options: Any) -> TournamentResult:
+               on_task: Callable[[int, int], None] | None = None, round_robin: bool = False,
+               **options: Any) -> TournamentResult:
     """A round robin over ``teams``, or every team of ``teams`` against every one of
-    ``opponents``; see `play_pairing` for the arguments (``team_size`` a pair: robots of
+    ``opponents`` (with ``round_robin`` both: `schedule`); see `play_pairing` for the
+    arguments (``team_size`` a pair: robots of
     the first and of the second team of every pairing). ``progress(pairing_label, steps)``
     is called as control steps are played (in this process only, not with ``ray``).
     Team specs are all checked before any match.
@@ -222,8 +236,9 @@ def tournament(teams: Teams, opponents: Teams | None = None, matches: int = 20, 
         raise TypeError(f"progress must be None or a callable(pairing_label, steps), got {progress!r}")
     ts = entrants(teams)
     os_ = entrants(opponents) if opponents is not None else None
-    pairs = schedule(ts, os_)
+    pairs = schedule(ts, os_, round_robin)
     config = {"teams": [t.label for t in ts], "opponents": None if os_ is None else [o.label for o in os_],
+              "round_robin": os_ is None or round_robin,
               "specs": {e.label: e.spec if isinstance(e.spec, str) else repr(e.spec) for e in ts + (os_ or [])},
               "matches": matches, "duration": duration, "team_size": list(_sizes(team_size)), "fields": fields,
               "seed": seed, "criterion": _criterion_dict(criterion or RankedGoingForBall()),
@@ -246,6 +261,36 @@ def tournament(teams: Teams, opponents: Teams | None = None, matches: int = 20, 
         results.append(combine(plan, parts[i:i + len(plan)]))
         i += len(plan)
     return TournamentResult(results, config, time.perf_counter() - t0)
+
+
+def tournament_with_bar(teams: Teams, opponents: Teams | None = None, *, matches: int = 20, duration: float = 180.0,
+                        fields: int = 32, ray: str | None = None, round_robin: bool = False, title: str = "tournament",
+                        **kwargs: Any) -> TournamentResult:
+    """`tournament` under a rich progress bar on stderr: control steps played in this
+    process, or with ``ray`` batches done across the cluster (``title`` names the bar)."""
+    from rich.console import Console
+    from rich.progress import MofNCompleteColumn, Progress
+
+    ts = entrants(teams)
+    os_ = entrants(opponents) if opponents is not None else None
+    n_pairs = len(schedule(ts, os_, round_robin))
+    columns = (*Progress.get_default_columns(), MofNCompleteColumn())
+    with Progress(*columns, console=Console(stderr=True), transient=True) as bar:
+        n_batches = n_pairs * len(batches(matches, fields))
+        if ray is None:  # control steps played here
+            task = bar.add_task(title, total=total_steps(n_pairs, matches, fields, duration))
+
+            def advance(label: str, steps: int) -> None:
+                bar.update(task, advance=steps, description=label)
+        else:  # batches done across the cluster
+            task, advance = bar.add_task(f"{title} on Ray ({n_batches} batches)", total=n_batches), None
+
+        def tasks_done(done: int, total: int) -> None:
+            if ray is not None:
+                bar.update(task, completed=done)
+
+        return tournament(ts, os_, matches=matches, duration=duration, fields=fields, progress=advance, ray=ray,
+                          on_task=tasks_done, round_robin=round_robin, **kwargs)
 
 
 def total_steps(pairings: int, matches: int, fields: int, duration: float, control_period: float = 0.04) -> int:
@@ -366,37 +411,21 @@ def main(argv: list[str] | None = None) -> int:
     if args.quick:
         args.matches, args.duration = 4, 30.0
     from rich.console import Console
-    from rich.progress import MofNCompleteColumn, Progress
 
     try:
         env_options = parse_overrides(args.env)
         ts = entrants(args.teams)
         os_ = entrants(args.vs) if args.vs else None
-        n_pairs = len(schedule(ts, os_))
+        schedule(ts, os_)
     except (ValueError, TypeError) as err:
         parser.exit(2, f"soccer-env bench tournament: error: {err}\n")
-    columns = (*Progress.get_default_columns(), MofNCompleteColumn())
-    with Progress(*columns, console=Console(stderr=True), transient=True) as bar:
-        n_batches = n_pairs * len(batches(args.matches, args.fields))
-        if args.ray is None:  # control steps played here, and batches done
-            task = bar.add_task("tournament", total=total_steps(n_pairs, args.matches, args.fields, args.duration))
-
-            def advance(label: str, steps: int) -> None:
-                bar.update(task, advance=steps, description=label)
-        else:  # batches done across the cluster
-            task, advance = bar.add_task(f"tournament on Ray ({n_batches} batches)", total=n_batches), None
-
-        def tasks_done(done: int, total: int) -> None:
-            if args.ray is not None:
-                bar.update(task, completed=done)
-
-        try:
-            result = tournament(ts, os_, matches=args.matches, duration=args.duration, team_size=args.team_size,
-                                fields=args.fields, seed=args.seed, progress=advance,
-                                nthread=(0 if args.ray is None else 1) if args.threads is None else args.threads,
-                                ray=args.ray, store=args.store, on_task=tasks_done, **env_options)
-        except (ValueError, TypeError, ImportError) as err:  # e.g. a learned team trained for other team sizes
-            parser.exit(2, f"soccer-env bench tournament: error: {err}\n")
+    try:
+        result = tournament_with_bar(ts, os_, matches=args.matches, duration=args.duration, team_size=args.team_size,
+                                     fields=args.fields, seed=args.seed,
+                                     nthread=(0 if args.ray is None else 1) if args.threads is None else args.threads,
+                                     ray=args.ray, store=args.store, **env_options)
+    except (ValueError, TypeError, ImportError) as err:  # e.g. a learned team trained for other team sizes
+        parser.exit(2, f"soccer-env bench tournament: error: {err}\n")
     paths = result.write(args.out, plot=not args.no_plot)
     if args.json:
         print(json.dumps(result.to_dict(), indent=2))
@@ -411,7 +440,7 @@ def main(argv: list[str] | None = None) -> int:
 
 __all__ = ["ORIGINS", "TeamSpec", "Entrant", "GoingForBall", "RankedGoingForBall", "MatchRecorder", "PairingResult", "TournamentResult",
            "Teams", "batches", "entrant", "entrants", "interval95", "main", "play_pairing", "plot_tournament",
-           "print_tables", "schedule", "t975", "total_steps", "tournament"]
+           "print_tables", "schedule", "t975", "total_steps", "tournament", "tournament_with_bar"]
 
 
 if __name__ == "__main__":

@@ -65,7 +65,8 @@ def _demo(args: argparse.Namespace) -> int:
     return 0
 
 
-BENCHMARKS = ("speed", "cambada", "coordination", "coordination_figure", "tournament", "fingerprint", "results")
+BENCHMARKS = ("speed", "cambada", "coordination", "coordination_figure", "tournament", "league", "fingerprint",
+              "results")
 """``soccer-env bench NAME ...`` runs ``benchmarks.NAME.main(...)`` (imported on use)."""
 
 
