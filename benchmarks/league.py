@@ -402,8 +402,7 @@ def plot_payoff(result: LeagueResult, path: str | pathlib.Path) -> None:
     finite = gd[np.isfinite(gd)]
     vmax = max(float(np.abs(finite).max()) if finite.size else 1.0, 0.5)
     fig, ax = plt.subplots(figsize=(2.0 + 1.25 * k, 1.6 + 1.0 * k))
-    cmap = matplotlib.colormaps["RdBu"].copy()
-    cmap.set_bad("#dddddd")
+    cmap = matplotlib.colormaps["RdBu"].with_extremes(bad="#dddddd")  # grey: the diagonal, pairs not played
     im = ax.imshow(np.ma.masked_invalid(gd), cmap=cmap, vmin=-vmax, vmax=vmax)
     for i, j in itertools.product(range(k), range(k)):
         if i == j or not np.isfinite(gd[i, j]):
