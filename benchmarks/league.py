@@ -388,9 +388,14 @@ def league(teams: Teams | None = None, opponents: Teams | None = None, matches: 
 
 
 # ---------------------------------------------------------------------- output
+COLOUR_LIMIT = 2.0
+"""Goal difference per match at which the payoff heat map's colours saturate (so that the
+close pairings stay readable next to a lopsided one; every cell has its number)."""
+
 def plot_payoff(result: LeagueResult, path: str | pathlib.Path) -> None:
     """Heat map of the payoff matrix: the row's mean goal difference per match against the
-    column, a diverging colour map centred at 0, each cell with its value and W-D-L."""
+    column, a diverging colour map centred at 0 (saturating at ±`COLOUR_LIMIT`), each cell
+    with its value and W-D-L."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -400,7 +405,8 @@ def plot_payoff(result: LeagueResult, path: str | pathlib.Path) -> None:
     k = len(p.teams)
     gd = p.goal_difference
     finite = gd[np.isfinite(gd)]
-    vmax = max(float(np.abs(finite).max()) if finite.size else 1.0, 0.5)
+    largest = float(np.abs(finite).max()) if finite.size else 1.0
+    vmax = float(np.clip(largest, 0.5, COLOUR_LIMIT))  # beyond ±COLOUR_LIMIT the colour saturates, the number tells
     fig, ax = plt.subplots(figsize=(2.0 + 1.25 * k, 1.6 + 1.0 * k))
     cmap = matplotlib.colormaps["RdBu"].with_extremes(bad="#dddddd")  # grey: the diagonal, pairs not played
     im = ax.imshow(np.ma.masked_invalid(gd), cmap=cmap, vmin=-vmax, vmax=vmax)
@@ -420,7 +426,8 @@ def plot_payoff(result: LeagueResult, path: str | pathlib.Path) -> None:
     n = int(p.matches.max()) if k else 0
     ax.set_title(f"goal difference per match, row's view (W-D-L)\n{n} matches of {cfg['duration']:.0f} s per "
                  f"pairing, {size[0]}v{size[1]}, sides swapped", fontsize=10)
-    fig.colorbar(im, ax=ax, fraction=0.046, pad=0.04, label="mean goal difference per match")
+    fig.colorbar(im, ax=ax, fraction=0.046, pad=0.04, label="mean goal difference per match",
+                 extend="both" if largest > vmax else "neither")
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
