@@ -47,6 +47,24 @@ def _shipped(team_size: int, policy: str) -> Callable[[], dict[str, Any]]:
     return measure
 
 
+COORDINATION_PAIRINGS = (("learned", "cambada"), ("learned", "keeper"), ("learned", "zonal"),
+                         ("cambada", "keeper"), ("cambada", "zonal"))
+"""The headline pairings of the learned coordination layer (issue 18): the plain-role policy
+against CAMBADA, and both against the two styles nobody tuned against."""
+
+
+def _coordination_5v5() -> dict[str, Any]:
+    from benchmarks.tournament import tournament
+
+    specs = {"learned": "shipped:coordination_5v5", "cambada": "cambada", "keeper": "keeper", "zonal": "zonal"}
+    pairings, config = [], None
+    for a, b in COORDINATION_PAIRINGS:
+        data = tournament({a: specs[a]}, {b: specs[b]}, matches=100, duration=180.0, team_size=5).to_dict()
+        pairings += data["pairings"]
+        config = config or data["config"]
+    return {"pairings": pairings, "config": config}
+
+
 def _tournament() -> dict[str, Any]:
     from benchmarks.tournament import tournament
 
@@ -131,6 +149,9 @@ BENCHMARKS: dict[str, tuple[str, Callable[[], dict[str, Any]]]] = {
                     "--matches 100 --duration 180 --team-size 5", _shipped(5, "role_5v5_vs_chase")),
     "shipped_3v3": ("soccer-env bench tournament learned=shipped:role_3v3_vs_chase cambada --vs chase cambada "
                     "--matches 100 --duration 180 --team-size 3", _shipped(3, "role_3v3_vs_chase")),
+    "coordination_5v5": ("soccer-env bench tournament learned=shipped:coordination_5v5 --vs cambada keeper zonal "
+                         "--matches 100 --duration 180 --team-size 5, and cambada --vs keeper zonal",
+                         _coordination_5v5),
     "speed": ("python -m benchmarks.speed --json", _speed),
     "rules": ("python -m benchmarks.rules --matches 100 --duration 180 --json", _rules),
     "physics_game": ("CAMBADA vs chase and vs CAMBADA, 5v5, 100 x 180 s, MSL rules, at the old physics (5 ms, "
@@ -346,7 +367,7 @@ def render_fidelity(rec: dict[str, Any]) -> str:
 
 
 RENDERERS: dict[str, Callable[[dict[str, Any]], str]] = {
-    "cambada": render_cambada, "shipped_5v5": render_tournament, "shipped_3v3": render_tournament,
+    "cambada": render_cambada, "shipped_5v5": render_tournament, "coordination_5v5": render_tournament, "shipped_3v3": render_tournament,
     "rules": render_rules, "peers": render_peers, "fidelity": render_fidelity, "physics_game": render_physics_game,
     "speed": render_speed, "tournament": render_tournament, "coordination": render_coordination,
     "coordination_grid": render_coordination_grid,
