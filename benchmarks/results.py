@@ -59,7 +59,8 @@ def _coordination_5v5() -> dict[str, Any]:
     specs = {"learned": "shipped:coordination_5v5", "cambada": "cambada", "keeper": "keeper", "zonal": "zonal"}
     pairings, config = [], None
     for a, b in COORDINATION_PAIRINGS:
-        data = tournament({a: specs[a]}, {b: specs[b]}, matches=100, duration=180.0, team_size=5).to_dict()
+        data = tournament({a: specs[a]}, {b: specs[b]}, matches=100, duration=180.0, team_size=5,
+                          store=ROOT / "out" / "store_coordination_5v5").to_dict()  # a rerun resumes
         pairings += data["pairings"]
         config = config or data["config"]
     return {"pairings": pairings, "config": config}
