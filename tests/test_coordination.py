@@ -126,23 +126,179 @@ def test_coordination_benchmark_cli_quick(tmp_path, capsys):
     assert "explicit_r_quality" in capsys.readouterr().out
 
 
-def test_real_play_grid_separates_radio_quality_for_explicit_coordination(tmp_path):
-    """The comm x FOV grid in real play, tiny: with no packet arriving every explicit robot
-    goes for the ball (success 0), with a lossless radio exactly one does nearly always;
-    per-field sections give per-cell results in one batch, and the files are written."""
-    from benchmarks.coordination_grid import check_shape, run_strategy, shape_figures, write
+def _grid_cli(tmp_path, *teams, extra=()):
+    from benchmarks.coordination_grid import run
 
-    res = run_strategy("explicit", (0.0, 1.0), (360.0,), fields=1, duration=6.0, seed=0, noise_base=0.05,
-                       noise_per_m=0.02)
-    assert res["decisions"].shape == (2, 1) and (res["decisions"] > 20).all()
-    assert res["success"][0, 0] < 0.2 < 0.8 < res["success"][1, 0]
+    return run(["--teams", *teams, "--quick", "--qualities", "0", "1", "--fovs", "90", "360", "--json",
+                "--out", str(tmp_path), *extra])
+
+
+def _check_grid_csv(path, teams, matches, cells=4):
+    import csv
+
+    from benchmarks.coordination_grid import COLUMNS
+
+    with path.open() as fh:
+        rows = list(csv.DictReader(fh))
+    assert tuple(rows[0]) == COLUMNS
+    assert [r["team"] for r in rows] == [t for t in teams for _ in range(cells)]
+    assert len({(r["team"], r["quality"], r["fov"]) for r in rows}) == len(teams) * cells
+    for r in rows:
+        assert int(r["matches"]) == matches == int(r["wins"]) + int(r["draws"]) + int(r["losses"])
+        assert float(r["gd_lo"]) <= float(r["goal_diff"]) <= float(r["gd_hi"])
+        if r["success"] != "":
+            shares = [float(r[k]) for k in ("success", "two_go", "none_go")]
+            assert all(0 <= x <= 1 for x in shares) and abs(sum(shares) - 1) < 1e-3  # rounded to 4 places
+            assert int(r["decisions"]) > 0
+    return rows
+
+
+def test_real_play_grid_cambada_strategy(tmp_path):
+    """The quick grid for a CAMBADA strategy: every column and cell in grid.csv, W-D-L
+    summing to the matches, success + two or more + none = 1; with no packet arriving every
+    explicit robot goes for the ball (two or more), with a lossless radio exactly one does."""
+    report, failed = _grid_cli(tmp_path, "explicit")
+    assert failed == [] and report["shape"] is None and report["diff"] == {}  # no shape without the three
+    rows = _check_grid_csv(tmp_path / "grid.csv", ["explicit"], matches=2)
+    by = {(float(r["quality"]), float(r["fov"])): r for r in rows}
+    for fov in (90.0, 360.0):
+        assert float(by[0.0, fov]["success"]) < 0.2 and float(by[0.0, fov]["two_go"]) > 0.8
+        assert float(by[1.0, fov]["success"]) > 0.8
+    assert all(r["blue_matches"] == 1 for r in report["rows"])  # sides swapped: one match blue, one yellow
+    assert report["teams"][0] == {"label": "explicit", "spec": "cambada:explicit", "has_roles": True,
+                                  "own_coordination": report["teams"][0]["own_coordination"]}
+    assert {p.rsplit("/", 1)[-1] for p in report["files"]} == {"grid.csv", "grid.json", "grid.png"}
+    import json
+
+    assert json.loads((tmp_path / "grid.json").read_text())["rows"] == report["rows"]
+
+
+def test_real_play_grid_learned_shipped_team(tmp_path):
+    """A shipped learned team (5v5, role level with role_auto, trained without the sections)
+    plays the grid on the columns it was trained on (TrainedLayout) and gets the role-level
+    figure; with CAMBADA's strategies beside it the diff table and grid_diff.png appear."""
+    report, _ = _grid_cli(tmp_path, "explicit", "learned=shipped:role_5v5_vs_chase")
+    _check_grid_csv(tmp_path / "grid.csv", ["explicit", "learned"], matches=2)
+    learned = [r for r in report["rows"] if r["team"] == "learned"]
+    assert all(r["success"] is not None and r["decisions"] > 0 for r in learned)
+    assert report["teams"][1]["has_roles"]
+    diff = report["diff"]["learned"]
+    assert [(d["quality"], d["fov"]) for d in diff] == [(0.0, 90.0), (0.0, 360.0), (1.0, 90.0), (1.0, 360.0)]
+    ex = {(r["quality"], r["fov"]): r for r in report["rows"] if r["team"] == "explicit"}
+    for d, r in zip(diff, learned):
+        assert d["goal_diff"] == pytest.approx(r["goal_diff"] - ex[d["quality"], d["fov"]]["goal_diff"])
+        assert d["success"] == pytest.approx(r["success"] - ex[d["quality"], d["fov"]]["success"])
+    assert [d["degraded"] for d in diff] == [True, False, False, False]
+    assert (tmp_path / "grid_diff.png").exists()
+
+
+def test_grid_trained_layout_gives_the_policy_its_trained_columns():
+    """Under the sections the env appends age and radio columns after its own; the learned
+    team gets the first ones (its trained layout), everything else from the view itself."""
+    from benchmarks.coordination_grid import TrainedLayout, make_grid_team, trimmed_view
+    from soccer_env.match import play_match
+
+    team = make_grid_team("shipped:role_5v5_vs_chase")
+    assert isinstance(team, TrainedLayout)
+    seen = []
+    inner_act = team.team.act
+    team.team.act = lambda view: (seen.append(view), inner_act(view))[1]
+    play_match(team, "cambada", duration=0.2, fields=1, sensing={"blue": {"fov": 120.0}, "yellow": None},
+               radio={"blue": {"quality": 0.5}, "yellow": None})
+    view = seen[0]
+    k = len(team.meta.obs_features)
+    assert view.obs.shape[-1] == k and tuple(view.obs_features) == tuple(team.meta.obs_features)
+    assert view.sensed and view.sections["sensing"]["fov"] == 120.0
+    with pytest.raises(AttributeError, match="true state"):
+        view.ball_pos
+    assert view.true("ball_pos").shape == (1, 3)
+    full = trimmed_view(view, 3)
+    assert full.obs.shape[-1] == 3 and np.array_equal(full.obs, view.obs[..., :3])
+
+
+def test_grid_opponent_plays_under_full_information_unless_degraded():
+    """The reference opponent has no sections (the same yardstick in every cell); with
+    opponent_degraded it plays under the cell's sections like the measured team."""
+    from benchmarks.coordination_grid import run_team
+    from soccer_env.teams import register_team
+    from agents.simple import ChaseTeam
+
+    seen = []
+
+    class Spy(ChaseTeam):
+        def act(self, view):
+            seen.append((view.sensed, view.sections))
+            return super().act(view)
+
+    register_team("grid_spy", Spy)
+    for degraded in (False, True):
+        seen.clear()
+        res = run_team("explicit", "cambada:explicit", (0.5,), (180.0,), fields=2, duration=0.2,
+                       opponent="grid_spy", opponent_degraded=degraded)
+        assert res["a_blue"].tolist() == [True, False] and res["cell"].tolist() == [0, 0]
+        assert {s for s, _ in seen} == {degraded}
+        assert {sec["radio"] is None for _, sec in seen} == {not degraded}
+
+
+def test_grid_store_resumes(tmp_path):
+    """One task per team in the store; a rerun with the same store loads them (same rows)."""
+    from benchmarks.coordination_grid import grid
+
+    kw = dict(teams=["explicit", "b=implicit"], qualities=(1.0,), fovs=(360.0,), fields=2, duration=1.0,
+              progress=False, store=tmp_path / "store")
+    first = grid(**kw)
+    assert len(list((tmp_path / "store").glob("task-*.pkl"))) == 2
+    again = grid(**kw)
+    assert again["rows"] == first["rows"] and again["seconds"] == first["seconds"]
+    assert [t["label"] for t in first["teams"]] == ["explicit", "b"]
+
+
+def test_grid_team_specs():
+    """Strategy names and cambada:<strategy> are CAMBADA with that strategy; label=spec names
+    an entrant; anything else a team name; a bad spec is a clear error."""
+    from benchmarks.coordination_grid import main, make_grid_team, parse_team
+
+    assert parse_team("explicit") == ("explicit", "cambada:explicit")
+    assert parse_team("cambada:implicit+belief") == ("implicit+belief", "cambada:implicit+belief")
+    assert parse_team("b=implicit") == ("b", "cambada:implicit")
+    assert parse_team("shipped:role_5v5_vs_chase") == ("shipped:role_5v5_vs_chase", "shipped:role_5v5_vs_chase")
+    assert parse_team("chase") == ("chase", "chase")
+    assert make_grid_team("cambada:explicit").params.coordination.strategy == "explicit"
+    with pytest.raises(ValueError, match="unknown CAMBADA strategy 'bogus'"):
+        parse_team("cambada:bogus")
+    with pytest.raises(ValueError, match="'nosuchteam' is not a team: unknown team"):
+        parse_team("nosuchteam")
+    with pytest.raises(ValueError, match="is not a team"):
+        parse_team("learned:/nonexistent/model.zip")
+    assert main(["--teams", "explicit", "nosuchteam", "--quick"]) == 2
+
+
+def test_grid_diff_table_is_learned_minus_the_best_strategy():
+    from benchmarks.coordination_grid import diff_table
+
+    def row(team, q, f, gd, su):
+        return {"team": team, "quality": q, "fov": f, "goal_diff": gd, "success": su}
+
+    rows = [row("explicit", 0.0, 90.0, -1.0, 0.0), row("explicit", 1.0, 360.0, 0.5, 0.99),
+            row("implicit", 0.0, 90.0, 0.2, 0.6), row("implicit", 1.0, 360.0, 0.1, 0.95),
+            row("belief", 0.0, 90.0, -0.3, 0.7), row("belief", 1.0, 360.0, 0.7, 0.97),
+            row("learned", 0.0, 90.0, 0.5, 0.5), row("learned", 1.0, 360.0, 0.0, None)]
+    d = diff_table(rows, "learned", ["explicit", "implicit", "belief"])
+    assert d[0] == pytest.approx({"quality": 0.0, "fov": 90.0, "degraded": True, "goal_diff": 0.3,
+                                  "best_goal_diff": "implicit", "success": -0.2, "best_success": "belief"})
+    assert d[1]["goal_diff"] == pytest.approx(-0.7) and d[1]["best_goal_diff"] == "belief"
+    assert d[1]["success"] is None and not d[1]["degraded"]
+    with pytest.raises(ValueError):
+        diff_table(rows, "learned", [])
+
+
+def test_grid_shape_figures():
+    from benchmarks.coordination_grid import check_shape, shape_figures
+
     rates = {"explicit": np.array([[0.0, 0.0], [1.0, 1.0]]), "implicit": np.array([[0.2, 0.9], [0.2, 0.9]]),
              "implicit+belief": np.array([[0.2, 0.9], [1.0, 1.0]])}
     shape = shape_figures(rates, np.array([0.0, 1.0]), np.array([90.0, 360.0]))
     assert shape["explicit_rise_quality"] == 100.0 and shape["implicit_quality_spread"] == 0.0
+    assert shape["implicit_rise_fov"] == pytest.approx(70.0)
     assert check_shape(shape) == []
     assert check_shape(dict(shape, belief_margin_min=-20.0))
-    files = write({"qualities": [0.0, 1.0], "fovs": [90.0, 360.0], "fields": 1, "duration": 6.0, "success": rates,
-                   "decisions": {k: np.ones((2, 2), int) for k in rates}}, tmp_path)
-    assert (tmp_path / "grid.csv").read_text().count("\n") == 1 + 3 * 4
-    assert all(p.exists() for p in files)

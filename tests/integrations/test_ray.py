@@ -130,13 +130,11 @@ def test_static_grid_on_ray_equals_local(ray_local):
 
 
 def test_play_grid_on_ray_equals_local(ray_local):
-    kw = dict(qualities=(0.0, 1.0), fovs=(90.0, 360.0), fields=1, duration=2.0, progress=False)
+    kw = dict(teams=["explicit", "implicit"], qualities=(0.0, 1.0), fovs=(90.0, 360.0), fields=2, duration=2.0,
+              progress=False)
     local = coordination_grid.grid(**kw)
     on_ray = coordination_grid.grid(ray="local", **kw)
-    assert on_ray["shape"] == local["shape"]
-    for s in local["success"]:
-        assert np.array_equal(on_ray["success"][s], local["success"][s])
-        assert np.array_equal(on_ray["decisions"][s], local["decisions"][s])
+    assert on_ray["rows"] == local["rows"] and on_ray["teams"] == local["teams"]
 
 
 def test_training_seeds_as_ray_tasks(ray_local, tmp_path):
