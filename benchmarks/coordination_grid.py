@@ -576,12 +576,15 @@ def run(argv: list[str] | None = None) -> tuple[dict, list[str]]:
 
 
 def main(argv: list[str] | None = None) -> int:
-    try:
-        report, failed = run(argv)
+    args = _parser().parse_args(argv)
+    try:  # a bad team or opponent spec: a clear message, no traceback
+        for text in [*args.teams, *(f"learned:{p}" for p in args.learned), args.opponent]:
+            parse_team(text)
     except ValueError as err:
         print(f"error: {err}")
         return 2
-    if _parser().parse_args(argv).json:
+    report, failed = run(argv)
+    if args.json:
         print(json.dumps(report, indent=2))
     else:
         print(report_text(report))

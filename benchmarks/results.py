@@ -71,18 +71,15 @@ def _coordination() -> dict[str, Any]:
     return data
 
 
-def _coordination_grid() -> dict[str, Any]:
-    import tempfile
+GRID_STORE = ROOT / "out" / "coordination_grid_store"
+"""The in-play grid's task store: an interrupted `run coordination_grid` resumes per team."""
 
+
+def _coordination_grid() -> dict[str, Any]:
     from benchmarks.coordination_grid import run
 
-    out = ROOT / "docs" / "img"  # the figure is kept: docs/img/coordination_grid.png
-    with tempfile.TemporaryDirectory() as tmp:
-        data, failed = run(["--json", "--out", tmp])
-        png = pathlib.Path(tmp) / "grid.png"
-        if png.exists():
-            out.mkdir(parents=True, exist_ok=True)
-            (out / "coordination_grid.png").write_bytes(png.read_bytes())
+    out = RECORDS / "coordination_grid"  # the files are kept: grid.csv, grid.json, grid.png
+    data, failed = run(["--json", "--out", str(out), "--store", str(GRID_STORE)])
     data.pop("files", None)
     data["shape_met"] = not failed
     data["shape_failed"] = failed
@@ -257,25 +254,68 @@ def render_coordination(rec: dict[str, Any]) -> str:
 
 
 def render_coordination_grid(rec: dict[str, Any]) -> str:
+    from benchmarks.coordination_grid import table
+
     d = rec["data"]
-    q, f = d["qualities"], d["fovs"]
-    head = "| strategy | quality \\ FOV | " + " | ".join(f"{x:.0f}°" for x in f) + " |"
-    rows = [head, "|---|---|" + "---|" * len(f)]
-    for s, rate in d["success"].items():
+    cfg, rows = d["config"], d["rows"]
+    q, f = cfg["qualities"], cfg["fovs"]
+    teams = [t["label"] for t in d["teams"]]
+    head = "| team | quality \\ FOV | " + " | ".join(f"{x:.0f}°" for x in f) + " |"
+    sep = "|---|---|" + "---|" * len(f)
+
+    def grid_table(cell) -> list[str]:
+        out = [head, sep]
+        for t in teams:
+            for i, qi in enumerate(q):
+                out.append(f"| {t if i == 0 else ''} | {100 * qi:.0f} % | "
+                           + " | ".join(cell(t, i, j) for j in range(len(f))) + " |")
+        return out
+
+    tabs = {k: {t: table(rows, t, k, q, f) for t in teams}
+            for k in ("success", "two_go", "none_go", "goal_diff", "gd_hi")}
+
+    def success(t: str, i: int, j: int) -> str:
+        s = tabs["success"][t][i, j]
+        if s != s:  # NaN: no roles
+            return "n/a"
+        return f"{100 * s:.1f} ({100 * tabs['two_go'][t][i, j]:.1f} / {100 * tabs['none_go'][t][i, j]:.1f})"
+
+    def goals(t: str, i: int, j: int) -> str:
+        g = tabs["goal_diff"][t][i, j]
+        return f"{g:+.2f} ± {tabs['gd_hi'][t][i, j] - g:.2f}"
+
+    opp = (f"`{cfg['opponent']}`" + (" under the same sections" if cfg["opponent_degraded"] else
+                                     " under full information (no sections)"))
+    decisions = sum(r["decisions"] for r in rows)
+    times = ", ".join(f"{t} {d['seconds'][t] / 60:.0f} min" for t in teams)
+    text = (_source(rec) + f" Every team 5v5 against {opp}, {cfg['fields']} matches x {cfg['duration']:.0f} s per "
+            f"cell (half of them blue); only the measured team plays under the cell's sections (noise "
+            f"{cfg['noise_base']} m + {cfg['noise_per_m']} m/m, no occlusion). {decisions:,} free-ball cycles; "
+            f"time per team: {times}.")
+    if d.get("shape") is not None:
+        sh = d["shape"]
+        verdict = "met" if d["shape_met"] else "NOT met: " + "; ".join(d.get("shape_failed", []))
+        text += (f" The seed's figure-2 shape is {verdict} (explicit rises by {sh['explicit_rise_quality']:.1f} "
+                 f"points from the lowest to the highest quality, spread over FOV {sh['explicit_fov_spread']:.1f}; "
+                 f"implicit rises by {sh['implicit_rise_fov']:.1f} points from the narrowest to the widest FOV, "
+                 f"spread over quality {sh['implicit_quality_spread']:.1f}; implicit+belief is at worst "
+                 f"{sh['belief_margin_min']:+.1f} points from the better of the two).")
+    text += ("\n\nCoordination success, % of the team's free-ball cycles with exactly one robot in a "
+             "ball-approaching role (in brackets: two or more / none):\n\n" + "\n".join(grid_table(success))
+             + "\n\nGoal difference per match against the reference opponent, mean ± half its 95 % interval:\n\n"
+             + "\n".join(grid_table(goals)))
+    for name, diff in (d.get("diff") or {}).items():
+        text += (f"\n\n{name} minus the best of CAMBADA's strategies per cell (goal difference; success, points):"
+                 "\n\n" + head + "\n" + sep + "\n")
+        by = {(r["quality"], r["fov"]): r for r in diff}
         for i, qi in enumerate(q):
-            cells = " | ".join(f"{100 * v:.1f} %" for v in rate[i])
-            rows.append(f"| {s if i == 0 else ''} | {100 * qi:.0f} % | {cells} |")
-    sh = d["shape"]
-    shape = (f"explicit rises by {sh['explicit_rise_quality']:.1f} points from quality 0 to 1 (spread over FOV "
-             f"{sh['explicit_fov_spread']:.1f}); implicit rises by {sh['implicit_rise_fov']:.1f} points from the "
-             f"smallest to the largest FOV (spread over quality {sh['implicit_quality_spread']:.1f}); implicit+belief "
-             f"is at worst {sh['belief_margin_min']:+.1f} points from the better of the two")
-    verdict = "the seed's figure-2 shape is met" if d["shape_met"] else \
-        "the seed's figure-2 shape is NOT met: " + "; ".join(d.get("shape_failed", []))
-    decisions = sum(sum(map(sum, v)) for v in d["decisions"].values())
-    return (_source(rec) + f" CAMBADA vs CAMBADA 5v5, {d['fields']} fields x {d['duration']:.0f} s per cell, "
-            f"{decisions:,} free-ball decisions; coordination success of blue per cell; {verdict}.\n\n"
-            + "\n".join(rows) + f"\n\nShape: {shape}.\n\n![grid](img/coordination_grid.png)")
+            cells = []
+            for fj in f:
+                r = by[(qi, fj)]
+                su = "n/a" if r["success"] is None else f"{100 * r['success']:+.1f}"
+                cells.append(f"{r['goal_diff']:+.2f}; {su}")
+            text += f"| {name if i == 0 else ''} | {100 * qi:.0f} % | " + " | ".join(cells) + " |\n"
+    return text.rstrip("\n") + "\n\n![grid](results/coordination_grid/grid.png)"
 
 
 def _team(name: str) -> str:

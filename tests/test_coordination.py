@@ -190,6 +190,14 @@ def test_real_play_grid_learned_shipped_team(tmp_path):
         assert d["success"] == pytest.approx(r["success"] - ex[d["quality"], d["fov"]]["success"])
     assert [d["degraded"] for d in diff] == [True, False, False, False]
     assert (tmp_path / "grid_diff.png").exists()
+    from benchmarks.results import render_coordination_grid
+
+    rec = {"name": "coordination_grid", "date": "2026-01-02", "command": "cmd", "seconds": 1.0, "machine": "m",
+           "data": {**report, "shape_met": True}}
+    text = render_coordination_grid(rec)
+    r = learned[0]
+    assert f"| learned | 0 % | {100 * r['success']:.1f} ({100 * r['two_go']:.1f} / {100 * r['none_go']:.1f})" in text
+    assert "learned minus the best of CAMBADA's strategies" in text and "2026-01-02" in text
 
 
 def test_grid_trained_layout_gives_the_policy_its_trained_columns():
