@@ -112,6 +112,11 @@ class TrainedLayout:
     def roles_now(self) -> Any:
         return team_roles(self.team)
 
+    @property
+    def sections_needed(self) -> Any:
+        """The wrapped team's (`soccer_env.teams.fill_sections` reads it where it exists)."""
+        return getattr(self.team, "sections_needed", None)
+
 
 def trimmed_view(view: TeamView, k: int) -> TeamView:
     """``view`` with only its first ``k`` observation columns (``obs``, ``obs_features``);
@@ -129,10 +134,12 @@ def trimmed_view(view: TeamView, k: int) -> TeamView:
 
 
 def make_grid_team(spec: str) -> Any:
-    """The TeamPolicy of a grid spec: ``cambada:<strategy>`` is CAMBADA with that
-    coordination strategy; anything else `make_team`, a learned team wrapped in `TrainedLayout`."""
+    """The TeamPolicy of a grid spec: ``cambada:<strategy>`` (one of `STRATEGIES`) is
+    ``CambadaTeam(CambadaParams.from_dict({"strategy": s}))``; anything else `make_team`
+    (``cambada:key=value,...`` where the team registry takes it), a learned team wrapped in
+    `TrainedLayout`."""
     name, colon, arg = spec.partition(":")
-    if name == "cambada" and colon:
+    if name == "cambada" and colon and "=" not in arg:
         from agents.cambada import CambadaParams, CambadaTeam
 
         if arg not in STRATEGIES:
@@ -162,8 +169,8 @@ def parse_team(text: str) -> tuple[str, str]:
                          f"schema)") from err
     if label is None:
         name, _, arg = spec.partition(":")
-        if name == "cambada" and arg:
-            label = arg
+        if strategy_of(spec):
+            label = strategy_of(spec)
         elif "/" in arg:
             label = f"{name}:{'/'.join(pathlib.PurePath(arg).parts[-2:])}"
         else:
@@ -172,9 +179,21 @@ def parse_team(text: str) -> tuple[str, str]:
 
 
 def strategy_of(spec: str) -> str | None:
-    """The CAMBADA strategy of a grid spec (None for any other team)."""
-    name, _, arg = spec.partition(":")
-    return arg if name == "cambada" and arg in STRATEGIES else None
+    """The strategy when the grid spec is CAMBADA with defaults but for its coordination
+    strategy (``cambada:explicit``; ``cambada``, the default one; ``cambada:strategy=explicit``
+    where the team registry takes that form), else None: the teams of the shape figures and of `diff_table`'s best."""
+    name, colon, arg = spec.partition(":")
+    if name != "cambada":
+        return None
+    if arg in STRATEGIES:
+        return arg
+    from agents.cambada import CambadaParams
+
+    params = getattr(make_grid_team(spec), "params", None)
+    for s in STRATEGIES:
+        if params == CambadaParams.from_dict({"strategy": s}):
+            return s
+    return None
 
 
 def is_learned(spec: str) -> bool:
