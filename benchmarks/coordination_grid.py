@@ -168,8 +168,8 @@ def parse_team(text: str) -> tuple[str, str]:
                          f"or cambada:<strategy>; any team name, e.g. learned:path.zip, shipped:role_5v5_vs_chase, "
                          f"schema)") from err
     if label is None:
-        name, _, arg = spec.partition(":")
-        if strategy_of(spec):
+        name, colon, arg = spec.partition(":")
+        if colon and strategy_of(spec):
             label = strategy_of(spec)
         elif "/" in arg:
             label = f"{name}:{'/'.join(pathlib.PurePath(arg).parts[-2:])}"
