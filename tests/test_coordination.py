@@ -271,6 +271,12 @@ def test_grid_team_specs():
     assert parse_team("b=implicit") == ("b", "cambada:implicit")
     assert parse_team("shipped:role_5v5_vs_chase") == ("shipped:role_5v5_vs_chase", "shipped:role_5v5_vs_chase")
     assert parse_team("chase") == ("chase", "chase")
+    assert parse_team("cambada") == ("cambada", "cambada")  # the default strategy, implicit+belief
+    assert parse_team("cambada:strategy=explicit") == ("explicit", "cambada:strategy=explicit")
+    from benchmarks.coordination_grid import strategy_of
+
+    assert [strategy_of(s) for s in ("cambada", "cambada:implicit", "cambada:strategy=explicit,striker.tackle=false",
+                                     "chase")] == ["implicit+belief", "implicit", None, None]
     assert make_grid_team("cambada:explicit").params.coordination.strategy == "explicit"
     with pytest.raises(ValueError, match="unknown CAMBADA strategy 'bogus'"):
         parse_team("cambada:bogus")
