@@ -87,10 +87,10 @@ class TrainedLayout:
     perceives; so a policy trained without the sections is given the columns it was trained
     on, now perceived, and not the age and radio columns it never saw. Everything else of the
     view (perception, the radio channels the role layer's CAMBADA uses) is the team's own under
-    the sections. The policy's warning that it plays under other section parameters than
-    trained is silenced (this is the experiment). A policy whose layout is the one it plays
-    under, or whose trained columns are not a prefix of it, gets the view as it is (the
-    latter then raises `LearnedTeam`'s layout error)."""
+    the sections. A policy whose layout is the one it plays under (trained under the
+    sections), or whose trained columns are not a prefix of it, gets the view as it is (the
+    latter then raises `LearnedTeam`'s layout error). Either way the policy's warning that it
+    plays under other section parameters than trained is silenced: that is the experiment."""
 
     def __init__(self, team: Any) -> None:
         self.team = team
@@ -103,11 +103,11 @@ class TrainedLayout:
         trained = tuple(self.meta.obs_features)
         names = tuple(view.obs_features or ())
         k = len(trained)
-        if len(names) <= k or names[:k] != trained:
-            return self.team.act(view)
+        if len(names) > k and names[:k] == trained:
+            view = trimmed_view(view, k)
         with warnings.catch_warnings():
             warnings.filterwarnings("ignore", message=".*under other .* parameters than trained")
-            return self.team.act(trimmed_view(view, k))
+            return self.team.act(view)
 
     def roles_now(self) -> Any:
         return team_roles(self.team)
