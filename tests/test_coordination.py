@@ -316,3 +316,16 @@ def test_grid_shape_figures():
     assert shape["implicit_rise_fov"] == pytest.approx(70.0)
     assert check_shape(shape) == []
     assert check_shape(dict(shape, belief_margin_min=-20.0))
+
+
+def test_grid_plays_a_policy_trained_under_the_sections():
+    """shipped:coordination_5v5 was trained under the grid's per-field sections: it plays a
+    cell with its own layout (nothing trimmed), quietly, and gives its roles."""
+    import warnings
+
+    from benchmarks.coordination_grid import run_team
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        res = run_team("c", "shipped:coordination_5v5", (0.5,), (120.0,), fields=2, duration=3.0)
+    assert res["has_roles"] and res["role_split"].sum() > 0
