@@ -143,7 +143,7 @@ def test_adapters_take_message_values():
 
 
 def test_shipped_policies_still_load_and_play_with_the_sections_off():
-    for path in sorted(SHIPPED.glob("*.zip")):
+    for path in sorted(SHIPPED.glob("role_*.zip")):  # written before the sections existed
         meta = load_meta(path)
         assert meta.sensing is meta.radio is None and meta.message_dims == 0
         raw = json.loads(path.with_suffix(".json").read_text())
@@ -154,3 +154,10 @@ def test_shipped_policies_still_load_and_play_with_the_sections_off():
         warnings.simplefilter("error")
         r = play_match("shipped:role_3v3_vs_chase", "chase", team_size=n, duration=0.6, fields=1)
     assert r.goals.shape == (1, 2)
+
+
+def test_coordination_5v5_records_the_sensing_and_radio_it_was_trained_under():
+    meta = load_meta(SHIPPED / "coordination_5v5.zip")
+    fov, quality = meta.sensing["fov"]["per_field"], meta.radio["quality"]["per_field"]
+    assert sorted(set(fov)) == [60.0, 120.0, 180.0, 270.0, 360.0] and sorted(set(quality)) == [0.0, 0.25, 0.5, 0.75, 1.0]
+    assert meta.action_level == "role" and meta.team_size == (5, 5) and not meta.env_options.get("role_auto")  # plain roles
