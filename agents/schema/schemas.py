@@ -165,6 +165,19 @@ def near_dribble_limit(w: World) -> np.ndarray:
     return np.asarray(w.view.carried) > r.dribble_limit - w.params.dribble_margin - brake
 
 
+def in_kick_zone(w: World) -> np.ndarray:
+    """inKickZone: the robot's own perceived ball lies in its kicker's zone (ahead within
+    ``robot.grab_angle`` and ``robot.grab_distance``), or the robot holds it: a kick
+    commanded now is fired."""
+    per = w.view.perception
+    rel = per.ball - w.view.pos
+    c, s = np.cos(w.view.yaw), np.sin(w.view.yaw)
+    fwd = rel[..., 0] * c + rel[..., 1] * s
+    side = -rel[..., 0] * s + rel[..., 1] * c
+    zone = (norm2(rel) < w.robot.grab_distance) & (fwd > 0) & (np.abs(side) <= fwd * np.tan(w.robot.grab_angle))
+    return have_ball(w) | (zone & per.sees_ball)
+
+
 def in_shot_range(w: World) -> np.ndarray:
     """inShotRange: the goal centre is within ``shot_range``."""
     return norm2(w.goal - w.view.pos) < w.params.shot_range
@@ -196,6 +209,7 @@ PERCEPTUAL: dict[str, Callable[[World], np.ndarray]] = {
     "ballInOurHalf": ball_in_our_half, "nearestToBall": nearest_to_ball, "ourSetPiece": our_set_piece,
     "theirSetPiece": their_set_piece, "kickoffWait": kickoff_wait, "mayTouch": may_touch,
     "goalCounts": goal_counts, "nearDribbleLimit": near_dribble_limit, "inShotRange": in_shot_range,
+    "inKickZone": in_kick_zone,
     "shotClear": shot_clear,
     "isMaster": is_master, "isSupporter": is_supporter, "isGoalie": is_goalie,
 }

@@ -166,8 +166,11 @@ class SchemaTeam:
         # ---- motor schemas, then level 1: the reactive filters
         cmd = self._motor(w, chosen, target_pos, percepts)
         cmd.vel, filters = self._reactive(w, cmd.vel, percepts)
-        fired_pass = (chosen == B_IDX["pass"]) & (cmd.kick > 0)
-        fired_sp = (chosen == B_IDX["takeSetPiece"]) & (cmd.kick > 0) & (self._sp_idx >= 0)
+        # A kick is fired only where the command reaches a ball in the kicker's zone (the
+        # set-piece taker commands its push while still stepping in).
+        fires = (cmd.kick > 0) & percepts["inKickZone"]
+        fired_pass = (chosen == B_IDX["pass"]) & fires
+        fired_sp = (chosen == B_IDX["takeSetPiece"]) & fires & (self._sp_idx >= 0)
         target_idx = np.where(fired_sp, self._sp_idx, target_idx)
         fired_pass = fired_pass | fired_sp
         if fired_pass.any():
@@ -175,7 +178,7 @@ class SchemaTeam:
             self.exchange.pass_to = np.where(fired_pass, target_idx, self.exchange.pass_to)
             self.exchange.pass_until = np.where(fired_pass, self.now + p.pass_time, self.exchange.pass_until)
             self.stats["passes"] += int(fired_pass.sum())
-        self.stats["shots"] += int(((chosen == B_IDX["shoot"]) & (cmd.kick > 0)).sum())
+        self.stats["shots"] += int(((chosen == B_IDX["shoot"]) & fires).sum())
         self.exchange.pass_to = np.where(self.exchange.pass_until > self.now, self.exchange.pass_to, -1)
         # ---- radio out: vision report, protocol, holding, pose
         own = vision.own_measurement(view.perception, view.pos)
