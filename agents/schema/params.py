@@ -53,6 +53,17 @@ class SchemaParams:
     forward_pass: float = 1.5
     """Once a goal would count, a holder out of shot range passes to a teammate at least
     this much further forward (x) than itself [m]."""
+    release_margin: float = 0.35
+    """Within this of the dribble limit (plus the braking distance) the holder kicks at once,
+    wherever it faces within 100 degrees, without waiting for a clear line [m]."""
+    release_distance: float = 2.0
+    """A release (near the dribble limit, nobody to pass to) pushes the ball this far into
+    the open forward direction, for the master to catch again [m]."""
+    press_distance: float = 1.0
+    """An opponent this near the holder presses it: it passes, shoots or kicks long now [m]."""
+    long_kick: float = 7.0
+    """Length of the long kick upfield (no pass, no shot, pressed or near the dribble
+    limit), lobbed over an opponent in its way [m]."""
 
     _RANGES = {  # name -> (low, high, low_open)
         "notify_time": (0.0, 5.0, False), "claim_timeout": (0.0, 10.0, True), "yield_margin": (0.0, 20.0, False),
@@ -60,7 +71,8 @@ class SchemaParams:
         "vision_floor": (0.0, 1.0, True), "shot_range": (0.0, 30.0, False), "pass_min": (0.0, 30.0, False),
         "pass_max": (0.0, 30.0, True), "pass_end_speed": (0.0, 8.0, False), "dribble_margin": (0.0, 3.0, False),
         "support_distance": (0.5, 10.0, False), "behind": (0.0, 2.0, False), "carry_speed": (0.0, 1.0, True),
-        "forward_pass": (0.0, 30.0, False),
+        "forward_pass": (0.0, 30.0, False), "release_margin": (0.0, 3.0, False),
+        "release_distance": (0.5, 10.0, False), "press_distance": (0.0, 5.0, False), "long_kick": (1.0, 30.0, False),
     }
 
     def __post_init__(self) -> None:

@@ -165,6 +165,27 @@ def near_dribble_limit(w: World) -> np.ndarray:
     return np.asarray(w.view.carried) > r.dribble_limit - w.params.dribble_margin - brake
 
 
+def must_release(w: World) -> np.ndarray:
+    """mustRelease: the carry (``view.carried``) is within ``release_margin`` (plus the
+    braking distance) of ``rules.dribble_limit``: the holder kicks now, wherever it faces."""
+    r = w.view.rules
+    if r is None or r.dribble_limit <= 0:
+        return np.zeros((w.B, w.n), bool)
+    brake = norm2(w.view.vel[..., :2]) ** 2 / 6.0
+    return np.asarray(w.view.carried) > r.dribble_limit - w.params.release_margin - brake
+
+
+def opponent_distance(w: World) -> np.ndarray:
+    """(B, n) m from the robot to the nearest opponent it knows of (inf: none)."""
+    d = norm2(w.opps - w.view.pos[:, :, None, :])
+    return np.where(w.opp_ok, d, np.inf).min(-1)
+
+
+def pressed(w: World) -> np.ndarray:
+    """pressed: a known opponent is within ``press_distance`` of the robot."""
+    return opponent_distance(w) < w.params.press_distance
+
+
 def in_kick_zone(w: World) -> np.ndarray:
     """inKickZone: the robot's own perceived ball lies in its kicker's zone (ahead within
     ``robot.grab_angle`` and ``robot.grab_distance``), or the robot holds it: a kick
@@ -209,7 +230,7 @@ PERCEPTUAL: dict[str, Callable[[World], np.ndarray]] = {
     "ballInOurHalf": ball_in_our_half, "nearestToBall": nearest_to_ball, "ourSetPiece": our_set_piece,
     "theirSetPiece": their_set_piece, "kickoffWait": kickoff_wait, "mayTouch": may_touch,
     "goalCounts": goal_counts, "nearDribbleLimit": near_dribble_limit, "inShotRange": in_shot_range,
-    "inKickZone": in_kick_zone,
+    "inKickZone": in_kick_zone, "mustRelease": must_release, "pressed": pressed,
     "shotClear": shot_clear,
     "isMaster": is_master, "isSupporter": is_supporter, "isGoalie": is_goalie,
 }
@@ -268,9 +289,25 @@ def take_set_piece(w: World, mask: np.ndarray, target: np.ndarray, alone: np.nda
     return cmd
 
 
+def _forward_open(w: World, reach: float) -> np.ndarray:
+    """(B, n) heading (rad) within 100 degrees of the goal direction whose ray of ``reach``
+    m passes the known obstacles widest, favouring the goal direction."""
+    to_goal = bh.heading_to(w.view.pos, np.broadcast_to(w.goal, w.ball.shape))
+    return bh.open_direction(w.view.pos, to_goal, w.obstacles, w.obstacle_ok, prefer=np.zeros_like(to_goal),
+                             reach=reach)
+
+
+def _on_field(w: World, point: np.ndarray, margin: float = 0.6) -> np.ndarray:
+    fs = w.view.field
+    lim = np.array([fs.half_length - margin, fs.half_width - margin])
+    return np.clip(point, -lim, lim)
+
+
 def carry_ball(w: World, mask: np.ndarray) -> bh.Command:
-    """carryBall: dribble towards the goal attacked at ``carry_speed``."""
-    target = np.broadcast_to(w.goal - np.array([1.5, 0.0]), w.ball.shape)
+    """carryBall: dribble at ``carry_speed`` towards the goal attacked, through the most
+    open direction within 100 degrees of it (`_forward_open`, 3 m reach)."""
+    head = _forward_open(w, 3.0)
+    target = _on_field(w, w.view.pos + np.stack([np.cos(head), np.sin(head)], -1) * 2.0)
     face = bh.heading_to(w.view.pos, target)
     return bh.dribble(w.view.pos, w.view.yaw, target, face, w.obstacles, w.obstacle_ok, w.robot,
                       speed=w.params.carry_speed, mask=mask)
@@ -299,13 +336,49 @@ def pass_to(w: World, target: np.ndarray) -> bh.Command:
 
 
 def release_ball(w: World) -> bh.Command:
-    """releaseBall: kick the ball gently into the most open forward direction (the dribble
-    limit is near and nobody to pass to)."""
-    base = np.zeros((w.B, w.n))
-    head = bh.open_direction(w.view.pos, base, w.obstacles, w.obstacle_ok, prefer=base)
+    """releaseBall: push the ball ``release_distance`` into the most open forward direction
+    (`_forward_open`) so that the contact ends before the dribble limit; the master runs
+    after it and may catch it again (a new carry)."""
+    head = _forward_open(w, w.params.release_distance + 1.0)
     target = w.view.pos + np.stack([np.cos(head), np.sin(head)], -1) * 3.0
-    return bh.kick_at(w.view.pos, w.view.yaw, target, have_ball(w), np.full((w.B, w.n), 0.25), w.obstacles,
-                      w.obstacle_ok, w.robot, tolerance=np.radians(45.0), vel=w.view.vel[..., :2], clear_length=0.3)
+    power = kick_power(np.full((w.B, w.n), w.params.release_distance), w.robot.min_kick_speed,
+                       w.robot.flat_kick_speed, arrive=0.5)
+    return bh.kick_at(w.view.pos, w.view.yaw, target, have_ball(w), power, w.obstacles, w.obstacle_ok, w.robot,
+                      tolerance=np.radians(25.0), vel=w.view.vel[..., :2], clear_length=0.3)
+
+
+def kick_now(w: World, target: np.ndarray, power: np.ndarray) -> bh.Command:
+    """kickNow (`mustRelease`: the dribble limit is a few centimetres away): kick at
+    ``target`` (B, n, 2) with ``power`` (B, n) as soon as the robot faces within 100 degrees
+    of it, whatever is in the way: any kick beats a free kick to the opponents."""
+    return bh.kick_at(w.view.pos, w.view.yaw, target, have_ball(w), power, w.obstacles, w.obstacle_ok, w.robot,
+                      tolerance=np.radians(100.0), vel=w.view.vel[..., :2], clear_length=0.0)
+
+
+def long_kick_target(w: World) -> np.ndarray:
+    """(B, n, 2) where the long kick goes: ``long_kick`` m along the most open forward
+    direction (`_forward_open`), kept on the field."""
+    head = _forward_open(w, w.params.long_kick)
+    return _on_field(w, w.view.pos + np.stack([np.cos(head), np.sin(head)], -1) * w.params.long_kick)
+
+
+def kick_forward(w: World, target: np.ndarray) -> bh.Command:
+    """kickForward (the long kick): no pass and no shot, and pressed or near the dribble
+    limit: kick the ball to ``target`` (B, n, 2; `long_kick_target`, kept while the robot
+    holds the ball) upfield into open space, lobbed over an opponent within 1 m of its
+    first 3 m, flat otherwise; the supporters run onto it."""
+    d = norm2(target - w.view.pos)
+    u = (target - w.view.pos) / np.maximum(d, 1e-9)[..., None]
+    lob = ~bh.path_clear(w.view.pos, w.view.pos + u * 3.0, w.opps, w.opp_ok, clearance=1.0)
+    rb = w.robot
+    flat_p = kick_power(d, rb.min_kick_speed, rb.flat_kick_speed, arrive=1.0)
+    lob_p = bh.lob_power(d * 0.7, rb)  # lands at 70 %, rolls the rest
+    args = (w.view.pos, w.view.yaw, target, have_ball(w))
+    flat = bh.kick_at(*args, flat_p, w.obstacles, w.obstacle_ok, rb, tolerance=np.radians(15.0),
+                      vel=w.view.vel[..., :2], clear_length=0.4)
+    lobbed = bh.kick_at(*args, lob_p, w.obstacles, w.obstacle_ok, rb, tolerance=np.radians(15.0),
+                        vel=w.view.vel[..., :2], lob=True, clear_length=0.0)
+    return flat.where(lob, lobbed)
 
 
 def _clamp(w: World, spot: np.ndarray) -> np.ndarray:
@@ -374,4 +447,4 @@ def stand_off(w: World, rank: np.ndarray, mask: np.ndarray) -> bh.Command:
 
 
 __all__ = ["World", "PERCEPTUAL", "chase_ball", "take_set_piece", "carry_ball", "kick_to_goal", "pass_to", "pass_power",
-           "release_ball", "support_spots", "approach_support", "play_defensive", "keep_goal", "stand_off"]
+           "release_ball", "kick_now", "kick_forward", "long_kick_target", "support_spots", "approach_support", "play_defensive", "keep_goal", "stand_off"]

@@ -28,6 +28,7 @@ import numpy as np
 
 from agents.cambada import behaviours as bh
 from agents.cambada.geometry import norm2
+from agents.cambada.passing import kick_power
 from agents.cambada.setplay import KICKOFF_TAKER_LINE
 from agents.cambada.setplays import respect_their_circle
 from agents.schema import schemas as S
@@ -41,8 +42,10 @@ from soccer_env.teams import TeamView
 BEHAVIOURS = (
     ("keepGoal", "isGoalie", "keepGoal"),
     ("standOff", "theirSetPiece", "standOff"),
+    ("kickNow", "haveBall & mustRelease", "kickNow"),
     ("shoot", "haveBall & goalCounts & inShotRange & shotChosen", "kickToGoal"),
     ("pass", "haveBall & passChosen", "passTo"),
+    ("longKick", "haveBall & mayTouch & ~ourSetPiece & (pressed | nearDribbleLimit) & ~releaseChosen", "kickForward"),
     ("release", "haveBall & (nearDribbleLimit | ~mayTouch)", "releaseBall"),
     ("carry", "haveBall", "carryBall"),
     ("giveWay", "(~mayTouch & ballNear) | (nearDribbleLimit & ~haveBall)", "giveWay"),
@@ -62,6 +65,8 @@ MSG_SIZE = _NV + _NP + 3
 _HOLD, _X, _Y = _NV + _NP, _NV + _NP + 1, _NV + _NP + 2
 AREA_MARGIN = 0.3
 AREA_STAY = 8.0
+TARGET_BONUS = 1.0
+"""Score bonus (m of forward position) of the holder's pass target of the last cycle."""
 GIVE_WAY = 2.0
 """The barred set-piece taker backs off while the ball is nearer than this, m."""
 
@@ -97,9 +102,12 @@ class SchemaTeam:
         self.passed_until = np.full((num_fields, n), -np.inf)
         self.sp_ours = np.zeros(num_fields, bool)
         self.pa_clock = np.zeros((num_fields, n))
+        self.prev_target = np.full((num_fields, n), -1)
+        self.long_aim = np.full((num_fields, n, 2), np.nan)
         self.now = 0.0
         self.last = {}
-        self.stats = {"play_cycles": 0, "two_master_cycles": 0, "no_master_cycles": 0, "passes": 0, "shots": 0}
+        self.stats = {"play_cycles": 0, "two_master_cycles": 0, "no_master_cycles": 0, "passes": 0, "shots": 0,
+                      "long_kicks": 0, "releases": 0}
 
     def act(self, view: TeamView) -> np.ndarray:
         p = self.params
@@ -114,6 +122,8 @@ class SchemaTeam:
             self.passed_until[start] = -np.inf
             self.sp_ours[start] = False
             self.pa_clock[start] = 0.0
+            self.prev_target[start] = -1
+            self.long_aim[start] = np.nan
         inbox, age = radio.receive(self.now)
         # ---- level 0: perception and distributed vision
         w, fused = self._perceive(view, inbox, age, field_player)
@@ -138,21 +148,26 @@ class SchemaTeam:
         percepts["isMaster"], percepts["isSupporter"] = S.is_master(w), S.is_supporter(w)
         # ---- level 5: deliberative (the ball holder's choice)
         target_idx, target_pos = self._pass_target(w)
+        self._target_idx = target_idx
         has_target = target_idx >= 0
         need_pass = ~percepts["goalCounts"] | percepts["nearDribbleLimit"] | percepts["ourSetPiece"] | ~percepts["mayTouch"]
         # Once a goal would count, a holder out of shot range also passes forward: to a
         # teammate at least `forward_pass` m nearer the goal line than itself.
         ahead = np.take_along_axis(w.mates[..., 0], np.maximum(target_idx, 0)[..., None], 2)[..., 0]
         forward = percepts["goalCounts"] & ~percepts["inShotRange"] & (ahead > w.view.pos[..., 0] + p.forward_pass)
-        pass_chosen = has_target & (need_pass | forward)
+        pressed = percepts["pressed"]
+        pass_chosen = has_target & (need_pass | forward | pressed)
         # Shoot when the goal would count, in range, and the path is clear (or the dribble
-        # limit is near: a blocked shot beats a free kick to the opponents).
-        shot_chosen = ~percepts["ourSetPiece"] & (percepts["shotClear"] | percepts["nearDribbleLimit"])
+        # limit is near or an opponent presses: a blocked shot beats losing the ball).
+        shot_chosen = ~percepts["ourSetPiece"] & (percepts["shotClear"] | percepts["nearDribbleLimit"] | pressed)
+        # Near the dribble limit with nobody to pass to: a release (push ahead and catch it
+        # again) when the way forward is open, else the long kick.
+        release_chosen = ~pressed & self._way_open(w)
         # The set piece's taker pushes to the pass target, else to the nearest teammate.
         sp_target, sp_alone = self._set_piece_target(w, target_idx, target_pos)
         self._sp = (sp_target, sp_alone)
         self._w = w
-        active = self._activation(percepts, pass_chosen, shot_chosen)
+        active = self._activation(percepts, pass_chosen, shot_chosen, release_chosen)
         chosen = np.where(active.any(-1), np.argmax(active, -1), B_IDX["defend"])
         # ---- level 6: learning (hook)
         learned = None
@@ -166,6 +181,7 @@ class SchemaTeam:
         # ---- motor schemas, then level 1: the reactive filters
         cmd = self._motor(w, chosen, target_pos, percepts)
         cmd.vel, filters = self._reactive(w, cmd.vel, percepts)
+        self.long_aim[~((chosen == B_IDX["longKick"]) & percepts["haveBall"])] = np.nan
         # A kick is fired only where the command reaches a ball in the kicker's zone (the
         # set-piece taker commands its push while still stepping in).
         fires = (cmd.kick > 0) & percepts["inKickZone"]
@@ -179,6 +195,8 @@ class SchemaTeam:
             self.exchange.pass_until = np.where(fired_pass, self.now + p.pass_time, self.exchange.pass_until)
             self.stats["passes"] += int(fired_pass.sum())
         self.stats["shots"] += int(((chosen == B_IDX["shoot"]) & fires).sum())
+        self.stats["long_kicks"] += int(((chosen == B_IDX["longKick"]) & fires).sum())
+        self.stats["releases"] += int(((chosen == B_IDX["release"]) & fires).sum())
         self.exchange.pass_to = np.where(self.exchange.pass_until > self.now, self.exchange.pass_to, -1)
         # ---- radio out: vision report, protocol, holding, pose
         own = vision.own_measurement(view.perception, view.pos)
@@ -194,7 +212,8 @@ class SchemaTeam:
             "implicit": nearest,
             "goal": np.array(GOALS, object)[goal],
             "role": self.exchange.names(),
-            "deliberative": {"pass_target": np.where(pass_chosen, target_idx, -1), "shoot": shot_chosen},
+            "deliberative": {"pass_target": np.where(pass_chosen, target_idx, -1), "shoot": shot_chosen,
+                             "release": release_chosen},
             "learning": learned,
             "behaviour": np.array([b[0] for b in BEHAVIOURS], object)[chosen],
         }
@@ -269,9 +288,13 @@ class SchemaTeam:
         blocked = (w.opp_ok[:, :, None, :] & (gap < 0.8) & (t > 0.3)).any(-1)
         ok &= ~blocked
         score = w.mates[..., 0] - 0.3 * np.abs(d - 4.0)
+        # Commitment: the target of the last cycle keeps a bonus, so the holder turning to
+        # it does not switch between teammates of about the same score.
+        score = score + np.where(np.arange(self.n)[None, None, :] == self.prev_target[..., None], TARGET_BONUS, 0.0)
         score = np.where(ok, score, -np.inf)
         idx = np.argmax(score, -1)
         idx = np.where(np.isfinite(score.max(-1)), idx, -1)
+        self.prev_target = np.where(np.asarray(w.view.holding, bool), idx, -1)
         target = np.take_along_axis(w.mates, np.maximum(idx, 0)[..., None, None], 2)[:, :, 0]
         return idx, target
 
@@ -288,12 +311,44 @@ class SchemaTeam:
         self._sp_idx = np.where(idx >= 0, idx, np.where(have, near, -1))
         return target, (idx < 0) & ~have
 
-    def _activation(self, P: dict, pass_chosen: np.ndarray, shot_chosen: np.ndarray) -> np.ndarray:
+    def _long_aim(self, w: S.World, on: np.ndarray) -> np.ndarray:
+        """(B, n, 2) the long kick's target, chosen when the robot starts it and kept while
+        it holds the ball (the open direction would flicker while it turns)."""
+        fresh = on & np.isnan(self.long_aim[..., 0])
+        if fresh.any():
+            self.long_aim = np.where(fresh[..., None], S.long_kick_target(w), self.long_aim)
+        return np.where(np.isnan(self.long_aim), w.view.pos, self.long_aim)
+
+    def _kick_now_aim(self, w: S.World, target: np.ndarray, P: dict) -> tuple[np.ndarray, np.ndarray]:
+        """kickNow's target and power: the goal when a goal would count in shot range, else
+        the pass target, else the release push forward."""
+        rb = w.robot
+        d = norm2(target - w.view.pos)
+        have = (self._target_idx >= 0)[..., None]
+        shot = (P["goalCounts"] & P["inShotRange"])[..., None]
+        ahead = S.long_kick_target(w)
+        aim = np.where(shot, S._aim(w), np.where(have, target, ahead))
+        power = np.where(shot[..., 0], 1.0, np.where(have[..., 0], S.pass_power(d, w),
+                                                     kick_power(norm2(ahead - w.view.pos), rb.min_kick_speed,
+                                                                  rb.flat_kick_speed, arrive=1.0)))
+        return aim, power
+
+    def _way_open(self, w: S.World) -> np.ndarray:
+        """(B, n) no known opponent within 1 m of the release push's path (`release_distance`
+        + 1 m along the open forward direction)."""
+        head = S._forward_open(w, self.params.release_distance + 1.0)
+        end = w.view.pos + np.stack([np.cos(head), np.sin(head)], -1) * (self.params.release_distance + 1.0)
+        return bh.path_clear(w.view.pos, end, w.opps, w.opp_ok, clearance=1.0)
+
+    def _activation(self, P: dict, pass_chosen: np.ndarray, shot_chosen: np.ndarray,
+                    release_chosen: np.ndarray) -> np.ndarray:
         """(B, n, len(BEHAVIOURS)) bool: each behaviour's perceptual schema (`BEHAVIOURS`)."""
         t = np.ones_like(P["haveBall"])
-        conds = [P["isGoalie"], P["theirSetPiece"] & ~P["isGoalie"],
+        conds = [P["isGoalie"], P["theirSetPiece"] & ~P["isGoalie"], P["haveBall"] & P["mustRelease"],
                  P["haveBall"] & P["goalCounts"] & P["inShotRange"] & shot_chosen,
-                 P["haveBall"] & pass_chosen, P["haveBall"] & (P["nearDribbleLimit"] | ~P["mayTouch"]), P["haveBall"],
+                 P["haveBall"] & pass_chosen,
+                 P["haveBall"] & P["mayTouch"] & ~P["ourSetPiece"] & (P["pressed"] | P["nearDribbleLimit"]) & ~release_chosen,
+                 P["haveBall"] & (P["nearDribbleLimit"] | ~P["mayTouch"]), P["haveBall"],
                  (~P["mayTouch"] & (S.ball_distance(self._w) < GIVE_WAY)) | (P["nearDribbleLimit"] & ~P["haveBall"]),
                  P["ourSetPiece"] & P["isMaster"] & P["mayTouch"] & P["ballKnown"],
                  P["isMaster"] & P["mayTouch"] & P["ballKnown"], P["isSupporter"] & P["ballKnown"], t]
@@ -313,6 +368,10 @@ class SchemaTeam:
             cmd = cmd.where(on("shoot"), S.kick_to_goal(w, on("shoot")))
         if on("pass").any():
             cmd = cmd.where(on("pass"), S.pass_to(w, target))
+        if on("kickNow").any():
+            cmd = cmd.where(on("kickNow"), S.kick_now(w, *self._kick_now_aim(w, target, P)))
+        if on("longKick").any():
+            cmd = cmd.where(on("longKick"), S.kick_forward(w, self._long_aim(w, on("longKick"))))
         if on("release").any():
             cmd = cmd.where(on("release"), S.release_ball(w))
         if on("carry").any():
