@@ -25,6 +25,9 @@ from soccer_env.referee import DROPPED_BALL, KICKOFF, PLAY
 
 SHOT_CLEARANCE = 0.45
 """A shot's path must pass known opponents at this distance or more, m."""
+NO_CHECK = -1.0
+"""`bh.kick_at`'s ``clear_length`` that checks no corridor ahead (the kick fires into
+whatever is there: a lob over it, or a kick that must go now)."""
 
 
 @dataclasses.dataclass
@@ -188,15 +191,16 @@ def pressed(w: World) -> np.ndarray:
 
 def in_kick_zone(w: World) -> np.ndarray:
     """inKickZone: the robot's own perceived ball lies in its kicker's zone (ahead within
-    ``robot.grab_angle`` and ``robot.grab_distance``), or the robot holds it: a kick
-    commanded now is fired."""
+    90 % of ``robot.grab_angle`` and 2 cm short of ``robot.grab_distance``, a margin for its
+    noise): a kick commanded now is fired."""
     per = w.view.perception
     rel = per.ball - w.view.pos
     c, s = np.cos(w.view.yaw), np.sin(w.view.yaw)
     fwd = rel[..., 0] * c + rel[..., 1] * s
     side = -rel[..., 0] * s + rel[..., 1] * c
-    zone = (norm2(rel) < w.robot.grab_distance) & (fwd > 0) & (np.abs(side) <= fwd * np.tan(w.robot.grab_angle))
-    return have_ball(w) | (zone & per.sees_ball)
+    zone = ((norm2(rel) < w.robot.grab_distance - 0.02) & (fwd > 0)
+            & (np.abs(side) <= fwd * np.tan(0.9 * w.robot.grab_angle)))
+    return zone & per.sees_ball
 
 
 def in_shot_range(w: World) -> np.ndarray:
@@ -332,7 +336,7 @@ def pass_to(w: World, target: np.ndarray) -> bh.Command:
     """passTo: turn with the ball to the teammate at ``target`` (B, n, 2), kick flat."""
     power = pass_power(norm2(target - w.view.pos), w)
     return bh.kick_at(w.view.pos, w.view.yaw, target, have_ball(w), power, w.obstacles, w.obstacle_ok, w.robot,
-                      tolerance=np.radians(6.0), vel=w.view.vel[..., :2], clear_length=0.6)
+                      tolerance=np.radians(6.0), vel=w.view.vel[..., :2], clear_length=0.3)
 
 
 def release_ball(w: World) -> bh.Command:
@@ -348,11 +352,20 @@ def release_ball(w: World) -> bh.Command:
 
 
 def kick_now(w: World, target: np.ndarray, power: np.ndarray) -> bh.Command:
-    """kickNow (`mustRelease`: the dribble limit is a few centimetres away): kick at
-    ``target`` (B, n, 2) with ``power`` (B, n) as soon as the robot faces within 100 degrees
-    of it, whatever is in the way: any kick beats a free kick to the opponents."""
-    return bh.kick_at(w.view.pos, w.view.yaw, target, have_ball(w), power, w.obstacles, w.obstacle_ok, w.robot,
-                      tolerance=np.radians(100.0), vel=w.view.vel[..., :2], clear_length=0.0)
+    """kickNow (`mustRelease`: the dribble limit is a few centimetres away, the ball in the
+    kicker's zone, held or not): kick at ``target`` (B, n, 2) with ``power`` (B, n) as soon
+    as the robot faces within 100 degrees of it, whatever is in the way: any kick beats a
+    free kick to the opponents. A ball off the middle of the kicker (pressed in from the
+    side) is turned onto first, so that it stays in the zone."""
+    zone = in_kick_zone(w) | have_ball(w)
+    cmd = bh.kick_at(w.view.pos, w.view.yaw, target, zone, power, w.obstacles, w.obstacle_ok, w.robot,
+                     tolerance=np.radians(100.0), vel=w.view.vel[..., :2], clear_length=NO_CHECK)
+    bearing = bh.wrap(bh.heading_to(w.view.pos, w.view.perception.ball) - w.view.yaw)
+    off = np.abs(bearing) > np.radians(15.0)
+    turn = bh._robot_frame(np.zeros(w.view.pos.shape), w.view.yaw, bh.heading_to(w.view.pos, w.view.perception.ball),
+                           w.robot, holding=True)[..., 2]
+    cmd.vel[..., 2] = np.where(off, turn, cmd.vel[..., 2])
+    return cmd
 
 
 def long_kick_target(w: World) -> np.ndarray:
@@ -377,7 +390,7 @@ def kick_forward(w: World, target: np.ndarray) -> bh.Command:
     flat = bh.kick_at(*args, flat_p, w.obstacles, w.obstacle_ok, rb, tolerance=np.radians(15.0),
                       vel=w.view.vel[..., :2], clear_length=0.4)
     lobbed = bh.kick_at(*args, lob_p, w.obstacles, w.obstacle_ok, rb, tolerance=np.radians(15.0),
-                        vel=w.view.vel[..., :2], lob=True, clear_length=0.0)
+                        vel=w.view.vel[..., :2], lob=True, clear_length=NO_CHECK)
     return flat.where(lob, lobbed)
 
 
@@ -410,10 +423,19 @@ def approach_support(w: World, rank: np.ndarray, mask: np.ndarray) -> bh.Command
 
 
 def give_way(w: World, mask: np.ndarray) -> bh.Command:
-    """giveWay: back straight away from the ball (the set-piece taker that may not touch it
-    again), facing it."""
+    """giveWay: the set-piece taker that may not touch the ball again backs straight away
+    from it, facing it; a robot near the dribble limit in contact with a ball it does not
+    hold (a ball fight) steps sideways out of the ball's way, to the side with fewer
+    known opponents, so the contact ends."""
     away = w.view.pos - w.ball
-    spot = w.ball + away / np.maximum(norm2(away), 1e-9)[..., None] * 1.5
+    dist = np.maximum(norm2(away), 1e-9)[..., None]
+    back = w.ball + away / dist * 1.5
+    perp = np.stack([-away[..., 1], away[..., 0]], -1) / dist
+    opp_side = ((w.opps - w.view.pos[:, :, None, :]) * perp[:, :, None, :]).sum(-1)
+    crowd = np.where(w.opp_ok & (norm2(w.opps - w.view.pos[:, :, None, :]) < 2.0), np.sign(opp_side), 0.0).sum(-1)
+    side = np.where(crowd > 0, -1.0, 1.0)[..., None]
+    step = w.view.pos + side * perp * 1.0 + away / dist * 0.3
+    spot = np.where(w.barred[..., None], back, step)
     vel = bh.move(w.view.pos, w.view.yaw, spot, bh.heading_to(w.view.pos, w.ball), w.obstacles, w.obstacle_ok,
                   w.robot, mask=mask)
     return bh.Command.moving(vel)

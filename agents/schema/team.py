@@ -42,7 +42,7 @@ from soccer_env.teams import TeamView
 BEHAVIOURS = (
     ("keepGoal", "isGoalie", "keepGoal"),
     ("standOff", "theirSetPiece", "standOff"),
-    ("kickNow", "haveBall & mustRelease", "kickNow"),
+    ("kickNow", "inKickZone & mustRelease", "kickNow"),
     ("shoot", "haveBall & goalCounts & inShotRange & shotChosen", "kickToGoal"),
     ("pass", "haveBall & passChosen", "passTo"),
     ("longKick", "haveBall & mayTouch & ~ourSetPiece & (pressed | nearDribbleLimit) & ~releaseChosen", "kickForward"),
@@ -344,7 +344,7 @@ class SchemaTeam:
                     release_chosen: np.ndarray) -> np.ndarray:
         """(B, n, len(BEHAVIOURS)) bool: each behaviour's perceptual schema (`BEHAVIOURS`)."""
         t = np.ones_like(P["haveBall"])
-        conds = [P["isGoalie"], P["theirSetPiece"] & ~P["isGoalie"], P["haveBall"] & P["mustRelease"],
+        conds = [P["isGoalie"], P["theirSetPiece"] & ~P["isGoalie"], P["inKickZone"] & P["mustRelease"] & ~P["isGoalie"],
                  P["haveBall"] & P["goalCounts"] & P["inShotRange"] & shot_chosen,
                  P["haveBall"] & pass_chosen,
                  P["haveBall"] & P["mayTouch"] & ~P["ourSetPiece"] & (P["pressed"] | P["nearDribbleLimit"]) & ~release_chosen,
