@@ -36,6 +36,9 @@ class SchemaParams:
     """Smallest standard deviation of a ball measurement [m]."""
     shot_range: float = 9.0
     """Largest distance to the goal centre from which the master shoots [m]."""
+    shot_clearance: float = 0.4
+    """A shot is clear when its best path to the goal mouth passes every known opponent at
+    this distance or more (ball radius 0.11 + robot radius 0.24, and a margin) [m]."""
     pass_min: float = 1.5
     """Shortest pass [m]."""
     pass_max: float = 8.0
@@ -68,7 +71,8 @@ class SchemaParams:
     _RANGES = {  # name -> (low, high, low_open)
         "notify_time": (0.0, 5.0, False), "claim_timeout": (0.0, 10.0, True), "yield_margin": (0.0, 20.0, False),
         "pass_time": (0.0, 10.0, False), "vision_max_age": (0.0, 60.0, True), "vision_drift": (0.0, 10.0, False),
-        "vision_floor": (0.0, 1.0, True), "shot_range": (0.0, 30.0, False), "pass_min": (0.0, 30.0, False),
+        "vision_floor": (0.0, 1.0, True), "shot_range": (0.0, 30.0, False),
+        "shot_clearance": (0.0, 3.0, False), "pass_min": (0.0, 30.0, False),
         "pass_max": (0.0, 30.0, True), "pass_end_speed": (0.0, 8.0, False), "dribble_margin": (0.0, 3.0, False),
         "support_distance": (0.5, 10.0, False), "behind": (0.0, 2.0, False), "carry_speed": (0.0, 1.0, True),
         "forward_pass": (0.0, 30.0, False), "release_margin": (0.0, 3.0, False),

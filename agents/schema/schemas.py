@@ -23,8 +23,8 @@ from agents.cambada.roles import R
 from agents.schema.exchange import MASTER, SUPPORTER
 from soccer_env.referee import DROPPED_BALL, KICKOFF, PLAY
 
-SHOT_CLEARANCE = 0.45
-"""A shot's path must pass known opponents at this distance or more, m."""
+HOLD_SPOT = 1.5
+"""A supporter this near its spot stands still while a teammate holds the ball, m."""
 NO_CHECK = -1.0
 """`bh.kick_at`'s ``clear_length`` that checks no corridor ahead (the kick fires into
 whatever is there: a lob over it, or a kick that must go now)."""
@@ -209,9 +209,9 @@ def in_shot_range(w: World) -> np.ndarray:
 
 
 def shot_clear(w: World) -> np.ndarray:
-    """shotClear: the path from the robot to its aim point (`_aim`) passes every known
-    opponent at `SHOT_CLEARANCE` m or more."""
-    return bh.path_clear(w.view.pos, _aim(w), w.opps, w.opp_ok, clearance=SHOT_CLEARANCE)
+    """shotClear: the best path to the goal mouth (`_shot_paths`) passes every known
+    opponent at ``shot_clearance`` m or more."""
+    return _shot_paths(w)[1] >= w.params.shot_clearance
 
 
 def is_master(w: World) -> np.ndarray:
@@ -242,15 +242,41 @@ PERCEPTUAL: dict[str, Callable[[World], np.ndarray]] = {
 
 
 # ---------------------------------------------------------------------- motor schemas
-def _aim(w: World) -> np.ndarray:
-    """(B, n, 2) where to shoot: the goal-line point among centre and 0.3 m inside either
-    post that the known opponents leave widest."""
+AIM_POINTS = 7
+"""Aim points across the goal mouth the shot chooses from (posts less `AIM_INSET`)."""
+AIM_INSET = 0.2
+"""The outermost aim points lie this far inside the posts, m."""
+
+
+def _shot_paths(w: World) -> tuple[np.ndarray, np.ndarray]:
+    """(B, n, 2) the aim point on the goal line whose path from the robot passes the known
+    opponents widest, and (B, n) that clearance (m; 9 with none known). Computed once per
+    cycle (cached on ``w``)."""
+    cached = getattr(w, "_shot_cache", None)
+    if cached is not None:
+        return cached
     fs = w.view.field
-    ys = np.array([-(fs.goal_width / 2 - 0.3), 0.0, fs.goal_width / 2 - 0.3])
-    pts = np.stack([np.full(3, fs.half_length), ys], -1)                       # (3, 2)
-    d = norm2(w.opps[:, :, None, :, :] - pts[None, None, :, None, :])          # (B, n, 3, m)
-    gap = np.where(w.opp_ok[:, :, None, :], d, 9.0).min(-1)
-    return pts[np.argmax(gap, -1)]
+    ys = np.linspace(-(fs.goal_width / 2 - AIM_INSET), fs.goal_width / 2 - AIM_INSET, AIM_POINTS)
+    pts = np.stack([np.full(AIM_POINTS, fs.half_length), ys], -1)              # (P, 2)
+    a = w.view.pos[:, :, None, :]                                               # (B, n, 1, 2)
+    ab = pts[None, None] - a                                                    # (B, n, P, 2)
+    L = np.maximum(norm2(ab), 1e-9)
+    u = ab / L[..., None]
+    rel = w.opps[:, :, None, :, :] - a[..., None, :]                            # (B, n, 1, m, 2)
+    t = np.clip((rel * u[..., None, :]).sum(-1), 0.0, L[..., None])             # (B, n, P, m)
+    gap = norm2(rel - u[..., None, :] * t[..., None])
+    gap = np.where(w.opp_ok[:, :, None, :] & (t > 0.3), gap, 9.0).min(-1)      # (B, n, P)
+    # Ties (several open paths): the one nearest the middle of the open stretch.
+    score = np.minimum(gap, 1.5) - 0.01 * np.abs(np.arange(AIM_POINTS) - (AIM_POINTS - 1) / 2)
+    best = np.argmax(score, -1)
+    out = pts[best], np.take_along_axis(gap, best[..., None], -1)[..., 0]
+    w._shot_cache = out
+    return out
+
+
+def _aim(w: World) -> np.ndarray:
+    """(B, n, 2) where to shoot: the goal-line point of `_shot_paths`."""
+    return _shot_paths(w)[0]
 
 
 def chase_ball(w: World, mask: np.ndarray) -> bh.Command:
@@ -405,7 +431,10 @@ def support_spots(w: World, rank: np.ndarray) -> np.ndarray:
     """(B, n, 2) the supporter of ``rank`` (0, 1, ...) goes: rank 0 ahead of the ball and to
     the open side, rank 1 behind it on the other side, rank 2+ between ball and own goal."""
     s = w.params.support_distance
-    side = np.where(w.ball[..., 1] > 0, -1.0, 1.0)
+    # The open side is away from the near touch line; with the ball near the middle
+    # (|y| < 1.5 m) each supporter keeps the side it is on, so it does not swing across.
+    own_side = np.where(w.view.pos[..., 1] >= w.ball[..., 1], 1.0, -1.0)
+    side = np.where(np.abs(w.ball[..., 1]) < 1.5, own_side, np.where(w.ball[..., 1] > 0, -1.0, 1.0))
     ahead = w.ball + np.stack([np.full(side.shape, s), side * s], -1)
     back = w.ball + np.stack([np.full(side.shape, -s), -side * s], -1)
     defend = w.own_goal + 0.4 * (w.ball - w.own_goal)
@@ -415,8 +444,11 @@ def support_spots(w: World, rank: np.ndarray) -> np.ndarray:
 
 def approach_support(w: World, rank: np.ndarray, mask: np.ndarray) -> bh.Command:
     """approachBall (supporter): go to the support spot of ``rank``, facing the ball,
-    keeping 1 m off the ball."""
+    keeping 1 m off the ball. While a teammate holds the ball a supporter within
+    `HOLD_SPOT` m of its spot stands still, a steady target for the pass."""
     spot = support_spots(w, rank)
+    steady = mate_has_ball(w) & (norm2(spot - w.view.pos) < HOLD_SPOT)
+    spot = np.where(steady[..., None], w.view.pos, spot)
     vel = bh.move(w.view.pos, w.view.yaw, spot, bh.heading_to(w.view.pos, w.ball), w.obstacles, w.obstacle_ok,
                   w.robot, ball=w.ball, ball_radius=1.0, mask=mask)
     return bh.Command.moving(vel)

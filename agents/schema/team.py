@@ -65,6 +65,9 @@ MSG_SIZE = _NV + _NP + 3
 _HOLD, _X, _Y = _NV + _NP, _NV + _NP + 1, _NV + _NP + 2
 AREA_MARGIN = 0.3
 AREA_STAY = 8.0
+TURN_COST = 1.5
+"""Pass-target score cost per radian the holder must turn to face the teammate (m of
+forward position)."""
 TARGET_BONUS = 1.0
 """Score bonus (m of forward position) of the holder's pass target of the last cycle."""
 GIVE_WAY = 2.0
@@ -287,7 +290,10 @@ class SchemaTeam:
         gap = norm2(orel - u[..., None, :] * t[..., None])
         blocked = (w.opp_ok[:, :, None, :] & (gap < 0.8) & (t > 0.3)).any(-1)
         ok &= ~blocked
-        score = w.mates[..., 0] - 0.3 * np.abs(d - 4.0)
+        # Forward is better, about 4 m is best, and a teammate the holder already faces
+        # beats one it must turn to (turning with the ball is slow).
+        turn = np.abs(bh.wrap(np.arctan2(rel[..., 1], rel[..., 0]) - w.view.yaw[..., None]))
+        score = w.mates[..., 0] - 0.3 * np.abs(d - 4.0) - TURN_COST * turn
         # Commitment: the target of the last cycle keeps a bonus, so the holder turning to
         # it does not switch between teammates of about the same score.
         score = score + np.where(np.arange(self.n)[None, None, :] == self.prev_target[..., None], TARGET_BONUS, 0.0)
