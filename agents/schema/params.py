@@ -54,8 +54,8 @@ class SchemaParams:
     carry_speed: float = 0.75
     """Dribbling speed, fraction of the robot's top speed."""
     forward_pass: float = 1.5
-    """Once a goal would count, a holder out of shot range passes to a teammate at least
-    this much further forward (x) than itself [m]."""
+    """Once a goal would count, a holder out of shot range and not pressed passes only to a
+    teammate in shot range at least this much further forward (x) than itself [m]."""
     release_margin: float = 0.35
     """Within this of the dribble limit (plus the braking distance) the holder kicks at once,
     wherever it faces within 100 degrees, without waiting for a clear line [m]."""

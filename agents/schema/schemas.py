@@ -344,11 +344,11 @@ def carry_ball(w: World, mask: np.ndarray) -> bh.Command:
 
 
 def kick_to_goal(w: World, mask: np.ndarray) -> bh.Command:
-    """kickToGoal: turn with the ball to the widest open goal point, shoot at full power
-    (within 10 degrees, the first 0.5 m clear)."""
+    """kickToGoal: turn with the ball to the goal point of the clearest path (`_shot_paths`),
+    shoot at full power (within 10 degrees, the first 0.2 m clear)."""
     return bh.kick_at(w.view.pos, w.view.yaw, _aim(w), have_ball(w), np.ones((w.B, w.n)), w.obstacles,
                       w.obstacle_ok, w.robot, tolerance=np.radians(10.0), vel=w.view.vel[..., :2],
-                      clear_length=0.5)
+                      clear_length=0.2)
 
 
 def pass_power(distance: np.ndarray, w: World) -> np.ndarray:

@@ -154,15 +154,18 @@ class SchemaTeam:
         self._target_idx = target_idx
         has_target = target_idx >= 0
         need_pass = ~percepts["goalCounts"] | percepts["nearDribbleLimit"] | percepts["ourSetPiece"] | ~percepts["mayTouch"]
-        # Once a goal would count, a holder out of shot range also passes forward: to a
-        # teammate at least `forward_pass` m nearer the goal line than itself.
+        # Once a goal would count, a holder out of shot range passes forward only to a
+        # teammate at least `forward_pass` m nearer the goal line and within shot range (an
+        # assist); otherwise it carries, unless pressed.
         ahead = np.take_along_axis(w.mates[..., 0], np.maximum(target_idx, 0)[..., None], 2)[..., 0]
-        forward = percepts["goalCounts"] & ~percepts["inShotRange"] & (ahead > w.view.pos[..., 0] + p.forward_pass)
+        target_in_range = norm2(w.goal - target_pos) < p.shot_range
+        forward = (percepts["goalCounts"] & ~percepts["inShotRange"] & (ahead > w.view.pos[..., 0] + p.forward_pass)
+                   & target_in_range)
         pressed = percepts["pressed"]
         pass_chosen = has_target & (need_pass | forward | pressed)
         # Shoot when the goal would count, in range, and the path is clear (or the dribble
-        # limit is near or an opponent presses: a blocked shot beats losing the ball).
-        shot_chosen = ~percepts["ourSetPiece"] & (percepts["shotClear"] | percepts["nearDribbleLimit"] | pressed)
+        # limit is near: a blocked shot beats a free kick to the opponents).
+        shot_chosen = ~percepts["ourSetPiece"] & (percepts["shotClear"] | percepts["nearDribbleLimit"])
         # Near the dribble limit with nobody to pass to: a release (push ahead and catch it
         # again) when the way forward is open, else the long kick.
         release_chosen = ~pressed & self._way_open(w)
@@ -215,6 +218,7 @@ class SchemaTeam:
             "implicit": nearest,
             "goal": np.array(GOALS, object)[goal],
             "role": self.exchange.names(),
+            "heard": masters,
             "deliberative": {"pass_target": np.where(pass_chosen, target_idx, -1), "shoot": shot_chosen,
                              "release": release_chosen},
             "learning": learned,
