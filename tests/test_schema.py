@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from agents.schema import BEHAVIOURS, SchemaParams, SchemaTeam
+from agents.schema.team import MSG_SIZE
 from agents.schema import vision
 from soccer_env.match import play_match
 from soccer_env.scenario import place
@@ -158,3 +159,101 @@ def test_set_piece_taker_plays_the_ball_once():
     r = play_match(team, "static", team_size=3, duration=30.0, fields=2, seed=2)
     assert "takeSetPiece" in seen
     assert r.events["double_touch"][:, 0].sum() == 0
+
+
+# ---------------------------------------------------------------------- no radio, re-notification, handover, scoring
+def test_without_radio_the_team_falls_back_to_implicit_coordination():
+    """Radio quality 0: nothing is heard, each robot fuses its own ball only, and the
+    nearest robot (every robot sees the same ball) is the one master."""
+    env, team = _exchange_env(radio={"quality": 0.0})
+    states = _run(env, team, 40)
+    assert len(states) >= 5
+    assert not team.last["heard"].any()
+    assert (team.last["perception"]["ball_sources"][:, 1:] == 1).all()  # own measurement only
+    masters = np.isin(states, MASTER_WORDS).sum(-1)
+    assert (masters == 1).all()
+    assert np.isin(states[:, :, 1], MASTER_WORDS).all()  # blue_1, at the ball
+    assert np.isin(states[:, :, 2], ("assume supporter", "acquire supporter")).all()
+
+
+def test_without_radio_a_match_degrades_but_still_has_a_master():
+    """Radio quality 0 in a match: the protocol hears no claim, implicit coordination keeps
+    one master most of the time, and the team still plays the ball: it kicks and passes."""
+    team = SchemaTeam()
+    r = play_match(team, "static", team_size=5, duration=40.0, fields=2, seed=0, radio={"quality": 0.0})
+    fig = team.master_figures
+    assert fig["play_cycles"] > 0
+    assert fig["two_masters"] + fig["no_master"] < 0.4
+    assert r.events["kick"][:, 0].sum() >= 4 and r.events["pass_completed"][:, 0].sum() >= 2
+
+
+def test_claims_are_renotified_over_a_lossy_radio_and_time_out_when_silent():
+    """Quality 0.5: every packet repeats the claim, so the supporter hears the master's
+    claim nearly always; once the radio goes silent the claim is forgotten after
+    ``claim_timeout`` and the roles stay by implicit coordination."""
+    env, _ = _exchange_env(radio={"quality": 0.5})
+    team = SchemaTeam({"pass_max": 2.0})  # blue_2 (3 m away) out of pass range: no handover here
+    team.reset(0, "blue", (3, 3), 2)
+    heard = []
+    for _ in range(40):
+        a = team.act(env.team_view(0))
+        heard.append(team.last["heard"][:, 2, 1].copy())  # blue_2 hears blue_1's master claim
+        env.step(a)
+    assert np.mean(heard[5:]) > 0.8
+    radio = env.team_view(0).radio.channel(team.radio_channel, MSG_SIZE)
+    radio.set_links(np.arange(2), 0.0, 0.0)
+    steps = int(np.ceil((team.params.claim_timeout + 0.25) / env.team_view(0).dt))
+    for _ in range(steps):
+        env.step(team.act(env.team_view(0)))
+    assert not team.last["heard"].any()
+    roles = team.last["role"]
+    assert np.isin(roles[:, 1], MASTER_WORDS).all() and not np.isin(roles[:, 2], MASTER_WORDS).any()
+
+
+def _handover_env():
+    """3 v 3 on 2 fields in the attacking half: blue_1 at the ball, blue_2 ahead to the
+    left, the static opponents' keeper in its goal and two robots far aside."""
+    env = SoccerVectorEnv(num_fields=2, team_size=3, controlled="blue", opponent="static", autoreset=False)
+    env.reset(seed=0)
+    for f in range(2):
+        place(env, field=f, ball=(3.3, 0.0), robots={"blue_1": (3.0, 0.0, 0.0), "blue_2": (6.0, 2.5, 0.0),
+                                                      "yellow_0": (10.5, 0.0, np.pi), "yellow_1": (8.0, -5.5, np.pi),
+                                                      "yellow_2": (-5.0, -5.5, np.pi)})
+    team = SchemaTeam()
+    team.reset(0, "blue", (3, 3), 2)
+    return env, team
+
+
+def test_handover_master_passes_supporter_becomes_master_receives_and_scores():
+    """No goal counts yet (one toucher): the master passes to its supporter, which is
+    invited by the pass notice, becomes master (the passer supporter), receives and
+    shoots: the goal counts (two robots touched)."""
+    env, team = _handover_env()
+    roles, events = [], {"pass_completed": 0, "shot": 0}
+    for _ in range(300):
+        a = team.act(env.team_view(0))
+        roles.append(team.last["role"].copy())
+        _, _, _, _, info = env.step(a)
+        for k in events:
+            events[k] += int(info["events"][k][:, 0].sum())
+        if (env.referee.score[:, 0] > 0).all():
+            break
+    roles = np.array(roles)
+    assert events["pass_completed"] >= 2 and events["shot"] >= 2
+    assert (env.referee.score[:, 0] == 1).all()
+    for f in range(2):
+        m1 = np.isin(roles[:, f, 1], MASTER_WORDS)
+        m2 = np.isin(roles[:, f, 2], MASTER_WORDS)
+        assert m1[0] and not m2[0]                      # blue_1 starts as master
+        swap = np.flatnonzero(m2)[0]                    # blue_2 takes over ...
+        assert not m1[swap:].any()                      # ... and blue_1 stays supporter
+        assert _collapse(roles[swap:, f, 2]) == ["acquire master", "advocate master"]
+
+
+def test_the_team_shoots_and_scores_against_a_static_team():
+    team = SchemaTeam()
+    r = play_match(team, "static", team_size=5, duration=60.0, fields=2, seed=1)
+    assert r.events["shot"][:, 0].sum() >= 2
+    assert r.goals[:, 0].sum() >= 1 and r.goals[:, 1].sum() == 0
+    assert r.events["goal_disallowed"][:, 0].sum() == 0
+    assert team.stats["shots"] >= 1

@@ -23,6 +23,8 @@ from agents.cambada.roles import R
 from agents.schema.exchange import MASTER, SUPPORTER
 from soccer_env.referee import DROPPED_BALL, KICKOFF, PLAY
 
+RECEIVE_REACH = 1.5
+"""ballComing: the ball's path passes the robot within this, m."""
 HOLD_SPOT = 1.5
 """A supporter this near its spot stands still while a teammate holds the ball, m."""
 NO_CHECK = -1.0
@@ -189,6 +191,17 @@ def pressed(w: World) -> np.ndarray:
     return opponent_distance(w) < w.params.press_distance
 
 
+def ball_coming(w: World) -> np.ndarray:
+    """ballComing: the fused ball rolls (over 0.8 m/s) towards the robot and passes within
+    `RECEIVE_REACH` m of it (a pass to it, or a ball to intercept)."""
+    speed = norm2(w.ball_vel)
+    u = w.ball_vel / np.maximum(speed, 1e-9)[..., None]
+    rel = w.view.pos - w.ball
+    along = (rel * u).sum(-1)
+    miss = np.abs(rel[..., 0] * u[..., 1] - rel[..., 1] * u[..., 0])
+    return w.ball_known & (speed > 0.8) & (along > 0.3) & (miss < RECEIVE_REACH)
+
+
 def in_kick_zone(w: World) -> np.ndarray:
     """inKickZone: the robot's own perceived ball lies in its kicker's zone (ahead within
     90 % of ``robot.grab_angle`` and 2 cm short of ``robot.grab_distance``, a margin for its
@@ -234,7 +247,7 @@ PERCEPTUAL: dict[str, Callable[[World], np.ndarray]] = {
     "ballInOurHalf": ball_in_our_half, "nearestToBall": nearest_to_ball, "ourSetPiece": our_set_piece,
     "theirSetPiece": their_set_piece, "kickoffWait": kickoff_wait, "mayTouch": may_touch,
     "goalCounts": goal_counts, "nearDribbleLimit": near_dribble_limit, "inShotRange": in_shot_range,
-    "inKickZone": in_kick_zone, "mustRelease": must_release, "pressed": pressed,
+    "inKickZone": in_kick_zone, "ballComing": ball_coming, "mustRelease": must_release, "pressed": pressed,
     "shotClear": shot_clear,
     "isMaster": is_master, "isSupporter": is_supporter, "isGoalie": is_goalie,
 }
@@ -288,6 +301,14 @@ def chase_ball(w: World, mask: np.ndarray) -> bh.Command:
     slow = our_set_piece(w) & (ball_distance(w) < 1.5)
     cmd.vel[..., :2] *= np.where(slow, 0.35, 1.0)[..., None]
     return cmd
+
+
+def receive_ball(w: World, mask: np.ndarray) -> bh.Command:
+    """receiveBall: step onto the rolling ball's path (the nearest point of it), facing the
+    ball, dribbler on, and let it come (CAMBADA's passive intercept): a pass is received,
+    not run round."""
+    vel = bh.passive_intercept(w.view.pos, w.view.yaw, w.ball, w.ball_vel, w.obstacles, w.obstacle_ok, w.robot)
+    return bh.Command.moving(vel, True)
 
 
 def take_set_piece(w: World, mask: np.ndarray, target: np.ndarray, alone: np.ndarray) -> bh.Command:
@@ -500,5 +521,5 @@ def stand_off(w: World, rank: np.ndarray, mask: np.ndarray) -> bh.Command:
     return bh.Command.moving(vel)
 
 
-__all__ = ["World", "PERCEPTUAL", "chase_ball", "take_set_piece", "carry_ball", "kick_to_goal", "pass_to", "pass_power",
+__all__ = ["World", "PERCEPTUAL", "chase_ball", "receive_ball", "take_set_piece", "carry_ball", "kick_to_goal", "pass_to", "pass_power",
            "release_ball", "kick_now", "kick_forward", "long_kick_target", "support_spots", "approach_support", "play_defensive", "keep_goal", "stand_off"]

@@ -50,6 +50,7 @@ BEHAVIOURS = (
     ("carry", "haveBall", "carryBall"),
     ("giveWay", "(~mayTouch & ballNear) | (nearDribbleLimit & ~haveBall)", "giveWay"),
     ("takeSetPiece", "ourSetPiece & isMaster & mayTouch & ballKnown", "takeSetPiece"),
+    ("receive", "isMaster & mayTouch & ballComing", "receiveBall"),
     ("chase", "isMaster & mayTouch & ballKnown", "chaseBall"),
     ("support", "isSupporter & ballKnown", "approachBall"),
     ("defend", "true", "playDefensive"),
@@ -361,6 +362,7 @@ class SchemaTeam:
                  P["haveBall"] & (P["nearDribbleLimit"] | ~P["mayTouch"]), P["haveBall"],
                  (~P["mayTouch"] & (S.ball_distance(self._w) < GIVE_WAY)) | (P["nearDribbleLimit"] & ~P["haveBall"]),
                  P["ourSetPiece"] & P["isMaster"] & P["mayTouch"] & P["ballKnown"],
+                 P["isMaster"] & P["mayTouch"] & P["ballComing"],
                  P["isMaster"] & P["mayTouch"] & P["ballKnown"], P["isSupporter"] & P["ballKnown"], t]
         return np.stack(conds, -1)
 
@@ -390,6 +392,8 @@ class SchemaTeam:
             cmd = cmd.where(on("giveWay"), S.give_way(w, on("giveWay")))
         if on("takeSetPiece").any():
             cmd = cmd.where(on("takeSetPiece"), S.take_set_piece(w, on("takeSetPiece"), *self._sp))
+        if on("receive").any():
+            cmd = cmd.where(on("receive"), S.receive_ball(w, on("receive")))
         if on("chase").any():
             cmd = cmd.where(on("chase"), S.chase_ball(w, on("chase")))
         if on("support").any():
