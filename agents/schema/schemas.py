@@ -25,6 +25,11 @@ from soccer_env.referee import DROPPED_BALL, KICKOFF, PLAY
 
 RECEIVE_REACH = 1.5
 """ballComing: the ball's path passes the robot within this, m."""
+KICK_NOW_OWN_GOAL = 35.0
+"""kickNow kicks along its heading only when it points more than this (degrees) away from
+the direction of the own goal centre."""
+KICK_NOW_POWER = 0.5
+"""kickNow's power when it kicks along its heading, away from its target."""
 HOLD_SPOT = 1.5
 """A supporter this near its spot stands still while a teammate holds the ball, m."""
 NO_CHECK = -1.0
@@ -407,6 +412,11 @@ def kick_now(w: World, target: np.ndarray, power: np.ndarray) -> bh.Command:
     zone = in_kick_zone(w) | have_ball(w)
     cmd = bh.kick_at(w.view.pos, w.view.yaw, target, zone, power, w.obstacles, w.obstacle_ok, w.robot,
                      tolerance=np.radians(100.0), vel=w.view.vel[..., :2], clear_length=NO_CHECK)
+    # Facing away from the target (pushed round by an opponent; turning with the ball takes
+    # too long): kick along the heading unless it points at our own goal.
+    own = bh.heading_to(w.view.pos, np.broadcast_to(w.own_goal, w.ball.shape))
+    safe = np.abs(bh.wrap(w.view.yaw - own)) > np.radians(KICK_NOW_OWN_GOAL)
+    cmd.kick = np.where(zone & (cmd.kick < 0) & safe, KICK_NOW_POWER, cmd.kick)
     bearing = bh.wrap(bh.heading_to(w.view.pos, w.view.perception.ball) - w.view.yaw)
     off = np.abs(bearing) > np.radians(15.0)
     turn = bh._robot_frame(np.zeros(w.view.pos.shape), w.view.yaw, bh.heading_to(w.view.pos, w.view.perception.ball),
