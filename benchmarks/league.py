@@ -69,6 +69,7 @@ DEFAULT_TEAMS: tuple[str, ...] = (
     "chase",
     "schema",
     "shipped=shipped:role_5v5_vs_chase",
+    "coordination_5v5=shipped:coordination_5v5",
     "keeper",
     "zonal",
 )
@@ -76,7 +77,9 @@ DEFAULT_TEAMS: tuple[str, ...] = (
 coordination (who goes for the ball from the times announced over the radio only, instead
 of its own perception fused with the teammates' reports); CAMBADA in its defensive
 formation (the coach's positionings pulled back); chase; the schema team; the shipped
-learned role policy (5v5, trained against chase); and the opponent styles ``keeper`` and
+learned role policies (``shipped``: 5v5 on top of CAMBADA with "auto", trained against chase;
+``coordination_5v5``: the 8 plain roles, trained in a league under degraded sensing, playing
+here at full information); and the opponent styles ``keeper`` and
 ``zonal`` where registered (`default_teams` skips names that are not)."""
 
 MODELS: dict[str, str] = {
