@@ -106,12 +106,15 @@ def default_teams(team_size: int = 5, note: Callable[[str], None] | None = None)
                 note(f"league: team {name!r} is not registered here; left out")
             continue
         if name == "shipped":
-            from agents.learned import SHIPPED
+            from agents.learned import SHIPPED, load_meta
 
-            policy = f"role_{team_size}v{team_size}_vs_chase"
-            if not (SHIPPED / f"{policy}.zip").exists():
+            policy = rest.partition(":")[2] if sep else spec.partition(":")[2]
+            if policy == "role_5v5_vs_chase":  # the "auto" policy: the one of this team size
+                policy = f"role_{team_size}v{team_size}_vs_chase"
+            path = SHIPPED / f"{policy}.zip"
+            if not path.exists() or tuple(load_meta(path).team_size) != (team_size, team_size):
                 if note is not None:
-                    note(f"league: no shipped policy for {team_size}v{team_size} ({policy}); 'shipped' left out")
+                    note(f"league: no shipped policy {policy!r} for {team_size}v{team_size}; {label!r} left out")
                 continue
             spec = f"{label}=shipped:{policy}"
         out.append(spec)

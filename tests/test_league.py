@@ -159,6 +159,8 @@ def test_default_teams_skip_unregistered_names(monkeypatch):
     assert "keeper" in default_teams(5)
     three = default_teams(3)
     assert "shipped=shipped:role_3v3_vs_chase" in three
+    assert not any("coordination_5v5" in t for t in three)  # a 5v5 policy stays out of a 3v3 league
+    assert "coordination_5v5=shipped:coordination_5v5" in default_teams(5)  # not rewritten to another policy
     notes.clear()
     assert not any(s.startswith("shipped") for s in default_teams(2, notes.append)) and any("2v2" in n for n in notes)
     for spec in default_teams(5):  # every default entrant is a valid spec
