@@ -532,7 +532,6 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     if args.quick:
         args.matches, args.duration = 2, 10.0
-    from rich.console import Console
 
     def note(text: str) -> None:
         print(text, file=sys.stderr)
@@ -556,16 +555,9 @@ def main(argv: list[str] | None = None) -> int:
                         ray=args.ray, store=args.store, **env_options)
     except (ValueError, TypeError, ImportError) as err:  # e.g. a learned team trained for other team sizes
         parser.exit(2, f"soccer-env bench league: error: {err}\n")
-    paths = result.write(args.out, plot=not args.no_plot)
-    if args.json:
-        print(json.dumps(result.to_dict(), indent=2))
-        return 0
-    console = Console()
-    if not console.is_terminal:  # logs and pipes: room for the matrix
-        console = Console(width=200)
-    print_tables(result, console)
-    console.print("written: " + ", ".join(str(p) for p in paths.values()))
-    return 0
+    from benchmarks.tournament import report
+
+    return report(result, args, print_tables, width=200)  # the matrix wants room
 
 
 __all__ = ["DEFAULT_TEAMS", "MODELS", "LeagueResult", "Payoff", "default_teams", "league", "main", "match_order",

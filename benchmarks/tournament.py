@@ -426,13 +426,22 @@ def main(argv: list[str] | None = None) -> int:
                                      ray=args.ray, store=args.store, **env_options)
     except (ValueError, TypeError, ImportError) as err:  # e.g. a learned team trained for other team sizes
         parser.exit(2, f"soccer-env bench tournament: error: {err}\n")
+    return report(result, args, print_tables, width=120)
+
+
+def report(result: Any, args: argparse.Namespace, print_tables: Any, width: int) -> int:
+    """The end of a tournament-like command: write ``result`` to ``args.out``, then print it
+    as JSON (``args.json``) or as tables (``print_tables(result, console)``; a console
+    ``width`` characters wide when the output is not a terminal) and the files written."""
+    from rich.console import Console
+
     paths = result.write(args.out, plot=not args.no_plot)
     if args.json:
         print(json.dumps(result.to_dict(), indent=2))
         return 0
     console = Console()
     if not console.is_terminal:  # logs and pipes: room for the tables
-        console = Console(width=120)
+        console = Console(width=width)
     print_tables(result, console)
     console.print("written: " + ", ".join(str(p) for p in paths.values()))
     return 0
