@@ -18,29 +18,34 @@ _jit = numba.njit(cache=True, nogil=True)
 
 
 @_jit
+def _segment_clearance(ax, ay, dx, dy, pts, ok, r):
+    """Smallest distance from the points pts[r] (K, 2) with ok[r] (K,) to the segment from
+    (ax, ay) along (dx, dy); points behind the start count only within 0.5 m of it (inf: none)."""
+    L = max(math.sqrt(dx * dx + dy * dy), 1e-9)
+    ux, uy = dx / L, dy / L
+    best = np.inf
+    for k in range(ok.shape[1]):
+        if not ok[r, k]:
+            continue
+        px, py = pts[r, k, 0] - ax, pts[r, k, 1] - ay
+        t = px * ux + py * uy
+        if t <= -0.5:
+            continue
+        tc = min(max(t, 0.0), L)
+        qx, qy = px - ux * tc, py - uy * tc
+        d = math.sqrt(qx * qx + qy * qy)
+        if d < best:
+            best = d
+    return best
+
+
+@_jit
 def clearance_rows(a, b, pts, ok, out):
     """Smallest distance from the points pts (R, K, 2) with ok (R, K) to the segments
     a -> b (R, 2); points behind ``a`` count only within 0.5 m of it (inf: none)."""
-    R, K = ok.shape
-    for r in range(R):
+    for r in range(ok.shape[0]):
         ax, ay = a[r, 0], a[r, 1]
-        dx, dy = b[r, 0] - ax, b[r, 1] - ay
-        L = max(math.sqrt(dx * dx + dy * dy), 1e-9)
-        ux, uy = dx / L, dy / L
-        best = np.inf
-        for k in range(K):
-            if not ok[r, k]:
-                continue
-            px, py = pts[r, k, 0] - ax, pts[r, k, 1] - ay
-            t = px * ux + py * uy
-            if t <= -0.5:
-                continue
-            tc = min(max(t, 0.0), L)
-            qx, qy = px - ux * tc, py - uy * tc
-            d = math.sqrt(qx * qx + qy * qy)
-            if d < best:
-                best = d
-        out[r] = best
+        out[r] = _segment_clearance(ax, ay, b[r, 0] - ax, b[r, 1] - ay, pts, ok, r)
 
 
 @_jit
@@ -207,27 +212,11 @@ def pass_rows(src, mates, opps, opp_ok, me, field, lo, hi, lane, grow, mark, hal
 def shot_rows(src, opps, opp_ok, ys, x_goal, pt_out, clear_out):
     """`common.StyleTeam.shot_choice` for R robots: src (R, 2), opps (R, m, 2), opp_ok
     (R, m), ys (C,) goal-mouth points at x = x_goal; writes pt_out (R, 2) and clear_out (R,)."""
-    R, m = opp_ok.shape
-    for r in range(R):
+    for r in range(opp_ok.shape[0]):
         ax, ay = src[r, 0], src[r, 1]
         best_s, best_c = -np.inf, 0
         for c in range(ys.shape[0]):
-            dx, dy = x_goal - ax, ys[c] - ay
-            L = max(math.sqrt(dx * dx + dy * dy), 1e-9)
-            ux, uy = dx / L, dy / L
-            clear = np.inf
-            for k in range(m):
-                if not opp_ok[r, k]:
-                    continue
-                px, py = opps[r, k, 0] - ax, opps[r, k, 1] - ay
-                t = px * ux + py * uy
-                if t <= -0.5:
-                    continue
-                tc = min(max(t, 0.0), L)
-                qx, qy = px - ux * tc, py - uy * tc
-                d = math.sqrt(qx * qx + qy * qy)
-                if d < clear:
-                    clear = d
+            clear = _segment_clearance(ax, ay, x_goal - ax, ys[c] - ay, opps, opp_ok, r)
             score = clear - 0.05 * abs(ys[c])
             if score > best_s:
                 best_s, best_c = score, c
