@@ -516,19 +516,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--model", default="plackett-luce", choices=sorted(MODELS), help="openskill model")
     parser.add_argument("--tau", type=float, default=0.0,
                         help="openskill's dynamics (sigma added before every match; 0: fixed skills)")
-    parser.add_argument("--threads", type=int, default=None,
-                        help="physics threads per batch (0: all cores; default 0, with --ray 1 per task)")
-    parser.add_argument("--out", default="out/league", help="directory for csv, json and png")
-    parser.add_argument("--json", action="store_true", help="print everything as JSON instead of tables")
-    parser.add_argument("--no-plot", action="store_true")
-    parser.add_argument("--quick", action="store_true", help="2 matches of 10 s per pairing (a smoke run)")
-    parser.add_argument("--env", action="append", default=[], metavar="KEY=VALUE",
-                        help="an env option for every match (dotted for sections, value as YAML), e.g. "
-                             "--env sensing.fov=120 (docs/sensing.md)")
-    parser.add_argument("--ray", nargs="?", const="local", default=None, metavar="ADDRESS",
-                        help=RAY_HELP + "; every batch of every pairing is a task; teams by name")
-    parser.add_argument("--store", default=None, metavar="DIR",
-                        help="keep every finished batch in DIR as it arrives; a rerun with the same DIR resumes")
+    from benchmarks.tournament import add_run_options
+
+    add_run_options(parser, "out/league", "2 matches of 10 s per pairing (a smoke run)")
     args = parser.parse_args(argv)
     if args.quick:
         args.matches, args.duration = 2, 10.0

@@ -382,6 +382,25 @@ def print_tables(result: TournamentResult, console: Any = None) -> None:
     console.print(f"wall time {data['wall_time_s']:.1f} s")
 
 
+def add_run_options(parser: argparse.ArgumentParser, out: str, quick: str) -> None:
+    """The options of a tournament-like command after its teams and seeds: physics threads,
+    outputs (``--out`` default ``out``), ``--json``, ``--no-plot``, ``--quick`` (help
+    ``quick``), ``--env``, ``--ray`` and ``--store``."""
+    parser.add_argument("--threads", type=int, default=None,
+                        help="physics threads per batch (0: all cores; default 0, with --ray 1 per task)")
+    parser.add_argument("--out", default=out, help="directory for json, csv and png")
+    parser.add_argument("--json", action="store_true", help="print all figures as JSON instead of tables")
+    parser.add_argument("--no-plot", action="store_true")
+    parser.add_argument("--quick", action="store_true", help=quick)
+    parser.add_argument("--env", action="append", default=[], metavar="KEY=VALUE",
+                        help="an env option for every match (dotted for sections, value as YAML), e.g. "
+                             "--env sensing.fov=120 --env radio.quality=0.5 (docs/sensing.md)")
+    parser.add_argument("--ray", nargs="?", const="local", default=None, metavar="ADDRESS",
+                        help=RAY_HELP + "; every batch of every pairing is a task; teams by name")
+    parser.add_argument("--store", default=None, metavar="DIR",
+                        help="keep every finished batch in DIR as it arrives; a rerun with the same DIR resumes")
+
+
 def main(argv: list[str] | None = None) -> int:
     """Command line (see the module doc and ``--help``)."""
     parser = argparse.ArgumentParser(prog="soccer-env bench tournament", description=__doc__.split("\n")[0])
@@ -394,19 +413,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--team-size", type=int, default=5, help="robots per side")
     parser.add_argument("--fields", type=int, default=32, help="largest number of matches played at once")
     parser.add_argument("--seed", type=int, default=0)
-    parser.add_argument("--threads", type=int, default=None,
-                        help="physics threads per batch (0: all cores; default 0, with --ray 1 per task)")
-    parser.add_argument("--out", default="out/tournament", help="directory for json, csv and png")
-    parser.add_argument("--json", action="store_true", help="print all figures as JSON instead of tables")
-    parser.add_argument("--no-plot", action="store_true")
-    parser.add_argument("--quick", action="store_true", help="4 matches of 30 s per pairing")
-    parser.add_argument("--env", action="append", default=[], metavar="KEY=VALUE",
-                        help="an env option for every match (dotted for sections, value as YAML), e.g. "
-                             "--env sensing.fov=120 --env radio.quality=0.5 (docs/sensing.md)")
-    parser.add_argument("--ray", nargs="?", const="local", default=None, metavar="ADDRESS",
-                        help=RAY_HELP + "; every batch of every pairing is a task; teams by name")
-    parser.add_argument("--store", default=None, metavar="DIR",
-                        help="keep every finished batch in DIR as it arrives; a rerun with the same DIR resumes")
+    add_run_options(parser, "out/tournament", "4 matches of 30 s per pairing")
     args = parser.parse_args(argv)
     if args.quick:
         args.matches, args.duration = 4, 30.0
