@@ -59,7 +59,6 @@ import numpy as np
 from benchmarks.tournament import Teams, TournamentResult, entrants, schedule, tournament, tournament_with_bar
 from soccer_env.config import parse_overrides
 from soccer_env.evaluation import PairingResult, interval95
-from soccer_env.plan import RAY_HELP
 from soccer_env.teams import team_names
 
 DEFAULT_TEAMS: tuple[str, ...] = (
