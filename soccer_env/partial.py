@@ -352,17 +352,41 @@ class Radio:
         return Radio(self._senses, fields[block])
 
 
+def _spread(x: np.ndarray, n: int, cols: int | None = None) -> np.ndarray:
+    """``x`` (B, ...) repeated n times along a new axis 1, as a read-only view with stride 0
+    there (what ``np.broadcast_to(x[:, None], ...)`` gives, at a third of its cost on small
+    arrays); with ``cols`` only the first ``cols`` entries of the last axis."""
+    shape = x.shape[:1] + (n,) + x.shape[1:-1] + ((x.shape[-1] if cols is None else cols),)
+    if not x.flags.c_contiguous:
+        return np.broadcast_to((x if cols is None else x[..., :cols])[:, None], shape)
+    view = np.ndarray(shape, x.dtype, x, 0, x.strides[:1] + (0,) + x.strides[1:])
+    view.flags.writeable = False
+    return view
+
+
+_ALL_SEEN: dict[tuple[int, ...], np.ndarray] = {}
+"""Read-only all-True arrays by shape (the ``sees_*`` of `full_perception`)."""
+
+
+def _all_seen(shape: tuple[int, ...]) -> np.ndarray:
+    out = _ALL_SEEN.get(shape)
+    if out is None:
+        out = _ALL_SEEN[shape] = np.ones(shape, bool)
+        out.flags.writeable = False
+    return out
+
+
 def full_perception(pos: np.ndarray, yaw: np.ndarray, vel: np.ndarray, ball_pos: np.ndarray, ball_vel: np.ndarray,
                     opp_pos: np.ndarray) -> Perception:
-    """Perception with everything visible and exact (full information), team frame."""
+    """Perception with everything visible and exact (full information), team frame. The
+    per-observer arrays are read-only views repeating the truth along the observer axis
+    (stride 0), and the ``sees_*`` arrays shared read-only all-True arrays."""
     B, n = yaw.shape
     m = opp_pos.shape[1]
     return Perception(
-        pos=pos, yaw=yaw, vel=vel, ball=np.broadcast_to(ball_pos[:, None, :2], (B, n, 2)),
-        ball_vel=np.broadcast_to(ball_vel[:, None, :2], (B, n, 2)), sees_ball=np.ones((B, n), bool),
-        mates=np.broadcast_to(pos[:, None], (B, n, n, 2)), mate_yaw=np.broadcast_to(yaw[:, None], (B, n, n)),
-        mate_vel=np.broadcast_to(vel[:, None], (B, n, n, 2)), sees_mate=np.ones((B, n, n), bool),
-        opps=np.broadcast_to(opp_pos[:, None], (B, n, m, 2)), sees_opp=np.ones((B, n, m), bool))
+        pos=pos, yaw=yaw, vel=vel, ball=_spread(ball_pos, n, 2), ball_vel=_spread(ball_vel, n, 2),
+        sees_ball=_all_seen((B, n)), mates=_spread(pos, n), mate_yaw=_spread(yaw, n), mate_vel=_spread(vel, n),
+        sees_mate=_all_seen((B, n, n)), opps=_spread(opp_pos, n), sees_opp=_all_seen((B, n, m)))
 
 
 __all__ = ["TeamSenses", "Radio", "added_features", "full_perception", "MESSAGE_FIELDS", "NO_INTENTION"]

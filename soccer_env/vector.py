@@ -435,8 +435,12 @@ class SoccerVectorEnv:
     def _sensing_noise(self, t: int) -> np.ndarray:
         """(B, 2) team ``t``'s noise_base and noise_per_m in force per field (zeros: sensing off)."""
         p = self.senses[t].params
-        zero = np.zeros(self.num_fields)
-        return np.stack([p.get("noise_base", zero), p.get("noise_per_m", zero)], axis=-1)
+        out = np.zeros((self.num_fields, 2))
+        if "noise_base" in p:
+            out[:, 0] = p["noise_base"]
+        if "noise_per_m" in p:
+            out[:, 1] = p["noise_per_m"]
+        return out
 
     def __getstate__(self) -> dict:
         """Pickle (and deep-copy) support: everything but the renderer and the `TeamView`

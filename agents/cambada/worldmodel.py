@@ -90,10 +90,14 @@ class WorldModel:
     def set_sight_noise(self, sight_noise: Any) -> None:
         """The sighting noise model: (base m, per metre m/m), one pair or (B, 2) per field."""
         noise = np.asarray(sight_noise, dtype=float)
-        if noise.shape not in ((2,), (self.B, 2)):
+        if noise.shape == (self.B, 2):
+            self.sight_noise = noise.copy()
+        elif noise.shape == (2,):
+            self.sight_noise = np.broadcast_to(noise, (self.B, 2)).copy()
+        else:
             raise ValueError(f"sight_noise must be (base, per_m) or ({self.B}, 2) per field, got shape {noise.shape}")
-        self.sight_noise = np.broadcast_to(noise, (self.B, 2)).copy()
         self._exact = ~self.sight_noise.any(-1)  # (B,) fields whose sightings are exact
+        self._all_exact = bool(self._exact.all())
 
     def update(self, seen: Perception, inbox: np.ndarray, age: np.ndarray, sight_noise: Any = None) -> None:
         """Fuse this cycle's perception with the radio ``inbox`` (B, recv, send, K), ``age``
@@ -108,13 +112,12 @@ class WorldModel:
         # and the teammate's last report (``age`` s old), each extrapolated with its velocity
         # to now and fused by inverse variance (`fuse`); older than ``staleness`` from both
         # means not playing. Self is always known.
-        eye = np.eye(self.n, dtype=bool)[None]
-        if seen.mate_age is None and bool(seen.sees_mate.all()) and bool(self._exact.all()):
+        if seen.mate_age is None and self._all_exact and bool(seen.sees_mate.all()):
             # Full, exact perception (the default): every teammate is seen exactly.
             self.mates, self.mate_yaw, self.mate_vel = seen.mates, seen.mate_yaw, seen.mate_vel
             self.mate_ok = np.ones(seen.sees_mate.shape, bool)
         else:
-            self._fuse_mates(seen, inbox, age, eye)
+            self._fuse_mates(seen, inbox, age, np.eye(self.n, dtype=bool)[None])
         self.opps = np.where(seen.sees_opp[..., None], seen.opps, self.opps)
         self._integrate_ball(seen, inbox, fresh)
 
