@@ -361,10 +361,15 @@ class SoccerVectorEnv:
         or under the team's sensing section what its robots perceive (`TeamView.perception`;
         the true-state arrays then raise)."""
         t = TEAMS.index(t) if isinstance(t, str) else t
-        return TeamView(TEAMS[t], self.num_fields, self.sizes[t], self.sizes[1 - t], self.config.field,
-                        self.config.control_period, self._view_sources[t],
-                        sensed=self.config.sensing.of(t) is not None, obs_features=self._obs_names[t],
+        sensed = self.config.sensing.of(t) is not None
+        sources = self._view_sources[t]
+        view = TeamView(TEAMS[t], self.num_fields, self.sizes[t], self.sizes[1 - t], self.config.field,
+                        self.config.control_period, sources, sensed=sensed, obs_features=self._obs_names[t],
                         sections=self._sections[t], rules=self.config.rules)
+        if not sensed:  # full information: the perception from the view's own (cached) true state
+            view._sources = {**sources, "perception": lambda: full_perception(
+                view.pos, view.yaw, view.vel[..., :2], view.ball_pos, view.ball_vel, view.opp_pos)}
+        return view
 
     def _truth(self, t: int) -> dict:
         """The true state of team ``t``'s world in its frame, name -> function (what

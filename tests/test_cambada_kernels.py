@@ -178,3 +178,36 @@ def test_kernels_match_numpy_in_play(monkeypatch, options):
     for name in ("obey_rules", "integrate_ball", "cycle", "shot_aim", "goalie_defend", "replacer_spot",
                  "believed_fastest", "double_touch", "kick_at"):
         assert calls.get(name, 0) > 0, name
+
+
+@pytest.mark.parametrize("tie", [False, True], ids=["no_tie", "tie"])
+def test_obey_rules_fused_matches_numpy(tie):
+    """`CambadaTeam._obey_rules` (one compiled call, advancing ``pa_clock``) equals the
+    numpy clock (`_area_clock`) and boxes (`_obey_rules_numpy`) at a kickoff and in play,
+    also when two robots are exactly as far from the ball (the numpy fallback)."""
+    env = soccer_env.vector_env(num_fields=4, team_size=5, opponent=CambadaTeam())
+    env.reset(seed=3)
+    team = env.opponent
+    seen_kickoff = False
+    for step in range(60):
+        env.step(np.zeros((4, 5, 6)))
+        c = team.cycle
+        seen_kickoff |= bool(c.kickoff_line.any())
+        if step % 10 != 0:
+            continue
+        if tie:
+            c.team_ball = np.tile([0.5, 0.25], (4, 1))
+            pos = np.array(c.view.pos)
+            pos[:, 1], pos[:, 2] = [1.5, 2.25], [-0.5, -1.75]  # both exactly hypot(1, 2) from the ball
+            c.view.__dict__["pos"] = pos
+        vel = RNG.uniform(-1, 1, (4, 5, 3))
+        role = team.role
+        clock = team.pa_clock.copy()
+        team.pa_clock = clock.copy()
+        out = team._obey_rules(c, vel, role)
+        advanced = team.pa_clock.copy()
+        team.pa_clock = clock.copy()
+        team._area_clock(c, c.rules)
+        _same(advanced, team.pa_clock)
+        _same(out, team._obey_rules_numpy(c, vel, role))
+    assert seen_kickoff

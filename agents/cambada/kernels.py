@@ -308,6 +308,83 @@ def keep_out_boxes(pos, vel, cos_yaw, sin_yaw, actual, lo, hi, approach, v_max, 
 
 
 @_jit
+def obey_rules_rows(pos, vel, cos_yaw, sin_yaw, actual, kickoff, kickoff_line, toucher, taker_line, half_line,
+                    areas, pa_clock, dt, pa_x, pa_y, keeper, team_ball, exempt, stay, allowed, geometry, approach,
+                    v_max, accel, out):
+    """`CambadaTeam._obey_rules` fused, its boxes never stored: pos (B, n, 2) m and actual
+    (B, n, 2) m/s in the team frame, vel (B, n, 3) normalised robot-frame commands, cos_yaw /
+    sin_yaw (B, n) of the headings.
+
+    * ``kickoff`` (some field has a kickoff not in play): first the kickoff box, on the
+      fields of ``kickoff_line`` (B,) bool [(x_line, -1e3), (1e4, 1e4)] with x_line
+      ``taker_line`` for the ``toucher`` (B, n) bool robots and ``half_line`` for the rest,
+      far away ([1e4, 1e4]) elsewhere (`team._kickoff_box`);
+    * ``areas`` (``rules.area_rules``): advances ``pa_clock`` (B, n) s in place by ``dt``
+      for robots whose centre is in a penalty area (|x| > ``pa_x``, |y| < ``pa_y``), the
+      ``keeper`` in its own not counted (`CambadaTeam._area_clock`); then the four area boxes
+      of `area_boxes` (geometry (4, 2, 2), ``allowed`` (2,)), for the field robots (not the
+      keeper, not ``exempt`` (B, n) bool) with ``pa_clock`` < ``stay`` as fresh.
+
+    Every box in that order by `respect_box_row`, then `_store_robot_frame` into out
+    (B, n, 3), as `keep_out_boxes`. Returns True (out then unfinished, ``pa_clock``
+    advanced) when `area_boxes` would report a tie in distance to the ball: the caller takes
+    the numpy boxes."""
+    B, n = pos.shape[0], pos.shape[1]
+    d = np.empty(n)
+    field = np.empty(n, np.bool_)
+    fresh = np.empty(n, np.bool_)
+    if areas:
+        for b in range(B):
+            for i in range(n):
+                px, py = pos[b, i, 0], pos[b, i, 1]
+                in_pa = abs(px) > pa_x and abs(py) < pa_y
+                own_keeper = i == keeper and px < 0
+                pa_clock[b, i] = pa_clock[b, i] + dt if in_pa and not own_keeper else 0.0
+    for b in range(B):
+        if areas:
+            for i in range(n):
+                field[i] = i != keeper and not exempt[b, i]
+                fresh[i] = pa_clock[b, i] < stay
+                if field[i] and fresh[i]:
+                    d[i] = math.hypot(pos[b, i, 0] - team_ball[b, 0], pos[b, i, 1] - team_ball[b, 1])
+                else:
+                    d[i] = np.inf
+            for i in range(n):
+                for j in range(n):
+                    if j != i and d[j] == d[i] and d[i] < np.inf:
+                        return True
+        for i in range(n):
+            c, s = cos_yaw[b, i], sin_yaw[b, i]
+            v0, v1 = vel[b, i, 0], vel[b, i, 1]
+            wx, wy = c * v0 - s * v1, s * v0 + c * v1
+            px, py, ax, ay = pos[b, i, 0], pos[b, i, 1], actual[b, i, 0], actual[b, i, 1]
+            if kickoff:
+                if kickoff_line[b]:
+                    lox = taker_line if toucher[b, i] else half_line
+                    wx, wy = respect_box_row(px, py, wx, wy, lox, -1e3, 1e4, 1e4, ax, ay, approach, v_max, accel)
+                else:
+                    wx, wy = respect_box_row(px, py, wx, wy, 1e4, 1e4, 1e4, 1e4, ax, ay, approach, v_max, accel)
+            if areas:
+                rank = 0
+                for j in range(n):
+                    if d[j] < d[i] or (d[j] == d[i] and j < i):
+                        rank += 1
+                for side in range(2):
+                    free = rank < allowed[side] and field[i] and fresh[i]
+                    for kind in range(2):
+                        k = 2 * side + kind
+                        if field[i] and not (kind == 1 and free):
+                            wx, wy = respect_box_row(px, py, wx, wy, geometry[k, 0, 0], geometry[k, 0, 1],
+                                                     geometry[k, 1, 0], geometry[k, 1, 1], ax, ay, approach, v_max,
+                                                     accel)
+                        else:
+                            wx, wy = respect_box_row(px, py, wx, wy, 1e4, 1e4, 1e4 + 1.0, 1e4 + 1.0, ax, ay,
+                                                     approach, v_max, accel)
+            _store_robot_frame(out, vel, b, i, wx, wy, c, s)
+    return False
+
+
+@_jit
 def area_boxes(pos, team_ball, field, fresh, allowed, geometry, lo, hi):
     """`CambadaTeam._area_boxes` into lo / hi (4, B, n, 2): pos (B, n, 2) m, team_ball (B, 2)
     m (team frame), field / fresh (B, n) bool (a field robot not exempt / in a penalty area

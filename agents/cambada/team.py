@@ -41,7 +41,7 @@ from agents.cambada.coordination import knowledge
 from agents.cambada.cycle import AREA_MARGIN, AREA_STAY, KICKOFF_MARGIN, Cycle
 from agents.cambada.geometry import norm2
 from agents.cambada.goalie import goalie
-from agents.cambada.kernels import area_boxes, keep_out_boxes
+from agents.cambada.kernels import area_boxes, keep_out_boxes, obey_rules_rows
 from agents.cambada.params import CambadaParams
 from agents.cambada.passing import NONE, PassProtocol, pass_roles, passer, receiver
 from agents.cambada.positioning import Coach
@@ -55,6 +55,11 @@ from agents.cambada.worldmodel import MSG, MSG_SIZE, WorldModel
 from soccer_env.config import RobotSpec
 from soccer_env.referee import PLAY
 from soccer_env.teams import TeamRoles, TeamView
+
+
+_NO_AREAS = np.zeros(2, np.int64)
+_NO_BOXES = np.zeros((4, 2, 2))
+"""Stand-ins for the allowed counts and box corners of `kernels.obey_rules_rows` without area rules."""
 
 
 def _rows_alike(x: np.ndarray) -> bool:
@@ -352,33 +357,54 @@ class CambadaTeam:
         """(B, n, 3) ``vel`` kept out of where the rules in force (`Cycle.rules`) forbid a
         robot to be, as last filters (`behaviours.respect_box`): its own half until a kickoff
         is in play (x <= -`cycle.KICKOFF_MARGIN`, the kickoff taker to
-        `setplay.KICKOFF_TAKER_LINE`), and with ``area_rules`` the areas (`_area_boxes`).
+        `setplay.KICKOFF_TAKER_LINE`), and with ``area_rules`` the areas (`_area_boxes`),
+        advancing ``pa_clock`` (`_area_clock`). One compiled call (`kernels.obey_rules_rows`);
+        on a tie in distance to the ball the area boxes are numpy's (`_area_box_arrays`).
         Unchanged without rules or with these rules off."""
         r = c.rules
-        view = c.view
-        if r is not None and r.area_rules:
-            self._area_clock(c, r)
+        areas = r is not None and r.area_rules
+        kickoff = bool(c.kickoff_line.any())
+        if not (areas or kickoff):
+            return vel
+        view, rb = c.view, self.robot
+        fs = view.field
+        yaw = view.yaw
+        cos_yaw, sin_yaw = np.cos(yaw), np.sin(yaw)
+        actual = view.vel[..., :2]
+        if areas:
+            self._area_geometry_for(c, r)
+        exempt = c.own_sp[:, None] & (role == R["toucher"])
+        out = np.empty(vel.shape)
+        tie = obey_rules_rows(view.pos, vel, cos_yaw, sin_yaw, actual, kickoff, c.kickoff_line, role == R["toucher"],
+                              KICKOFF_TAKER_LINE, -KICKOFF_MARGIN, areas, self.pa_clock, view.dt,
+                              fs.half_length - fs.penalty_area_depth, fs.penalty_area_width / 2,
+                              r.goalkeeper if areas else -1, c.team_ball, exempt, AREA_STAY,
+                              self._area_allowed if areas else _NO_AREAS, self._area_geometry if areas else _NO_BOXES,
+                              2.0, rb.max_speed, rb.max_accel, out)
+        if not tie:
+            return out
         los, his = [], []
-        if c.kickoff_line.any():
+        if kickoff:
             lo, hi = _kickoff_box(c, role)
             los.append(lo[None])
             his.append(hi[None])
-        if r is not None and r.area_rules:
-            # Our set piece's Toucher takes the ball where it lies (the areas are not
-            # watched until it is in play).
-            lo, hi = self._area_box_arrays(c, r, exempt=c.own_sp[:, None] & (role == R["toucher"]))
-            los.append(lo)
-            his.append(hi)
-        if not los:
-            return vel
-        lo = los[0] if len(los) == 1 else np.concatenate(los)
-        hi = his[0] if len(his) == 1 else np.concatenate(his)
-        out = np.empty(vel.shape)
-        yaw = view.yaw
-        rb = self.robot
-        keep_out_boxes(view.pos, vel, np.cos(yaw), np.sin(yaw), view.vel[..., :2], lo, hi, 2.0, rb.max_speed,
-                       rb.max_accel, out)
+        lo, hi = self._area_box_arrays(c, r, exempt=exempt)
+        los.append(lo)
+        his.append(hi)
+        keep_out_boxes(view.pos, vel, cos_yaw, sin_yaw, actual, np.concatenate(los), np.concatenate(his), 2.0,
+                       rb.max_speed, rb.max_accel, out)
         return out
+
+    def _area_geometry_for(self, c: Cycle, r) -> None:
+        """Cache the area boxes' corners (`_area_corners`) and the allowed counts per field
+        geometry and rules."""
+        fs, n = c.view.field, c.n
+        key = (fs, r.goalkeeper, r.penalty_area_defenders, r.penalty_area_attackers)
+        if getattr(self, "_area_key", None) != key:
+            self._area_geometry = _area_corners(fs)
+            self._area_allowed = np.array([r.penalty_area_defenders, r.penalty_area_attackers], np.int64)
+            self._area_keeper = np.arange(n) != r.goalkeeper
+            self._area_key = key
 
     def _obey_rules_numpy(self, c: Cycle, vel: np.ndarray, role: np.ndarray) -> np.ndarray:
         """The numpy reference of `_obey_rules` (`behaviours.respect_box` per box inside
@@ -415,13 +441,8 @@ class CambadaTeam:
         `kernels.area_boxes` (the box corners cached per field geometry), or from
         `_area_boxes` itself when two robots are exactly as far from the ball (numpy's
         argsort breaks such ties its own way)."""
-        fs, B, n = c.view.field, c.B, c.n
-        key = (fs, r.goalkeeper, r.penalty_area_defenders, r.penalty_area_attackers)
-        if getattr(self, "_area_key", None) != key:
-            self._area_geometry = _area_corners(fs)
-            self._area_allowed = np.array([r.penalty_area_defenders, r.penalty_area_attackers], np.int64)
-            self._area_keeper = np.arange(n) != r.goalkeeper
-            self._area_key = key
+        B, n = c.B, c.n
+        self._area_geometry_for(c, r)
         field = self._area_keeper[None] & ~exempt
         lo, hi = np.empty((4, B, n, 2)), np.empty((4, B, n, 2))
         if area_boxes(c.view.pos, c.team_ball, field, self.pa_clock < AREA_STAY, self._area_allowed,
