@@ -924,3 +924,40 @@ def kick_rows(pos, cos_yaw, sin_yaw, yaw, face, holding, power, obstacles, obsta
             fire = holding[b, i] and abs(err) < tolerance and clear
             kick[b, i] = power[b, i] if fire else -1.0
             dribble[b, i] = not fire
+
+
+@_jit
+def finish_cycle(role, pass_flag, catching, volley_live, phase, holding, vel, kick, lob, dribble, striker, passer,
+                 receiver, replacer, no_pass, play, approaching, under_way, in_flight, actions):
+    """The end of `CambadaTeam.act` in one pass over (B, n): role / pass_flag (B, n) int,
+    catching (B, n) bool (a Receiver catching a pass), volley_live (B,) bool, phase (B,) int,
+    holding (B, n) bool; the role ids ``striker`` ... ``replacer``, ``no_pass`` (the pass
+    flag NONE) and ``play`` (the phase PLAY). Writes ``approaching`` (the Striker, a Passer
+    without a pass under way, a catching Receiver, the Replacer of a live volley),
+    ``under_way`` (pass flag set), ``in_flight`` (catching, or that Replacer) and the
+    motion ``actions`` (B, n, 6) of the Command (vel (B, n, 3), kick power, lob / dribble
+    as +-1, `behaviours.Command.to_actions`). Returns (free-ball fields: in play with
+    nobody holding the ball, those with exactly one robot approaching)."""
+    B, n = role.shape
+    free_fields, one_fields = 0, 0
+    for b in range(B):
+        count = 0
+        held = False
+        for i in range(n):
+            r = role[b, i]
+            volley = r == replacer and volley_live[b]
+            app = (r == striker or (r == passer and pass_flag[b, i] == no_pass) or (r == receiver and catching[b, i])
+                   or volley)
+            approaching[b, i] = app
+            count += app
+            under_way[b, i] = pass_flag[b, i] != no_pass
+            in_flight[b, i] = catching[b, i] or volley
+            held = held or holding[b, i]
+            actions[b, i, 0], actions[b, i, 1], actions[b, i, 2] = vel[b, i, 0], vel[b, i, 1], vel[b, i, 2]
+            actions[b, i, 3] = kick[b, i]
+            actions[b, i, 4] = 1.0 if lob[b, i] else -1.0
+            actions[b, i, 5] = 1.0 if dribble[b, i] else -1.0
+        if phase[b] == play and not held:
+            free_fields += 1
+            one_fields += count == 1
+    return free_fields, one_fields

@@ -41,7 +41,7 @@ from agents.cambada.coordination import knowledge
 from agents.cambada.cycle import AREA_MARGIN, AREA_STAY, KICKOFF_MARGIN, Cycle
 from agents.cambada.geometry import norm2
 from agents.cambada.goalie import goalie
-from agents.cambada.kernels import area_boxes, keep_out_boxes, obey_rules_rows
+from agents.cambada.kernels import area_boxes, finish_cycle, keep_out_boxes, obey_rules_rows
 from agents.cambada.params import CambadaParams
 from agents.cambada.passing import NONE, PassProtocol, pass_roles, passer, receiver
 from agents.cambada.positioning import Coach
@@ -167,17 +167,11 @@ class CambadaTeam:
         if roles is not None:
             role = self._apply_overrides(role, roles)
         cmd, catching = self._behave(c, role)
-        self.approaching = ((role == R["striker"]) | ((role == R["passer"]) & (self.passes.flag == NONE))
-                            | ((role == R["receiver"]) & catching)
-                            | ((role == R["replacer"]) & self.setplay.volley_live[:, None]))
-        self._record(view)
+        actions = self._finish(view, role, cmd, catching)
         self.role = role
-        self._pass_under_way = self.passes.flag != NONE
-        # A pass in flight: a Receiver catching one, or the Replacer of a live volley (the set piece's pass).
-        self._catching = (catching | ((role == R["replacer"]) & self.setplay.volley_live[:, None]))
         self._broadcast(role, times, known)
         self.now += view.dt
-        return cmd.to_actions()
+        return actions
 
     def __getstate__(self) -> dict:
         """Pickle (and deep-copy) support: everything but the last cycle's inputs (``cycle``,
@@ -483,12 +477,25 @@ class CambadaTeam:
         out[f] = respect_their_circle(view.pos[f], view.yaw[f], vel[f], view.vel[f, :, :2], c.ball[f], self.robot)
         return out
 
-    def _record(self, view: TeamView) -> None:
-        free = (view.phase == PLAY) & ~view.holding.any(1)
-        strikers = self.approaching.sum(1)
-        self.stats["cycles"] += self.B
-        self.stats["free_ball_cycles"] += int(free.sum())
-        self.stats["one_striker_cycles"] += int((free & (strikers == 1)).sum())
+    def _finish(self, view: TeamView, role: np.ndarray, cmd: bh.Command, catching: np.ndarray) -> np.ndarray:
+        """The cycle's bookkeeping and actions in one compiled pass (`kernels.finish_cycle`):
+        ``approaching`` (B, n) (the Striker, a Passer without a pass under way, a Receiver
+        catching a pass that left, the Replacer of a live volley), ``_pass_under_way``,
+        ``_catching`` (a pass in flight to the robot: a catching Receiver, or that Replacer:
+        the set piece's pass), the ``stats`` counts (free-ball cycles: in play, nobody holding
+        the ball; those with exactly one robot approaching); returns the (B, n, 6) motion
+        actions of ``cmd`` (`behaviours.Command.to_actions`)."""
+        B, n = role.shape
+        self.approaching, self._pass_under_way = np.empty((B, n), bool), np.empty((B, n), bool)
+        self._catching, actions = np.empty((B, n), bool), np.empty((B, n, 6))
+        free, one = finish_cycle(role, self.passes.flag, catching, self.setplay.volley_live, view.phase, view.holding,
+                                 cmd.vel, cmd.kick, cmd.lob, cmd.dribble, R["striker"], R["passer"], R["receiver"],
+                                 R["replacer"], NONE, PLAY, self.approaching, self._pass_under_way, self._catching,
+                                 actions)
+        self.stats["cycles"] += B
+        self.stats["free_ball_cycles"] += free
+        self.stats["one_striker_cycles"] += one
+        return actions
 
 
 __all__ = ["CambadaTeam", "ROLES"]
