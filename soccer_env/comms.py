@@ -39,6 +39,7 @@ class TeamRadio:
         self.set_links(np.arange(num_fields), quality, latency)
         self._rng = np.random.default_rng(seed)
         self._others = ~np.eye(robots, dtype=bool)
+        self._all_links = np.broadcast_to(self._others, (num_fields, robots, robots)).copy()
         self.counts = {"sent": np.zeros(num_fields, np.int64), "arrived": np.zeros(num_fields, np.int64)}
         self.reset()
 
@@ -79,7 +80,7 @@ class TeamRadio:
         # even when calls come every 40 ms (a send at 0.12 s is followed by one at 0.2 s).
         nxt = self._next_send + self.period
         self._next_send = nxt if np.isfinite(nxt) and nxt > now + _EPS else now + self.period
-        arrive = np.broadcast_to(self._others, (self.B, self.n, self.n)).copy()  # [sender, receiver]
+        arrive = self._all_links.copy()  # [sender, receiver]
         links = self.n * (self.n - 1)
         self.counts["sent"] += links
         if self._lossy:

@@ -61,6 +61,14 @@ class Command:
         return Command(np.where(mask[..., None], other.vel, self.vel), np.where(mask, other.kick, self.kick),
                        np.where(mask, other.lob, self.lob), np.where(mask, other.dribble, self.dribble))
 
+    def update(self, mask: np.ndarray, other: Command) -> None:
+        """In place: ``other`` where ``mask`` (B, n) (`where` without new arrays; for a
+        Command whose arrays nobody else holds)."""
+        np.copyto(self.vel, other.vel, where=mask[..., None])
+        np.copyto(self.kick, other.kick, where=mask)
+        np.copyto(self.lob, other.lob, where=mask)
+        np.copyto(self.dribble, other.dribble, where=mask)
+
     def to_actions(self) -> np.ndarray:
         out = np.empty(self.kick.shape + (6,))
         out[..., :3] = self.vel

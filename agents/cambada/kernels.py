@@ -961,3 +961,31 @@ def finish_cycle(role, pass_flag, catching, volley_live, phase, holding, vel, ki
             free_fields += 1
             one_fields += count == 1
     return free_fields, one_fields
+
+
+BEHAVE_MASKS = ("support", "barrier", "goalie", "striking", "passer", "receiving", "set_piece")
+"""The masks `behave_masks` writes, in order (`CambadaTeam._behave`)."""
+
+
+@_jit
+def behave_masks(role, incoming, pass_flag, goalie, striker, supporter, passer, receiver, toucher, replacer, barrier,
+                 no_pass, out, anyof):
+    """The role masks of `CambadaTeam._behave` in one pass: role / incoming / pass_flag
+    (B, n) int (``incoming`` < 0: a Receiver without a pass coming, which supports);
+    writes out (7, B, n) bool in the order of `BEHAVE_MASKS` (Supporter or idle Receiver,
+    Barrier, Goalie, Striker or a Passer without a pass under way, Passer, a Receiver with
+    a pass coming, Toucher or Replacer) and anyof (8,) bool: whether each mask has a robot,
+    and (last) whether any pass flag is set."""
+    B, n = role.shape
+    anyof[:] = False
+    for b in range(B):
+        for i in range(n):
+            r = role[b, i]
+            idle = r == receiver and incoming[b, i] < 0
+            m = (r == supporter or idle, r == barrier, r == goalie,
+                 r == striker or (r == passer and pass_flag[b, i] == no_pass), r == passer,
+                 r == receiver and not idle, r == toucher or r == replacer)
+            for k in range(7):
+                out[k, b, i] = m[k]
+                anyof[k] = anyof[k] or m[k]
+            anyof[7] = anyof[7] or pass_flag[b, i] != no_pass

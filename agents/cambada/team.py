@@ -41,7 +41,7 @@ from agents.cambada.coordination import knowledge
 from agents.cambada.cycle import AREA_MARGIN, AREA_STAY, KICKOFF_MARGIN, Cycle
 from agents.cambada.geometry import norm2
 from agents.cambada.goalie import goalie
-from agents.cambada.kernels import area_boxes, finish_cycle, keep_out_boxes, obey_rules_rows
+from agents.cambada.kernels import area_boxes, behave_masks, finish_cycle, keep_out_boxes, obey_rules_rows
 from agents.cambada.params import CambadaParams
 from agents.cambada.passing import NONE, PassProtocol, pass_roles, passer, receiver
 from agents.cambada.positioning import Coach
@@ -219,8 +219,10 @@ class CambadaTeam:
 
     def _broadcast(self, role: np.ndarray, times: np.ndarray, known: np.ndarray) -> None:
         """Radio out: every robot's state, role, pass flag and own time to the ball."""
-        own_time = times[:, np.arange(self.n), np.arange(self.n)]
         self.last_times, self.last_known = times, known
+        if not self.radio.due(self.now):  # nothing sent this cycle: no message to build
+            return
+        own_time = np.diagonal(times, axis1=1, axis2=2)
         if self.radio.send(self.now, self.wm.message(role, self.passes.flag, self.passes.target, own_time)):
             self._announced = own_time.copy()
 
@@ -315,32 +317,36 @@ class CambadaTeam:
         """Every robot's Command for its role, and (B, n) bool the Receivers catching a pass."""
         rb, passes = self.robot, self.passes
         aim = shot_aim(c)
-        cmd = bh.Command.zeros(self.B, self.n)
-        idle_receiver = (role == R["receiver"]) & (self._incoming < 0)
-        support = (role == R["supporter"]) | idle_receiver
+        B, n = self.B, self.n
+        masks, anyof = np.empty((7, B, n), bool), np.empty(8, bool)
+        behave_masks(role, self._incoming, passes.flag, R["goalie"], R["striker"], R["supporter"], R["passer"],
+                     R["receiver"], R["toucher"], R["replacer"], R["barrier"], NONE, masks, anyof)
+        support, barriers, goalies, striking, passers, receiving, set_piece = masks
+        # The Command starts as zeros (no kick, no lob, dribbler off); each role's rows are
+        # copied in (into these arrays, owned here) until the Passer takes over.
+        cmd = bh.Command.zeros(B, n)
         sup = supporter(c, self.params.support, rb, self.coach.formation, self.coach.positioning, role, support)
-        cmd = cmd.where(support, bh.Command(sup, cmd.kick, cmd.lob, cmd.dribble))
-        if (role == R["barrier"]).any():
-            bar = barrier(c, rb, self._barrier_spot, role == R["barrier"])
-            cmd = cmd.where(role == R["barrier"], bh.Command(bar, cmd.kick, cmd.lob, cmd.dribble))
-        if (role == R["goalie"]).any():
-            cmd = cmd.where(role == R["goalie"], goalie(c, role, self.goalie, rb))
+        np.copyto(cmd.vel, sup, where=support[..., None])
+        if anyof[1]:
+            np.copyto(cmd.vel, barrier(c, rb, self._barrier_spot, barriers), where=barriers[..., None])
+        if anyof[2]:
+            cmd.update(goalies, goalie(c, role, self.goalie, rb))
         # A Passer with no pass under way plays as the Striker (it may start one).
-        striking = (role == R["striker"]) | ((role == R["passer"]) & (passes.flag == NONE))
-        if striking.any():
+        started = False
+        if anyof[3]:
             hit, start, to = self.striker.command(c, passes, aim, striking, self.role == R["striker"])
             if start.any():  # the protocol takes over from the next cycle (role Passer)
                 passes.start(start, to)
                 self.stats["passes_tried"] += int(start.sum())
-            cmd = cmd.where(striking, hit)
-        if (role == R["passer"]).any() or (passes.flag != NONE).any():
-            cmd = passer(c, passes, rb, role == R["passer"], cmd)
-        catching = np.zeros((self.B, self.n), bool)
-        receiving = (role == R["receiver"]) & ~idle_receiver
-        if receiving.any():
+                started = True
+            cmd.update(striking, hit)
+        if anyof[4] or anyof[7] or started:  # a Passer, or a pass under way (also one started now)
+            cmd = passer(c, passes, rb, passers, cmd)
+        catching = np.zeros((B, n), bool)
+        if anyof[5]:
             rec, catching = receiver(c, passes, rb, self._incoming, aim, mask=receiving)
             cmd = cmd.where(receiving, rec)
-        if ((role == R["toucher"]) | (role == R["replacer"])).any():
+        if anyof[6]:
             cmd = self.setplay.command(c, role, cmd)
         cmd.vel = self._obey_rules(c, cmd.vel, role)
         if c.opp_sp.any():  # last: their set piece's circle goes before the areas
