@@ -442,3 +442,33 @@ def sensed_observation(X, held, obj, seen, last, mem_pos, ball_cols, blocks, slo
                 out[b, i, d] = min(max(row[d], low[d]), high[d])
             for a in range(A):
                 out[b, i, D + a] = min(age[b, i, age_objs[i, a]], age_cap)
+
+
+@_jit
+def team_truth(pose, vel, ball, ball_vel, first, opp_first, sign, turn, pos_out, yaw_out, vel_out, vel2_out,
+               opp_pos_out, opp_yaw_out, ball_pos_out, ball_vel_out):
+    """A team's true state in its attacking frame, all at once (`SoccerVectorEnv._truth`,
+    the same float operations): pose / vel (B, N, 3) world x, y, yaw / vx, vy, omega of every
+    robot, ball / ball_vel (B, 3) world; the team's n robots from index ``first``, the m
+    opponents from ``opp_first``; ``sign`` +1 (blue) or -1 (yellow) mirrors x and y, and
+    ``turn`` adds pi to the headings (yellow; none added for blue). Writes pos_out (B, n, 2),
+    yaw_out (B, n), vel_out (B, n, 3), vel2_out (B, n, 2) (its planar part, contiguous),
+    opp_pos_out (B, m, 2), opp_yaw_out (B, m), ball_pos_out / ball_vel_out (B, 3) (z kept)."""
+    B, n, m = pos_out.shape[0], pos_out.shape[1], opp_pos_out.shape[1]
+    for b in range(B):
+        for i in range(n):
+            r = first + i
+            pos_out[b, i, 0], pos_out[b, i, 1] = sign * pose[b, r, 0], sign * pose[b, r, 1]
+            yaw_out[b, i] = pose[b, r, 2] + math.pi if turn else pose[b, r, 2]
+            vx, vy = vel[b, r, 0] * sign, vel[b, r, 1] * sign
+            vel_out[b, i, 0], vel_out[b, i, 1], vel_out[b, i, 2] = vx, vy, vel[b, r, 2] * 1.0
+            vel2_out[b, i, 0], vel2_out[b, i, 1] = vx, vy
+        for j in range(m):
+            r = opp_first + j
+            opp_pos_out[b, j, 0], opp_pos_out[b, j, 1] = sign * pose[b, r, 0], sign * pose[b, r, 1]
+            opp_yaw_out[b, j] = pose[b, r, 2] + math.pi if turn else pose[b, r, 2]
+        for a in range(2):
+            ball_pos_out[b, a] = ball[b, a] * sign
+            ball_vel_out[b, a] = ball_vel[b, a] * sign
+        ball_pos_out[b, 2] = ball[b, 2] * 1.0
+        ball_vel_out[b, 2] = ball_vel[b, 2] * 1.0

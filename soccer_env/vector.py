@@ -54,6 +54,7 @@ import gymnasium
 import numpy as np
 
 from soccer_env.actions import ACT_DIM, MessageActionSpace, decode
+from soccer_env import kernels
 from soccer_env.config import TEAMS, EnvConfig
 from soccer_env.observation import ObservationBuilder
 from soccer_env.partial import Radio, TeamSenses, added_features, full_perception
@@ -61,6 +62,39 @@ from soccer_env.physics import Physics
 from soccer_env.referee import EVENTS, PHASES, Referee
 from soccer_env.reward import Reward
 from soccer_env.teams import ActionLayer, TeamPolicy, TeamView, fill_sections, make_action_layer, make_team
+
+
+class _TruthView(TeamView):
+    """The `TeamView` of a team playing without the sensing section: its true-state arrays
+    (`_TRUTH_NAMES`) are computed all at once on the first read of any of them by one
+    compiled call (`kernels.team_truth`, the same numbers as the sources of
+    `SoccerVectorEnv._truth`), and ``perception`` (`partial.full_perception`) is built from
+    them; everything else as `TeamView`."""
+
+    def __getattr__(self, name: str):
+        if name in _TRUTH_NAMES or name == "_vel2":
+            self._compute_truth()
+            return self.__dict__[name]
+        if name == "perception":
+            self.perception = full_perception(self.pos, self.yaw, self._vel2, self.ball_pos, self.ball_vel,
+                                              self.opp_pos)
+            return self.perception
+        return TeamView.__getattr__(self, name)
+
+    def _compute_truth(self) -> None:
+        phys, first, opp_first, sign, turn = self.__dict__["_truth_args"]
+        B, n, m = self.num_fields, self.n, self.m
+        arrays = {"pos": np.empty((B, n, 2)), "yaw": np.empty((B, n)), "vel": np.empty((B, n, 3)),
+                  "_vel2": np.empty((B, n, 2)), "opp_pos": np.empty((B, m, 2)), "opp_yaw": np.empty((B, m)),
+                  "ball_pos": np.empty((B, 3)), "ball_vel": np.empty((B, 3))}
+        kernels.team_truth(phys.robot_pose(), phys.robot_vel(), phys.ball_pos(), phys.ball_vel(), first, opp_first,
+                           sign, turn, *arrays.values())
+        for name, value in arrays.items():
+            self.__dict__.setdefault(name, value)
+
+
+_TRUTH_NAMES = ("pos", "yaw", "vel", "opp_pos", "opp_yaw", "ball_pos", "ball_vel")
+"""The true-state arrays a `_TruthView` computes at once."""
 
 
 class SoccerVectorEnv:
@@ -362,13 +396,14 @@ class SoccerVectorEnv:
         the true-state arrays then raise)."""
         t = TEAMS.index(t) if isinstance(t, str) else t
         sensed = self.config.sensing.of(t) is not None
-        sources = self._view_sources[t]
-        view = TeamView(TEAMS[t], self.num_fields, self.sizes[t], self.sizes[1 - t], self.config.field,
-                        self.config.control_period, sources, sensed=sensed, obs_features=self._obs_names[t],
-                        sections=self._sections[t], rules=self.config.rules)
-        if not sensed:  # full information: the perception from the view's own (cached) true state
-            view._sources = {**sources, "perception": lambda: full_perception(
-                view.pos, view.yaw, view.vel[..., :2], view.ball_pos, view.ball_vel, view.opp_pos)}
+        view = (TeamView if sensed else _TruthView)(
+            TEAMS[t], self.num_fields, self.sizes[t], self.sizes[1 - t], self.config.field,
+            self.config.control_period, self._view_sources[t], sensed=sensed, obs_features=self._obs_names[t],
+            sections=self._sections[t], rules=self.config.rules)
+        if not sensed:  # full information: the true state at once, and the perception from it
+            own, opp = self.observer.members[t], self.observer.members[1 - t]
+            view._truth_args = (self.physics, int(own[0]), int(opp[0]) if len(opp) else 0, 1.0 if t == 0 else -1.0,
+                                t == 1)
         return view
 
     def _truth(self, t: int) -> dict:
