@@ -155,6 +155,7 @@ class TeamSenses:
         """Restart every generator (noise, per-episode draws, radios) from ``seed``."""
         self._seed = seed
         self._channels: dict[tuple[str, bytes], tuple[TeamRadio, np.ndarray]] = {}
+        self._all_fields: dict[str, TeamRadio] = {}  # the channels on all fields, by name (a shortcut)
         noise, draws, radio = seed.spawn(3)
         self._noise = np.random.default_rng(noise)
         self._draws = np.random.default_rng(draws)
@@ -319,6 +320,10 @@ class TeamSenses:
         from the env's reset seed and the name. The env resets it on every field whose
         episode starts and after every env reset makes new channels. Equal names and
         fields give the same channel."""
+        if fields is None:  # the common case, without building the key's array every cycle
+            ch = self._all_fields.get(name)
+            if ch is not None and ch.size == size:
+                return ch
         idx = np.arange(self.B) if fields is None else np.asarray(fields, dtype=int)
         key = (name, idx.tobytes())
         entry = self._channels.get(key)
@@ -331,6 +336,8 @@ class TeamSenses:
             ch = TeamRadio(len(idx), self.n, size, spec.period, p["quality"][idx] if "quality" in p else 1.0,
                            p["latency"][idx] if "latency" in p else 0.0, seed)
             self._channels[key] = entry = (ch, idx)
+            if fields is None:
+                self._all_fields[name] = ch
         elif entry[0].size != size:
             raise ValueError(f"radio channel {name!r} carries {entry[0].size} values, asked for {size}")
         return entry[0]

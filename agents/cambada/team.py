@@ -156,9 +156,9 @@ class CambadaTeam:
     def act(self, view: TeamView, roles: np.ndarray | None = None) -> np.ndarray:
         self.coach.load(view.field)
         self.radio = view.radio.channel(self.radio_channel, MSG_SIZE)
-        start = np.flatnonzero(view.episode_start)
-        if len(start):
-            self._reset_fields(start)
+        start = view.episode_start
+        if start.any():
+            self._reset_fields(np.flatnonzero(start))
         c, seen = self._perceive(view)
         self.cycle = c  # this cycle's shared inputs and estimates (inspection, tests)
         times, known = self._times(c, seen)

@@ -118,7 +118,8 @@ class WorldModel:
             self.mate_ok = np.ones(seen.sees_mate.shape, bool)
         else:
             self._fuse_mates(seen, inbox, age, np.eye(self.n, dtype=bool)[None])
-        self.opps = np.where(seen.sees_opp[..., None], seen.opps, self.opps)
+        sees_opp = seen.sees_opp
+        self.opps = seen.opps if sees_opp.all() else np.where(sees_opp[..., None], seen.opps, self.opps)
         self._integrate_ball(seen, inbox, fresh)
 
     def _fuse_mates(self, seen: Perception, inbox: np.ndarray, age: np.ndarray, eye: np.ndarray) -> None:
