@@ -472,3 +472,22 @@ def team_truth(pose, vel, ball, ball_vel, first, opp_first, sign, turn, pos_out,
             ball_vel_out[b, a] = ball_vel[b, a] * sign
         ball_pos_out[b, 2] = ball[b, 2] * 1.0
         ball_vel_out[b, 2] = ball_vel[b, 2] * 1.0
+
+
+@_jit
+def team_restart(phase, restart_team, t, out):
+    """`TeamView.restart_ours` of team ``t`` into out (B,) int: 1 where it takes the restart
+    in force, -1 where the other team does, 0 in play or without one (phase (B,) int, 0 =
+    play; restart_team (B,) int, -1 = none)."""
+    for b in range(phase.shape[0]):
+        out[b] = (1 if restart_team[b] == t else -1) if phase[b] != 0 and restart_team[b] >= 0 else 0
+
+
+@_jit
+def team_touch(last_touch, first, n, out):
+    """`TeamView.last_touch` into out (B,) int: the team's robot (0..n-1) that touched the
+    ball last, -1 if none or an opponent (last_touch (B,) global robot index, -1 = none;
+    the team's robots are ``first`` .. ``first`` + n - 1)."""
+    for b in range(last_touch.shape[0]):
+        lt = last_touch[b]
+        out[b] = lt - first if first <= lt < first + n else -1

@@ -439,12 +439,14 @@ class SoccerVectorEnv:
         truth = self._truth(t)
 
         def restart_ours() -> np.ndarray:
-            live = (ref.phase != 0) & (ref.restart_team >= 0)
-            return np.where(live, np.where(ref.restart_team == t, 1, -1), 0)
+            out = np.empty(self.num_fields, np.int64)
+            kernels.team_restart(ref.phase, ref.restart_team, t, out)
+            return out
 
         def last_touch() -> np.ndarray:
-            lt = ref.last_touch
-            return np.where((lt >= first) & (lt < first + len(own)), lt - first, -1)
+            out = np.empty(self.num_fields, np.int64)
+            kernels.team_touch(ref.last_touch, first, len(own), out)
+            return out
 
         sources = {
             "obs": lambda: obs.team(t),

@@ -1,0 +1,47 @@
+"""The env's TeamView fast paths give exactly what the plain sources give: the true state
+computed at once (`vector._TruthView`, `kernels.team_truth`), the full perception built from
+it, and the compiled ``restart_ours`` / ``last_touch`` (both teams, in play and at restarts)."""
+
+import numpy as np
+
+import soccer_env
+from soccer_env.partial import full_perception
+from soccer_env.teams import TeamView
+
+
+def _same(a, b) -> None:
+    a, b = np.asarray(a), np.asarray(b)
+    assert a.shape == b.shape and a.dtype == b.dtype
+    assert np.array_equal(a, b)
+
+
+def test_fast_view_equals_plain_sources():
+    env = soccer_env.vector_env(num_fields=3, team_size=3, opponent="chase")
+    env.reset(seed=1)
+    rng = np.random.default_rng(0)
+    restarts = 0
+    for step in range(150):
+        env.step(rng.uniform(-1, 1, (3, 3, 6)))
+        restarts += int((env.referee.restart_team >= 0).sum())
+        for t in (0, 1):
+            fast = env.team_view(t)
+            plain = TeamView(fast.team, fast.num_fields, fast.n, fast.m, fast.field, fast.dt, env._view_sources[t])
+            for name in ("pos", "yaw", "vel", "opp_pos", "opp_yaw", "ball_pos", "ball_vel", "restart_ours",
+                         "last_touch"):
+                _same(getattr(fast, name), getattr(plain, name))
+            T = env._truth(t)
+            ref = full_perception(T["pos"](), T["yaw"](), T["vel"]()[..., :2], T["ball_pos"](), T["ball_vel"](),
+                                  T["opp_pos"]())
+            got = fast.perception
+            for name in ("pos", "yaw", "vel", "ball", "ball_vel", "sees_ball", "mates", "mate_yaw", "mate_vel",
+                         "sees_mate", "opps", "sees_opp"):
+                assert np.array_equal(getattr(got, name), getattr(ref, name)), name
+            assert not got.mates.flags.writeable and not got.sees_ball.flags.writeable
+    assert restarts > 0
+
+
+def test_sensed_view_keeps_the_plain_path():
+    env = soccer_env.vector_env(num_fields=2, team_size=2, opponent="chase", sensing={"fov": 120.0})
+    env.reset(seed=0)
+    view = env.team_view(0)
+    assert type(view) is TeamView and view.sensed
