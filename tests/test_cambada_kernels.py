@@ -180,12 +180,14 @@ def test_kernels_match_numpy_in_play(monkeypatch, options):
         assert calls.get(name, 0) > 0, name
 
 
+@pytest.mark.parametrize("rules", ["msl", "lenient"])
 @pytest.mark.parametrize("tie", [False, True], ids=["no_tie", "tie"])
-def test_obey_rules_fused_matches_numpy(tie):
-    """`CambadaTeam._obey_rules` (one compiled call, advancing ``pa_clock``) equals the
-    numpy clock (`_area_clock`) and boxes (`_obey_rules_numpy`) at a kickoff and in play,
-    also when two robots are exactly as far from the ball (the numpy fallback)."""
-    env = soccer_env.vector_env(num_fields=4, team_size=5, opponent=CambadaTeam())
+def test_obey_rules_fused_matches_numpy(tie, rules):
+    """`CambadaTeam._last_filters` (one compiled call, advancing ``pa_clock``) equals the
+    numpy clock (`_area_clock`), boxes (`_obey_rules_numpy`) and circle at their set pieces
+    (`_keep_out_of_circle`), at a kickoff and in play, also when two robots are exactly as
+    far from the ball (the numpy fallback), and with rules that draw no boxes."""
+    env = soccer_env.vector_env(num_fields=4, team_size=5, opponent=CambadaTeam(), rules=rules)
     env.reset(seed=3)
     team = env.opponent
     seen_kickoff = False
@@ -203,11 +205,15 @@ def test_obey_rules_fused_matches_numpy(tie):
         vel = RNG.uniform(-1, 1, (4, 5, 3))
         role = team.role
         clock = team.pa_clock.copy()
-        team.pa_clock = clock.copy()
-        out = team._obey_rules(c, vel, role)
-        advanced = team.pa_clock.copy()
-        team.pa_clock = clock.copy()
-        team._area_clock(c, c.rules)
-        _same(advanced, team.pa_clock)
-        _same(out, team._obey_rules_numpy(c, vel, role))
-    assert seen_kickoff
+        for circle in (False, True):
+            c.opp_sp = np.array([True, False, True, False]) if circle else c.opp_sp
+            team.pa_clock = clock.copy()
+            out = team._last_filters(c, vel, role, circle)
+            advanced = team.pa_clock.copy()
+            team.pa_clock = clock.copy()
+            if c.rules.area_rules:
+                team._area_clock(c, c.rules)
+            _same(advanced, team.pa_clock)
+            ref = team._obey_rules_numpy(c, vel, role)
+            _same(out, team._keep_out_of_circle(c, ref) if circle else ref)
+    assert seen_kickoff == (rules == "msl")

@@ -310,7 +310,7 @@ def keep_out_boxes(pos, vel, cos_yaw, sin_yaw, actual, lo, hi, approach, v_max, 
 @_jit
 def obey_rules_rows(pos, vel, cos_yaw, sin_yaw, actual, kickoff, kickoff_line, toucher, taker_line, half_line,
                     areas, pa_clock, dt, pa_x, pa_y, keeper, team_ball, exempt, stay, allowed, geometry, approach,
-                    v_max, accel, out):
+                    v_max, accel, circle, their_sp, centre, radius, out):
     """`CambadaTeam._obey_rules` fused, its boxes never stored: pos (B, n, 2) m and actual
     (B, n, 2) m/s in the team frame, vel (B, n, 3) normalised robot-frame commands, cos_yaw /
     sin_yaw (B, n) of the headings.
@@ -326,9 +326,12 @@ def obey_rules_rows(pos, vel, cos_yaw, sin_yaw, actual, kickoff, kickoff_line, t
       keeper, not ``exempt`` (B, n) bool) with ``pa_clock`` < ``stay`` as fresh.
 
     Every box in that order by `respect_box_row`, then `_store_robot_frame` into out
-    (B, n, 3), as `keep_out_boxes`. Returns True (out then unfinished, ``pa_clock``
-    advanced) when `area_boxes` would report a tie in distance to the ball: the caller takes
-    the numpy boxes."""
+    (B, n, 3), as `keep_out_boxes`. With ``circle`` then, on the fields of ``their_sp`` (B,)
+    bool (their set piece), the circle of ``radius`` m round ``centre`` (B, n, 2) as
+    `keep_out_circles` does it to those commands (`setplays.respect_their_circle`); without
+    any box the circle filters ``vel`` itself. Rows neither filter touches are ``vel``
+    unchanged. Returns True (out then unfinished, ``pa_clock`` advanced) when `area_boxes`
+    would report a tie in distance to the ball: the caller takes the numpy boxes."""
     B, n = pos.shape[0], pos.shape[1]
     d = np.empty(n)
     field = np.empty(n, np.bool_)
@@ -380,8 +383,36 @@ def obey_rules_rows(pos, vel, cos_yaw, sin_yaw, actual, kickoff, kickoff_line, t
                         else:
                             wx, wy = respect_box_row(px, py, wx, wy, 1e4, 1e4, 1e4 + 1.0, 1e4 + 1.0, ax, ay,
                                                      approach, v_max, accel)
-            _store_robot_frame(out, vel, b, i, wx, wy, c, s)
+            if kickoff or areas:
+                _store_robot_frame(out, vel, b, i, wx, wy, c, s)
+            else:
+                out[b, i, 0], out[b, i, 1], out[b, i, 2] = v0, v1, vel[b, i, 2]
+            if circle and their_sp[b]:
+                v0, v1 = out[b, i, 0], out[b, i, 1]
+                wx, wy = c * v0 - s * v1, s * v0 + c * v1
+                wx, wy = _circle_row(px, py, wx, wy, centre[b, i, 0], centre[b, i, 1], ax, ay, radius, accel)
+                _store_robot_frame(out, out, b, i, wx, wy, c, s)
     return False
+
+
+@_jit
+def _circle_row(px, py, wx, wy, cx, cy, ax, ay, radius, accel):
+    """`behaviours.respect_circle` for one robot: centre (px, py) m, world-frame normalised
+    command (wx, wy), circle round (cx, cy) of ``radius`` m, actual velocity (ax, ay) m/s;
+    returns the filtered (wx, wy)."""
+    ox, oy = px - cx, py - cy
+    d = math.hypot(ox, oy)
+    dd = max(d, 1e-9)
+    ux, uy = ox / dd, oy / dd
+    margin = d - radius
+    inward = min(wx * ux + wy * uy, 0.0)
+    if margin < 0.6:
+        wx, wy = wx - inward * ux, wy - inward * uy
+    v_in = max(-(ax * ux + ay * uy), 0.0)
+    stop = v_in * v_in / (2 * accel) + 0.1
+    if margin < stop or margin < 0:
+        wx, wy = wx + ux * 0.35, wy + uy * 0.35
+    return wx, wy
 
 
 @_jit
@@ -787,18 +818,8 @@ def keep_out_circles(pos, vel, cos_yaw, sin_yaw, actual, centre, radius, accel, 
             c, s = cos_yaw[b, i], sin_yaw[b, i]
             v0, v1 = vel[b, i, 0], vel[b, i, 1]
             wx, wy = c * v0 - s * v1, s * v0 + c * v1
-            ox, oy = pos[b, i, 0] - centre[b, i, 0], pos[b, i, 1] - centre[b, i, 1]
-            d = math.hypot(ox, oy)
-            dd = max(d, 1e-9)
-            ux, uy = ox / dd, oy / dd
-            margin = d - radius
-            inward = min(wx * ux + wy * uy, 0.0)
-            if margin < 0.6:
-                wx, wy = wx - inward * ux, wy - inward * uy
-            v_in = max(-(actual[b, i, 0] * ux + actual[b, i, 1] * uy), 0.0)
-            stop = v_in * v_in / (2 * accel) + 0.1
-            if margin < stop or margin < 0:
-                wx, wy = wx + ux * 0.35, wy + uy * 0.35
+            wx, wy = _circle_row(pos[b, i, 0], pos[b, i, 1], wx, wy, centre[b, i, 0], centre[b, i, 1],
+                                 actual[b, i, 0], actual[b, i, 1], radius, accel)
             _store_robot_frame(out, vel, b, i, wx, wy, c, s)
 
 

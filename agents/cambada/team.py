@@ -48,7 +48,7 @@ from agents.cambada.positioning import Coach
 from agents.cambada.prediction import AnalyticTimeToBall, TimeToBall
 from agents.cambada.roles import R, ROLES, believed_fastest
 from agents.cambada.setplay import KICKOFF_TAKER_LINE, SetPlay
-from agents.cambada.setplays import respect_their_circle
+from agents.cambada.setplays import BARRIER_DISTANCE, respect_their_circle
 from agents.cambada.striker import Striker, shot_aim
 from agents.cambada.support import barrier, barrier_roles, supporter
 from agents.cambada.worldmodel import MSG, MSG_SIZE, WorldModel
@@ -348,9 +348,8 @@ class CambadaTeam:
             cmd = cmd.where(receiving, rec)
         if anyof[6]:
             cmd = self.setplay.command(c, role, cmd)
-        cmd.vel = self._obey_rules(c, cmd.vel, role)
-        if c.opp_sp.any():  # last: their set piece's circle goes before the areas
-            cmd.vel = self._keep_out_of_circle(c, cmd.vel)
+        # Last: the rules' boxes, then their set piece's circle (it goes before the areas).
+        cmd.vel = self._last_filters(c, cmd.vel, role, circle=bool(c.opp_sp.any()))
         return cmd, catching
 
     def _obey_rules(self, c: Cycle, vel: np.ndarray, role: np.ndarray) -> np.ndarray:
@@ -358,13 +357,19 @@ class CambadaTeam:
         robot to be, as last filters (`behaviours.respect_box`): its own half until a kickoff
         is in play (x <= -`cycle.KICKOFF_MARGIN`, the kickoff taker to
         `setplay.KICKOFF_TAKER_LINE`), and with ``area_rules`` the areas (`_area_boxes`),
-        advancing ``pa_clock`` (`_area_clock`). One compiled call (`kernels.obey_rules_rows`);
-        on a tie in distance to the ball the area boxes are numpy's (`_area_box_arrays`).
-        Unchanged without rules or with these rules off."""
+        advancing ``pa_clock`` (`_area_clock`). Unchanged without rules or with these rules
+        off. `_last_filters` without the circle."""
+        return self._last_filters(c, vel, role, circle=False)
+
+    def _last_filters(self, c: Cycle, vel: np.ndarray, role: np.ndarray, circle: bool) -> np.ndarray:
+        """`_obey_rules`, then with ``circle`` their set piece's circle
+        (`_keep_out_of_circle`), in one compiled call (`kernels.obey_rules_rows`); on a tie
+        in distance to the ball the area boxes are numpy's (`_area_box_arrays`) and the
+        circle `_keep_out_of_circle`."""
         r = c.rules
         areas = r is not None and r.area_rules
         kickoff = bool(c.kickoff_line.any())
-        if not (areas or kickoff):
+        if not (areas or kickoff or circle):
             return vel
         view, rb = c.view, self.robot
         fs = view.field
@@ -380,7 +385,7 @@ class CambadaTeam:
                               fs.half_length - fs.penalty_area_depth, fs.penalty_area_width / 2,
                               r.goalkeeper if areas else -1, c.team_ball, exempt, AREA_STAY,
                               self._area_allowed if areas else _NO_AREAS, self._area_geometry if areas else _NO_BOXES,
-                              2.0, rb.max_speed, rb.max_accel, out)
+                              2.0, rb.max_speed, rb.max_accel, circle, c.opp_sp, c.ball, BARRIER_DISTANCE, out)
         if not tie:
             return out
         los, his = [], []
@@ -393,7 +398,7 @@ class CambadaTeam:
         his.append(hi)
         keep_out_boxes(view.pos, vel, cos_yaw, sin_yaw, actual, np.concatenate(los), np.concatenate(his), 2.0,
                        rb.max_speed, rb.max_accel, out)
-        return out
+        return self._keep_out_of_circle(c, out) if circle else out
 
     def _area_geometry_for(self, c: Cycle, r) -> None:
         """Cache the area boxes' corners (`_area_corners`) and the allowed counts per field
