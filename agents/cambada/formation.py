@@ -59,6 +59,27 @@ class Formation:
         t[..., 1] = np.clip(t[..., 1], region[:, 2], region[:, 3])
         return push_out_of_areas(t, self.field)[:, :k]
 
+    def table(self, k: int) -> np.ndarray:
+        """The positionings of `targets` for ``k`` field players as the compiled kernels take
+        them (`kernels_support.formation_target_rows`): (min(k, P), 11) read-only, per
+        positioning home (x, y), region (x_lo, x_hi, y_lo, y_hi), attraction (x, y), m, and in
+        every row this field's half length and the penalty area's depth and half width
+        enlarged by `push_out_of_areas`' 0.5 m margin. Built once per k."""
+        tables = self.__dict__.setdefault("_tables", {})
+        out = tables.get(k)
+        if out is None:
+            home, region, att, _ = self._sets[self._key(k)]
+            margin = 0.5
+            depth = self.field.penalty_area_depth + margin
+            half = self.field.penalty_area_width / 2 + margin
+            out = np.empty((len(home), 11))
+            out[:, 0:2], out[:, 2:6], out[:, 6:8] = home, region, att
+            out[:, 8], out[:, 9], out[:, 10] = self.field.half_length, depth, half
+            out = np.ascontiguousarray(out[:k])
+            out.flags.writeable = False
+            tables[k] = out
+        return out
+
 
 def push_out_of_areas(p: np.ndarray, field: FieldSpec, margin: float = 0.5) -> np.ndarray:
     """Move points (..., 2) inside either penalty area (enlarged by ``margin``) to its front edge."""

@@ -8,7 +8,9 @@ import numpy as np
 from agents.cambada import behaviours as bh
 from agents.cambada.cycle import Cycle
 from agents.cambada.geometry import norm2
+from agents.cambada.kernels_support import goalie_clear_rows, goalie_rows, packed_params
 from agents.cambada.roles import R
+from agents.cambada.support import ball_heading
 from soccer_env.config import RobotSpec
 from soccer_env.referee import DROPPED_BALL, PLAY
 
@@ -16,10 +18,50 @@ SLOW_BALL = 1.0
 """A ball slower than this in our penalty area is cleared by the goalie, m/s."""
 
 
+def _columns(c: Cycle, role: np.ndarray, keeper: int) -> np.ndarray:
+    """(G,) the columns `goalie` computes: the keeper's, or all when a role override gives the
+    goalie role to another robot too."""
+    n = c.n
+    if keeper >= 0:
+        others = role == R["goalie"]
+        others[:, keeper] = False
+        if not others.any():
+            return _KEEPER[keeper] if keeper < len(_KEEPER) else np.array([keeper], np.int64)
+    return np.arange(n, dtype=np.int64)
+
+
+_KEEPER = tuple(np.array([i], np.int64) for i in range(16))
+"""`_columns` of a lone keeper i."""
+
+
 def goalie(c: Cycle, role: np.ndarray, keeper: int, robot: RobotSpec) -> bh.Command:
     """(B, n) Commands for the robots in the goalie role. Computed for the keeper's column
     ``keeper`` only (the other robots get a zero Command) unless a role override gives the
-    goalie role to another robot too (then for all)."""
+    goalie role to another robot too (then for all): bGoalieDefend, and a slow ball in our
+    penalty area (the ball they believe, while in play or dropped) caught and kicked out
+    towards the nearer side. Compiled (`kernels_support.goalie_rows`, and
+    `kernels_support.goalie_clear_rows` when clearing), equal to `goalie_numpy`."""
+    view, wm = c.view, c.wm
+    B, n = role.shape
+    cols = _columns(c, role, keeper)
+    prm = packed_params(view.field, robot)
+    vel, kick = np.empty((B, n, 3)), np.empty((B, n))
+    lob, dribble = np.empty((B, n), bool), np.empty((B, n), bool)
+    clear = np.empty((B, len(cols)), bool)
+    face = ball_heading(c)
+    if goalie_rows(cols, view.pos, view.yaw, face, wm.ball, wm.ball_vel, view.phase, prm, vel, kick, lob, dribble,
+                   clear):
+        # The kick's heading to the clearing point (numpy's arctan2, as `behaviours.kick_at`).
+        pos, ball = view.pos[:, cols], wm.ball[:, cols]
+        away = np.zeros(pos.shape)
+        away[..., 1] = np.where(ball[..., 1] > 0, view.field.half_width * 0.6, -view.field.half_width * 0.6)
+        goalie_clear_rows(cols, clear, view.pos, view.yaw, wm.ball, wm.ball_vel, bh.heading_to(pos, away),
+                          view.holding, c.obstacles, c.obstacle_ok, prm, vel, kick, dribble)
+    return bh.Command(vel, kick, lob, dribble)
+
+
+def goalie_numpy(c: Cycle, role: np.ndarray, keeper: int, robot: RobotSpec) -> bh.Command:
+    """The numpy reference of `goalie`."""
     view, wm, fs = c.view, c.wm, c.view.field
     others = (role == R["goalie"]) & (np.arange(c.n) != keeper)[None]
     g = slice(keeper, keeper + 1) if keeper >= 0 and not others.any() else slice(None)

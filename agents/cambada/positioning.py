@@ -14,6 +14,7 @@ import numpy as np
 from agents.cambada.formation import Formation
 from agents.cambada.geometry import norm2
 from agents.cambada.kernels import greedy_assign
+from agents.cambada.kernels_support import coach_rows
 from soccer_env.field import FieldSpec
 
 
@@ -88,7 +89,18 @@ class Coach:
 
     def update(self, view, ball: np.ndarray) -> None:
         """Advance the clocks by the view's ``dt`` and assign the fields that are due, for the
-        ball at ``ball`` (B, 2) (the team's estimate, `cycle.Cycle.team_ball`)."""
+        ball at ``ball`` (B, 2) (the team's estimate, `cycle.Cycle.team_ball`). The
+        assignment compiled (`kernels_support.coach_rows`), equal to `update_numpy`."""
+        self.clock += view.dt
+        due = self.clock >= self.period
+        if not due.any():
+            return
+        k = int(self.field_player.sum())
+        coach_rows(self.formation.table(k), ball, view.pos, self.field_player, due, self.positioning)
+        self.clock[due] = 0.0
+
+    def update_numpy(self, view, ball: np.ndarray) -> None:
+        """The numpy reference of `update`."""
         self.clock += view.dt
         due = self.clock >= self.period
         if not due.any():

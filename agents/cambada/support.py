@@ -11,12 +11,15 @@ goal attacked; our goal at x = -half_length), metres.
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
 from agents.cambada import behaviours as bh
 from agents.cambada.cycle import Cycle
 from agents.cambada.formation import Formation
 from agents.cambada.geometry import norm2
+from agents.cambada.kernels_support import barrier_role_rows, barrier_rows, packed_params, supporter_rows
 from agents.cambada.params import SupportParams
 from agents.cambada.positioning import assign
 from agents.cambada.roles import R
@@ -28,10 +31,76 @@ GUARD_TRIGGER = 0.6
 """An opponent this close to the ball (in open play) sends the guards to the shooting line, m."""
 
 
+def ball_heading(c: Cycle) -> np.ndarray:
+    """(B, n) each robot's heading to the ball it believes (``c.wm.ball``), rad, by numpy's
+    arctan2 (`behaviours.heading_to`; the kernels leave arctan2 to numpy); computed once per
+    cycle (kept on ``c``) for the Supporters, the Barrier and the Goalie."""
+    face = c.__dict__.get("_ball_heading")
+    if face is None:
+        face = c.__dict__["_ball_heading"] = bh.heading_to(c.view.pos, c.wm.ball)
+    return face
+
+
 def supporter(c: Cycle, params: SupportParams, robot: RobotSpec, formation: Formation, positioning: np.ndarray,
               role: np.ndarray, mask: np.ndarray) -> np.ndarray:
     """(B, n, 3) velocity commands of the robots in ``mask`` (B, n) (zeros elsewhere): to the
-    formation target of their ``positioning`` (B, n) (-1: stay), or a guard spot."""
+    formation target of their ``positioning`` (B, n) (-1: stay), or a guard spot (see the
+    module doc), facing the ball they believe, avoiding it (0.8 m) and the other robots, out
+    of the set-piece circle at their set pieces. One compiled call
+    (`kernels_support.supporter_rows`), equal to `supporter_numpy`."""
+    view = c.view
+    out = np.empty(mask.shape + (3,))
+    supporter_rows(view.pos, view.yaw, view.vel, ball_heading(c), c.wm.ball, c.team_ball, c.team_opps, c.obstacles,
+                   c.obstacle_ok, positioning, role, mask, c.field_player, c.opp_sp, view.phase,
+                   formation.table(c.k) if c.k else _NO_FORMATION,
+                   _guard_array(params.guard_distances) if params.guards else _NO_GUARDS,
+                   packed_params(view.field, robot), out)
+    return out
+
+
+_NO_FORMATION, _NO_GUARDS = np.zeros((0, 11)), np.zeros(0)
+"""`supporter`'s formation table without field players and guard distances without guards."""
+
+
+@functools.lru_cache(maxsize=16)
+def _guard_array(distances: tuple[float, ...]) -> np.ndarray:
+    """(G,) the guard distances as a read-only float64 array, m."""
+    out = np.array(distances, float)
+    out.flags.writeable = False
+    return out
+
+
+def barrier_roles(c: Cycle, role: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """At their set pieces, the Barrier spot each field player takes by its own belief
+    (`setplays.barrier_spots` in priority order, greedily by distance to the teammates it
+    believes): returns ``role`` (B, n) with Barrier for those who got a spot and Supporter
+    for the rest on those fields, and (B, n, 2) the spots (the robot's position where it has
+    none). One compiled call (`kernels_support.barrier_role_rows`), equal to
+    `barrier_roles_numpy`."""
+    if not c.opp_sp.any():
+        return role, c.view.pos
+    view, wm = c.view, c.wm
+    out, spot = np.empty(role.shape, role.dtype), np.empty(view.pos.shape)
+    barrier_role_rows(c.team_ball, view.pos, wm.mates, wm.mate_ok, c.field_player, c.opp_sp, role, c.k,
+                      packed_params(view.field, None), out, spot)
+    return out, spot
+
+
+def barrier(c: Cycle, robot: RobotSpec, spot: np.ndarray, mask: np.ndarray) -> np.ndarray:
+    """(B, n, 3) velocity commands of the Barrier robots ``mask`` (B, n) (zeros elsewhere): to
+    ``spot`` (B, n, 2) facing the ball they believe, avoiding the other robots, outside the
+    set-piece circle. One compiled call (`kernels_support.barrier_rows`), equal to
+    `barrier_numpy`."""
+    view = c.view
+    out = np.empty(mask.shape + (3,))
+    barrier_rows(view.pos, view.yaw, view.vel, ball_heading(c), c.wm.ball, c.obstacles, c.obstacle_ok, spot, mask,
+                 c.opp_sp, packed_params(view.field, robot), out)
+    return out
+
+
+def supporter_numpy(c: Cycle, params: SupportParams, robot: RobotSpec, formation: Formation,
+                    positioning: np.ndarray, role: np.ndarray, mask: np.ndarray) -> np.ndarray:
+    """The numpy reference of `supporter`."""
     view = c.view
     pos, ball = view.pos, c.wm.ball
     if c.k:
@@ -74,10 +143,8 @@ def guard_targets(c: Cycle, distances: tuple[float, ...], role: np.ndarray, tgt:
     return np.where((theirs[:, None] & (got >= 0))[..., None], g, tgt)
 
 
-def barrier_roles(c: Cycle, role: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """At their set pieces, the Barrier spot each field player takes by its own belief:
-    returns ``role`` (B, n) with Barrier for those who got a spot and Supporter for the rest
-    on those fields, and (B, n, 2) the spots (the robot's position where it has none)."""
+def barrier_roles_numpy(c: Cycle, role: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The numpy reference of `barrier_roles`."""
     B, n, k = c.B, c.n, c.k
     wm, pos = c.wm, c.view.pos
     if not c.opp_sp.any():
@@ -94,9 +161,8 @@ def barrier_roles(c: Cycle, role: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return role, spot
 
 
-def barrier(c: Cycle, robot: RobotSpec, spot: np.ndarray, mask: np.ndarray) -> np.ndarray:
-    """(B, n, 3) velocity commands of the Barrier robots ``mask`` (B, n): to ``spot``
-    (B, n, 2) facing the ball, outside the set-piece circle."""
+def barrier_numpy(c: Cycle, robot: RobotSpec, spot: np.ndarray, mask: np.ndarray) -> np.ndarray:
+    """The numpy reference of `barrier`."""
     view = c.view
     pos = view.pos
     return bh.move(pos, view.yaw, spot, bh.heading_to(pos, c.wm.ball), c.obstacles, c.obstacle_ok, robot,
