@@ -88,7 +88,7 @@ def test_supporter_random(name):
     for params in (SupportParams(), SupportParams(guards=False), SupportParams(guard_distances=(0.8, 1.9, 3.0))):
         _same(support_module.supporter(c, params, ROBOT, formation, positioning, role, mask),
               support_module.supporter_numpy(c, params, ROBOT, formation, positioning, role, mask))
-    c.k = 0  # no field players: everyone stays
+    c.k, c.field_player = 0, np.zeros(5, bool)  # no field players: everyone stays
     _same(support_module.supporter(c, SupportParams(), ROBOT, formation, positioning, role, mask),
           support_module.supporter_numpy(c, SupportParams(), ROBOT, formation, positioning, role, mask))
 
@@ -102,6 +102,14 @@ def test_barrier_random():
     _same(got[1], ref[1])
     mask = RNG.random((B, 5)) < 0.6
     _same(support_module.barrier(c, ROBOT, got[1], mask), support_module.barrier_numpy(c, ROBOT, got[1], mask))
+    # Every robot believing the same (exact perception; the kernel reuses the assignment), on
+    # some fields all but the last robot.
+    c.wm.mates[:] = c.wm.mates[:, :1]
+    c.wm.mate_ok[:] = c.wm.mate_ok[:, :1]
+    c.wm.mates[::3, -1] += 0.5
+    got, ref = support_module.barrier_roles(c, role.copy()), support_module.barrier_roles_numpy(c, role.copy())
+    _same(got[0], ref[0])
+    _same(got[1], ref[1])
     c.opp_sp = np.zeros(B, bool)
     got, ref = support_module.barrier_roles(c, role), support_module.barrier_roles_numpy(c, role)
     _same(got[0], ref[0])

@@ -18,22 +18,6 @@ SLOW_BALL = 1.0
 """A ball slower than this in our penalty area is cleared by the goalie, m/s."""
 
 
-def _columns(c: Cycle, role: np.ndarray, keeper: int) -> np.ndarray:
-    """(G,) the columns `goalie` computes: the keeper's, or all when a role override gives the
-    goalie role to another robot too."""
-    n = c.n
-    if keeper >= 0:
-        others = role == R["goalie"]
-        others[:, keeper] = False
-        if not others.any():
-            return _KEEPER[keeper] if keeper < len(_KEEPER) else np.array([keeper], np.int64)
-    return np.arange(n, dtype=np.int64)
-
-
-_KEEPER = tuple(np.array([i], np.int64) for i in range(16))
-"""`_columns` of a lone keeper i."""
-
-
 def goalie(c: Cycle, role: np.ndarray, keeper: int, robot: RobotSpec) -> bh.Command:
     """(B, n) Commands for the robots in the goalie role. Computed for the keeper's column
     ``keeper`` only (the other robots get a zero Command) unless a role override gives the
@@ -42,20 +26,17 @@ def goalie(c: Cycle, role: np.ndarray, keeper: int, robot: RobotSpec) -> bh.Comm
     towards the nearer side. Compiled (`kernels_support.goalie_rows`, and
     `kernels_support.goalie_clear_rows` when clearing), equal to `goalie_numpy`."""
     view, wm = c.view, c.wm
-    B, n = role.shape
-    cols = _columns(c, role, keeper)
+    shape = role.shape
     prm = packed_params(view.field, robot)
-    vel, kick = np.empty((B, n, 3)), np.empty((B, n))
-    lob, dribble = np.empty((B, n), bool), np.empty((B, n), bool)
-    clear = np.empty((B, len(cols)), bool)
-    face = ball_heading(c)
-    if goalie_rows(cols, view.pos, view.yaw, face, wm.ball, wm.ball_vel, view.phase, prm, vel, kick, lob, dribble,
-                   clear):
+    vel, kick = np.empty(shape + (3,)), np.empty(shape)
+    lob, dribble, clear = np.empty(shape, bool), np.empty(shape, bool), np.empty(shape, bool)
+    if goalie_rows(role, keeper, view.pos, view.yaw, ball_heading(c), wm.ball, wm.ball_vel, view.phase, prm, vel, kick,
+                   lob, dribble, clear):
         # The kick's heading to the clearing point (numpy's arctan2, as `behaviours.kick_at`).
-        pos, ball = view.pos[:, cols], wm.ball[:, cols]
-        away = np.zeros(pos.shape)
-        away[..., 1] = np.where(ball[..., 1] > 0, view.field.half_width * 0.6, -view.field.half_width * 0.6)
-        goalie_clear_rows(cols, clear, view.pos, view.yaw, wm.ball, wm.ball_vel, bh.heading_to(pos, away),
+        half = view.field.half_width
+        away = np.zeros(view.pos.shape)
+        away[..., 1] = np.where(wm.ball[..., 1] > 0, half * 0.6, -half * 0.6)
+        goalie_clear_rows(clear, view.pos, view.yaw, wm.ball, wm.ball_vel, bh.heading_to(view.pos, away),
                           view.holding, c.obstacles, c.obstacle_ok, prm, vel, kick, dribble)
     return bh.Command(vel, kick, lob, dribble)
 

@@ -40,7 +40,7 @@ _jit = numba.njit(cache=True, nogil=True, fastmath=False)
 (P_HALF_LENGTH, P_HALF_WIDTH, P_AREA_DEPTH, P_AREA_WIDTH, P_OBSTACLE_RADIUS, P_V_MAX, P_W_MAX, P_TURN_ACCEL,
  P_ACCEL, P_BALL_TURN_ACCEL, P_BALL_TURN_RATE, P_KEEP_AWAY, P_BARRIER, P_GUARD_TRIGGER,
  P_PLAY, P_DROPPED, P_SUPPORTER, P_BARRIER_ROLE, P_COS45, P_SIN45, P_GOAL_LOW, P_GOAL_HIGH, P_AREA_X, P_AREA_HALF,
- P_SLOW, P_CLEAR_Y, P_CLEAR_TOLERANCE, P_BALL_RADIUS, P_SIZE) = range(29)
+ P_SLOW, P_CLEAR_Y, P_CLEAR_TOLERANCE, P_BALL_RADIUS, P_GOALIE_ROLE, P_SIZE) = range(30)
 
 
 @_jit
@@ -217,11 +217,13 @@ def barrier_rows(pos, yaw, vel, face, ball, obstacles, obstacle_ok, spot, mask, 
 
 
 @_jit
-def barrier_role_rows(team_ball, pos, mates, mate_ok, field_player, opp_sp, role, k, prm, role_out, spot_out):
+def barrier_role_rows(team_ball, pos, mates, mate_ok, field_player, opp_sp, role, prm, role_out, spot_out):
     """`support.barrier_roles_numpy`: the Barrier spots (`kernels.barrier_spot_rows` then
-    `kernels.keep_away_rows`, prm[P_BARRIER] m from ``team_ball`` (B, 2)), the first ``k``
-    taken greedily (`kernels.greedy_assign`) in each robot i's belief (``mates`` (B, n, n, 2)
-    with ``mate_ok`` (B, n, n), field players ``field_player`` (n,)); writes spot_out (B, n, 2)
+    `kernels.keep_away_rows`, prm[P_BARRIER] m from ``team_ball`` (B, 2)), the first k (the
+    number of field players ``field_player`` (n,), at most 5) taken greedily
+    (`kernels.greedy_assign`) in each robot i's belief (``mates`` (B, n, n, 2) with
+    ``mate_ok`` (B, n, n)); where robot i's belief equals robot i - 1's bit for bit (exact
+    perception) the same assignment is reused (the same numbers). Writes spot_out (B, n, 2)
     the spot robot i gave itself (its position ``pos`` (B, n, 2) with none) and role_out
     (B, n): on the ``opp_sp`` (B,) fields Barrier (prm[P_BARRIER_ROLE]) for those with a spot
     and Supporter for the others, ``role`` elsewhere."""
@@ -231,6 +233,10 @@ def barrier_role_rows(team_ball, pos, mates, mate_ok, field_player, opp_sp, role
     barrier_spot_rows(team_ball, prm[P_BARRIER], prm[P_HALF_LENGTH], prm[P_HALF_WIDTH], prm[P_AREA_DEPTH],
                       prm[P_COS45], prm[P_SIN45], raw)
     keep_away_rows(raw, team_ball, prm[P_BARRIER], prm[P_HALF_LENGTH], prm[P_HALF_WIDTH], spots)
+    k = 0
+    for j in range(n):
+        if field_player[j]:
+            k += 1
     kk = min(k, 5)
     order = np.empty((1, kk), np.int64)
     for r in range(kk):
@@ -240,9 +246,15 @@ def barrier_role_rows(team_ball, pos, mates, mate_ok, field_player, opp_sp, role
     barrier_id, supporter_id = int(prm[P_BARRIER_ROLE]), int(prm[P_SUPPORTER])
     for b in range(B):
         for i in range(n):
+            alike = i > 0
             for j in range(n):
-                active[0, j] = mate_ok[b, i, j] and field_player[j]
-            greedy_assign(spots[b:b + 1, :kk], mates[b, i:i + 1], active, order, got)
+                a = mate_ok[b, i, j] and field_player[j]
+                if alike and not (a == active[0, j] and mates[b, i, j, 0] == mates[b, i - 1, j, 0]
+                                  and mates[b, i, j, 1] == mates[b, i - 1, j, 1]):
+                    alike = False
+                active[0, j] = a
+            if not alike:
+                greedy_assign(spots[b:b + 1, :kk], mates[b, i:i + 1], active, order, got)
             own = got[0, i]
             if own >= 0:
                 spot_out[b, i, 0], spot_out[b, i, 1] = spots[b, own, 0], spots[b, own, 1]
@@ -255,16 +267,28 @@ def barrier_role_rows(team_ball, pos, mates, mate_ok, field_player, opp_sp, role
 
 
 @_jit
-def goalie_rows(cols, pos, yaw, face, ball, ball_vel, phase, prm, vel, kick, lob, dribble, clear):
-    """`goalie.goalie_numpy` without its clearing: for the robots of the columns ``cols`` (G,)
-    bGoalieDefend (`kernels.goalie_defend_rows`) from pos (B, n, 2) m, yaw (B, n) rad, face
-    (B, n) their heading to the believed ball ``ball`` (B, n, 2) (numpy's arctan2), ball_vel
-    (B, n, 2) m/s. Writes the (B, n) Command arrays vel (B, n, 3), kick, lob, dribble (zero
-    Commands outside ``cols``) and clear (B, G) bool: the ball slower than prm[P_SLOW] m/s in
-    our penalty area while in play or dropped (``phase`` (B,)), for `goalie_clear_rows`.
-    Returns the number of those."""
+def goalie_rows(role, keeper, pos, yaw, face, ball, ball_vel, phase, prm, vel, kick, lob, dribble, clear):
+    """`goalie.goalie_numpy` without its clearing: bGoalieDefend (`kernels.goalie_defend_rows`)
+    for the keeper's column ``keeper``, or for every column when there is none (-1) or a role
+    override gives another robot the Goalie ``role`` (B, n) (prm[P_GOALIE_ROLE]) on some field;
+    from pos (B, n, 2) m, yaw (B, n) rad, face (B, n) their heading to the believed ball
+    ``ball`` (B, n, 2) (numpy's arctan2), ball_vel (B, n, 2) m/s. Writes the (B, n) Command
+    arrays vel (B, n, 3), kick, lob, dribble (zero Commands in the other columns) and clear
+    (B, n) bool: in those columns the ball slower than prm[P_SLOW] m/s in our penalty area
+    while in play or dropped (``phase`` (B,)), for `goalie_clear_rows`. Returns the number of
+    those."""
     B, n = yaw.shape
-    G = cols.shape[0]
+    alone = keeper >= 0
+    goalie_id = int(prm[P_GOALIE_ROLE])
+    if alone:
+        for b in range(B):
+            for i in range(n):
+                if i != keeper and role[b, i] == goalie_id:
+                    alone = False
+    G = 1 if alone else n
+    cols = np.empty(G, np.int64)
+    for g in range(G):
+        cols[g] = keeper if alone else g
     gp = np.empty((B, G, 2))
     gc = np.empty((B, G))
     gs = np.empty((B, G))
@@ -278,6 +302,7 @@ def goalie_rows(cols, pos, yaw, face, ball, ball_vel, phase, prm, vel, kick, lob
             kick[b, i] = -1.0
             lob[b, i] = False
             dribble[b, i] = False
+            clear[b, i] = False
         for g in range(G):
             c = cols[g]
             gp[b, g, 0], gp[b, g, 1] = pos[b, c, 0], pos[b, c, 1]
@@ -298,28 +323,27 @@ def goalie_rows(cols, pos, yaw, face, ball, ball_vel, phase, prm, vel, kick, lob
             vel[b, c, 0], vel[b, c, 1], vel[b, c, 2] = res[b, g, 0], res[b, g, 1], res[b, g, 2]
             in_area = gb[b, g, 0] < prm[P_AREA_X] and abs(gb[b, g, 1]) < prm[P_AREA_HALF]
             slow = math.hypot(gv[b, g, 0], gv[b, g, 1]) < prm[P_SLOW]
-            clear[b, g] = in_area and slow and live
-            if clear[b, g]:
+            clear[b, c] = in_area and slow and live
+            if clear[b, c]:
                 count += 1
     return count
 
 
 @_jit
-def goalie_clear_rows(cols, clear, pos, yaw, ball, ball_vel, kick_face, holding, obstacles, obstacle_ok, prm, vel,
-                      kick, dribble):
-    """The clearing of `goalie.goalie_numpy`, after `goalie_rows`: the robots of columns
-    ``cols`` (G,) where ``clear`` (B, G) approach and catch the ball (`kernels.approach_rows`,
-    aiming at the point prm[P_CLEAR_Y] m aside of the centre on the ball's side) or, holding it
-    (``holding`` (B, n)), kick it there at full power (`kernels.kick_rows` within
-    prm[P_CLEAR_TOLERANCE] rad; ``kick_face`` (B, G) their heading to that point, numpy's
-    arctan2). Overwrites those robots' vel (B, n, 3), kick and dribble (B, n)."""
+def goalie_clear_rows(clear, pos, yaw, ball, ball_vel, kick_face, holding, obstacles, obstacle_ok, prm, vel, kick,
+                      dribble):
+    """The clearing of `goalie.goalie_numpy`, after `goalie_rows`: the robots where ``clear``
+    (B, n) approach and catch the ball (`kernels.approach_rows`, aiming at the point
+    prm[P_CLEAR_Y] m aside of the centre on the ball's side) or, holding it (``holding``
+    (B, n)), kick it there at full power (`kernels.kick_rows` within prm[P_CLEAR_TOLERANCE]
+    rad; ``kick_face`` (B, n) their heading to that point, numpy's arctan2). Overwrites those
+    robots' vel (B, n, 3), kick and dribble (B, n)."""
     B, n = yaw.shape
-    G = cols.shape[0]
     K = obstacle_ok.shape[2]
     M = 0
     for b in range(B):
-        for g in range(G):
-            if clear[b, g]:
+        for c in range(n):
+            if clear[b, c]:
                 M += 1
     p = np.empty((1, M, 2))
     y = np.empty((1, M))
@@ -337,10 +361,9 @@ def goalie_clear_rows(cols, clear, pos, yaw, ball, ball_vel, kick_face, holding,
     power = np.ones((1, M))
     j = 0
     for b in range(B):
-        for g in range(G):
-            if not clear[b, g]:
+        for c in range(n):
+            if not clear[b, c]:
                 continue
-            c = cols[g]
             p[0, j, 0], p[0, j, 1] = pos[b, c, 0], pos[b, c, 1]
             y[0, j] = yaw[b, c]
             cy[0, j], sy[0, j] = math.cos(yaw[b, c]), math.sin(yaw[b, c])
@@ -351,7 +374,7 @@ def goalie_clear_rows(cols, clear, pos, yaw, ball, ball_vel, kick_face, holding,
             for k in range(K):
                 obs[0, j, k, 0], obs[0, j, k, 1] = obstacles[b, c, k, 0], obstacles[b, c, k, 1]
                 ok[0, j, k] = obstacle_ok[b, c, k]
-            face[0, j] = kick_face[b, g]
+            face[0, j] = kick_face[b, c]
             hold[0, j] = holding[b, c]
             j += 1
     catch_vel = np.empty((M, 3))
@@ -365,10 +388,9 @@ def goalie_clear_rows(cols, clear, pos, yaw, ball, ball_vel, kick_face, holding,
               prm[P_BALL_TURN_RATE], prm[P_W_MAX], kick_vel, kick_power, kick_drib)
     j = 0
     for b in range(B):
-        for g in range(G):
-            if not clear[b, g]:
+        for c in range(n):
+            if not clear[b, c]:
                 continue
-            c = cols[g]
             if hold[0, j]:
                 vel[b, c, 0], vel[b, c, 1], vel[b, c, 2] = kick_vel[0, j, 0], kick_vel[0, j, 1], kick_vel[0, j, 2]
                 kick[b, c] = kick_power[0, j]
@@ -446,7 +468,7 @@ def packed_params(field, robot) -> np.ndarray:
     prm[P_KEEP_AWAY], prm[P_BARRIER] = BARRIER_DISTANCE + 0.2, BARRIER_DISTANCE
     prm[P_GUARD_TRIGGER] = GUARD_TRIGGER
     prm[P_PLAY], prm[P_DROPPED] = PLAY, DROPPED_BALL
-    prm[P_SUPPORTER], prm[P_BARRIER_ROLE] = R["supporter"], R["barrier"]
+    prm[P_SUPPORTER], prm[P_BARRIER_ROLE], prm[P_GOALIE_ROLE] = R["supporter"], R["barrier"], R["goalie"]
     prm[P_COS45], prm[P_SIN45] = _COS45, _SIN45
     prm[P_GOAL_LOW], prm[P_GOAL_HIGH] = -field.goal_width / 2 + 0.15, field.goal_width / 2 - 0.15
     prm[P_AREA_X] = -field.half_length + field.penalty_area_depth

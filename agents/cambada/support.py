@@ -52,7 +52,7 @@ def supporter(c: Cycle, params: SupportParams, robot: RobotSpec, formation: Form
     out = np.empty(mask.shape + (3,))
     supporter_rows(view.pos, view.yaw, view.vel, ball_heading(c), c.wm.ball, c.team_ball, c.team_opps, c.obstacles,
                    c.obstacle_ok, positioning, role, mask, c.field_player, c.opp_sp, view.phase,
-                   formation.table(c.k) if c.k else _NO_FORMATION,
+                   _formation_table(formation, c.field_player),
                    _guard_array(params.guard_distances) if params.guards else _NO_GUARDS,
                    packed_params(view.field, robot), out)
     return out
@@ -60,6 +60,18 @@ def supporter(c: Cycle, params: SupportParams, robot: RobotSpec, formation: Form
 
 _NO_FORMATION, _NO_GUARDS = np.zeros((0, 11)), np.zeros(0)
 """`supporter`'s formation table without field players and guard distances without guards."""
+
+
+def _formation_table(formation: Formation, field_player: np.ndarray) -> np.ndarray:
+    """`Formation.table` for the number of field players ``field_player`` (n,) bool marks (none:
+    an empty (0, 11) table), cached on the formation per marking."""
+    tables = formation.__dict__.setdefault("_support_tables", {})
+    key = field_player.tobytes()
+    out = tables.get(key)
+    if out is None:
+        k = int(field_player.sum())
+        out = tables[key] = formation.table(k) if k else _NO_FORMATION
+    return out
 
 
 @functools.lru_cache(maxsize=16)
@@ -81,7 +93,7 @@ def barrier_roles(c: Cycle, role: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         return role, c.view.pos
     view, wm = c.view, c.wm
     out, spot = np.empty(role.shape, role.dtype), np.empty(view.pos.shape)
-    barrier_role_rows(c.team_ball, view.pos, wm.mates, wm.mate_ok, c.field_player, c.opp_sp, role, c.k,
+    barrier_role_rows(c.team_ball, view.pos, wm.mates, wm.mate_ok, c.field_player, c.opp_sp, role,
                       packed_params(view.field, None), out, spot)
     return out, spot
 
