@@ -403,16 +403,16 @@ def goalie_clear_rows(clear, pos, yaw, ball, ball_vel, kick_face, holding, obsta
 
 
 @_jit
-def coach_rows(formation, ball, pos, field_player, due, positioning):
-    """`positioning.Coach.update`'s assignment on the ``due`` (B,) fields: the formation
-    targets (`formation_target_rows` for ``ball`` (B, 2)) in `positioning.priority_order`
-    (the one nearest the ball, numpy's argmin, then the others in order), assigned greedily
-    (`kernels.greedy_assign`) to the field players ``field_player`` (n,) at ``pos``
-    (B, n, 2); writes those fields' rows of ``positioning`` (B, n)."""
+def coach_rows(formation, ball, pos, field_player, clock, dt, period, positioning):
+    """`positioning.Coach.update_numpy`: advances every field's ``clock`` (B,) by ``dt`` s and
+    on the fields where it reaches ``period`` s assigns the formation's positionings again
+    and restarts the clock: the targets (`formation_target_rows` for ``ball`` (B, 2)) in
+    `positioning.priority_order` (the one nearest the ball, numpy's argmin, then the others
+    in order), greedily (`kernels.greedy_assign`) to the field players ``field_player`` (n,)
+    at ``pos`` (B, n, 2); writes those fields' rows of ``positioning`` (B, n)."""
     B, n = positioning.shape
     P = formation.shape[0]
-    targets = np.empty((B, P, 2))
-    formation_target_rows(formation, ball, targets)
+    targets = np.empty((1, P, 2))
     d = np.empty(P)
     order = np.empty((1, P), np.int64)
     active = np.empty((1, n), np.bool_)
@@ -420,10 +420,15 @@ def coach_rows(formation, ball, pos, field_player, due, positioning):
     for i in range(n):
         active[0, i] = field_player[i]
     for b in range(B):
-        if not due[b]:
+        clock[b] = clock[b] + dt
+        if not clock[b] >= period:
             continue
+        clock[b] = 0.0
+        if P == 0:  # no field players (the reference raises)
+            continue
+        formation_target_rows(formation, ball[b:b + 1], targets)
         for j in range(P):
-            d[j] = math.hypot(targets[b, j, 0] - ball[b, 0], targets[b, j, 1] - ball[b, 1])
+            d[j] = math.hypot(targets[0, j, 0] - ball[b, 0], targets[0, j, 1] - ball[b, 1])
         first = np_argmin(d)
         order[0, 0] = first
         r = 1
@@ -431,7 +436,7 @@ def coach_rows(formation, ball, pos, field_player, due, positioning):
             if j != first:
                 order[0, r] = j
                 r += 1
-        greedy_assign(targets[b:b + 1], pos[b:b + 1], active, order, got)
+        greedy_assign(targets, pos[b:b + 1], active, order, got)
         for i in range(n):
             positioning[b, i] = got[0, i]
 

@@ -76,6 +76,7 @@ class Coach:
         self.positioning = np.full((B, n), -1)
         self.clock = np.full(B, np.inf)  # s since the last assignment (inf: assign at once)
         self.formation: Formation | None = None
+        self._table_of = None  # the formation `_table` was made for
 
     def reset_fields(self, fields: np.ndarray) -> None:
         self.positioning[fields] = -1
@@ -85,19 +86,18 @@ class Coach:
         """The formation scaled to ``field`` (loaded once)."""
         if self.formation is None:
             self.formation = Formation(self.formation_name, field)
+        if getattr(self, "_table_of", None) is not self.formation:  # (min(k, P), 11) for the kernels
+            k = int(self.field_player.sum())
+            self._table = self.formation.table(k) if k else np.zeros((0, 11))
+            self._table_of = self.formation
         return self.formation
 
     def update(self, view, ball: np.ndarray) -> None:
         """Advance the clocks by the view's ``dt`` and assign the fields that are due, for the
         ball at ``ball`` (B, 2) (the team's estimate, `cycle.Cycle.team_ball`). The
         assignment compiled (`kernels_support.coach_rows`), equal to `update_numpy`."""
-        self.clock += view.dt
-        due = self.clock >= self.period
-        if not due.any():
-            return
-        k = int(self.field_player.sum())
-        coach_rows(self.formation.table(k), ball, view.pos, self.field_player, due, self.positioning)
-        self.clock[due] = 0.0
+        coach_rows(self._table, ball, view.pos, self.field_player, self.clock, float(view.dt), float(self.period),
+                   self.positioning)
 
     def update_numpy(self, view, ball: np.ndarray) -> None:
         """The numpy reference of `update`."""
