@@ -17,7 +17,6 @@ from agents.cambada.formation import Formation, available
 from agents.cambada.params import SupportParams
 from agents.cambada.positioning import Coach
 from agents.cambada.roles import R
-from agents.cambada.setplays import BARRIER_DISTANCE
 from soccer_env.config import RobotSpec
 from soccer_env.evaluation import team_actions
 from soccer_env.field import FieldSpec

@@ -228,16 +228,16 @@ def barrier_role_rows(team_ball, pos, mates, mate_ok, field_player, opp_sp, role
     (B, n): on the ``opp_sp`` (B,) fields Barrier (prm[P_BARRIER_ROLE]) for those with a spot
     and Supporter for the others, ``role`` elsewhere."""
     B, n = role.shape
-    raw = np.empty((B, 5, 2))
-    spots = np.empty((B, 5, 2))
-    barrier_spot_rows(team_ball, prm[P_BARRIER], prm[P_HALF_LENGTH], prm[P_HALF_WIDTH], prm[P_AREA_DEPTH],
-                      prm[P_COS45], prm[P_SIN45], raw)
-    keep_away_rows(raw, team_ball, prm[P_BARRIER], prm[P_HALF_LENGTH], prm[P_HALF_WIDTH], spots)
     k = 0
     for j in range(n):
         if field_player[j]:
             k += 1
     kk = min(k, 5)
+    raw = np.empty((B, 5, 2))
+    spots = np.empty((B, kk, 2))  # only the first kk are taken
+    barrier_spot_rows(team_ball, prm[P_BARRIER], prm[P_HALF_LENGTH], prm[P_HALF_WIDTH], prm[P_AREA_DEPTH],
+                      prm[P_COS45], prm[P_SIN45], raw)
+    keep_away_rows(raw[:, :kk], team_ball, prm[P_BARRIER], prm[P_HALF_LENGTH], prm[P_HALF_WIDTH], spots)
     order = np.empty((1, kk), np.int64)
     for r in range(kk):
         order[0, r] = r
@@ -254,7 +254,7 @@ def barrier_role_rows(team_ball, pos, mates, mate_ok, field_player, opp_sp, role
                     alike = False
                 active[0, j] = a
             if not alike:
-                greedy_assign(spots[b:b + 1, :kk], mates[b, i:i + 1], active, order, got)
+                greedy_assign(spots[b:b + 1], mates[b, i:i + 1], active, order, got)
             own = got[0, i]
             if own >= 0:
                 spot_out[b, i, 0], spot_out[b, i, 1] = spots[b, own, 0], spots[b, own, 1]
