@@ -31,11 +31,12 @@ from agents.cambada import behaviours as bh
 from agents.cambada.cycle import Cycle
 from agents.cambada.geometry import norm2
 from agents.cambada.kernels import double_touch_rows
+from agents.cambada import kernels_setplay as ks
 from agents.cambada.params import SetPlayParams
 from agents.cambada.passing import kick_power
 from agents.cambada.prediction import AnalyticTimeToBall
 from agents.cambada.roles import R, fastest_two
-from agents.cambada.setplays import open_spot, replacer_spot, toucher_spot, volley_point, volley_spot
+from agents.cambada.setplays import REPLACER_DISTANCE, open_spot, replacer_spot, toucher_spot, volley_point, volley_spot
 from soccer_env.config import RobotSpec
 from soccer_env.referee import CORNER, FREE_KICK, KICKOFF, PLAY, THROW_IN
 
@@ -94,6 +95,11 @@ class SetPlay:
         self.volley_clock = np.zeros(B)        # s since the volley went live
         self.replacer_spot = np.zeros((B, 2))  # where the Replacer waits (this cycle)
         self.alone = np.zeros((B, n), bool)    # per observer: nobody to push the ball to
+        self._started = np.zeros(B, bool)      # our set piece called this cycle (`update`)
+        self._live_any = False                 # a volley was live after the last `update`
+        self._fb = np.zeros((B, ks.F_SIZE))    # per-field scratch of the command kernels
+        self._D = np.zeros((B * n, 2))         # the heading vectors of `command`
+        self._update_key = self._command_key = None
 
     def reset_fields(self, fields: np.ndarray) -> None:
         """New episodes on ``fields``: the first phase counts as a new one."""
@@ -112,15 +118,73 @@ class SetPlay:
 
     # ------------------------------------------------------------------ state machine
     def update(self, c: Cycle, prev_role: np.ndarray) -> None:
-        """Steps 1-4 of the module doc for this cycle; ``prev_role`` (B, n) last cycle's roles."""
+        """Steps 1-4 of the module doc for this cycle; ``prev_role`` (B, n) last cycle's roles.
+        Compiled (`kernels_setplay.setplay_update_rows`, in place), but for the choices made
+        when a set piece is called (`_called`, numpy); equal to `update_numpy`."""
+        view = c.view
+        started = self._started
+        count, live = ks.setplay_update_rows(view.phase, view.restart_ours, c.own_sp, c.kickoff_line, prev_role, view.pos,
+                                       c.team_ball, c.team_ball_vel, c.team_opps, self._update_params(c),
+                                       self.prev_phase, self.prev_ours, self.blocked, self.block_clock, self.sp_clock,
+                                       self.clearing, self.volley_sp, self.volley_robot, self.volley_clock,
+                                       self.open_spot, self.volley_spot, self.replacer_spot, self.alone, started)
+        if count:
+            self._called(c, np.flatnonzero(started))
+        self._live_any = live > 0
+
+    def _update_params(self, c: Cycle) -> np.ndarray:
+        """The `kernels_setplay.U_*` parameter vector for this cycle's field, rules and control
+        period (kept while they stay the same objects)."""
+        view, r = c.view, c.rules
+        key = (view.field, r, view.dt)
+        old = self._update_key
+        if old is not None and old[0] is key[0] and old[1] is key[1] and old[2] == key[2]:
+            return self._update_par
+        strict = r is not None and r.double_touch_free_kick and r.double_touch_carry
+        f = view.field
+        par = np.zeros(ks.U_SIZE)
+        par[ks.U_TOUCH] = r.touch_distance - 0.05 if strict else TOUCH_DISTANCE
+        par[ks.U_TIMEOUT] = np.inf if strict else DOUBLE_TOUCH_TIME  # the referee's rule has no timeout
+        par[ks.U_DT] = view.dt
+        par[ks.U_GRAB] = self.robot.grab_distance
+        par[ks.U_HL], par[ks.U_HW], par[ks.U_PAD] = f.half_length, f.half_width, f.penalty_area_depth
+        par[ks.U_RDIST] = REPLACER_DISTANCE
+        par[ks.U_CLEAR] = CLEAR_X * f.half_length
+        par[ks.U_OPEN], par[ks.U_VOLLEY] = bool(self.p.open_setplays), bool(self.p.volley)
+        par[ks.U_ALONE] = self.k < 2
+        par[ks.U_KRX], par[ks.U_KRY] = KICKOFF_REPLACER
+        par[ks.U_VTOUCH], par[ks.U_VTIME] = TOUCH_DISTANCE, VOLLEY_TIME
+        self._update_key, self._update_par = key, par
+        return par
+
+    def _called(self, c: Cycle, st: np.ndarray) -> None:
+        """Our set pieces called this cycle on fields ``st``: with ``open_setplays`` their open
+        spot, with ``volley`` whether they are played as a volley and its spot (numpy), then
+        their Replacer's spot again (`kernels_setplay.compose_spot_rows`)."""
+        view, ball = c.view, c.team_ball
+        if self.p.open_setplays:
+            self.open_spot[st] = open_spot(ball[st], c.team_opps[st], view.field, self.p.open_spot_distance)
+        if self.p.volley:
+            vspot, inside = volley_spot(ball[st], view.field)
+            kind = (view.phase[st] == FREE_KICK) | (view.phase[st] == THROW_IN)
+            can = inside & c.goal_open[st] & kind & ~self.clearing[st]
+            self.volley_sp[st] = can & (self.k >= 2)  # a Toucher and a Replacer
+            self.volley_spot[st] = vspot
+        ks.compose_spot_rows(st, view.phase, c.own_sp, c.kickoff_line, ball, self.open_spot, self.clearing,
+                             self.volley_sp, self.volley_robot, self.volley_spot, self._update_params(c),
+                             self.replacer_spot)
+
+    def update_numpy(self, c: Cycle, prev_role: np.ndarray) -> None:
+        """The numpy reference of `update`."""
         view = c.view
         went_live = (self.prev_phase != PLAY) & (view.phase == PLAY)
         started = c.own_sp & ((self.prev_phase != view.phase) | (self.prev_ours <= 0))
         self._double_touch(c, prev_role, went_live)
-        self._live_volley(c, prev_role, went_live)
-        self._call(c, started)
+        self._live_volley_numpy(c, prev_role, went_live)
+        self._call_numpy(c, started)
         self.prev_phase = view.phase.copy()
         self.prev_ours = view.restart_ours.copy()
+        self._live_any = bool(self.volley_live.any())
 
     def _double_touch(self, c: Cycle, prev_role: np.ndarray, went_live: np.ndarray) -> None:
         """The double-touch block (step 1 of the module doc): ``blocked`` and ``block_clock``
@@ -153,7 +217,8 @@ class SetPlay:
         other_touch = mate_touch.any(1) | (norm2(c.team_opps - ball) < touch).any(1)
         self.blocked = np.where((self.block_clock > timeout) | other_touch, -1, self.blocked)
 
-    def _live_volley(self, c: Cycle, prev_role: np.ndarray, went_live: np.ndarray) -> None:
+    def _live_volley_numpy(self, c: Cycle, prev_role: np.ndarray, went_live: np.ndarray) -> None:
+        """Step 2 of the module doc (numpy, part of `update_numpy`)."""
         view = c.view
         rep = prev_role == R["replacer"]
         start = went_live & self.volley_sp & rep.any(1)  # volley_sp: still last cycle's
@@ -172,8 +237,9 @@ class SetPlay:
         end = away | stopped | theirs | (view.phase != PLAY) | (self.volley_clock > VOLLEY_TIME)
         self.volley_robot = np.where(live & end, -1, self.volley_robot)
 
-    def _call(self, c: Cycle, started: np.ndarray) -> None:
-        """Our set pieces: their clock, the open spot, clearing, the volley, the Replacer's spot."""
+    def _call_numpy(self, c: Cycle, started: np.ndarray) -> None:
+        """Steps 3-4 of the module doc (numpy, part of `update_numpy`): our set pieces' clock,
+        the open spot, clearing, the volley, the Replacer's spot."""
         view, own_sp = c.view, c.own_sp
         phase, ball = view.phase, c.team_ball
         spot = replacer_spot(ball, phase == CORNER, view.field)
@@ -199,7 +265,7 @@ class SetPlay:
             self.volley_sp &= own_sp
             spot = np.where((self.volley_sp | self.volley_live)[:, None], self.volley_spot, spot)
         self.replacer_spot = spot
-        self.alone = np.broadcast_to(self.k < 2, (self.B, self.n))
+        self.alone = np.full((self.B, self.n), self.k < 2)
 
     # ------------------------------------------------------------------ roles
     def assign_roles(self, c: Cycle, role: np.ndarray, times: np.ndarray | None, eligible: np.ndarray,
@@ -208,7 +274,27 @@ class SetPlay:
         robot's belief: Toucher the eligible teammate fastest to the ball (``times`` (B, n, n)
         s, or None to predict them with ``time_model``; last cycle's Toucher ``was_toucher``
         (B, n, n) gets `TOUCHER_PREFERENCE`), Replacer the one of the others closest to the
-        Replacer's spot; everybody else supports."""
+        Replacer's spot; everybody else supports. After the times compiled
+        (`kernels_setplay.assign_rows`), equal to `assign_roles_numpy`."""
+        own_sp = c.own_sp
+        if not own_sp.any():
+            return role
+        wm = c.wm
+        if times is None:
+            times = self.time_model.predict(wm.mates, wm.mate_yaw, wm.mate_vel, wm.ball[:, :, None, :],
+                                            wm.ball_vel[:, :, None, :])
+        out = np.empty(role.shape, np.int64)
+        ks.assign_rows(own_sp, wm.mates, self.replacer_spot, times, was_toucher, eligible, TOUCHER_PREFERENCE, role,
+                       self.alone, out)
+        return out
+
+    def assign_roles_numpy(self, c: Cycle, role: np.ndarray, times: np.ndarray | None, eligible: np.ndarray,
+                     was_toucher: np.ndarray) -> np.ndarray:
+        """``role`` (B, n) with Toucher and Replacer on the fields of our set pieces, by each
+        robot's belief: Toucher the eligible teammate fastest to the ball (``times`` (B, n, n)
+        s, or None to predict them with ``time_model``; last cycle's Toucher ``was_toucher``
+        (B, n, n) gets `TOUCHER_PREFERENCE`), Replacer the one of the others closest to the
+        Replacer's spot; everybody else supports. The numpy reference of `assign_roles`."""
         own_sp = c.own_sp
         if not own_sp.any():
             return role
@@ -226,6 +312,8 @@ class SetPlay:
     def override_roles(self, role: np.ndarray) -> np.ndarray:
         """A live volley: its Replacer keeps the role and waits for the laid-off ball; nobody
         else goes for it (Strikers support)."""
+        if not self._live_any:  # no volley live after this cycle's `update`
+            return role
         live = self.volley_live
         if not live.any():
             return role
@@ -238,7 +326,53 @@ class SetPlay:
     def command(self, c: Cycle, role: np.ndarray, cmd: bh.Command) -> bh.Command:
         """``cmd`` (B, n) with the Toucher's and Replacer's commands, computed on the fields
         that have one: the Toucher pushes the ball to the Replacer (once it is ready) and
-        withdraws; the Replacer waits at its spot, then plays (or volleys)."""
+        withdraws; the Replacer waits at its spot, then plays (or volleys). Compiled
+        (`kernels_setplay.command_prep_rows`, numpy's ``arctan2`` of the headings,
+        `kernels_setplay.command_rows`), equal to `command_numpy`."""
+        view = c.view
+        par, kickoff, D = self._command_params(c), c.kickoff_line, self._D
+        m = ks.command_prep_rows(role, view.pos, c.team_ball, self.replacer_spot, self.alone, self.volley_sp,
+                                 self.volley_robot, kickoff, par, self._fb, D)
+        ang = np.arctan2(D[:m, 1], D[:m, 0])
+        out = bh.Command(cmd.vel.copy(), cmd.kick.copy(), cmd.lob.copy(), cmd.dribble.copy())
+        ks.command_rows(role, view.pos, view.yaw, view.vel, c.team_ball, c.team_ball_vel, c.obstacles, c.obstacle_ok,
+                        self.sp_clock, self.clearing, self.volley_robot, kickoff, self.replacer_spot, par, self._fb,
+                        ang, out.vel, out.kick, out.lob, out.dribble)
+        return out
+
+    def _command_params(self, c: Cycle) -> np.ndarray:
+        """The `kernels_setplay.C_*` parameter vector of `command` for this cycle's field and
+        rules (kept while they stay the same objects)."""
+        f, r = c.view.field, c.rules
+        old = self._command_key
+        if old is not None and old[0] is f and old[1] is r:
+            return self._command_par
+        key = (f, r)
+        rb = self.robot
+        par = np.zeros(ks.C_SIZE)
+        par[ks.C_HL] = f.half_length
+        par[ks.C_GX], par[ks.C_GY] = f.half_length + 0.3, 0.0
+        par[ks.C_REACH] = 0.32  # `setplays.volley_point`
+        par[ks.C_KPX], par[ks.C_KPY] = KICKOFF_PASS
+        par[ks.C_LIMX] = f.half_length + f.border - 0.3  # `setplays.toucher_spot`, the Toucher's waypoint
+        par[ks.C_LIMY] = f.half_width + f.border - 0.3
+        par[ks.C_WAIT] = self.p.replacer_wait
+        par[ks.C_STRICT] = bool(r is not None and r.double_touch_free_kick and r.double_touch_carry)
+        par[ks.C_STEP], par[ks.C_MOVING], par[ks.C_READY] = STEP_IN, BALL_MOVING, REPLACER_READY
+        par[ks.C_OBSR] = bh.OBSTACLE_RADIUS + rb.radius + 0.35  # `behaviours.move`
+        par[ks.C_MINK], par[ks.C_FLATK], par[ks.C_LOBK] = rb.min_kick_speed, rb.flat_kick_speed, rb.lob_kick_speed
+        par[ks.C_G], par[ks.C_SIN2] = 9.81, np.sin(2 * rb.lob_angle)  # `behaviours.lob_power`
+        par[ks.C_TOL_LAY], par[ks.C_TOL], par[ks.C_STEADY] = np.radians(3.0), np.radians(8.0), np.radians(2.0)
+        par[ks.C_VMAX], par[ks.C_WMAX] = rb.max_speed, rb.max_turn_rate
+        par[ks.C_TACC], par[ks.C_ACC] = rb.max_turn_accel, rb.max_accel
+        self._command_key, self._command_par = key, par
+        return par
+
+    def command_numpy(self, c: Cycle, role: np.ndarray, cmd: bh.Command) -> bh.Command:
+        """``cmd`` (B, n) with the Toucher's and Replacer's commands, computed on the fields
+        that have one: the Toucher pushes the ball to the Replacer (once it is ready) and
+        withdraws; the Replacer waits at its spot, then plays (or volleys). The numpy
+        reference of `command`."""
         view = c.view
         f = np.flatnonzero(((role == R["toucher"]) | (role == R["replacer"])).any(1))
         sub = bh.Command(cmd.vel[f], cmd.kick[f], cmd.lob[f], cmd.dribble[f])
