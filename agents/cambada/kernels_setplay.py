@@ -6,7 +6,7 @@ robots, repeating its numpy reference's float operations in the same order (the 
 right, numpy's ``argmin`` by `kernels.np_argmin`, ``arctan2`` left to numpy), so the
 results are equal bit for bit:
 
-* `setplay_update_rows`: `SetPlay.update` (the double touch by `kernels.double_touch_rows`,
+* `setplay_update_rows`: `SetPlay.update` (the double touch as `kernels.double_touch_rows`,
   the live volley, the set piece's clock, clearing and the Replacer's spot by
   `kernels.replacer_spot_rows`), the choices made when a set piece is called (the open and
   volley spots, numpy) left to the caller, which then recomposes the spot of those fields
@@ -27,7 +27,7 @@ import math
 
 import numpy as np
 
-from agents.cambada.kernels import _clamp, _jit, double_touch_rows, move_rows, np_argmin, replacer_spot_rows
+from agents.cambada.kernels import _jit, move_rows, np_argmin, replacer_spot_rows
 from agents.cambada.roles import R
 from soccer_env.referee import CORNER, KICKOFF, PLAY
 
@@ -84,6 +84,23 @@ def compose_spot_rows(fields, phase, own_sp, kickoff, ball, open_spot, clearing,
 
 
 @_jit
+def _lift_block(b, pos, ball, opps, touch, timeout, blocked, block_clock):
+    """The end of `kernels.double_touch_rows` on field ``b`` (whose ``blocked`` >= 0): the
+    block lifts after ``timeout`` s or when anyone else comes within ``touch`` m of the ball."""
+    skip = blocked[b]
+    bx, by = ball[b, 0], ball[b, 1]
+    other = False
+    for i in range(pos.shape[1]):
+        if i != skip and math.hypot(pos[b, i, 0] - bx, pos[b, i, 1] - by) < touch:
+            other = True
+    for k in range(opps.shape[1]):
+        if math.hypot(opps[b, k, 0] - bx, opps[b, k, 1] - by) < touch:
+            other = True
+    if block_clock[b] > timeout or other:
+        blocked[b] = -1
+
+
+@_jit
 def setplay_update_rows(phase, ours, own_sp, kickoff, prev_role, pos, ball, ball_vel, opps, par, prev_phase,
                         prev_ours, blocked, block_clock, sp_clock, clearing, volley_sp, volley_robot, volley_clock,
                         open_spot, volley_spot, replacer_spot, alone, started):
@@ -97,27 +114,35 @@ def setplay_update_rows(phase, ours, own_sp, kickoff, prev_role, pos, ball, ball
     spot and the volley (numpy's ``arctan2``) and recomposes their spot (`compose_spot_rows`)."""
     B, n = prev_role.shape
     dt = par[U_DT]
-    was_toucher = np.empty((B, n), np.bool_)
-    went_live = np.empty(B, np.bool_)
     corner = np.empty(B, np.bool_)
     count, live = 0, 0
     for b in range(B):
-        went_live[b] = (prev_phase[b] != PLAY) and (phase[b] == PLAY)
-        started[b] = own_sp[b] and ((prev_phase[b] != phase[b]) or (prev_ours[b] <= 0))
         corner[b] = phase[b] == CORNER
-        for i in range(n):
-            was_toucher[b, i] = prev_role[b, i] == TOUCHER
-    # 1. The double touch.
-    double_touch_rows(was_toucher, went_live, pos, ball, opps, par[U_TOUCH], par[U_TIMEOUT], dt, blocked, block_clock)
     replacer_spot_rows(ball, corner, par[U_HL], par[U_HW], par[U_PAD], par[U_RDIST], replacer_spot)
     for b in range(B):
+        went_live = (prev_phase[b] != PLAY) and (phase[b] == PLAY)
+        started[b] = own_sp[b] and ((prev_phase[b] != phase[b]) or (prev_ours[b] <= 0))
+        # 1. The double touch (`kernels.double_touch_rows`; the touch test skipped where
+        # nobody is blocked, as it could only unblock).
+        first = -1
+        for i in range(n):
+            if prev_role[b, i] == TOUCHER:
+                first = i
+                break
+        if went_live and first >= 0:
+            blocked[b] = first
+            block_clock[b] = 0.0
+        else:
+            block_clock[b] = block_clock[b] + dt
+        if blocked[b] >= 0:
+            _lift_block(b, pos, ball, opps, par[U_TOUCH], par[U_TIMEOUT], blocked, block_clock)
         # 2. The live volley (volley_sp still last cycle's).
         first, rep = 0, False
         for i in range(n):
             if prev_role[b, i] == REPLACER:
                 first, rep = i, True
                 break
-        if went_live[b] and volley_sp[b] and rep:
+        if went_live and volley_sp[b] and rep:
             volley_robot[b] = first
             volley_clock[b] = 0.0
         else:
