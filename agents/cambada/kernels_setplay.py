@@ -49,7 +49,7 @@ F_SIZE = 9
 
 
 @_jit
-def compose_spot_row(b, phase, own_sp, kickoff, open_spot, clearing, volley_sp, volley_robot, volley_spot, par,
+def compose_spot_row(b, own_sp, kickoff, open_spot, clearing, volley_sp, volley_robot, volley_spot, par,
                      replacer_spot):
     """Field ``b``'s Replacer spot (`SetPlay._call` after `setplays.replacer_spot`, which
     ``replacer_spot`` (B, 2) holds on entry): the kickoff spot under ``rules.kickoff_positions``,
@@ -79,7 +79,7 @@ def compose_spot_rows(fields, phase, own_sp, kickoff, ball, open_spot, clearing,
     for j in range(fields.shape[0]):
         b = fields[j]
         replacer_spot[b, 0], replacer_spot[b, 1] = spot[b, 0], spot[b, 1]
-        compose_spot_row(b, phase, own_sp, kickoff, open_spot, clearing, volley_sp, volley_robot, volley_spot, par,
+        compose_spot_row(b, own_sp, kickoff, open_spot, clearing, volley_sp, volley_robot, volley_spot, par,
                          replacer_spot)
 
 
@@ -110,8 +110,9 @@ def setplay_update_rows(phase, ours, own_sp, kickoff, prev_role, pos, ball, ball
     cycle's roles, pos (B, n, 2) m, ball / ball_vel (B, 2) the team's ball (m, m/s), opps
     (B, m, 2) the team's opponents, par the `U_*` parameters; the state arrays of
     `SetPlay` updated (prev_phase ... alone); writes started (B,) bool (our set piece
-    called this cycle) and returns how many, and on how many fields a volley is live. On those fields the caller picks the open
-    spot and the volley (numpy's ``arctan2``) and recomposes their spot (`compose_spot_rows`)."""
+    called this cycle). Returns how many were called and on how many fields a volley is
+    live. On the fields called the caller picks the open spot and the volley (numpy's
+    ``arctan2``) and recomposes their spot (`compose_spot_rows`)."""
     B, n = prev_role.shape
     dt = par[U_DT]
     corner = np.empty(B, np.bool_)
@@ -171,7 +172,7 @@ def setplay_update_rows(phase, ours, own_sp, kickoff, prev_role, pos, ball, ball
             and par[U_OPEN] != 0.0
         if par[U_VOLLEY] != 0.0:
             volley_sp[b] = volley_sp[b] and own_sp[b]
-        compose_spot_row(b, phase, own_sp, kickoff, open_spot, clearing, volley_sp, volley_robot, volley_spot, par,
+        compose_spot_row(b, own_sp, kickoff, open_spot, clearing, volley_sp, volley_robot, volley_spot, par,
                          replacer_spot)
         for i in range(n):
             alone[b, i] = par[U_ALONE] != 0.0

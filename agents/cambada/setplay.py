@@ -123,11 +123,11 @@ class SetPlay:
         when a set piece is called (`_called`, numpy); equal to `update_numpy`."""
         view = c.view
         started = self._started
-        count, live = ks.setplay_update_rows(view.phase, view.restart_ours, c.own_sp, c.kickoff_line, prev_role, view.pos,
-                                       c.team_ball, c.team_ball_vel, c.team_opps, self._update_params(c),
-                                       self.prev_phase, self.prev_ours, self.blocked, self.block_clock, self.sp_clock,
-                                       self.clearing, self.volley_sp, self.volley_robot, self.volley_clock,
-                                       self.open_spot, self.volley_spot, self.replacer_spot, self.alone, started)
+        count, live = ks.setplay_update_rows(
+            view.phase, view.restart_ours, c.own_sp, c.kickoff_line, prev_role, view.pos, c.team_ball, c.team_ball_vel,
+            c.team_opps, self._update_params(c), self.prev_phase, self.prev_ours, self.blocked, self.block_clock,
+            self.sp_clock, self.clearing, self.volley_sp, self.volley_robot, self.volley_clock, self.open_spot,
+            self.volley_spot, self.replacer_spot, self.alone, started)
         if count:
             self._called(c, np.flatnonzero(started))
         self._live_any = live > 0
