@@ -21,6 +21,11 @@ Per field, every cycle (`SetPlay.update`):
 `SetPlay.assign_roles` then names the Toucher (fastest) and the Replacer (closest to its
 spot) by each robot's belief, `SetPlay.override_roles` keeps a live volley's roles, and
 `SetPlay.command` plays Toucher and Replacer.
+
+`update`, `assign_roles` and `command` each run as one compiled call over all fields
+(`kernels_setplay`), equal bit for bit to their numpy references `SetPlay.update_numpy`,
+`SetPlay.assign_roles_numpy` and `SetPlay.command_numpy` (`toucher_replacer`); the choices
+made when a set piece is called (`setplays.open_spot`, `setplays.volley_spot`) stay numpy.
 """
 
 from __future__ import annotations
