@@ -185,16 +185,22 @@ def test_command_random(seed):
     assert out.kick.max() > 0  # some Toucher pushes or a Replacer lobs
 
 
+VARIANT = {"strategy": "explicit", "volley": False, "guards": False, "open_setplays": False}
+
+
 @pytest.mark.parametrize("options", [
     {},
     {"sensing": {"fov": 120.0, "range": 9.0, "noise_base": 0.05, "noise_per_m": 0.02, "occlusion": True},
      "radio": {"quality": 0.6, "latency": 0.08}},
     {"rules": "lenient"},
-], ids=["msl", "sensing", "lenient"])
+    {"team_size": 3, "variant": True},
+], ids=["msl", "sensing", "lenient", "variants"])
 def test_setplay_matches_numpy_in_play(monkeypatch, options):
     """Every call of `SetPlay.update`, `assign_roles`, `override_roles` and `command` in
     600 control cycles of CAMBADA vs CAMBADA on 6 fields equals its numpy reference (run
-    on a copy of the state machine), state included."""
+    on a copy of the state machine), state included; with ``variant`` blue plays with
+    the volley and the open set plays off and explicit coordination, 3v3."""
+    from agents.cambada import CambadaParams, CambadaTeam
     calls: dict[str, int] = {}
     update, assign, command, override = SetPlay.update, SetPlay.assign_roles, SetPlay.command, SetPlay.override_roles
 
@@ -234,10 +240,12 @@ def test_setplay_matches_numpy_in_play(monkeypatch, options):
     monkeypatch.setattr(SetPlay, "assign_roles", assign_checked)
     monkeypatch.setattr(SetPlay, "override_roles", override_checked)
     monkeypatch.setattr(SetPlay, "command", command_checked)
-    env = soccer_env.vector_env(num_fields=6, team_size=5, opponent="cambada", nthread=1, duration=12.0,
-                                **options)
+    options = dict(options)
+    blue = CambadaTeam(CambadaParams.from_dict(VARIANT)) if options.pop("variant", False) else "cambada"
+    env = soccer_env.vector_env(num_fields=6, team_size=options.pop("team_size", 5), opponent="cambada", nthread=1,
+                                duration=12.0, **options)
     env.reset(seed=5)
-    act = team_actions(env, "cambada", 6)
+    act = team_actions(env, blue, 6)
     for _ in range(600):
         env.step(act())
     for name in ("update", "assign", "override", "command", "started"):
