@@ -287,3 +287,25 @@ def test_volley_in_play_matches_numpy(monkeypatch):
 def test_setplay_module_keeps_toucher_replacer():
     """`setplay.toucher_replacer` (used by the schema agents) is still the numpy play."""
     assert callable(setplay_module.toucher_replacer)
+
+
+def test_pickled_before_the_compiled_path_still_plays():
+    """A `SetPlay` pickled without the compiled path's scratch (and with the reference's
+    read-only ``alone``) gets them back when unpickled, and updates as the reference."""
+    import pickle
+
+    rng = np.random.default_rng(3)
+    B, n, m = 8, 5, 5
+    c = _cycle(B, n, m, rng)
+    sp = _setplay(B, n, rng)
+    sp.alone = np.broadcast_to(False, (B, n))
+    state = {k: v for k, v in sp.__dict__.items()
+             if k not in ("_started", "_live_any", "_fb", "_D", "_update_key", "_command_key")}
+    old = SetPlay.__new__(SetPlay)
+    old.__dict__.update(state)
+    restored = pickle.loads(pickle.dumps(old))
+    ref = copy.deepcopy(restored)
+    prev_role = rng.choice([R["toucher"], R["replacer"], R["supporter"]], (B, n))
+    restored.update(c, prev_role)
+    ref.update_numpy(c, prev_role)
+    _same_state(restored, ref)

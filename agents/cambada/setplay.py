@@ -106,6 +106,17 @@ class SetPlay:
         self._D = np.zeros((B * n, 2))         # the heading vectors of `command`
         self._update_key = self._command_key = None
 
+    def __setstate__(self, state: dict) -> None:
+        """Unpickling, also of a state machine pickled before the compiled path: its scratch
+        arrays made, ``alone`` a writable array (the kernels write the state in place)."""
+        self.__dict__.update(state)
+        if "B" in state and "_fb" not in state:
+            B, n = self.B, self.n
+            self._started, self._live_any = np.zeros(B, bool), bool((self.volley_robot >= 0).any())
+            self._fb, self._D = np.zeros((B, ks.F_SIZE)), np.zeros((B * n, 2))
+            self._update_key = self._command_key = None
+            self.alone = np.array(self.alone, bool)
+
     def reset_fields(self, fields: np.ndarray) -> None:
         """New episodes on ``fields``: the first phase counts as a new one."""
         self.blocked[fields] = -1
