@@ -17,6 +17,10 @@ The protocol's state (`PassProtocol` ``flag``, ``target``, ``clock``, ``origin``
 only through its methods: `PassProtocol.start` (the Striker chose a pass),
 `PassProtocol.update_passers` (kick, abort, done) and `PassProtocol.update_receivers`
 (READY). The behaviours `passer` and `receiver` compute the robots' commands and call them.
+
+`pass_roles`, `PassProtocol.update_passers`, `passer` and `receiver` are compiled
+(`kernels_roles`; ``arctan2`` by numpy between the kernels), equal bit for bit to their
+numpy references (``*_numpy``).
 """
 
 from __future__ import annotations
@@ -25,6 +29,8 @@ import numpy as np
 
 from agents.cambada.geometry import norm2
 from agents.cambada.kernels import choose_receiver_rows
+from agents.cambada.kernels_roles import (FLAG_VALUES, pass_roles_rows, passer_aim_rows, passer_kick_rows,
+                                          passer_want_rows, receiver_aim_rows, receiver_rows, update_passers_rows)
 
 from agents.cambada import behaviours as bh
 from agents.cambada.behaviours import path_clear
@@ -35,6 +41,7 @@ from soccer_env.config import RobotSpec
 
 NONE, READY, TRYING, PASSED = 0, 1, 2, 3
 FLAGS = ("none", "ready", "trying_to_pass", "ball_passed")
+assert (NONE, READY, TRYING, PASSED) == FLAG_VALUES  # the kernels' copy
 
 
 def kick_power(distance: np.ndarray, min_speed: float, max_speed: float, arrive: float | np.ndarray = 1.5,
@@ -79,8 +86,26 @@ class PassProtocol:
         (``holding`` (B, n)), took longer than ``align_time``, or after the kick when the
         ``ball`` (B, n, 2) left the corridor to ``receiver_pos`` (B, n, 2), the receiver
         caught it (``receiver_holds`` (B, n)) or it flew longer than ``flight_time``.
-        Returns (B, n) bool, the robots that were TRYING this cycle."""
-        self.clock += dt
+        Returns (B, n) bool, the robots that were TRYING this cycle. Compiled
+        (`kernels_roles.update_passers_rows`, in place), equal to `update_passers_numpy`."""
+        B, n = self.flag.shape
+        lead, vec = (B, n), (B, n, 2)
+
+        def fit(x, shape, dtype=float):
+            x = np.asarray(x, dtype)
+            return x if x.shape == shape else np.broadcast_to(x, shape)
+
+        trying = np.empty(lead, bool)
+        update_passers_rows(float(dt), fit(kick, lead), fit(pos, vec), fit(holding, lead, bool), fit(ball, vec),
+                            fit(receiver_pos, vec), fit(receiver_holds, lead, bool), float(self.align_time),
+                            float(self.flight_time), float(self.corridor), self.flag, self.target, self.clock,
+                            self.origin, trying)
+        return trying
+
+    def update_passers_numpy(self, dt: float, kick: np.ndarray, pos: np.ndarray, holding: np.ndarray,
+                             ball: np.ndarray, receiver_pos: np.ndarray, receiver_holds: np.ndarray) -> np.ndarray:
+        """The numpy reference of `update_passers` (it replaces the state arrays)."""
+        self.clock = self.clock + dt
         trying = self.flag == TRYING
         fire = trying & (kick > 0)
         self.origin = np.where(fire[..., None], pos, self.origin)
@@ -162,18 +187,65 @@ def _of_teammate(x: np.ndarray, who: np.ndarray) -> np.ndarray:
     return np.take_along_axis(x, who[..., None], axis=2)[..., 0]
 
 
+_PASSER_TOLERANCE = np.radians(6)
+"""The Passer's kick tolerance, rad."""
+_RECEIVER_ALIGNED = np.radians(15)
+"""The Receiver is aligned to its passer within this, rad."""
+_PACKED: dict = {}
+"""Packed kernel parameters per (kind, id(robot), ...) (`_packed`)."""
+
+
+def _packed(key: tuple, robot: RobotSpec, make) -> np.ndarray:
+    """The float64 parameter array for ``key`` and ``robot`` (made once by ``make()``; the
+    robot is kept with it, so its id is not reused)."""
+    got = _PACKED.get(key)
+    if got is None or got[0] is not robot:
+        got = _PACKED[key] = (robot, np.array(make(), float))
+    return got[1]
+
+
 def passer(c: Cycle, p: PassProtocol, robot: RobotSpec, role_is_passer: np.ndarray, cmd: bh.Command) -> bh.Command:
     """The Passer (`Cycle` ``c``): align to the receiver and kick once its READY arrives over
     the radio; `PassProtocol.update_passers` then moves every pass on. ``cmd`` (B, n) stays
-    for every robot but the Passers still TRYING."""
+    for every robot but the Passers still TRYING. Compiled (`kernels_roles.passer_aim_rows`,
+    `kernels_roles.passer_want_rows`, `kernels_roles.passer_kick_rows`; the two headings by
+    numpy's arctan2 between them), equal to `passer_numpy`."""
+    view, wm = c.view, c.wm
+    pos, hold = view.pos, view.holding
+    B, n = p.flag.shape
+    rpos, rholds, delta = np.empty((B, n, 2)), np.empty((B, n), bool), np.empty((2, B, n))
+    if not passer_aim_rows(p.flag, p.target, wm.mates, pos, hold, rpos, rholds, delta):
+        # Only passes in flight: no kick to aim (update_passers reads none).
+        update_passers_rows(float(view.dt), np.full((B, n), -1.0), pos, hold, wm.ball, rpos, rholds,
+                            float(p.align_time), float(p.flight_time), float(p.corridor), p.flag, p.target, p.clock,
+                            p.origin, np.empty((B, n), bool))
+        return cmd
+    vel = view.vel[..., :2]
+    power, want = np.empty((B, n)), np.empty((2, B, n))
+    passer_want_rows(np.arctan2(delta[1], delta[0]), delta, vel, float(robot.min_kick_speed),
+                     float(robot.flat_kick_speed), power, want)
+    prm = _packed(("passer", id(robot), view.dt, p.align_time, p.flight_time, p.corridor), robot, lambda: (
+        _PASSER_TOLERANCE, 1.0, robot.ball_max_turn_accel, robot.ball_max_turn_rate, robot.max_turn_rate, view.dt,
+        p.align_time, p.flight_time, p.corridor))
+    out = bh.Command(np.empty((B, n, 3)), np.empty((B, n)), np.empty((B, n), bool), np.empty((B, n), bool))
+    passer_kick_rows(pos, view.yaw, np.arctan2(want[1], want[0]), hold, c.inbox, c.fresh, MSG["pass_flag"], power,
+                     c.obstacles, c.obstacle_ok, prm, wm.ball, rpos, rholds, role_is_passer, p.flag, p.target,
+                     p.clock, p.origin, cmd.vel, cmd.kick, cmd.lob, cmd.dribble, out.vel, out.kick, out.lob,
+                     out.dribble)
+    return out
+
+
+def passer_numpy(c: Cycle, p: PassProtocol, robot: RobotSpec, role_is_passer: np.ndarray,
+                 cmd: bh.Command) -> bh.Command:
+    """The numpy reference of `passer` (`PassProtocol.update_passers_numpy`)."""
     view, wm = c.view, c.wm
     pos, yaw, hold = view.pos, view.yaw, view.holding
     tgt = np.maximum(p.target, 0)
     rpos = np.take_along_axis(wm.mates, tgt[..., None, None].repeat(2, -1), axis=2)[:, :, 0]
     aligning = p.flag == TRYING
     if not aligning.any():  # only passes in flight: no kick to aim (update_passers reads none)
-        p.update_passers(view.dt, np.full(aligning.shape, -1.0), pos, hold, wm.ball, rpos,
-                         np.take_along_axis(view.holding, tgt, axis=1))
+        p.update_passers_numpy(view.dt, np.full(aligning.shape, -1.0), pos, hold, wm.ball, rpos,
+                               np.take_along_axis(view.holding, tgt, axis=1))
         return cmd
     # The receiver's READY flag as heard over the radio.
     rflag = _of_teammate(c.inbox[..., MSG["pass_flag"]], tgt)
@@ -182,7 +254,8 @@ def passer(c: Cycle, p: PassProtocol, robot: RobotSpec, role_is_passer: np.ndarr
     power = kick_power(norm2(rpos - pos), robot.min_kick_speed, robot.flat_kick_speed)
     k = bh.kick_at(pos, yaw, rpos, hold & ready, power, c.obstacles, c.obstacle_ok, robot,
                    tolerance=np.radians(6), vel=view.vel[..., :2])
-    trying = p.update_passers(view.dt, k.kick, pos, hold, wm.ball, rpos, np.take_along_axis(view.holding, tgt, axis=1))
+    trying = p.update_passers_numpy(view.dt, k.kick, pos, hold, wm.ball, rpos,
+                                    np.take_along_axis(view.holding, tgt, axis=1))
     return cmd.where(role_is_passer & trying, k)
 
 
@@ -193,7 +266,27 @@ def receiver(c: Cycle, p: PassProtocol, robot: RobotSpec, incoming: np.ndarray,
     (`PassProtocol.update_receivers`); once the passer announces the kick, catch the ball
     (dribbler on) facing ``aim`` (B, n, 2). Returns the Command and (B, n) bool, the robots
     catching a pass under way. With ``mask`` (B, n) the velocities are computed for those
-    robots only (the others' are zero; the pass flags as without)."""
+    robots only (the others' are zero; the pass flags as without). Compiled
+    (`kernels_roles.receiver_aim_rows`, `kernels_roles.receiver_rows`; the heading to the
+    passer by numpy's arctan2 between them), equal to `receiver_numpy`."""
+    view, wm = c.view, c.wm
+    pos, yaw = view.pos, view.yaw
+    B, n = yaw.shape
+    delta, passed = np.empty((2, B, n)), np.empty((B, n), bool)
+    receiver_aim_rows(incoming, wm.mates, pos, c.inbox, MSG["pass_flag"], delta, passed)
+    prm = _packed(("receiver", id(robot)), robot, lambda: (
+        bh.OBSTACLE_RADIUS + robot.radius + 0.35, robot.max_speed, robot.max_turn_rate, robot.max_turn_accel,
+        robot.max_accel, 2.5, 3.2, _RECEIVER_ALIGNED))
+    vel, catching = np.empty((B, n, 3)), np.empty((B, n), bool)
+    receiver_rows(pos, yaw, np.arctan2(delta[1], delta[0]), passed, incoming,
+                  np.ones((B, n), bool) if mask is None else mask, wm.ball, wm.ball_vel, aim, c.obstacles,
+                  c.obstacle_ok, prm, p.flag, vel, catching)
+    return bh.Command(vel, np.full((B, n), -1.0), np.zeros((B, n), bool), np.ones((B, n), bool)), catching
+
+
+def receiver_numpy(c: Cycle, p: PassProtocol, robot: RobotSpec, incoming: np.ndarray,
+                   aim: np.ndarray, mask: np.ndarray | None = None) -> tuple[bh.Command, np.ndarray]:
+    """The numpy reference of `receiver`."""
     view, wm = c.view, c.wm
     pos, yaw = view.pos, view.yaw
     src = np.maximum(incoming, 0)
@@ -216,7 +309,16 @@ def pass_roles(p: PassProtocol, role: np.ndarray, inbox: np.ndarray,
     """``role`` (B, n) with the pass protocol's roles: a robot whose own flag is TRYING or
     PASSED is the Passer; one a teammate aims a pass at (as heard over the radio, ``inbox``
     (B, n, n, MSG_SIZE), ``fresh`` (B, n, n)) is the Receiver. Also returns (B, n) the
-    index of the teammate passing to each robot (-1 none)."""
+    index of the teammate passing to each robot (-1 none). Compiled
+    (`kernels_roles.pass_roles_rows`), equal to `pass_roles_numpy`."""
+    out, incoming = np.empty(role.shape, np.int64), np.empty(role.shape, np.int64)
+    pass_roles_rows(p.flag, inbox, fresh, MSG["pass_flag"], MSG["pass_target"], role, out, incoming)
+    return out, incoming
+
+
+def pass_roles_numpy(p: PassProtocol, role: np.ndarray, inbox: np.ndarray,
+                     fresh: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The numpy reference of `pass_roles` (`PassProtocol.incoming`)."""
     passing = (p.flag == TRYING) | (p.flag == PASSED)
     incoming = p.incoming(inbox[..., MSG["pass_flag"]], inbox[..., MSG["pass_target"]], fresh)
     role = np.where(passing, R["passer"], role)

@@ -70,6 +70,18 @@ class AnalyticTimeToBall:
                           out)
         return out.reshape(lead)
 
+    def packed(self) -> np.ndarray:
+        """(8,) float64 the model for the fused kernels (`kernels_roles`): max speed m/s,
+        max acceleration m/s^2, max turn rate rad/s, reach m, iterations, ball deceleration
+        m/s^2, turn weight, horizon s (rebuilt when an attribute changed)."""
+        r = self.robot
+        key = (r.max_speed, r.max_accel, r.max_turn_rate, self.reach, self.iterations, self.ball_decel,
+               self.turn_weight, self.horizon)
+        if getattr(self, "_packed_key", None) != key:
+            self._packed = np.array([float(k) for k in key])
+            self._packed_key = key
+        return self._packed
+
     def _needed(self, t: np.ndarray, pos, yaw, vel, ball, ball_vel) -> np.ndarray:
         """Seconds the robots need to reach where the ball will be after ``t`` s."""
         r = self.robot

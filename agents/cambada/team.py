@@ -42,6 +42,8 @@ from agents.cambada.cycle import AREA_MARGIN, AREA_STAY, KICKOFF_MARGIN, Cycle
 from agents.cambada.geometry import norm2
 from agents.cambada.goalie import goalie
 from agents.cambada.kernels import area_boxes, keep_out_boxes
+from agents.cambada.kernels_roles import (STRATEGY_CODE, had_role_rows, striker_roles_rows, times_belief,
+                                          times_explicit, times_implicit)
 from agents.cambada.params import CambadaParams
 from agents.cambada.passing import NONE, PassProtocol, pass_roles, passer, receiver
 from agents.cambada.positioning import Coach
@@ -228,7 +230,27 @@ class CambadaTeam:
     # ------------------------------------------------------------------ roles
     def _times(self, c: Cycle, seen) -> tuple[np.ndarray, np.ndarray]:
         """(B, observer, teammate) times to the ball, s, and which of them the observer
-        knows, by the coordination strategy (`coordination.knowledge`)."""
+        knows, by the coordination strategy (`coordination.knowledge`). With the analytic
+        model one compiled call per strategy (`kernels_roles.times_belief`,
+        `kernels_roles.times_implicit`, `kernels_roles.times_explicit`), equal to
+        `_times_numpy`; another model's by `_times_numpy`."""
+        if type(self.predictor) is not AnalyticTimeToBall:
+            return self._times_numpy(c, seen)
+        wm, B, n, strategy = c.wm, self.B, self.n, self.params.coordination.strategy
+        prm = self.predictor.packed()
+        times, known = np.empty((B, n, n)), np.empty((B, n, n), bool)
+        if strategy == "implicit+belief":
+            times_belief(wm.mates, wm.mate_yaw, wm.mate_vel, wm.mate_ok, wm.ball, wm.ball_vel, prm, times, known)
+        elif strategy == "implicit":
+            times_implicit(wm.pos, wm.yaw, wm.vel, wm.ball, wm.ball_vel, seen.mates, seen.mate_yaw, seen.mate_vel,
+                           seen.sees_mate, prm, times, known)
+        else:
+            times_explicit(wm.pos, wm.yaw, wm.vel, wm.ball, wm.ball_vel, self._announced,
+                           c.inbox[..., MSG["time_to_ball"]], c.fresh, prm, times, known)
+        return times, known
+
+    def _times_numpy(self, c: Cycle, seen) -> tuple[np.ndarray, np.ndarray]:
+        """The numpy reference of `_times` (any `TimeToBall` model)."""
         wm, n, strategy = c.wm, self.n, self.params.coordination.strategy
         ball, bvel = wm.ball[:, :, None, :], wm.ball_vel[:, :, None, :]
         if strategy == "implicit+belief":  # the fused world model is exactly that
@@ -259,8 +281,7 @@ class CambadaTeam:
     def _assign_roles(self, c: Cycle, times: np.ndarray, known: np.ndarray) -> np.ndarray:
         """(B, n) every robot's role this cycle, decided by itself from its own belief."""
         self.setplay.update(c, self.role)
-        eligible = self._eligible(known)
-        role = self._striker_roles(c, times, eligible)
+        role, eligible = self._striker_roles(c, times, known)
         role, self._incoming = pass_roles(self.passes, role, c.inbox, c.fresh)
         if c.own_sp.any():
             analytic = self.predictor is self.setplay.time_model
@@ -272,25 +293,39 @@ class CambadaTeam:
             role[:, self.goalie] = R["goalie"]
         return self.setplay.override_roles(role)
 
-    def _striker_roles(self, c: Cycle, times: np.ndarray, eligible: np.ndarray) -> np.ndarray:
-        """(B, n) Striker for the robots that believe themselves fastest, Supporter for the
+    def _striker_roles(self, c: Cycle, times: np.ndarray, known: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(B, n) roles, Striker for the robots that believe themselves fastest, Supporter
+        for the rest, and (B, n, n) eligible (`_eligible`), as `_striker_roles_numpy`, in one
+        compiled call (`kernels_roles.striker_roles_rows`; ``_believed`` updated in place)."""
+        B, n = self.B, self.n
+        role, eligible = np.empty((B, n), np.int64), np.empty((B, n, n), bool)
+        striker_roles_rows(STRATEGY_CODE[self.params.coordination.strategy], times, known, self.field_player,
+                           self.setplay.blocked, self.role, c.inbox[..., MSG["role"]], c.fresh,
+                           float(self.params.coordination.hysteresis), self._believed, role, eligible)
+        return role, eligible
+
+    def _striker_roles_numpy(self, c: Cycle, times: np.ndarray, known: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The numpy reference of `_striker_roles` (it replaces ``_believed``).
+
+        Striker for the robots that believe themselves fastest, Supporter for the
         rest. Hysteresis credit for the last Striker: its role as heard over the radio, or
         under pure implicit coordination (no radio) the teammate the robot believed fastest;
         implicit+belief takes the heard role where a fresh report exists and the robot's own
         belief of the last cycle where none does (so a silent radio leaves it the implicit
         hysteresis, not none)."""
         n, co = self.n, self.params.coordination
+        eligible = self._eligible(known)
         mine = self._believed[..., None] == np.arange(n)[None, None, :]
         if co.strategy == "implicit":
             last = mine
         else:
-            last = self._had_role(R["striker"], c)
+            last = self._had_role_numpy(R["striker"], c)
             if co.strategy == "implicit+belief":
                 last = np.where(c.fresh | np.eye(n, dtype=bool)[None], last, mine)
         self._believed = believed_fastest(times, eligible, last, co.hysteresis)
         role = np.full((self.B, n), R["supporter"])
         role[self._believed == np.arange(n)[None, :]] = R["striker"]
-        return role
+        return role, eligible
 
     def _eligible(self, known: np.ndarray) -> np.ndarray:
         """(B, n, n) teammate j may take the ball in robot i's belief: known, a field
@@ -301,7 +336,14 @@ class CambadaTeam:
 
     def _had_role(self, role_id: int, c: Cycle) -> np.ndarray:
         """(B, n, n): robot i believes teammate j had ``role_id`` last cycle (its own role for
-        itself, the last fresh radio report for the others)."""
+        itself, the last fresh radio report for the others). Compiled
+        (`kernels_roles.had_role_rows`), equal to `_had_role_numpy`."""
+        out = np.empty((self.B, self.n, self.n), bool)
+        had_role_rows(int(role_id), self.role, c.inbox[..., MSG["role"]], c.fresh, out)
+        return out
+
+    def _had_role_numpy(self, role_id: int, c: Cycle) -> np.ndarray:
+        """The numpy reference of `_had_role`."""
         heard = c.fresh & (np.round(c.inbox[..., MSG["role"]]) == role_id)
         return np.where(np.eye(self.n, dtype=bool)[None], (self.role == role_id)[:, :, None], heard)
 
