@@ -329,11 +329,13 @@ def update_passers_rows(dt, kick, pos, holding, ball, receiver_pos, receiver_hol
 
 
 @_jit
-def passer_aim_rows(flag, target, mates, pos, holding, rpos, rholds, delta):
+def passer_aim_rows(flag, target, clock, origin, mates, pos, holding, ball, prm, rpos, rholds, delta):
     """The Passer's first step (`passing.passer`): rpos (B, n, 2) each robot's belief of its
     pass target (``mates`` (B, n, n, 2) at max(target, 0)), rholds (B, n) whether that
     teammate holds the ball (``holding`` (B, n)), delta (2, B, n) rpos - ``pos`` (the
-    heading's numpy arctan2 input). Returns whether any robot is TRYING (aligning)."""
+    heading's numpy arctan2 input). Returns whether any robot is TRYING (aligning); when
+    none is, the passes in flight are moved on here (`update_passers_rows` without a kick,
+    ``ball`` (B, n, 2); prm as `passer_kick_rows`) and the Passer is done."""
     B, n = flag.shape
     any_trying = False
     for b in range(B):
@@ -345,6 +347,9 @@ def passer_aim_rows(flag, target, mates, pos, holding, rpos, rholds, delta):
             delta[1, b, i] = rpos[b, i, 1] - pos[b, i, 1]
             if flag[b, i] == _TRYING:
                 any_trying = True
+    if not any_trying:
+        update_passers_rows(prm[5], np.full((B, n), -1.0), pos, holding, ball, rpos, rholds, prm[6], prm[7], prm[8],
+                            flag, target, clock, origin, np.empty((B, n), np.bool_))
     return any_trying
 
 

@@ -213,20 +213,16 @@ def passer(c: Cycle, p: PassProtocol, robot: RobotSpec, role_is_passer: np.ndarr
     view, wm = c.view, c.wm
     pos, hold = view.pos, view.holding
     B, n = p.flag.shape
-    rpos, rholds, delta = np.empty((B, n, 2)), np.empty((B, n), bool), np.empty((2, B, n))
-    if not passer_aim_rows(p.flag, p.target, wm.mates, pos, hold, rpos, rholds, delta):
-        # Only passes in flight: no kick to aim (update_passers reads none).
-        update_passers_rows(float(view.dt), np.full((B, n), -1.0), pos, hold, wm.ball, rpos, rholds,
-                            float(p.align_time), float(p.flight_time), float(p.corridor), p.flag, p.target, p.clock,
-                            p.origin, np.empty((B, n), bool))
-        return cmd
-    vel = view.vel[..., :2]
-    power, want = np.empty((B, n)), np.empty((2, B, n))
-    passer_want_rows(np.arctan2(delta[1], delta[0]), delta, vel, float(robot.min_kick_speed),
-                     float(robot.flat_kick_speed), power, want)
     prm = _packed(("passer", id(robot), view.dt, p.align_time, p.flight_time, p.corridor), robot, lambda: (
         _PASSER_TOLERANCE, 1.0, robot.ball_max_turn_accel, robot.ball_max_turn_rate, robot.max_turn_rate, view.dt,
         p.align_time, p.flight_time, p.corridor))
+    rpos, rholds, delta = np.empty((B, n, 2)), np.empty((B, n), bool), np.empty((2, B, n))
+    if not passer_aim_rows(p.flag, p.target, p.clock, p.origin, wm.mates, pos, hold, wm.ball, prm, rpos, rholds,
+                           delta):
+        return cmd  # only passes in flight: no kick to aim (moved on without one)
+    power, want = np.empty((B, n)), np.empty((2, B, n))
+    passer_want_rows(np.arctan2(delta[1], delta[0]), delta, view.vel[..., :2], float(robot.min_kick_speed),
+                     float(robot.flat_kick_speed), power, want)
     out = bh.Command(np.empty((B, n, 3)), np.empty((B, n)), np.empty((B, n), bool), np.empty((B, n), bool))
     passer_kick_rows(pos, view.yaw, np.arctan2(want[1], want[0]), hold, c.inbox, c.fresh, MSG["pass_flag"], power,
                      c.obstacles, c.obstacle_ok, prm, wm.ball, rpos, rholds, role_is_passer, p.flag, p.target,
