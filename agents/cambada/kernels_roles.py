@@ -29,8 +29,7 @@ import math
 import numba
 import numpy as np
 
-from agents.cambada.kernels import (approach_rows, believed_fastest_rows, kick_rows, move_rows, np_argmin,
-                                    time_to_ball_rows)
+from agents.cambada.kernels import approach_rows, believed_fastest_rows, kick_rows, move_rows, time_to_ball_rows
 from agents.cambada.roles import R
 
 _jit = numba.njit(cache=True, nogil=True, fastmath=False)
@@ -68,7 +67,8 @@ def _field_alike(b, mates, yaw, vel, ball, ball_vel):
             if not (_same_bits(ball[b, i, a], ball[b, 0, a]) and _same_bits(ball_vel[b, i, a], ball_vel[b, 0, a])):
                 return False
         for j in range(k):
-            if not (_same_bits(mates[b, i, j, 0], mates[b, 0, j, 0]) and _same_bits(mates[b, i, j, 1], mates[b, 0, j, 1])
+            if not (_same_bits(mates[b, i, j, 0], mates[b, 0, j, 0])
+                    and _same_bits(mates[b, i, j, 1], mates[b, 0, j, 1])
                     and _same_bits(yaw[b, i, j], yaw[b, 0, j]) and _same_bits(vel[b, i, j, 0], vel[b, 0, j, 0])
                     and _same_bits(vel[b, i, j, 1], vel[b, 0, j, 1])):
                 return False
@@ -461,7 +461,8 @@ def receiver_rows(pos, yaw, heading, passed, incoming, mask, ball, ball_vel, aim
                 continue
             if passed[b, i]:
                 q2[c, 0], q2[c, 1], y2[c] = pos[b, i, 0], pos[b, i, 1], yaw[b, i]
-                bl[c, 0], bl[c, 1], bv[c, 0], bv[c, 1] = ball[b, i, 0], ball[b, i, 1], ball_vel[b, i, 0], ball_vel[b, i, 1]
+                bl[c, 0], bl[c, 1] = ball[b, i, 0], ball[b, i, 1]
+                bv[c, 0], bv[c, 1] = ball_vel[b, i, 0], ball_vel[b, i, 1]
                 am[c, 0], am[c, 1] = aim[b, i, 0], aim[b, i, 1]
                 for k in range(K):
                     obs2[c, k, 0], obs2[c, k, 1], ok2[c, k] = obstacles[b, i, k, 0], obstacles[b, i, k, 1], \
