@@ -105,11 +105,12 @@ def test_kernels_match_numpy_in_play(monkeypatch, options):
             return out
         return f
 
-    obey = CambadaTeam._obey_rules
+    filters = CambadaTeam._last_filters
 
-    def obey_checked(self, c, vel, role):
-        out = obey(self, c, vel, role)
-        check("obey_rules", [out], [self._obey_rules_numpy(c, vel, role)])
+    def obey_checked(self, c, vel, role, circle):
+        out = filters(self, c, vel, role, circle)
+        ref = self._obey_rules_numpy(c, vel, role)
+        check("obey_rules", [out], [self._keep_out_of_circle(c, ref) if circle else ref])
         return out
 
     integrate = WorldModel._integrate_ball
@@ -148,7 +149,7 @@ def test_kernels_match_numpy_in_play(monkeypatch, options):
         return out
 
     monkeypatch.setattr(bh, "kick_at", kick_checked)
-    monkeypatch.setattr(CambadaTeam, "_obey_rules", obey_checked)
+    monkeypatch.setattr(CambadaTeam, "_last_filters", obey_checked)
     monkeypatch.setattr(WorldModel, "_integrate_ball", integrate_checked)
     monkeypatch.setattr(Cycle, "build", classmethod(build_checked))
     import agents.cambada.goalie as goalie_module
