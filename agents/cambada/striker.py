@@ -20,6 +20,7 @@ from __future__ import annotations
 import numpy as np
 
 from agents.cambada import behaviours as bh
+from agents.cambada import kernels_striker as ks
 from agents.cambada.cycle import Cycle
 from agents.cambada.geometry import norm2
 from agents.cambada.kernels import shot_aim_rows
@@ -86,6 +87,7 @@ class Striker:
     def __init__(self, params: StrikerParams, robot: RobotSpec) -> None:
         self.p, self.robot = params, robot
         self.poke_angle = np.radians(params.poke_angle)
+        self._prm_key = None  # the key of the cached parameter vector (`_params`)
 
     def reset(self, B: int, n: int) -> None:
         """New team of n robots on B fields."""
@@ -99,7 +101,53 @@ class Striker:
         """Commands of the robots in ``mask`` (B, n) playing as Striker, towards ``aim``
         (B, n, 2); ``was_striker`` (B, n) had the role last cycle (its behaviour commitment
         carries over). Returns the Command, the robots that start a pass this cycle (B, n)
-        bool and their receivers (B, n) (to `PassProtocol.start`)."""
+        bool and their receivers (B, n) (to `PassProtocol.start`). Compiled
+        (`kernels_striker.striker_decide` and ``striker_finish``, numpy's arctan2 between
+        them), equal to `command_numpy` bit for bit."""
+        view, wm = c.view, c.wm
+        pos, yaw, vel = view.pos, view.yaw, view.vel
+        B, n = yaw.shape
+        d = aim - pos
+        h_aim = np.arctan2(d[..., 1], d[..., 0])
+        prm = self._params(view.field.half_length, passes)
+        out_vel, out_kick = np.empty((B, n, 3)), np.empty((B, n))
+        outb, info, S = np.empty((3, B, n), bool), np.empty((3, B, n), np.int64), np.empty((9, B, n))
+        hold = view.holding
+        need = ks.striker_decide(pos, yaw, hold, mask, was_striker, self.behaviour, aim, h_aim, c.opps, c.opp_known,
+                                 wm.mates, wm.mate_ok, wm.opps, c.field_player, c.goal_counts, c.goal_open_own,
+                                 c.obstacles, c.obstacle_ok, wm.ball, wm.ball_vel, vel, c.near_dribble_limit,
+                                 passes.flag, prm, out_vel, out_kick, outb, info, S)
+        if need:  # the kicks' and moves' headings by numpy's arctan2, then the rest compiled
+            ang = np.arctan2(S[:4], S[4:8])
+            face_clear = ang[ks.A_OUT]
+            if need & 2:  # a clearance: the heading that sends the ball there with the robot's motion
+                sp = prm[ks.P_MIN_KICK] + 0.8 * (prm[ks.P_FLAT_KICK] - prm[ks.P_MIN_KICK])
+                face_clear = np.arctan2(np.sin(face_clear) * sp - vel[..., 1], np.cos(face_clear) * sp - vel[..., 0])
+            ks.striker_finish(pos, yaw, hold, aim, wm.ball, c.obstacles, c.obstacle_ok, ang, face_clear, info, S, prm,
+                              out_vel, out_kick, outb)
+        return bh.Command(out_vel, out_kick, outb[0], outb[1]), outb[2], info[0]
+
+    def _params(self, half_length: float, passes: PassProtocol) -> np.ndarray:
+        """The parameter vector of `kernels_striker` (its ``P_*`` layout), cached."""
+        key = (float(half_length), passes.min_distance, passes.max_distance, passes.clearance)
+        if self._prm_key != key:
+            p, rb = self.p, self.robot
+            offsets = np.linspace(-np.radians(100), np.radians(100), ks.N_OFFSETS)  # open_direction's candidates
+            top = [p.shot_range, p.shot_clearance, self.poke_angle, p.empty_goal_lob, 1.0 if p.tackle else 0.0,
+                   GUARDED_LOB, FIGHT_DISTANCE, FIGHT_KICK_ANGLE, RELEASE_POWER, RELEASE_TOLERANCE, BACK_PASS,
+                   passes.min_distance, passes.max_distance, passes.clearance, half_length,
+                   bh.OBSTACLE_RADIUS + rb.radius + 0.35, rb.max_speed, rb.max_turn_rate, rb.max_turn_accel,
+                   rb.max_accel, rb.ball_max_turn_accel, rb.ball_max_turn_rate, rb.grab_distance,
+                   np.tan(rb.grab_angle), rb.flat_kick_speed, rb.lob_kick_speed, rb.min_kick_speed,
+                   np.cos(rb.lob_angle), np.sin(2 * rb.lob_angle), bh.KICK_TOLERANCE, np.radians(15)]
+            assert len(top) == ks.P_OFFSETS
+            self._prm = np.array(top + list(offsets), float)
+            self._prm_key = key
+        return self._prm
+
+    def command_numpy(self, c: Cycle, passes: PassProtocol, aim: np.ndarray, mask: np.ndarray,
+                      was_striker: np.ndarray) -> tuple[bh.Command, np.ndarray, np.ndarray]:
+        """The numpy reference of `command`."""
         rb, wm, view = self.robot, c.wm, c.view
         B, n = c.B, c.n
         pos, yaw, hold = view.pos, view.yaw, view.holding

@@ -1,0 +1,469 @@
+"""Compiled (numba) kernels of the Striker behaviour (`striker.Striker.command`), fused.
+
+`Striker.command_numpy` (the reference) makes ~100 numpy calls on (B, n) arrays per cycle;
+here the whole behaviour is two kernel calls with one numpy ``arctan2`` between them
+(`Striker.command`):
+
+1. `striker_decide`: per field and robot the shot path check, the pass receivers (the
+   existing `kernels.choose_receiver_rows`), the open direction of a clearance, the
+   behaviour by priority with commitment (`behaviours.arbitrate`), the approach to the
+   free ball (the existing `kernels.approach_rows`), the dribble, the poke and the pass
+   start; the rows whose command needs a heading not yet known (a shot, lob, clearance,
+   release or back-off: numpy's ``arctan2``, see `kernels`) are marked and their
+   ``arctan2`` arguments written;
+2. `striker_finish`: those rows' kicks (as `kernels.kick_rows`), escape carry, release and
+   back-off moves (as `kernels.move_rows`), from the headings numpy computed.
+
+The rules of `kernels` hold: every float operation as in the numpy reference and in the
+same order, ``hypot`` / ``sqrt`` / ``cos`` / ``sin`` / ``%`` as numpy's, ``arctan2`` left to
+numpy, min with numpy's nan rule. Positions in the team frame (x towards the goal
+attacked), m; headings rad; velocities commands normalised (robot frame) as `behaviours`.
+tests/test_cambada_kernels_striker.py compares `command` with `command_numpy` bit for bit.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+
+from agents.cambada.kernels import approach_rows, choose_receiver_rows
+
+_jit = numba.njit(cache=True, nogil=True, fastmath=False)
+
+SHOOT, PASS, CLEAR, DRIBBLE, CATCH, LOB = 0, 1, 2, 3, 4, 5
+"""The Striker's behaviours (as `striker`)."""
+
+# Layout of the parameter vector ``prm`` (`striker.Striker._params`).
+(P_SHOT_RANGE, P_SHOT_CLEARANCE, P_POKE_ANGLE, P_EMPTY_LOB, P_TACKLE, P_GUARDED_LOB, P_FIGHT_DISTANCE,
+ P_FIGHT_ANGLE, P_RELEASE_POWER, P_RELEASE_TOLERANCE, P_BACK_PASS, P_PASS_MIN, P_PASS_MAX, P_PASS_CLEARANCE,
+ P_GOAL_X, P_OBSTACLE_RADIUS, P_V_MAX, P_W_MAX, P_TURN_ACCEL, P_ACCEL, P_BALL_TURN_ACCEL, P_BALL_W_MAX,
+ P_GRAB_DISTANCE, P_TAN_GRAB, P_FLAT_KICK, P_LOB_KICK, P_MIN_KICK, P_COS_LOB, P_SIN_2LOB, P_KICK_TOLERANCE,
+ P_CLEAR_TOLERANCE, P_OFFSETS) = range(32)
+N_OFFSETS = 11
+"""`behaviours.open_direction`'s candidate headings (its default ``candidates``)."""
+N_PARAMS = P_OFFSETS + N_OFFSETS
+
+# Bits of the per-robot flags (``info[2]``).
+F_POKE, F_RELEASE, F_GO, F_FINISH, F_MASK_HOLD, F_FIELD = 1, 2, 4, 8, 16, 32
+"""F_FIELD: a Striker holds the ball on the robot's field (elsewhere shots, lobs and clearances
+are not computed: `striker.on_fields` gives a Command that stands still)."""
+# Rows of the scratch ``S`` (9, B, n): arctan2 arguments (y in 0-3, x in 4-7) and the escape heading.
+A_SHOOT, A_LOB, A_OUT, A_BALL = 0, 1, 2, 3
+S_ESCAPE = 8
+
+
+@_jit
+def _wrap(a):
+    """`behaviours.wrap`: angle to (-pi, pi]."""
+    return (a + math.pi) % (2 * math.pi) - math.pi
+
+
+@_jit
+def _min_distance(pts, b, i, x, y):
+    """``norm2(pts[b, i] - (x, y)).min(-1)`` with numpy's nan rule (nan if any is nan)."""
+    low = np.inf
+    for k in range(pts.shape[2]):
+        d = math.hypot(pts[b, i, k, 0] - x, pts[b, i, k, 1] - y)
+        if math.isnan(d):
+            return d
+        if d < low:
+            low = d
+    return low
+
+
+@_jit
+def _path_clear(ax, ay, bx, by, obstacles, ok, b, i, clearance):
+    """`behaviours.path_clear` for one robot: the segment (ax, ay) -> (bx, by) passes the
+    obstacles ``obstacles[b, i]`` (with ``ok[b, i]``) at >= ``clearance`` m (beyond 0.3 m)."""
+    abx, aby = bx - ax, by - ay
+    L = max(math.hypot(abx, aby), 1e-9)
+    ux, uy = abx / L, aby / L
+    for k in range(ok.shape[2]):
+        if not ok[b, i, k]:
+            continue
+        ox, oy = obstacles[b, i, k, 0], obstacles[b, i, k, 1]
+        t = min(max((ox - ax) * ux + (oy - ay) * uy, 0.0), L)
+        cx, cy = ax + ux * t, ay + uy * t
+        if math.hypot(ox - cx, oy - cy) < clearance and t > 0.3:
+            return False
+    return True
+
+
+@_jit
+def _open_direction(px, py, base, obstacles, ok, b, i, prefer, prm, turn_cost, reach):
+    """`behaviours.open_direction` for one robot at (px, py) heading ``base`` rad, the
+    obstacles ``obstacles[b, i]`` (``ok[b, i]``), favouring ``prefer`` rad; the candidate
+    offsets ``prm[P_OFFSETS:]`` (numpy's linspace). Returns the heading, rad."""
+    best, best_score = 0, 0.0
+    for c in range(N_OFFSETS):
+        off = prm[P_OFFSETS + c]
+        ang = base + off
+        ux, uy = math.cos(ang), math.sin(ang)
+        gap = np.inf
+        for k in range(ok.shape[2]):
+            if ok[b, i, k]:
+                rx, ry = obstacles[b, i, k, 0] - px, obstacles[b, i, k, 1] - py
+                t = min(max(rx * ux + ry * uy, 0.0), reach)
+                g = math.hypot(rx - ux * t, ry - uy * t)
+            else:
+                g = np.inf
+            if math.isnan(g) or math.isnan(gap):
+                gap = math.nan
+            elif g < gap:
+                gap = g
+        score = min(gap, 2.0) if not math.isnan(gap) else gap
+        score = score - turn_cost * abs(off)
+        towards = math.cos(ang - prefer)
+        score = score + 0.4 * towards - 5.0 * (1.0 if towards < -0.2 else 0.0)
+        # numpy's argmax: the first maximum, or the first nan.
+        if c == 0:
+            best, best_score = 0, score
+        elif not math.isnan(best_score) and (math.isnan(score) or score > best_score):
+            best, best_score = c, score
+    return base + prm[P_OFFSETS + best]
+
+
+@_jit
+def _hold_turn(yaw, face, prm):
+    """The angular command of `behaviours._robot_frame` with ``holding=True`` (normalised)."""
+    err = _wrap(face - yaw)
+    a = abs(err)
+    rate = min(min(6.0 * a, 0.8 * math.sqrt(2 * prm[P_BALL_TURN_ACCEL] * a)), prm[P_BALL_W_MAX])
+    sign = 1.0 if err > 0 else (-1.0 if err < 0 else err * 0.0)
+    return sign * rate / prm[P_W_MAX]
+
+
+@_jit
+def _move_row(px, py, yaw, tx, ty, face, obstacles, ok, b, i, max_speed, brake, prm):
+    """`kernels.move_rows` for one robot (no ball, no keep-out circle: `behaviours.move`
+    with its defaults): at (px, py) heading ``yaw`` to (tx, ty) facing ``face``, the
+    obstacles ``obstacles[b, i]`` (``ok[b, i]``), ``max_speed`` (fraction), ``brake`` m/s^2.
+    Returns the normalised robot-frame (vx, vy, omega)."""
+    v_max, w_max, radius = prm[P_V_MAX], prm[P_W_MAX], prm[P_OBSTACLE_RADIUS]
+    dx, dy = tx - px, ty - py
+    dist = math.sqrt(dx * dx + dy * dy)
+    ux, uy = dx / max(dist, 1e-9), dy / max(dist, 1e-9)
+    speed = min(max_speed * v_max, math.sqrt(2 * brake * dist)) / v_max
+    vx, vy = ux * speed, uy * speed
+    qx, qy = 0.0, 0.0
+    if dist > 0.2:
+        for k in range(ok.shape[2]):
+            if not ok[b, i, k]:
+                continue
+            ax, ay = px - obstacles[b, i, k, 0], py - obstacles[b, i, k, 1]
+            d = math.sqrt(ax * ax + ay * ay)
+            if d <= 1e-6 or d >= radius:
+                continue
+            if -(ax * ux + ay * uy) <= -0.2:
+                continue
+            st = (radius - d) / radius
+            bx, by = ax / d, ay / d
+            sx, sy = -by, bx
+            if sx * ux + sy * uy + 1e-9 < 0:
+                sx, sy = -sx, -sy
+            qx += (bx + sx) * st
+            qy += (by + sy) * st
+    vx += 1.2 * qx
+    vy += 1.2 * qy
+    norm = math.sqrt(vx * vx + vy * vy)
+    if norm > max_speed:
+        vx, vy = vx / max(norm, 1e-9) * max_speed, vy / max(norm, 1e-9) * max_speed
+    # (move_rows' keep-out circle lies at 1e9 m: it changes nothing.)
+    c, s = math.cos(yaw), math.sin(yaw)
+    err = (face - yaw + math.pi) % (2 * math.pi) - math.pi
+    rate = min(min(6.0 * abs(err), 0.8 * math.sqrt(2 * prm[P_TURN_ACCEL] * abs(err))), w_max)
+    return c * vx + s * vy, -s * vx + c * vy, (math.copysign(rate, err) / w_max if err != 0 else 0.0)
+
+
+@_jit
+def _kick_row(px, py, yaw, face, holding, power, obstacles, ok, b, i, tolerance, clear_length, prm):
+    """`kernels.kick_rows` for one robot. Returns (vx, vy, omega, kick, dribble)."""
+    c, s = math.cos(yaw), math.sin(yaw)
+    v0 = c * 0.0 + s * 0.0
+    v1 = -s * 0.0 + c * 0.0
+    err = (face - yaw + math.pi) % (2 * math.pi) - math.pi
+    a = abs(err)
+    rate = min(min(6.0 * a, 0.8 * math.sqrt(2 * prm[P_BALL_TURN_ACCEL] * a)), prm[P_BALL_W_MAX])
+    sign = 1.0 if err > 0 else (-1.0 if err < 0 else err * 0.0)
+    v2 = sign * rate / prm[P_W_MAX]
+    clear = True
+    for k in range(ok.shape[2]):
+        rx, ry = obstacles[b, i, k, 0] - px, obstacles[b, i, k, 1] - py
+        fwd = c * rx + s * ry
+        lat = -s * rx + c * ry
+        if ok[b, i, k] and fwd > 0.1 and fwd < clear_length + 0.3 and abs(lat) < 0.35 + 0.25:
+            clear = False
+    fire = holding and abs(err) < tolerance and clear
+    return v0, v1, v2, (power if fire else -1.0), not fire
+
+
+@_jit
+def _lob_power(distance, prm):
+    """`behaviours.lob_power` of one distance, m (g = 9.81 m/s^2)."""
+    v = math.sqrt(max(distance, 0.0) * 9.81 / prm[P_SIN_2LOB])
+    p = (v - prm[P_MIN_KICK]) / (prm[P_LOB_KICK] - prm[P_MIN_KICK])
+    return min(max(p, 0.0), 1.0)
+
+
+@_jit
+def striker_decide(pos, yaw, hold, mask, was, behaviour, aim, h_aim, opps, opp_ok, mates, mate_ok, wm_opps,
+                   field_player, counts, open_own, obstacles, obstacle_ok, ball, ball_vel, vel, near, flag, prm,
+                   out_vel, out_kick, outb, info, S):
+    """The Striker's decision and most of its command (module doc, step 1).
+
+    Inputs (B fields, n robots, m opponents, K obstacles; team frame): pos (B, n, 2) m,
+    yaw (B, n) rad, hold / mask / was (B, n) bool (holds the ball / plays Striker now /
+    had the role last cycle), behaviour (B, n) the commitment state (updated in place for
+    ``was``), aim (B, n, 2) the shot aim, h_aim (B, n) the heading to it (numpy's arctan2),
+    opps (B, n, m, 2) / opp_ok (B, n, m) the robots' own opponent estimates (`Cycle.opps`),
+    mates (B, n, n, 2) / mate_ok (B, n, n) / wm_opps (B, n, m, 2) the world models',
+    field_player (n,) bool, counts / open_own / near (B, n) bool (`Cycle.goal_counts`,
+    ``goal_open_own``, ``near_dribble_limit``), obstacles (B, n, K, 2) / obstacle_ok
+    (B, n, K), ball / ball_vel (B, n, 2) the world models' ball, vel (B, n, 3) the robots'
+    velocities, flag (B, n) the pass flags, prm the parameters (``P_*``).
+
+    Writes out_vel (B, n, 3), out_kick (B, n), outb (3, B, n) bool (lob, dribbler, pass
+    start), info (3, B, n) (receiver, behaviour chosen, flags ``F_*``) and S (9, B, n)
+    (module constants ``A_*``, ``S_ESCAPE``). Returns 1 when some row needs
+    `striker_finish`, plus 2 when one of them clears the ball."""
+    B, n = yaw.shape
+    K = obstacles.shape[2]
+    M = B * n
+    rng = prm[P_SHOT_RANGE]
+    pa, ya, ba, bva, aa = np.empty((M, 2)), np.empty(M), np.empty((M, 2)), np.empty((M, 2)), np.empty((M, 2))
+    be, oa, oka, ma = np.empty(M), np.empty((M, K, 2)), np.empty((M, K), np.bool_), np.empty(M, np.bool_)
+    gd, dball = np.empty((B, n)), np.empty((B, n))
+    rec1, rec2 = np.empty((1, n), np.int64), np.empty((1, n), np.int64)
+    elig = np.empty((1, n), np.bool_)
+    for j in range(n):
+        elig[0, j] = field_player[j]
+    anyhold, striker_holds = np.zeros(B, np.bool_), np.zeros(B, np.bool_)
+    need = 0
+    for b in range(B):
+        lone = False
+        for i in range(n):
+            if hold[b, i]:
+                anyhold[b] = True
+                if mask[b, i]:
+                    striker_holds[b] = True
+            if not counts[b, i]:
+                lone = True
+        if striker_holds[b]:  # shot, pass and clearance matter only where a Striker holds the ball
+            choose_receiver_rows(pos[b:b + 1], mates[b:b + 1], mate_ok[b:b + 1], wm_opps[b:b + 1],
+                                 opp_ok[b:b + 1], elig, 0.5, prm[P_PASS_MIN], prm[P_PASS_MAX],
+                                 prm[P_PASS_CLEARANCE], rec1)
+            if lone:  # a goal needs another touch first: passes backwards too
+                choose_receiver_rows(pos[b:b + 1], mates[b:b + 1], mate_ok[b:b + 1], wm_opps[b:b + 1],
+                                     opp_ok[b:b + 1], elig, prm[P_BACK_PASS], prm[P_PASS_MIN], prm[P_PASS_MAX],
+                                     prm[P_PASS_CLEARANCE], rec2)
+        for i in range(n):
+            px, py = pos[b, i, 0], pos[b, i, 1]
+            tx, ty = aim[b, i, 0], aim[b, i, 1]
+            g = math.hypot(tx - px, ty - py)
+            gd[b, i] = g
+            h = hold[b, i]
+            if striker_holds[b]:
+                shot_clear = _path_clear(px, py, tx, ty, opps, opp_ok, b, i, prm[P_SHOT_CLEARANCE])
+                rc = rec1[0, i]
+                if lone and not counts[b, i] and rc < 0:
+                    rc = rec2[0, i]
+                S[S_ESCAPE, b, i] = _open_direction(px, py, yaw[b, i], opps, opp_ok, b, i, h_aim[b, i], prm, 0.6,
+                                                    4.0)
+            else:
+                shot_clear, rc = False, -1
+                S[S_ESCAPE, b, i] = yaw[b, i]
+            info[0, b, i] = rc
+            # The behaviour by priority with commitment (Striker._choose, behaviours.arbitrate).
+            cnt = counts[b, i]
+            can_shoot = h and g < rng and shot_clear and cnt
+            lob_max = prm[P_EMPTY_LOB] if open_own[b, i] else prm[P_GUARDED_LOB]
+            can_lob = h and not can_shoot and g > 4.8 and g < lob_max and cnt
+            can_pass = h and rc >= 0 and not can_shoot and not can_lob
+            near_opp = _min_distance(opps, b, i, px, py) < 1.0
+            pressured = h and near_opp and not can_shoot and not can_pass
+            if can_shoot:
+                first = SHOOT
+            elif can_pass:
+                first = PASS
+            elif pressured and not can_lob:
+                first = CLEAR
+            elif h and not can_lob:
+                first = DRIBBLE
+            elif not h and not can_lob:
+                first = CATCH
+            elif can_lob:
+                first = LOB
+            else:
+                first = 6
+            running = behaviour[b, i] if was[b, i] else -1
+            if running == SHOOT:
+                com = h and shot_clear and g < rng + 1 and cnt
+            elif running == PASS:
+                com = can_pass
+            elif running == CLEAR:
+                com = h and near_opp
+            elif running == DRIBBLE:
+                com = h
+            elif running == CATCH:
+                com = not h
+            elif running == LOB:
+                com = h and g > 4.0 and g < lob_max + 0.5 and cnt
+            else:
+                com = False
+            if running >= 0 and com and first >= running:
+                choice = running
+            else:
+                choice = first if first < 6 else -1
+            if was[b, i]:
+                behaviour[b, i] = choice
+            info[1, b, i] = choice
+            # The approach to the free ball (Striker._catch), rows for approach_rows.
+            bx, by = ball[b, i, 0], ball[b, i, 1]
+            dmin = _min_distance(opps, b, i, bx, by)
+            dball[b, i] = dmin
+            j = b * n + i
+            pa[j, 0], pa[j, 1], ya[j] = px, py, yaw[b, i]
+            ba[j, 0], ba[j, 1] = bx, by
+            bva[j, 0], bva[j, 1] = ball_vel[b, i, 0], ball_vel[b, i, 1]
+            aa[j, 0], aa[j, 1] = tx, ty
+            be[j] = 0.0 if dmin < 1.5 else 0.5
+            ma[j] = mask[b, i] and not h
+            for k in range(K):
+                oa[j, k, 0], oa[j, k, 1] = obstacles[b, i, k, 0], obstacles[b, i, k, 1]
+                oka[j, k] = obstacle_ok[b, i, k]
+    if prm[P_TACKLE] > 0:  # a ball an opponent holds is approached straight, facing it
+        for b in range(B):
+            for i in range(n):
+                if dball[b, i] < 0.42 and not anyhold[b]:
+                    j = b * n + i
+                    px, py = pos[b, i, 0], pos[b, i, 1]
+                    qx, qy = ball[b, i, 0] - px, ball[b, i, 1] - py
+                    q = max(math.hypot(qx, qy), 1e-9)
+                    aa[j, 0], aa[j, 1] = px + 10.0 * (qx / q), py + 10.0 * (qy / q)
+    av, ad = np.empty((M, 3)), np.empty(M, np.bool_)
+    approach_rows(pa, ya, ba, bva, aa, be, oa, oka, ma, prm[P_OBSTACLE_RADIUS], prm[P_V_MAX], prm[P_W_MAX],
+                  prm[P_TURN_ACCEL], prm[P_ACCEL], av, ad)
+    tan_grab, grab = prm[P_TAN_GRAB], prm[P_GRAB_DISTANCE]
+    for b in range(B):
+        for i in range(n):
+            j = b * n + i
+            px, py, yw = pos[b, i, 0], pos[b, i, 1], yaw[b, i]
+            h, choice, g = hold[b, i], info[1, b, i], gd[b, i]
+            start = choice == PASS and flag[b, i] == 0
+            v0, v1, v2, kick, lob, drib = av[j, 0], av[j, 1], av[j, 2], -1.0, False, ad[j]
+            c0, c1, c2 = 0.0, 0.0, 0.0
+            if choice == DRIBBLE or start:  # bDribble towards the goal, facing the aim
+                c0, c1, unused = (_move_row(px, py, yw, prm[P_GOAL_X], 0.0, h_aim[b, i], obstacles, obstacle_ok, b, i,
+                                       0.6, 2.5, prm) if mask[b, i] and h else (0.0, 0.0, 0.0))
+                c2 = _hold_turn(yw, h_aim[b, i], prm)
+                if choice == DRIBBLE:
+                    v0, v1, v2, drib = c0, c1, c2, True
+            # Poke: a loose ball in the kick zone kicked at once (Striker.poke).
+            bx, by = ball[b, i, 0], ball[b, i, 1]
+            rx, ry = bx - px, by - py
+            c, s = math.cos(yw), math.sin(yw)
+            fwd = c * rx + s * ry
+            side = -s * rx + c * ry
+            in_zone = fwd > 0 and math.hypot(fwd, side) < grab and abs(side) < fwd * tan_grab
+            toward = abs(_wrap(h_aim[b, i] - yw)) < prm[P_POKE_ANGLE]
+            poke = not h and in_zone and toward and g < rng + 4 and counts[b, i]
+            if poke:
+                poke = _path_clear(px, py, aim[b, i, 0], aim[b, i, 1], opps, opp_ok, b, i, 0.3)
+            fight = dball[b, i] < prm[P_FIGHT_DISTANCE]
+            poke = poke or (in_zone and fight and abs(_wrap(yw)) < prm[P_FIGHT_ANGLE] and not h)
+            if poke:
+                kick = 1.0
+            release = mask[b, i] and h and near[b, i] and choice != SHOOT and choice != LOB and choice != PASS
+            go = mask[b, i] and not h and near[b, i]
+            if start:  # the protocol takes over from the next cycle; meanwhile carry
+                v0, v1, v2, kick, lob, drib = c0, c1, c2, -1.0, False, True
+            finish = not start and (choice == SHOOT or choice == LOB or choice == CLEAR or release or go)
+            for a in range(8):
+                S[a, b, i] = 0.0
+            if finish:
+                need |= 1
+                if choice == SHOOT:
+                    sp = prm[P_MIN_KICK] + 1.0 * (prm[P_FLAT_KICK] - prm[P_MIN_KICK])
+                    S[A_SHOOT, b, i] = math.sin(h_aim[b, i]) * sp - vel[b, i, 1]
+                    S[4 + A_SHOOT, b, i] = math.cos(h_aim[b, i]) * sp - vel[b, i, 0]
+                elif choice == LOB:
+                    p = _lob_power(g - 1.0, prm)
+                    sp = (prm[P_MIN_KICK] + min(max(p, 0.0), 1.0) * (prm[P_LOB_KICK] - prm[P_MIN_KICK])) \
+                        * prm[P_COS_LOB]
+                    S[A_LOB, b, i] = math.sin(h_aim[b, i]) * sp - vel[b, i, 1]
+                    S[4 + A_LOB, b, i] = math.cos(h_aim[b, i]) * sp - vel[b, i, 0]
+                if choice == CLEAR or release:
+                    e = S[S_ESCAPE, b, i]
+                    S[A_OUT, b, i] = (py + 5.0 * math.sin(e)) - py
+                    S[4 + A_OUT, b, i] = (px + 5.0 * math.cos(e)) - px
+                    if choice == CLEAR:
+                        need |= 2
+                if go:
+                    S[A_BALL, b, i] = by - py
+                    S[4 + A_BALL, b, i] = bx - px
+            out_vel[b, i, 0], out_vel[b, i, 1], out_vel[b, i, 2] = v0, v1, v2
+            out_kick[b, i] = kick
+            outb[0, b, i], outb[1, b, i], outb[2, b, i] = lob, drib, start
+            info[2, b, i] = ((F_POKE if poke else 0) | (F_RELEASE if release else 0) | (F_GO if go else 0)
+                             | (F_FINISH if finish else 0) | (F_MASK_HOLD if mask[b, i] and h else 0)
+                             | (F_FIELD if striker_holds[b] else 0))
+    return need
+
+
+@_jit
+def striker_finish(pos, yaw, hold, aim, ball, obstacles, obstacle_ok, ang, face_clear, info, S, prm, out_vel,
+                   out_kick, outb):
+    """The rows `striker_decide` marked (module doc, step 2): ang (4, B, n) numpy's arctan2
+    of its arguments in ``S`` (rad), face_clear (B, n) the clearance's kick heading (rad,
+    numpy's; read only for clearances); the other arrays as there. Updates out_vel,
+    out_kick and outb's lob and dribbler rows in place."""
+    B, n = yaw.shape
+    for b in range(B):
+        for i in range(n):
+            fl = info[2, b, i]
+            if not fl & F_FINISH:
+                continue
+            choice = info[1, b, i]
+            px, py, yw, h = pos[b, i, 0], pos[b, i, 1], yaw[b, i], hold[b, i]
+            v0, v1, v2, kick = out_vel[b, i, 0], out_vel[b, i, 1], out_vel[b, i, 2], out_kick[b, i]
+            lob, drib = outb[0, b, i], outb[1, b, i]
+            e = S[S_ESCAPE, b, i]
+            if (choice == CLEAR or choice == SHOOT or choice == LOB) and not fl & F_FIELD:
+                v0, v1, v2, kick, lob, drib = 0.0, 0.0, 0.0, -1.0, False, False
+            elif choice == CLEAR:  # kick towards the open direction; until possible carry the ball there
+                v0, v1, v2, kick, drib = _kick_row(px, py, yw, face_clear[b, i], h, 0.8, obstacles, obstacle_ok,
+                                                   b, i, prm[P_CLEAR_TOLERANCE], 0.6, prm)
+                lob = False
+                if not kick > 0:
+                    if fl & F_MASK_HOLD:
+                        v0, v1, unused = _move_row(px, py, yw, px + 5.0 * math.cos(e), py + 5.0 * math.sin(e), e,
+                                              obstacles, obstacle_ok, b, i, 0.8, 2.5, prm)
+                    else:
+                        v0, v1 = 0.0, 0.0
+            elif choice == SHOOT:
+                v0, v1, v2, kick, drib = _kick_row(px, py, yw, ang[A_SHOOT, b, i], h, 1.0, obstacles, obstacle_ok,
+                                                   b, i, prm[P_KICK_TOLERANCE], 1.0, prm)
+                lob = False
+            elif choice == LOB:
+                p = _lob_power(math.hypot(aim[b, i, 0] - px, aim[b, i, 1] - py) - 1.0, prm)
+                v0, v1, v2, kick, drib = _kick_row(px, py, yw, ang[A_LOB, b, i], h, p, obstacles, obstacle_ok,
+                                                   b, i, prm[P_KICK_TOLERANCE], 0.4, prm)
+                lob = True
+            if fl & F_POKE:
+                kick = 1.0
+            if fl & F_RELEASE:  # let the ball go softly before the dribble limit
+                v0, v1, v2, kick, off = _kick_row(px, py, yw, ang[A_OUT, b, i], h, prm[P_RELEASE_POWER], obstacles,
+                                                obstacle_ok, b, i, prm[P_RELEASE_TOLERANCE], 0.3, prm)
+                lob, drib = False, False
+            if fl & F_GO:  # step back from a loose ball pushed near the dribble limit
+                bx, by = ball[b, i, 0], ball[b, i, 1]
+                ax, ay = px - bx, py - by
+                d = max(math.hypot(ax, ay), 1e-9)
+                v0, v1, v2 = _move_row(px, py, yw, bx + 0.9 * (ax / d), by + 0.9 * (ay / d), ang[A_BALL, b, i],
+                                       obstacles, obstacle_ok, b, i, 0.5, 2.5, prm)
+                kick, lob, drib = -1.0, False, False
+            out_vel[b, i, 0], out_vel[b, i, 1], out_vel[b, i, 2] = v0, v1, v2
+            out_kick[b, i] = kick
+            outb[0, b, i], outb[1, b, i] = lob, drib

@@ -1,0 +1,126 @@
+"""The fused Striker (`striker.Striker.command`, agents/cambada/kernels_striker.py) against
+its numpy reference `Striker.command_numpy`, bit for bit: on random inputs (every behaviour,
+the release and the back-off near the dribble limit), and on every call during short games
+(the MSL rules, and partial perception with a lossy radio), so play and the fingerprints
+stay the same."""
+
+import copy
+import types
+
+import numpy as np
+import pytest
+
+import soccer_env
+from agents.cambada import striker as st
+from agents.cambada.params import StrikerParams
+from agents.cambada.passing import PassProtocol
+from soccer_env.config import RobotSpec
+from soccer_env.evaluation import team_actions
+from soccer_env.field import FieldSpec
+
+RNG = np.random.default_rng(11)
+
+
+def _same(a, b) -> None:
+    a, b = np.asarray(a), np.asarray(b)
+    assert a.shape == b.shape and a.dtype == b.dtype
+    assert np.array_equal(a, b, equal_nan=a.dtype.kind == "f")
+
+
+def _both(strk: st.Striker, c, passes, aim, mask, was) -> tuple:
+    """Run `command` and `command_numpy` from the same commitment state; check that the
+    Commands, pass starts, receivers and new states agree. Returns the reference's choice
+    state and outputs."""
+    ref = copy.deepcopy(strk)
+    got = strk.command(c, passes, aim, mask, was)
+    want = ref.command_numpy(c, passes, aim, mask, was)
+    for g, w in ((got[0].vel, want[0].vel), (got[0].kick, want[0].kick), (got[0].lob, want[0].lob),
+                 (got[0].dribble, want[0].dribble), (got[1], want[1]), (got[2], want[2]),
+                 (strk.behaviour, ref.behaviour)):
+        _same(g, w)
+    return ref.behaviour, want
+
+
+def _random_cycle(B: int, n: int, m: int, near_p: float, rng: np.random.Generator):
+    """A stand-in for `cycle.Cycle` with random estimates (team frame, m) on B fields."""
+    f = FieldSpec()
+    pos = rng.uniform([-f.half_length, -f.half_width], [f.half_length, f.half_width], (B, n, 2))
+    ball = pos + rng.normal(0, 0.6, (B, n, 2))
+    opps = pos[:, :, None] + rng.normal(0, 2.0, (B, n, m, 2))
+    opp_known = rng.random((B, n, m)) < 0.85
+    opps = np.where(opp_known[..., None], opps, 1e6)
+    mates = pos[:, None] + rng.normal(0, 0.2, (B, n, n, 2))
+    mate_ok = rng.random((B, n, n)) < 0.9
+    obstacles = np.concatenate([mates, opps], axis=2)
+    obstacle_ok = np.concatenate([mate_ok & ~np.eye(n, dtype=bool)[None], opp_known], axis=2)
+    holding = rng.random((B, n)) < 0.35
+    view = types.SimpleNamespace(pos=pos, yaw=rng.uniform(-4, 4, (B, n)), vel=rng.normal(0, 1.0, (B, n, 3)),
+                                 holding=holding, field=f)
+    wm = types.SimpleNamespace(mates=mates, mate_ok=mate_ok, opps=opps + rng.normal(0, 0.05, opps.shape),
+                               ball=ball, ball_vel=rng.normal(0, 1.5, (B, n, 2)))
+    field_player = np.ones(n, bool)
+    field_player[0] = False
+    return types.SimpleNamespace(view=view, wm=wm, opps=opps, opp_known=opp_known, field_player=field_player,
+                                 goal_counts=rng.random((B, n)) < 0.8, goal_open_own=rng.random((B, n)) < 0.3,
+                                 obstacles=obstacles, obstacle_ok=obstacle_ok,
+                                 near_dribble_limit=rng.random((B, n)) < near_p, B=B, n=n)
+
+
+@pytest.mark.parametrize("params", [StrikerParams(), StrikerParams(tackle=False, shot_range=8.0, poke_angle=60.0)],
+                         ids=["default", "variant"])
+def test_command_random(params):
+    robot = RobotSpec()
+    B, n, m = 40, 5, 5
+    strk = st.Striker(params, robot)
+    strk.reset(B, n)
+    passes = PassProtocol(B, n)
+    seen = np.zeros(7, int)
+    for step in range(60):
+        near_p = (0.0, 0.3)[step % 2]
+        c = _random_cycle(B, n, m, near_p, RNG)
+        if step % 3 == 0:  # aim near the robots: shots, lobs and pokes in range
+            aim = c.view.pos + RNG.normal(0, 5.0, (B, n, 2))
+        else:
+            aim = np.broadcast_to(np.array([FieldSpec().half_length + 0.3, 0.6]), (B, n, 2)).copy()
+        if step % 4 == 0:
+            c.view.holding[:] = False  # nobody holds the ball
+        passes.flag = RNG.integers(0, 4, (B, n)) * (RNG.random((B, n)) < 0.3)
+        mask = RNG.random((B, n)) < 0.7
+        was = RNG.random((B, n)) < 0.7
+        if step % 5 == 0:
+            strk.behaviour = RNG.integers(-1, 6, (B, n))
+        choice, _ = _both(strk, c, passes, aim, mask, was)
+        seen[choice[was] + 1] += 1
+    assert (seen[1:] > 0).all(), seen  # every behaviour chosen
+
+
+@pytest.mark.parametrize("options", [{}, {"sensing": {"fov": 120.0, "range": 9.0, "noise_base": 0.05,
+                                                      "noise_per_m": 0.02, "occlusion": True},
+                                          "radio": {"quality": 0.6, "latency": 0.08}},
+                                     {"rules": {"goal_touches": 0, "dribble_limit": 0.0, "area_rules": False, "kickoff_positions": False}}],
+                         ids=["msl", "sensing", "no_rules"])
+def test_command_matches_numpy_in_play(monkeypatch, options):
+    """Every Striker command in 300 control cycles of CAMBADA vs CAMBADA equals its numpy reference."""
+    calls = {"n": 0, "kick": 0, "start": 0}
+    fast = st.Striker.command
+
+    def checked(self, c, passes, aim, mask, was):
+        ref = copy.deepcopy(self)
+        out = fast(self, c, passes, aim, mask, was)
+        want = ref.command_numpy(c, passes, aim, mask, was)
+        for g, w in ((out[0].vel, want[0].vel), (out[0].kick, want[0].kick), (out[0].lob, want[0].lob),
+                     (out[0].dribble, want[0].dribble), (out[1], want[1]), (out[2], want[2]),
+                     (self.behaviour, ref.behaviour)):
+            _same(g, w)
+        calls["n"] += 1
+        calls["kick"] += int((out[0].kick > 0).sum())
+        calls["start"] += int(out[1].sum())
+        return out
+
+    monkeypatch.setattr(st.Striker, "command", checked)
+    env = soccer_env.vector_env(num_fields=4, team_size=5, opponent="cambada", nthread=1, **options)
+    env.reset(seed=3)
+    act = team_actions(env, "cambada", 4)
+    for _ in range(300):
+        env.step(act())
+    assert calls["n"] > 0 and calls["kick"] > 0, calls
