@@ -12,6 +12,7 @@ import pytest
 
 import soccer_env
 from agents.cambada import striker as st
+from agents.cambada.cycle import Cycle
 from agents.cambada.params import StrikerParams
 from agents.cambada.passing import PassProtocol
 from soccer_env.config import RobotSpec
@@ -41,8 +42,9 @@ def _both(strk: st.Striker, c, passes, aim, mask, was) -> tuple:
     return ref.behaviour, want
 
 
-def _random_cycle(B: int, n: int, m: int, near_p: float, rng: np.random.Generator):
-    """A stand-in for `cycle.Cycle` with random estimates (team frame, m) on B fields."""
+def _random_cycle(B: int, n: int, m: int, rules, rng: np.random.Generator):
+    """A stand-in for `cycle.Cycle` with random estimates (team frame, m) on B fields under
+    ``rules`` (goal_touches, dribble_limit; None: no rules)."""
     f = FieldSpec()
     pos = rng.uniform([-f.half_length, -f.half_width], [f.half_length, f.half_width], (B, n, 2))
     ball = pos + rng.normal(0, 0.6, (B, n, 2))
@@ -55,15 +57,18 @@ def _random_cycle(B: int, n: int, m: int, near_p: float, rng: np.random.Generato
     obstacle_ok = np.concatenate([mate_ok & ~np.eye(n, dtype=bool)[None], opp_known], axis=2)
     holding = rng.random((B, n)) < 0.35
     view = types.SimpleNamespace(pos=pos, yaw=rng.uniform(-4, 4, (B, n)), vel=rng.normal(0, 1.0, (B, n, 3)),
-                                 holding=holding, field=f)
+                                 holding=holding, field=f, touched=rng.random((B, n)) < 0.4,
+                                 carried=rng.uniform(0, 3.5, (B, n)))
     wm = types.SimpleNamespace(mates=mates, mate_ok=mate_ok, opps=opps + rng.normal(0, 0.05, opps.shape),
                                ball=ball, ball_vel=rng.normal(0, 1.5, (B, n, 2)))
     field_player = np.ones(n, bool)
     field_player[0] = False
-    return types.SimpleNamespace(view=view, wm=wm, opps=opps, opp_known=opp_known, field_player=field_player,
-                                 goal_counts=rng.random((B, n)) < 0.8, goal_open_own=rng.random((B, n)) < 0.3,
-                                 obstacles=obstacles, obstacle_ok=obstacle_ok,
-                                 near_dribble_limit=rng.random((B, n)) < near_p, B=B, n=n)
+    c = types.SimpleNamespace(view=view, wm=wm, opps=opps, opp_known=opp_known, field_player=field_player,
+                              goal_open_own=rng.random((B, n)) < 0.3, obstacles=obstacles, obstacle_ok=obstacle_ok,
+                              rules=rules, B=B, n=n)
+    c.goal_counts = Cycle.goal_counts.func(c)  # as the Cycle's (the reference reads them)
+    c.near_dribble_limit = Cycle.near_dribble_limit.func(c)
+    return c
 
 
 @pytest.mark.parametrize("params", [StrikerParams(), StrikerParams(tackle=False, shot_range=8.0, poke_angle=60.0)],
@@ -76,9 +81,10 @@ def test_command_random(params):
     passes = PassProtocol(B, n)
     seen = np.zeros(7, int)
     for step in range(60):
-        near_p = (0.0, 0.3)[step % 2]
-        c = _random_cycle(B, n, m, near_p, RNG)
-        if step % 3 == 0:  # aim near the robots: shots, lobs and pokes in range
+        rules = (None, types.SimpleNamespace(goal_touches=2, dribble_limit=3.0),
+                 types.SimpleNamespace(goal_touches=3, dribble_limit=0.0))[step % 3]
+        c = _random_cycle(B, n, m, rules, RNG)
+        if step % 2 == 0:  # aim near the robots: shots, lobs and pokes in range
             aim = c.view.pos + RNG.normal(0, 5.0, (B, n, 2))
         else:
             aim = np.broadcast_to(np.array([FieldSpec().half_length + 0.3, 0.6]), (B, n, 2)).copy()

@@ -28,7 +28,7 @@ import math
 import numba
 import numpy as np
 
-from agents.cambada.kernels import approach_rows, choose_receiver_rows
+from agents.cambada.kernels import approach_rows
 
 _jit = numba.njit(cache=True, nogil=True, fastmath=False)
 
@@ -40,7 +40,7 @@ SHOOT, PASS, CLEAR, DRIBBLE, CATCH, LOB = 0, 1, 2, 3, 4, 5
  P_FIGHT_ANGLE, P_RELEASE_POWER, P_RELEASE_TOLERANCE, P_BACK_PASS, P_PASS_MIN, P_PASS_MAX, P_PASS_CLEARANCE,
  P_GOAL_X, P_OBSTACLE_RADIUS, P_V_MAX, P_W_MAX, P_TURN_ACCEL, P_ACCEL, P_BALL_TURN_ACCEL, P_BALL_W_MAX,
  P_GRAB_DISTANCE, P_TAN_GRAB, P_FLAT_KICK, P_LOB_KICK, P_MIN_KICK, P_COS_LOB, P_SIN_2LOB, P_KICK_TOLERANCE,
- P_CLEAR_TOLERANCE, P_OFFSETS) = range(32)
+ P_CLEAR_TOLERANCE, P_NEED_TOUCHES, P_DRIBBLE_ON, P_DRIBBLE_LINE, P_BRAKE2, P_OFFSETS) = range(36)
 N_OFFSETS = 11
 """`behaviours.open_direction`'s candidate headings (its default ``candidates``)."""
 N_PARAMS = P_OFFSETS + N_OFFSETS
@@ -60,12 +60,25 @@ def _wrap(a):
     return (a + math.pi) % (2 * math.pi) - math.pi
 
 
+SURE = 1e-9
+"""Relative margin of the squared-distance pre-checks: a squared distance q = dx * dx + dy * dy
+beyond limit^2 (1 + SURE) means hypot(dx, dy) > limit for certain (q and hypot are both
+within a few ulp of the true values), so the exact hypot is skipped without changing any
+comparison's outcome."""
+
+
 @_jit
-def _min_distance(pts, b, i, x, y):
-    """``norm2(pts[b, i] - (x, y)).min(-1)`` with numpy's nan rule (nan if any is nan)."""
+def _min_distance(pts, b, i, x, y, limit):
+    """``norm2(pts[b, i] - (x, y)).min(-1)`` with numpy's nan rule (nan if any is nan), exact
+    when below ``limit``; otherwise some value >= ``limit`` (the callers only compare it with
+    thresholds up to ``limit``)."""
     low = np.inf
+    far = limit * limit * (1 + SURE)
     for k in range(pts.shape[2]):
-        d = math.hypot(pts[b, i, k, 0] - x, pts[b, i, k, 1] - y)
+        dx, dy = pts[b, i, k, 0] - x, pts[b, i, k, 1] - y
+        if dx * dx + dy * dy > far:
+            continue
+        d = math.hypot(dx, dy)
         if math.isnan(d):
             return d
         if d < low:
@@ -79,16 +92,58 @@ def _path_clear(ax, ay, bx, by, obstacles, ok, b, i, clearance):
     obstacles ``obstacles[b, i]`` (with ``ok[b, i]``) at >= ``clearance`` m (beyond 0.3 m)."""
     abx, aby = bx - ax, by - ay
     L = max(math.hypot(abx, aby), 1e-9)
-    ux, uy = abx / L, aby / L
+    return _segment_clear(ax, ay, abx / L, aby / L, L, obstacles, ok, b, i, clearance)
+
+
+@_jit
+def _segment_clear(ax, ay, ux, uy, L, obstacles, ok, b, i, clearance):
+    """No obstacle of ``obstacles[b, i]`` (``ok[b, i]``) nearer than ``clearance`` m to the
+    segment from (ax, ay) along the unit (ux, uy) for L m, beyond 0.3 m from its start."""
+    near = clearance * clearance * (1 + SURE)
     for k in range(ok.shape[2]):
         if not ok[b, i, k]:
             continue
         ox, oy = obstacles[b, i, k, 0], obstacles[b, i, k, 1]
         t = min(max((ox - ax) * ux + (oy - ay) * uy, 0.0), L)
+        if not t > 0.3:
+            continue
         cx, cy = ax + ux * t, ay + uy * t
-        if math.hypot(ox - cx, oy - cy) < clearance and t > 0.3:
+        ex, ey = ox - cx, oy - cy
+        if ex * ex + ey * ey > near:
+            continue
+        if math.hypot(ex, ey) < clearance:
             return False
     return True
+
+
+@_jit
+def _receiver_row(pos, mates, mate_ok, opps, opp_ok, field_player, b, i, ahead, min_distance, max_distance,
+                  clearance):
+    """`kernels.choose_receiver_rows` for robot i of field b (same float operations; the
+    exact distances skipped where a squared distance decides, see `SURE`): the index of
+    the most forward teammate (first of equals) at least ``ahead`` m further in x, between
+    ``min_distance`` and ``max_distance`` m away with a pass line clear of the opponents by
+    ``clearance`` m; -1 none."""
+    ax, ay = pos[b, i, 0], pos[b, i, 1]
+    lo, hi = min_distance * min_distance * (1 - SURE), max_distance * max_distance * (1 + SURE)
+    best, score = -1, -np.inf
+    for j in range(mates.shape[2]):
+        if j == i or not mate_ok[b, i, j] or not field_player[j]:
+            continue
+        mx, my = mates[b, i, j, 0], mates[b, i, j, 1]
+        if not mx > ax + ahead:
+            continue
+        dx, dy = mx - ax, my - ay
+        q = dx * dx + dy * dy
+        if q < lo or q > hi:
+            continue
+        d = math.hypot(dx, dy)
+        if not (d >= min_distance and d <= max_distance):
+            continue
+        L = max(d, 1e-9)
+        if _segment_clear(ax, ay, dx / L, dy / L, L, opps, opp_ok, b, i, clearance) and mx > score:
+            best, score = j, mx
+    return best
 
 
 @_jit
@@ -209,8 +264,8 @@ def _lob_power(distance, prm):
 
 @_jit
 def striker_decide(pos, yaw, hold, mask, was, behaviour, aim, h_aim, opps, opp_ok, mates, mate_ok, wm_opps,
-                   field_player, counts, open_own, obstacles, obstacle_ok, ball, ball_vel, vel, near, flag, prm,
-                   out_vel, out_kick, outb, info, S):
+                   field_player, touched, open_own, obstacles, obstacle_ok, ball, ball_vel, vel, carried, flag,
+                   prm, out_vel, out_kick, outb, info, S):
     """The Striker's decision and most of its command (module doc, step 1).
 
     Inputs (B fields, n robots, m opponents, K obstacles; team frame): pos (B, n, 2) m,
@@ -219,8 +274,9 @@ def striker_decide(pos, yaw, hold, mask, was, behaviour, aim, h_aim, opps, opp_o
     ``was``), aim (B, n, 2) the shot aim, h_aim (B, n) the heading to it (numpy's arctan2),
     opps (B, n, m, 2) / opp_ok (B, n, m) the robots' own opponent estimates (`Cycle.opps`),
     mates (B, n, n, 2) / mate_ok (B, n, n) / wm_opps (B, n, m, 2) the world models',
-    field_player (n,) bool, counts / open_own / near (B, n) bool (`Cycle.goal_counts`,
-    ``goal_open_own``, ``near_dribble_limit``), obstacles (B, n, K, 2) / obstacle_ok
+    field_player (n,) bool, touched (B, n) bool (``view.touched``, read when
+    ``prm[P_NEED_TOUCHES]`` > 1), open_own (B, n) bool (`Cycle.goal_open_own`), carried
+    (B, n) m (``view.carried``, read when ``prm[P_DRIBBLE_ON]``), obstacles (B, n, K, 2) / obstacle_ok
     (B, n, K), ball / ball_vel (B, n, 2) the world models' ball, vel (B, n, 3) the robots'
     velocities, flag (B, n) the pass flags, prm the parameters (``P_*``).
 
@@ -235,11 +291,23 @@ def striker_decide(pos, yaw, hold, mask, was, behaviour, aim, h_aim, opps, opp_o
     pa, ya, ba, bva, aa = np.empty((M, 2)), np.empty(M), np.empty((M, 2)), np.empty((M, 2)), np.empty((M, 2))
     be, oa, oka, ma = np.empty(M), np.empty((M, K, 2)), np.empty((M, K), np.bool_), np.empty(M, np.bool_)
     gd, dball = np.empty((B, n)), np.empty((B, n))
-    rec1, rec2 = np.empty((1, n), np.int64), np.empty((1, n), np.int64)
-    elig = np.empty((1, n), np.bool_)
-    for j in range(n):
-        elig[0, j] = field_player[j]
     anyhold, striker_holds = np.zeros(B, np.bool_), np.zeros(B, np.bool_)
+    counts, near = np.ones((B, n), np.bool_), np.zeros((B, n), np.bool_)
+    need_touches = prm[P_NEED_TOUCHES]
+    for b in range(B):
+        # Cycle.goal_counts: a goal robot i scored now would count (rules.goal_touches).
+        if need_touches > 1:
+            total = 0
+            for i in range(n):
+                if touched[b, i]:
+                    total += 1
+            for i in range(n):
+                counts[b, i] = total + (0 if touched[b, i] else 1) >= need_touches
+        # Cycle.near_dribble_limit: the carry within the margin plus the braking distance.
+        if prm[P_DRIBBLE_ON] > 0:
+            for i in range(n):
+                v = math.hypot(vel[b, i, 0], vel[b, i, 1])
+                near[b, i] = carried[b, i] > prm[P_DRIBBLE_LINE] - v * v / prm[P_BRAKE2]
     need = 0
     for b in range(B):
         lone = False
@@ -250,30 +318,21 @@ def striker_decide(pos, yaw, hold, mask, was, behaviour, aim, h_aim, opps, opp_o
                     striker_holds[b] = True
             if not counts[b, i]:
                 lone = True
-        if striker_holds[b]:  # shot, pass and clearance matter only where a Striker holds the ball
-            choose_receiver_rows(pos[b:b + 1], mates[b:b + 1], mate_ok[b:b + 1], wm_opps[b:b + 1],
-                                 opp_ok[b:b + 1], elig, 0.5, prm[P_PASS_MIN], prm[P_PASS_MAX],
-                                 prm[P_PASS_CLEARANCE], rec1)
-            if lone:  # a goal needs another touch first: passes backwards too
-                choose_receiver_rows(pos[b:b + 1], mates[b:b + 1], mate_ok[b:b + 1], wm_opps[b:b + 1],
-                                     opp_ok[b:b + 1], elig, prm[P_BACK_PASS], prm[P_PASS_MIN], prm[P_PASS_MAX],
-                                     prm[P_PASS_CLEARANCE], rec2)
         for i in range(n):
             px, py = pos[b, i, 0], pos[b, i, 1]
             tx, ty = aim[b, i, 0], aim[b, i, 1]
             g = math.hypot(tx - px, ty - py)
             gd[b, i] = g
             h = hold[b, i]
-            if striker_holds[b]:
-                shot_clear = _path_clear(px, py, tx, ty, opps, opp_ok, b, i, prm[P_SHOT_CLEARANCE])
-                rc = rec1[0, i]
-                if lone and not counts[b, i] and rc < 0:
-                    rc = rec2[0, i]
-                S[S_ESCAPE, b, i] = _open_direction(px, py, yaw[b, i], opps, opp_ok, b, i, h_aim[b, i], prm, 0.6,
-                                                    4.0)
-            else:
-                shot_clear, rc = False, -1
-                S[S_ESCAPE, b, i] = yaw[b, i]
+            shot_clear, rc = False, -1
+            if striker_holds[b]:  # shot, pass and clearance matter only where a Striker holds the ball
+                if h:  # (the shot's path matters only to the holder)
+                    shot_clear = _path_clear(px, py, tx, ty, opps, opp_ok, b, i, prm[P_SHOT_CLEARANCE])
+                rc = _receiver_row(pos, mates, mate_ok, wm_opps, opp_ok, field_player, b, i, 0.5, prm[P_PASS_MIN],
+                                   prm[P_PASS_MAX], prm[P_PASS_CLEARANCE])
+                if lone and not counts[b, i] and rc < 0:  # a goal needs another touch first: passes backwards
+                    rc = _receiver_row(pos, mates, mate_ok, wm_opps, opp_ok, field_player, b, i, prm[P_BACK_PASS],
+                                       prm[P_PASS_MIN], prm[P_PASS_MAX], prm[P_PASS_CLEARANCE])
             info[0, b, i] = rc
             # The behaviour by priority with commitment (Striker._choose, behaviours.arbitrate).
             cnt = counts[b, i]
@@ -281,7 +340,7 @@ def striker_decide(pos, yaw, hold, mask, was, behaviour, aim, h_aim, opps, opp_o
             lob_max = prm[P_EMPTY_LOB] if open_own[b, i] else prm[P_GUARDED_LOB]
             can_lob = h and not can_shoot and g > 4.8 and g < lob_max and cnt
             can_pass = h and rc >= 0 and not can_shoot and not can_lob
-            near_opp = _min_distance(opps, b, i, px, py) < 1.0
+            near_opp = _min_distance(opps, b, i, px, py, 1.0) < 1.0
             pressured = h and near_opp and not can_shoot and not can_pass
             if can_shoot:
                 first = SHOOT
@@ -321,7 +380,7 @@ def striker_decide(pos, yaw, hold, mask, was, behaviour, aim, h_aim, opps, opp_o
             info[1, b, i] = choice
             # The approach to the free ball (Striker._catch), rows for approach_rows.
             bx, by = ball[b, i, 0], ball[b, i, 1]
-            dmin = _min_distance(opps, b, i, bx, by)
+            dmin = _min_distance(opps, b, i, bx, by, 1.5)
             dball[b, i] = dmin
             j = b * n + i
             pa[j, 0], pa[j, 1], ya[j] = px, py, yaw[b, i]
@@ -382,6 +441,7 @@ def striker_decide(pos, yaw, hold, mask, was, behaviour, aim, h_aim, opps, opp_o
             finish = not start and (choice == SHOOT or choice == LOB or choice == CLEAR or release or go)
             for a in range(8):
                 S[a, b, i] = 0.0
+            S[S_ESCAPE, b, i] = yw  # (the open direction only where needed, below)
             if finish:
                 need |= 1
                 if choice == SHOOT:
@@ -394,8 +454,11 @@ def striker_decide(pos, yaw, hold, mask, was, behaviour, aim, h_aim, opps, opp_o
                         * prm[P_COS_LOB]
                     S[A_LOB, b, i] = math.sin(h_aim[b, i]) * sp - vel[b, i, 1]
                     S[4 + A_LOB, b, i] = math.cos(h_aim[b, i]) * sp - vel[b, i, 0]
-                if choice == CLEAR or release:
-                    e = S[S_ESCAPE, b, i]
+                if choice == CLEAR or release:  # the open direction (behaviours.open_direction)
+                    e = yw
+                    if striker_holds[b]:
+                        e = _open_direction(px, py, yw, opps, opp_ok, b, i, h_aim[b, i], prm, 0.6, 4.0)
+                    S[S_ESCAPE, b, i] = e
                     S[A_OUT, b, i] = (py + 5.0 * math.sin(e)) - py
                     S[4 + A_OUT, b, i] = (px + 5.0 * math.cos(e)) - px
                     if choice == CLEAR:

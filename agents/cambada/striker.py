@@ -21,7 +21,7 @@ import numpy as np
 
 from agents.cambada import behaviours as bh
 from agents.cambada import kernels_striker as ks
-from agents.cambada.cycle import Cycle
+from agents.cambada.cycle import DRIBBLE_BRAKING, DRIBBLE_MARGIN, Cycle
 from agents.cambada.geometry import norm2
 from agents.cambada.kernels import shot_aim_rows
 from agents.cambada.params import StrikerParams
@@ -109,14 +109,17 @@ class Striker:
         B, n = yaw.shape
         d = aim - pos
         h_aim = np.arctan2(d[..., 1], d[..., 0])
-        prm = self._params(view.field.half_length, passes)
+        r = c.rules
+        prm = self._params(view.field.half_length, passes, r, n)
         out_vel, out_kick = np.empty((B, n, 3)), np.empty((B, n))
         outb, info, S = np.empty((3, B, n), bool), np.empty((3, B, n), np.int64), np.empty((9, B, n))
         hold = view.holding
         need = ks.striker_decide(pos, yaw, hold, mask, was_striker, self.behaviour, aim, h_aim, c.opps, c.opp_known,
-                                 wm.mates, wm.mate_ok, wm.opps, c.field_player, c.goal_counts, c.goal_open_own,
-                                 c.obstacles, c.obstacle_ok, wm.ball, wm.ball_vel, vel, c.near_dribble_limit,
-                                 passes.flag, prm, out_vel, out_kick, outb, info, S)
+                                 wm.mates, wm.mate_ok, wm.opps, c.field_player,
+                                 np.asarray(view.touched, bool) if prm[ks.P_NEED_TOUCHES] > 1 else hold,
+                                 c.goal_open_own, c.obstacles, c.obstacle_ok, wm.ball, wm.ball_vel, vel,
+                                 view.carried if prm[ks.P_DRIBBLE_ON] else out_kick, passes.flag, prm, out_vel,
+                                 out_kick, outb, info, S)
         if need:  # the kicks' and moves' headings by numpy's arctan2, then the rest compiled
             ang = np.arctan2(S[:4], S[4:8])
             face_clear = ang[ks.A_OUT]
@@ -127,9 +130,13 @@ class Striker:
                               out_vel, out_kick, outb)
         return bh.Command(out_vel, out_kick, outb[0], outb[1]), outb[2], info[0]
 
-    def _params(self, half_length: float, passes: PassProtocol) -> np.ndarray:
-        """The parameter vector of `kernels_striker` (its ``P_*`` layout), cached."""
-        key = (float(half_length), passes.min_distance, passes.max_distance, passes.clearance)
+    def _params(self, half_length: float, passes: PassProtocol, rules, n: int) -> np.ndarray:
+        """The parameter vector of `kernels_striker` (its ``P_*`` layout), cached. The goal
+        touches needed and the dribble limit's margin as `cycle.Cycle.goal_counts` and
+        ``near_dribble_limit`` (the kernel computes those)."""
+        need = 0 if rules is None else min(rules.goal_touches, n)
+        limit = 0.0 if rules is None else rules.dribble_limit
+        key = (float(half_length), passes.min_distance, passes.max_distance, passes.clearance, need, limit)
         if self._prm_key != key:
             p, rb = self.p, self.robot
             offsets = np.linspace(-np.radians(100), np.radians(100), ks.N_OFFSETS)  # open_direction's candidates
@@ -139,7 +146,8 @@ class Striker:
                    bh.OBSTACLE_RADIUS + rb.radius + 0.35, rb.max_speed, rb.max_turn_rate, rb.max_turn_accel,
                    rb.max_accel, rb.ball_max_turn_accel, rb.ball_max_turn_rate, rb.grab_distance,
                    np.tan(rb.grab_angle), rb.flat_kick_speed, rb.lob_kick_speed, rb.min_kick_speed,
-                   np.cos(rb.lob_angle), np.sin(2 * rb.lob_angle), bh.KICK_TOLERANCE, np.radians(15)]
+                   np.cos(rb.lob_angle), np.sin(2 * rb.lob_angle), bh.KICK_TOLERANCE, np.radians(15), need,
+                   1.0 if limit > 0 else 0.0, limit - DRIBBLE_MARGIN, 2 * DRIBBLE_BRAKING]
             assert len(top) == ks.P_OFFSETS
             self._prm = np.array(top + list(offsets), float)
             self._prm_key = key
