@@ -321,9 +321,10 @@ def striker_decide(pos, yaw, hold, mask, was, behaviour, aim, h_aim, opps, opp_o
         for i in range(n):
             px, py = pos[b, i, 0], pos[b, i, 1]
             tx, ty = aim[b, i, 0], aim[b, i, 1]
-            g = math.hypot(tx - px, ty - py)
-            gd[b, i] = g
             h = hold[b, i]
+            # The distance to the aim (needed by the holder; -1: not computed).
+            g = math.hypot(tx - px, ty - py) if h else -1.0
+            gd[b, i] = g
             shot_clear, rc = False, -1
             if striker_holds[b]:  # shot, pass and clearance matter only where a Striker holds the ball
                 if h:  # (the shot's path matters only to the holder)
@@ -340,7 +341,7 @@ def striker_decide(pos, yaw, hold, mask, was, behaviour, aim, h_aim, opps, opp_o
             lob_max = prm[P_EMPTY_LOB] if open_own[b, i] else prm[P_GUARDED_LOB]
             can_lob = h and not can_shoot and g > 4.8 and g < lob_max and cnt
             can_pass = h and rc >= 0 and not can_shoot and not can_lob
-            near_opp = _min_distance(opps, b, i, px, py, 1.0) < 1.0
+            near_opp = h and _min_distance(opps, b, i, px, py, 1.0) < 1.0
             pressured = h and near_opp and not can_shoot and not can_pass
             if can_shoot:
                 first = SHOOT
@@ -380,22 +381,24 @@ def striker_decide(pos, yaw, hold, mask, was, behaviour, aim, h_aim, opps, opp_o
             info[1, b, i] = choice
             # The approach to the free ball (Striker._catch), rows for approach_rows.
             bx, by = ball[b, i, 0], ball[b, i, 1]
-            dmin = _min_distance(opps, b, i, bx, by, 1.5)
+            moving = mask[b, i] and not h
+            # The opponents' nearest approach to the ball (needed by the moving robots; -1: not computed).
+            dmin = _min_distance(opps, b, i, bx, by, 1.5) if moving else -1.0
             dball[b, i] = dmin
             j = b * n + i
             pa[j, 0], pa[j, 1], ya[j] = px, py, yaw[b, i]
             ba[j, 0], ba[j, 1] = bx, by
             bva[j, 0], bva[j, 1] = ball_vel[b, i, 0], ball_vel[b, i, 1]
             aa[j, 0], aa[j, 1] = tx, ty
-            be[j] = 0.0 if dmin < 1.5 else 0.5
-            ma[j] = mask[b, i] and not h
+            be[j] = 0.0 if moving and dmin < 1.5 else 0.5
+            ma[j] = moving
             for k in range(K):
                 oa[j, k, 0], oa[j, k, 1] = obstacles[b, i, k, 0], obstacles[b, i, k, 1]
                 oka[j, k] = obstacle_ok[b, i, k]
     if prm[P_TACKLE] > 0:  # a ball an opponent holds is approached straight, facing it
         for b in range(B):
             for i in range(n):
-                if dball[b, i] < 0.42 and not anyhold[b]:
+                if dball[b, i] >= 0 and dball[b, i] < 0.42 and not anyhold[b]:
                     j = b * n + i
                     px, py = pos[b, i, 0], pos[b, i, 1]
                     qx, qy = ball[b, i, 0] - px, ball[b, i, 1] - py
@@ -405,6 +408,7 @@ def striker_decide(pos, yaw, hold, mask, was, behaviour, aim, h_aim, opps, opp_o
     approach_rows(pa, ya, ba, bva, aa, be, oa, oka, ma, prm[P_OBSTACLE_RADIUS], prm[P_V_MAX], prm[P_W_MAX],
                   prm[P_TURN_ACCEL], prm[P_ACCEL], av, ad)
     tan_grab, grab = prm[P_TAN_GRAB], prm[P_GRAB_DISTANCE]
+    grab_far = grab * grab * (1 + SURE)
     for b in range(B):
         for i in range(n):
             j = b * n + i
@@ -422,16 +426,23 @@ def striker_decide(pos, yaw, hold, mask, was, behaviour, aim, h_aim, opps, opp_o
             # Poke: a loose ball in the kick zone kicked at once (Striker.poke).
             bx, by = ball[b, i, 0], ball[b, i, 1]
             rx, ry = bx - px, by - py
-            c, s = math.cos(yw), math.sin(yw)
-            fwd = c * rx + s * ry
-            side = -s * rx + c * ry
-            in_zone = fwd > 0 and math.hypot(fwd, side) < grab and abs(side) < fwd * tan_grab
-            toward = abs(_wrap(h_aim[b, i] - yw)) < prm[P_POKE_ANGLE]
-            poke = not h and in_zone and toward and g < rng + 4 and counts[b, i]
-            if poke:
-                poke = _path_clear(px, py, aim[b, i, 0], aim[b, i, 1], opps, opp_ok, b, i, 0.3)
-            fight = dball[b, i] < prm[P_FIGHT_DISTANCE]
-            poke = poke or (in_zone and fight and abs(_wrap(yw)) < prm[P_FIGHT_ANGLE] and not h)
+            in_zone = False
+            if not h and not rx * rx + ry * ry > grab_far:  # (beyond: out of the kick zone for certain)
+                c, s = math.cos(yw), math.sin(yw)
+                fwd = c * rx + s * ry
+                side = -s * rx + c * ry
+                in_zone = fwd > 0 and math.hypot(fwd, side) < grab and abs(side) < fwd * tan_grab
+            poke = False
+            if in_zone:  # (and not holding)
+                toward = abs(_wrap(h_aim[b, i] - yw)) < prm[P_POKE_ANGLE]
+                if toward and counts[b, i]:
+                    if g < 0:
+                        g = math.hypot(aim[b, i, 0] - px, aim[b, i, 1] - py)
+                    poke = g < rng + 4 and _path_clear(px, py, aim[b, i, 0], aim[b, i, 1], opps, opp_ok, b, i, 0.3)
+                dmin = dball[b, i]
+                if dmin < 0:
+                    dmin = _min_distance(opps, b, i, bx, by, 1.5)
+                poke = poke or (dmin < prm[P_FIGHT_DISTANCE] and abs(_wrap(yw)) < prm[P_FIGHT_ANGLE])
             if poke:
                 kick = 1.0
             release = mask[b, i] and h and near[b, i] and choice != SHOOT and choice != LOB and choice != PASS
