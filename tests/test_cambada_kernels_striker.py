@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 import soccer_env
+from agents.cambada import kernels_striker as ks
 from agents.cambada import striker as st
 from agents.cambada.cycle import Cycle
 from agents.cambada.params import StrikerParams
@@ -73,8 +74,18 @@ def _random_cycle(B: int, n: int, m: int, rules, rng: np.random.Generator):
 
 @pytest.mark.parametrize("params", [StrikerParams(), StrikerParams(tackle=False, shot_range=8.0, poke_angle=60.0)],
                          ids=["default", "variant"])
-def test_command_random(params):
+def test_command_random(monkeypatch, params):
     robot = RobotSpec()
+    flags = np.zeros(6, int)
+    decide = ks.striker_decide
+
+    def spy(*a):
+        out = decide(*a)
+        fl = a[-2][2][a[3]]  # the flags of the Strikers
+        flags[:] += [((fl >> k) & 1).sum() for k in range(6)]
+        return out
+
+    monkeypatch.setattr(ks, "striker_decide", spy)
     B, n, m = 40, 5, 5
     strk = st.Striker(params, robot)
     strk.reset(B, n)
@@ -98,6 +109,7 @@ def test_command_random(params):
         choice, _ = _both(strk, c, passes, aim, mask, was)
         seen[choice[was] + 1] += 1
     assert (seen[1:] > 0).all(), seen  # every behaviour chosen
+    assert (flags[:3] > 0).all(), flags  # pokes, releases and back-offs
 
 
 @pytest.mark.parametrize("options", [{}, {"sensing": {"fov": 120.0, "range": 9.0, "noise_base": 0.05,
@@ -107,7 +119,7 @@ def test_command_random(params):
                          ids=["msl", "sensing", "no_rules"])
 def test_command_matches_numpy_in_play(monkeypatch, options):
     """Every Striker command in 300 control cycles of CAMBADA vs CAMBADA equals its numpy reference."""
-    calls = {"n": 0, "kick": 0, "start": 0}
+    calls = {"n": 0, "kick": 0}
     fast = st.Striker.command
 
     def checked(self, c, passes, aim, mask, was):
@@ -120,7 +132,6 @@ def test_command_matches_numpy_in_play(monkeypatch, options):
             _same(g, w)
         calls["n"] += 1
         calls["kick"] += int((out[0].kick > 0).sum())
-        calls["start"] += int(out[1].sum())
         return out
 
     monkeypatch.setattr(st.Striker, "command", checked)
