@@ -81,7 +81,7 @@ def test_command_random(monkeypatch, params):
 
     def spy(*a):
         out = decide(*a)
-        fl = a[-2][2][a[3]]  # the flags of the Strikers
+        fl = a[-3][ks.I_FLAGS][a[3]]  # the flags of the Strikers
         flags[:] += [((fl >> k) & 1).sum() for k in range(6)]
         return out
 

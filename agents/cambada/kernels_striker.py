@@ -49,9 +49,11 @@ N_PARAMS = P_OFFSETS + N_OFFSETS
 F_POKE, F_RELEASE, F_GO, F_FINISH, F_MASK_HOLD, F_FIELD = 1, 2, 4, 8, 16, 32
 """F_FIELD: a Striker holds the ball on the robot's field (elsewhere shots, lobs and clearances
 are not computed: `striker.on_fields` gives a Command that stands still)."""
-# Rows of the scratch ``S`` (9, B, n): arctan2 arguments (y in 0-3, x in 4-7) and the escape heading.
-A_SHOOT, A_LOB, A_OUT, A_BALL = 0, 1, 2, 3
-S_ESCAPE = 8
+# Rows of ``info`` (7, B, n): the receiver, the behaviour chosen, the flags, and the slots in
+# ``P`` (numpy's arctan2 of P[0] over P[1]) of the kick's aim (shot or lob), of the heading to
+# the open direction's point (clearance, release) and to the ball (back-off), and the
+# clearance's entry in P[2:5] (the robot's velocity y, x and the open direction).
+I_RECEIVER, I_CHOICE, I_FLAGS, I_KICK, I_OUT, I_BALL, I_CLEAR = range(7)
 
 
 @_jit
@@ -265,7 +267,7 @@ def _lob_power(distance, prm):
 @_jit
 def striker_decide(pos, yaw, hold, mask, was, behaviour, aim, h_aim, opps, opp_ok, mates, mate_ok, wm_opps,
                    field_player, touched, open_own, obstacles, obstacle_ok, ball, ball_vel, vel, carried, flag,
-                   prm, out_vel, out_kick, outb, info, S):
+                   prm, out_vel, out_kick, outb, info, P, CI):
     """The Striker's decision and most of its command (module doc, step 1).
 
     Inputs (B fields, n robots, m opponents, K obstacles; team frame): pos (B, n, 2) m,
@@ -281,9 +283,11 @@ def striker_decide(pos, yaw, hold, mask, was, behaviour, aim, h_aim, opps, opp_o
     velocities, flag (B, n) the pass flags, prm the parameters (``P_*``).
 
     Writes out_vel (B, n, 3), out_kick (B, n), outb (3, B, n) bool (lob, dribbler, pass
-    start), info (3, B, n) (receiver, behaviour chosen, flags ``F_*``) and S (9, B, n)
-    (module constants ``A_*``, ``S_ESCAPE``). Returns 1 when some row needs
-    `striker_finish`, plus 2 when one of them clears the ball."""
+    start), info (7, B, n) (``I_*``: receiver, behaviour chosen, flags ``F_*``, slots) and,
+    for the rows `striker_finish` completes, the packed P (5, 3 B n) and CI (B n,) (``I_*``:
+    the arctan2 arguments in P[0] (y) and P[1] (x); per clearance the slot of its point's
+    heading CI, its robot's velocity P[2] (y), P[3] (x) m/s and open direction P[4] rad).
+    Returns (R, Rc): the slots and clearances used (R = 0: no row needs `striker_finish`)."""
     B, n = yaw.shape
     K = obstacles.shape[2]
     M = B * n
@@ -308,7 +312,7 @@ def striker_decide(pos, yaw, hold, mask, was, behaviour, aim, h_aim, opps, opp_o
             for i in range(n):
                 v = math.hypot(vel[b, i, 0], vel[b, i, 1])
                 near[b, i] = carried[b, i] > prm[P_DRIBBLE_LINE] - v * v / prm[P_BRAKE2]
-    need = 0
+    R, Rc = 0, 0
     for b in range(B):
         lone = False
         for i in range(n):
@@ -334,7 +338,7 @@ def striker_decide(pos, yaw, hold, mask, was, behaviour, aim, h_aim, opps, opp_o
                 if lone and not counts[b, i] and rc < 0:  # a goal needs another touch first: passes backwards
                     rc = _receiver_row(pos, mates, mate_ok, wm_opps, opp_ok, field_player, b, i, prm[P_BACK_PASS],
                                        prm[P_PASS_MIN], prm[P_PASS_MAX], prm[P_PASS_CLEARANCE])
-            info[0, b, i] = rc
+            info[I_RECEIVER, b, i] = rc
             # The behaviour by priority with commitment (Striker._choose, behaviours.arbitrate).
             cnt = counts[b, i]
             can_shoot = h and g < rng and shot_clear and cnt
@@ -378,7 +382,7 @@ def striker_decide(pos, yaw, hold, mask, was, behaviour, aim, h_aim, opps, opp_o
                 choice = first if first < 6 else -1
             if was[b, i]:
                 behaviour[b, i] = choice
-            info[1, b, i] = choice
+            info[I_CHOICE, b, i] = choice
             # The approach to the free ball (Striker._catch), rows for approach_rows.
             bx, by = ball[b, i, 0], ball[b, i, 1]
             moving = mask[b, i] and not h
@@ -413,7 +417,7 @@ def striker_decide(pos, yaw, hold, mask, was, behaviour, aim, h_aim, opps, opp_o
         for i in range(n):
             j = b * n + i
             px, py, yw = pos[b, i, 0], pos[b, i, 1], yaw[b, i]
-            h, choice, g = hold[b, i], info[1, b, i], gd[b, i]
+            h, choice, g = hold[b, i], info[I_CHOICE, b, i], gd[b, i]
             start = choice == PASS and flag[b, i] == 0
             v0, v1, v2, kick, lob, drib = av[j, 0], av[j, 1], av[j, 2], -1.0, False, ad[j]
             c0, c1, c2 = 0.0, 0.0, 0.0
@@ -450,64 +454,65 @@ def striker_decide(pos, yaw, hold, mask, was, behaviour, aim, h_aim, opps, opp_o
             if start:  # the protocol takes over from the next cycle; meanwhile carry
                 v0, v1, v2, kick, lob, drib = c0, c1, c2, -1.0, False, True
             finish = not start and (choice == SHOOT or choice == LOB or choice == CLEAR or release or go)
-            for a in range(8):
-                S[a, b, i] = 0.0
-            S[S_ESCAPE, b, i] = yw  # (the open direction only where needed, below)
             if finish:
-                need |= 1
-                if choice == SHOOT:
-                    sp = prm[P_MIN_KICK] + 1.0 * (prm[P_FLAT_KICK] - prm[P_MIN_KICK])
-                    S[A_SHOOT, b, i] = math.sin(h_aim[b, i]) * sp - vel[b, i, 1]
-                    S[4 + A_SHOOT, b, i] = math.cos(h_aim[b, i]) * sp - vel[b, i, 0]
-                elif choice == LOB:
-                    p = _lob_power(g - 1.0, prm)
-                    sp = (prm[P_MIN_KICK] + min(max(p, 0.0), 1.0) * (prm[P_LOB_KICK] - prm[P_MIN_KICK])) \
-                        * prm[P_COS_LOB]
-                    S[A_LOB, b, i] = math.sin(h_aim[b, i]) * sp - vel[b, i, 1]
-                    S[4 + A_LOB, b, i] = math.cos(h_aim[b, i]) * sp - vel[b, i, 0]
+                if choice == SHOOT or choice == LOB:  # the kick's heading: at the aim less the own motion
+                    if choice == SHOOT:
+                        sp = prm[P_MIN_KICK] + 1.0 * (prm[P_FLAT_KICK] - prm[P_MIN_KICK])
+                    else:
+                        p = _lob_power(g - 1.0, prm)
+                        sp = (prm[P_MIN_KICK] + min(max(p, 0.0), 1.0) * (prm[P_LOB_KICK] - prm[P_MIN_KICK])) \
+                            * prm[P_COS_LOB]
+                    P[0, R] = math.sin(h_aim[b, i]) * sp - vel[b, i, 1]
+                    P[1, R] = math.cos(h_aim[b, i]) * sp - vel[b, i, 0]
+                    info[I_KICK, b, i] = R
+                    R += 1
                 if choice == CLEAR or release:  # the open direction (behaviours.open_direction)
                     e = yw
                     if striker_holds[b]:
                         e = _open_direction(px, py, yw, opps, opp_ok, b, i, h_aim[b, i], prm, 0.6, 4.0)
-                    S[S_ESCAPE, b, i] = e
-                    S[A_OUT, b, i] = (py + 5.0 * math.sin(e)) - py
-                    S[4 + A_OUT, b, i] = (px + 5.0 * math.cos(e)) - px
+                    P[0, R] = (py + 5.0 * math.sin(e)) - py
+                    P[1, R] = (px + 5.0 * math.cos(e)) - px
+                    info[I_OUT, b, i] = R
                     if choice == CLEAR:
-                        need |= 2
+                        CI[Rc] = R
+                        P[2, Rc], P[3, Rc], P[4, Rc] = vel[b, i, 1], vel[b, i, 0], e
+                        info[I_CLEAR, b, i] = Rc
+                        Rc += 1
+                    R += 1
                 if go:
-                    S[A_BALL, b, i] = by - py
-                    S[4 + A_BALL, b, i] = bx - px
+                    P[0, R], P[1, R] = by - py, bx - px
+                    info[I_BALL, b, i] = R
+                    R += 1
             out_vel[b, i, 0], out_vel[b, i, 1], out_vel[b, i, 2] = v0, v1, v2
             out_kick[b, i] = kick
             outb[0, b, i], outb[1, b, i], outb[2, b, i] = lob, drib, start
-            info[2, b, i] = ((F_POKE if poke else 0) | (F_RELEASE if release else 0) | (F_GO if go else 0)
+            info[I_FLAGS, b, i] = ((F_POKE if poke else 0) | (F_RELEASE if release else 0) | (F_GO if go else 0)
                              | (F_FINISH if finish else 0) | (F_MASK_HOLD if mask[b, i] and h else 0)
                              | (F_FIELD if striker_holds[b] else 0))
-    return need
+    return R, Rc
 
 
 @_jit
-def striker_finish(pos, yaw, hold, aim, ball, obstacles, obstacle_ok, ang, face_clear, info, S, prm, out_vel,
+def striker_finish(pos, yaw, hold, aim, ball, obstacles, obstacle_ok, ang, face_clear, info, P, prm, out_vel,
                    out_kick, outb):
-    """The rows `striker_decide` marked (module doc, step 2): ang (4, B, n) numpy's arctan2
-    of its arguments in ``S`` (rad), face_clear (B, n) the clearance's kick heading (rad,
-    numpy's; read only for clearances); the other arrays as there. Updates out_vel,
-    out_kick and outb's lob and dribbler rows in place."""
+    """The rows `striker_decide` marked (module doc, step 2): ang (R,) numpy's arctan2 of its
+    slots (rad), face_clear (Rc,) the clearances' kick headings (rad, numpy's); the other
+    arrays as there. Updates out_vel, out_kick and outb's lob and dribbler rows in place."""
     B, n = yaw.shape
     for b in range(B):
         for i in range(n):
-            fl = info[2, b, i]
+            fl = info[I_FLAGS, b, i]
             if not fl & F_FINISH:
                 continue
-            choice = info[1, b, i]
+            choice = info[I_CHOICE, b, i]
             px, py, yw, h = pos[b, i, 0], pos[b, i, 1], yaw[b, i], hold[b, i]
             v0, v1, v2, kick = out_vel[b, i, 0], out_vel[b, i, 1], out_vel[b, i, 2], out_kick[b, i]
             lob, drib = outb[0, b, i], outb[1, b, i]
-            e = S[S_ESCAPE, b, i]
             if (choice == CLEAR or choice == SHOOT or choice == LOB) and not fl & F_FIELD:
                 v0, v1, v2, kick, lob, drib = 0.0, 0.0, 0.0, -1.0, False, False
             elif choice == CLEAR:  # kick towards the open direction; until possible carry the ball there
-                v0, v1, v2, kick, drib = _kick_row(px, py, yw, face_clear[b, i], h, 0.8, obstacles, obstacle_ok,
+                e = P[4, info[I_CLEAR, b, i]]
+                v0, v1, v2, kick, drib = _kick_row(px, py, yw, face_clear[info[I_CLEAR, b, i]], h, 0.8, obstacles, obstacle_ok,
                                                    b, i, prm[P_CLEAR_TOLERANCE], 0.6, prm)
                 lob = False
                 if not kick > 0:
@@ -517,25 +522,25 @@ def striker_finish(pos, yaw, hold, aim, ball, obstacles, obstacle_ok, ang, face_
                     else:
                         v0, v1 = 0.0, 0.0
             elif choice == SHOOT:
-                v0, v1, v2, kick, drib = _kick_row(px, py, yw, ang[A_SHOOT, b, i], h, 1.0, obstacles, obstacle_ok,
+                v0, v1, v2, kick, drib = _kick_row(px, py, yw, ang[info[I_KICK, b, i]], h, 1.0, obstacles, obstacle_ok,
                                                    b, i, prm[P_KICK_TOLERANCE], 1.0, prm)
                 lob = False
             elif choice == LOB:
                 p = _lob_power(math.hypot(aim[b, i, 0] - px, aim[b, i, 1] - py) - 1.0, prm)
-                v0, v1, v2, kick, drib = _kick_row(px, py, yw, ang[A_LOB, b, i], h, p, obstacles, obstacle_ok,
+                v0, v1, v2, kick, drib = _kick_row(px, py, yw, ang[info[I_KICK, b, i]], h, p, obstacles, obstacle_ok,
                                                    b, i, prm[P_KICK_TOLERANCE], 0.4, prm)
                 lob = True
             if fl & F_POKE:
                 kick = 1.0
             if fl & F_RELEASE:  # let the ball go softly before the dribble limit
-                v0, v1, v2, kick, off = _kick_row(px, py, yw, ang[A_OUT, b, i], h, prm[P_RELEASE_POWER], obstacles,
+                v0, v1, v2, kick, off = _kick_row(px, py, yw, ang[info[I_OUT, b, i]], h, prm[P_RELEASE_POWER], obstacles,
                                                 obstacle_ok, b, i, prm[P_RELEASE_TOLERANCE], 0.3, prm)
                 lob, drib = False, False
             if fl & F_GO:  # step back from a loose ball pushed near the dribble limit
                 bx, by = ball[b, i, 0], ball[b, i, 1]
                 ax, ay = px - bx, py - by
                 d = max(math.hypot(ax, ay), 1e-9)
-                v0, v1, v2 = _move_row(px, py, yw, bx + 0.9 * (ax / d), by + 0.9 * (ay / d), ang[A_BALL, b, i],
+                v0, v1, v2 = _move_row(px, py, yw, bx + 0.9 * (ax / d), by + 0.9 * (ay / d), ang[info[I_BALL, b, i]],
                                        obstacles, obstacle_ok, b, i, 0.5, 2.5, prm)
                 kick, lob, drib = -1.0, False, False
             out_vel[b, i, 0], out_vel[b, i, 1], out_vel[b, i, 2] = v0, v1, v2

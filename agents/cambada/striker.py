@@ -112,23 +112,25 @@ class Striker:
         r = c.rules
         prm = self._params(view.field.half_length, passes, r, n)
         out_vel, out_kick = np.empty((B, n, 3)), np.empty((B, n))
-        outb, info, S = np.empty((3, B, n), bool), np.empty((3, B, n), np.int64), np.empty((9, B, n))
+        outb, info = np.empty((3, B, n), bool), np.empty((7, B, n), np.int64)
+        P, CI = np.empty((5, 3 * B * n)), np.empty(B * n, np.int64)
         hold = view.holding
-        need = ks.striker_decide(pos, yaw, hold, mask, was_striker, self.behaviour, aim, h_aim, c.opps, c.opp_known,
-                                 wm.mates, wm.mate_ok, wm.opps, c.field_player,
-                                 np.asarray(view.touched, bool) if prm[ks.P_NEED_TOUCHES] > 1 else hold,
-                                 c.goal_open_own, c.obstacles, c.obstacle_ok, wm.ball, wm.ball_vel, vel,
-                                 view.carried if prm[ks.P_DRIBBLE_ON] else out_kick, passes.flag, prm, out_vel,
-                                 out_kick, outb, info, S)
-        if need:  # the kicks' and moves' headings by numpy's arctan2, then the rest compiled
-            ang = np.arctan2(S[:4], S[4:8])
-            face_clear = ang[ks.A_OUT]
-            if need & 2:  # a clearance: the heading that sends the ball there with the robot's motion
+        R, Rc = ks.striker_decide(pos, yaw, hold, mask, was_striker, self.behaviour, aim, h_aim, c.opps, c.opp_known,
+                                  wm.mates, wm.mate_ok, wm.opps, c.field_player,
+                                  np.asarray(view.touched, bool) if prm[ks.P_NEED_TOUCHES] > 1 else hold,
+                                  c.goal_open_own, c.obstacles, c.obstacle_ok, wm.ball, wm.ball_vel, vel,
+                                  view.carried if prm[ks.P_DRIBBLE_ON] else out_kick, passes.flag, prm, out_vel,
+                                  out_kick, outb, info, P, CI)
+        if R:  # the kicks' and moves' headings by numpy's arctan2, then the rest compiled
+            ang = np.arctan2(P[0, :R], P[1, :R])
+            face_clear = ang
+            if Rc:  # the clearances: the heading that sends the ball there with the robot's motion
                 sp = prm[ks.P_MIN_KICK] + 0.8 * (prm[ks.P_FLAT_KICK] - prm[ks.P_MIN_KICK])
-                face_clear = np.arctan2(np.sin(face_clear) * sp - vel[..., 1], np.cos(face_clear) * sp - vel[..., 0])
-            ks.striker_finish(pos, yaw, hold, aim, wm.ball, c.obstacles, c.obstacle_ok, ang, face_clear, info, S, prm,
+                out = ang[CI[:Rc]]
+                face_clear = np.arctan2(np.sin(out) * sp - P[2, :Rc], np.cos(out) * sp - P[3, :Rc])
+            ks.striker_finish(pos, yaw, hold, aim, wm.ball, c.obstacles, c.obstacle_ok, ang, face_clear, info, P, prm,
                               out_vel, out_kick, outb)
-        return bh.Command(out_vel, out_kick, outb[0], outb[1]), outb[2], info[0]
+        return bh.Command(out_vel, out_kick, outb[0], outb[1]), outb[2], info[ks.I_RECEIVER]
 
     def _params(self, half_length: float, passes: PassProtocol, rules, n: int) -> np.ndarray:
         """The parameter vector of `kernels_striker` (its ``P_*`` layout), cached. The goal
