@@ -115,7 +115,8 @@ def test_command_random(monkeypatch, params):
 @pytest.mark.parametrize("options", [{}, {"sensing": {"fov": 120.0, "range": 9.0, "noise_base": 0.05,
                                                       "noise_per_m": 0.02, "occlusion": True},
                                           "radio": {"quality": 0.6, "latency": 0.08}},
-                                     {"rules": {"goal_touches": 0, "dribble_limit": 0.0, "area_rules": False, "kickoff_positions": False}}],
+                                     {"rules": {"goal_touches": 0, "dribble_limit": 0.0, "area_rules": False,
+                                                "kickoff_positions": False}}],
                          ids=["msl", "sensing", "no_rules"])
 def test_command_matches_numpy_in_play(monkeypatch, options):
     """Every Striker command in 300 control cycles of CAMBADA vs CAMBADA equals its numpy reference."""

@@ -1,24 +1,30 @@
 """Compiled (numba) kernels of the Striker behaviour (`striker.Striker.command`), fused.
 
 `Striker.command_numpy` (the reference) makes ~100 numpy calls on (B, n) arrays per cycle;
-here the whole behaviour is two kernel calls with one numpy ``arctan2`` between them
-(`Striker.command`):
+here the whole behaviour is at most two kernel calls with numpy's ``arctan2`` between them
+(`Striker.command`; before them one ``arctan2``, the heading to the aim):
 
-1. `striker_decide`: per field and robot the shot path check, the pass receivers (the
-   existing `kernels.choose_receiver_rows`), the open direction of a clearance, the
-   behaviour by priority with commitment (`behaviours.arbitrate`), the approach to the
-   free ball (the existing `kernels.approach_rows`), the dribble, the poke and the pass
-   start; the rows whose command needs a heading not yet known (a shot, lob, clearance,
-   release or back-off: numpy's ``arctan2``, see `kernels`) are marked and their
-   ``arctan2`` arguments written;
+1. `striker_decide`: per field and robot `cycle.Cycle.goal_counts` and
+   ``near_dribble_limit``, the shot path check, the pass receivers (as
+   `kernels.choose_receiver_rows`), the behaviour by priority with commitment
+   (`behaviours.arbitrate`), the approach to the free ball (the existing
+   `kernels.approach_rows`), the dribble (as `kernels.move_rows`), the poke, the pass start
+   and, for a clearance or release, the open direction (`behaviours.open_direction`). The
+   rows whose command needs a heading not yet known (a shot, lob, clearance, release or
+   back-off) are marked and their ``arctan2`` arguments packed; none: done;
 2. `striker_finish`: those rows' kicks (as `kernels.kick_rows`), escape carry, release and
-   back-off moves (as `kernels.move_rows`), from the headings numpy computed.
+   back-off moves, from the headings numpy computed (for a clearance two in a row).
 
 The rules of `kernels` hold: every float operation as in the numpy reference and in the
 same order, ``hypot`` / ``sqrt`` / ``cos`` / ``sin`` / ``%`` as numpy's, ``arctan2`` left to
-numpy, min with numpy's nan rule. Positions in the team frame (x towards the goal
-attacked), m; headings rad; velocities commands normalised (robot frame) as `behaviours`.
+numpy, min and argmax with numpy's nan rule. What the reference computes but no output
+depends on is skipped (a shot path for a robot without the ball, an open direction not
+used), and exact distances are skipped where a squared distance decides a comparison for
+certain (`SURE`). Positions in the team frame (x towards the goal attacked), m; headings
+rad; velocity commands normalised (robot frame) as in `behaviours`.
 tests/test_cambada_kernels_striker.py compares `command` with `command_numpy` bit for bit.
+Note numba's cache does not see changes to `kernels.approach_rows` (another module): after
+changing it, clear this module's cache (``__pycache__/kernels_striker*.nbi``/``.nbc``).
 """
 
 from __future__ import annotations
@@ -45,7 +51,7 @@ N_OFFSETS = 11
 """`behaviours.open_direction`'s candidate headings (its default ``candidates``)."""
 N_PARAMS = P_OFFSETS + N_OFFSETS
 
-# Bits of the per-robot flags (``info[2]``).
+# Bits of the per-robot flags (``info[I_FLAGS]``).
 F_POKE, F_RELEASE, F_GO, F_FINISH, F_MASK_HOLD, F_FIELD = 1, 2, 4, 8, 16, 32
 """F_FIELD: a Striker holds the ball on the robot's field (elsewhere shots, lobs and clearances
 are not computed: `striker.on_fields` gives a Command that stands still)."""
@@ -512,8 +518,8 @@ def striker_finish(pos, yaw, hold, aim, ball, obstacles, obstacle_ok, ang, face_
                 v0, v1, v2, kick, lob, drib = 0.0, 0.0, 0.0, -1.0, False, False
             elif choice == CLEAR:  # kick towards the open direction; until possible carry the ball there
                 e = P[4, info[I_CLEAR, b, i]]
-                v0, v1, v2, kick, drib = _kick_row(px, py, yw, face_clear[info[I_CLEAR, b, i]], h, 0.8, obstacles, obstacle_ok,
-                                                   b, i, prm[P_CLEAR_TOLERANCE], 0.6, prm)
+                v0, v1, v2, kick, drib = _kick_row(px, py, yw, face_clear[info[I_CLEAR, b, i]], h, 0.8, obstacles,
+                                                   obstacle_ok, b, i, prm[P_CLEAR_TOLERANCE], 0.6, prm)
                 lob = False
                 if not kick > 0:
                     if fl & F_MASK_HOLD:
@@ -533,8 +539,8 @@ def striker_finish(pos, yaw, hold, aim, ball, obstacles, obstacle_ok, ang, face_
             if fl & F_POKE:
                 kick = 1.0
             if fl & F_RELEASE:  # let the ball go softly before the dribble limit
-                v0, v1, v2, kick, off = _kick_row(px, py, yw, ang[info[I_OUT, b, i]], h, prm[P_RELEASE_POWER], obstacles,
-                                                obstacle_ok, b, i, prm[P_RELEASE_TOLERANCE], 0.3, prm)
+                v0, v1, v2, kick, off = _kick_row(px, py, yw, ang[info[I_OUT, b, i]], h, prm[P_RELEASE_POWER],
+                                                  obstacles, obstacle_ok, b, i, prm[P_RELEASE_TOLERANCE], 0.3, prm)
                 lob, drib = False, False
             if fl & F_GO:  # step back from a loose ball pushed near the dribble limit
                 bx, by = ball[b, i, 0], ball[b, i, 1]
