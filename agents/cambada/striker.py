@@ -87,7 +87,7 @@ class Striker:
     def __init__(self, params: StrikerParams, robot: RobotSpec) -> None:
         self.p, self.robot = params, robot
         self.poke_angle = np.radians(params.poke_angle)
-        self._prm_key = None  # the key of the cached parameter vector (`_params`)
+        self._prm_src = None  # what the cached parameter vector was made for (`_params`)
 
     def reset(self, B: int, n: int) -> None:
         """New team of n robots on B fields."""
@@ -109,8 +109,7 @@ class Striker:
         B, n = yaw.shape
         d = aim - pos
         h_aim = np.arctan2(d[..., 1], d[..., 0])
-        r = c.rules
-        prm = self._params(view.field.half_length, passes, r, n)
+        prm = self._params(view.field, passes, c.rules, n)
         out_vel, out_kick = np.empty((B, n, 3)), np.empty((B, n))
         outb, info = np.empty((3, B, n), bool), np.empty((7, B, n), np.int64)
         P, CI = np.empty((5, 3 * B * n)), np.empty(B * n, np.int64)
@@ -132,27 +131,32 @@ class Striker:
                               out_vel, out_kick, outb)
         return bh.Command(out_vel, out_kick, outb[0], outb[1]), outb[2], info[ks.I_RECEIVER]
 
-    def _params(self, half_length: float, passes: PassProtocol, rules, n: int) -> np.ndarray:
-        """The parameter vector of `kernels_striker` (its ``P_*`` layout), cached. The goal
-        touches needed and the dribble limit's margin as `cycle.Cycle.goal_counts` and
-        ``near_dribble_limit`` (the kernel computes those)."""
+    def _params(self, field, passes: PassProtocol, rules, n: int) -> np.ndarray:
+        """The parameter vector of `kernels_striker` (its ``P_*`` layout) for the field (a
+        `FieldSpec`), the pass protocol's distances and clearance, the rules in force (a
+        `RulesSpec` or None) and n robots, cached. The goal touches needed and the dribble
+        limit's margin as `cycle.Cycle.goal_counts` and ``near_dribble_limit`` (the kernel
+        computes those)."""
+        src = self._prm_src
+        if (src is not None and src[0] is field and src[1] is rules and src[2] == n
+                and src[3] == (passes.min_distance, passes.max_distance, passes.clearance)):
+            return self._prm
+        half_length = float(field.half_length)
         need = 0 if rules is None else min(rules.goal_touches, n)
         limit = 0.0 if rules is None else rules.dribble_limit
-        key = (float(half_length), passes.min_distance, passes.max_distance, passes.clearance, need, limit)
-        if self._prm_key != key:
-            p, rb = self.p, self.robot
-            offsets = np.linspace(-np.radians(100), np.radians(100), ks.N_OFFSETS)  # open_direction's candidates
-            top = [p.shot_range, p.shot_clearance, self.poke_angle, p.empty_goal_lob, 1.0 if p.tackle else 0.0,
-                   GUARDED_LOB, FIGHT_DISTANCE, FIGHT_KICK_ANGLE, RELEASE_POWER, RELEASE_TOLERANCE, BACK_PASS,
-                   passes.min_distance, passes.max_distance, passes.clearance, half_length,
-                   bh.OBSTACLE_RADIUS + rb.radius + 0.35, rb.max_speed, rb.max_turn_rate, rb.max_turn_accel,
-                   rb.max_accel, rb.ball_max_turn_accel, rb.ball_max_turn_rate, rb.grab_distance,
-                   np.tan(rb.grab_angle), rb.flat_kick_speed, rb.lob_kick_speed, rb.min_kick_speed,
-                   np.cos(rb.lob_angle), np.sin(2 * rb.lob_angle), bh.KICK_TOLERANCE, np.radians(15), need,
-                   1.0 if limit > 0 else 0.0, limit - DRIBBLE_MARGIN, 2 * DRIBBLE_BRAKING]
-            assert len(top) == ks.P_OFFSETS
-            self._prm = np.array(top + list(offsets), float)
-            self._prm_key = key
+        p, rb = self.p, self.robot
+        offsets = np.linspace(-np.radians(100), np.radians(100), ks.N_OFFSETS)  # open_direction's candidates
+        top = [p.shot_range, p.shot_clearance, self.poke_angle, p.empty_goal_lob, 1.0 if p.tackle else 0.0,
+               GUARDED_LOB, FIGHT_DISTANCE, FIGHT_KICK_ANGLE, RELEASE_POWER, RELEASE_TOLERANCE, BACK_PASS,
+               passes.min_distance, passes.max_distance, passes.clearance, half_length,
+               bh.OBSTACLE_RADIUS + rb.radius + 0.35, rb.max_speed, rb.max_turn_rate, rb.max_turn_accel,
+               rb.max_accel, rb.ball_max_turn_accel, rb.ball_max_turn_rate, rb.grab_distance,
+               np.tan(rb.grab_angle), rb.flat_kick_speed, rb.lob_kick_speed, rb.min_kick_speed,
+               np.cos(rb.lob_angle), np.sin(2 * rb.lob_angle), bh.KICK_TOLERANCE, np.radians(15), need,
+               1.0 if limit > 0 else 0.0, limit - DRIBBLE_MARGIN, 2 * DRIBBLE_BRAKING]
+        assert len(top) == ks.P_OFFSETS
+        self._prm = np.array(top + list(offsets), float)
+        self._prm_src = (field, rules, n, (passes.min_distance, passes.max_distance, passes.clearance))
         return self._prm
 
     def command_numpy(self, c: Cycle, passes: PassProtocol, aim: np.ndarray, mask: np.ndarray,
