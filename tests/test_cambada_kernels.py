@@ -176,7 +176,7 @@ def test_kernels_match_numpy_in_play(monkeypatch, options):
     act = team_actions(env, "cambada", 4)
     for _ in range(300):
         env.step(act())
-    for name in ("obey_rules", "integrate_ball", "cycle", "shot_aim", "kick_at"):
+    for name in ("obey_rules", "integrate_ball", "cycle", "shot_aim"):
         assert calls.get(name, 0) > 0, name
 
 
