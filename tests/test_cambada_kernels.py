@@ -124,7 +124,7 @@ def test_kernels_match_numpy_in_play(monkeypatch, options):
 
     build = Cycle.build.__func__
     names = ("obstacles", "obstacle_ok", "goal_open", "ball", "opps", "opp_known", "goal_open_own", "team_ball",
-             "team_ball_vel", "team_opps", "team_opp_known")
+             "team_ball_vel", "team_opps", "team_opp_known", "fresh", "own_sp", "opp_sp")
 
     def build_checked(cls, view, wm, seen, inbox, age, field_player, full_information=False, numpy=False):
         out = build(cls, view, wm, seen, inbox, age, field_player, full_information)

@@ -150,17 +150,17 @@ class Cycle:
         team_ball, team_vel = np.empty((B, 2)), np.empty((B, 2))
         team_opps, team_known = np.empty((B, m, 2)), np.empty((B, m), bool)
         obstacles, obstacle_ok = np.empty((B, n, n + m, 2)), np.empty((B, n, n + m), bool)
-        goal_open = np.empty(B, bool)
+        goal_open, own_sp, opp_sp = np.empty(B, bool), np.empty(B, bool), np.empty(B, bool)
+        fresh = np.empty(age.shape, bool)
         has_ball_age, has_opp_age = seen.ball_age is not None, seen.opp_age is not None
         cycle_estimates(pos, seen.sees_ball, seen.ball, seen.ball_vel, seen.ball_age if has_ball_age else _NO_AGE[0],
                         has_ball_age, seen.sees_opp, seen.opps, seen.opp_age if has_opp_age else _NO_AGE,
                         has_opp_age, wm.ball, wm.opps, wm.mates, wm.mate_ok, FAR, float(view.field.half_length),
                         GOAL_GUARD_RADIUS, ball, opps, opp_known, team_ball, team_vel, team_opps, team_known,
-                        obstacles, obstacle_ok, goal_open, goal_open_own)
-        setpiece = (view.phase != PLAY) & (view.phase != DROPPED_BALL)
-        return cls(view, wm, inbox, age, age <= wm.staleness, field_player, obstacles, obstacle_ok,
-                   setpiece & (view.restart_ours > 0), setpiece & (view.restart_ours < 0), goal_open, ball, opps,
-                   opp_known, goal_open_own, team_ball, team_vel, team_opps, team_known)
+                        obstacles, obstacle_ok, goal_open, goal_open_own, age, float(wm.staleness), view.phase,
+                        view.restart_ours, PLAY, DROPPED_BALL, fresh, own_sp, opp_sp)
+        return cls(view, wm, inbox, age, fresh, field_player, obstacles, obstacle_ok, own_sp, opp_sp, goal_open, ball,
+                   opps, opp_known, goal_open_own, team_ball, team_vel, team_opps, team_known)
 
     @functools.cached_property
     def their_circle(self) -> np.ndarray:

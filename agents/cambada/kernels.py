@@ -308,22 +308,23 @@ def keep_out_boxes(pos, vel, cos_yaw, sin_yaw, actual, lo, hi, approach, v_max, 
 
 
 @_jit
-def obey_rules_rows(pos, vel, cos_yaw, sin_yaw, actual, kickoff, kickoff_line, toucher, taker_line, half_line,
-                    areas, pa_clock, dt, pa_x, pa_y, keeper, team_ball, exempt, stay, allowed, geometry, approach,
-                    v_max, accel, circle, their_sp, centre, radius, out):
+def obey_rules_rows(pos, vel, yaw, actual, role, toucher, kickoff, kickoff_line, taker_line, half_line, areas,
+                    pa_clock, dt, pa_x, pa_y, keeper, team_ball, own_sp, stay, allowed, geometry, approach, v_max,
+                    accel, circle, their_sp, centre, radius, out):
     """`CambadaTeam._obey_rules` fused, its boxes never stored: pos (B, n, 2) m and actual
-    (B, n, 2) m/s in the team frame, vel (B, n, 3) normalised robot-frame commands, cos_yaw /
-    sin_yaw (B, n) of the headings.
+    (B, n, 2) m/s in the team frame, vel (B, n, 3) normalised robot-frame commands, yaw
+    (B, n) rad the headings, role (B, n) int and ``toucher`` the Toucher's role id.
 
     * ``kickoff`` (some field has a kickoff not in play): first the kickoff box, on the
       fields of ``kickoff_line`` (B,) bool [(x_line, -1e3), (1e4, 1e4)] with x_line
-      ``taker_line`` for the ``toucher`` (B, n) bool robots and ``half_line`` for the rest,
-      far away ([1e4, 1e4]) elsewhere (`team._kickoff_box`);
+      ``taker_line`` for the Toucher and ``half_line`` for the rest, far away
+      ([1e4, 1e4]) elsewhere (`team._kickoff_box`);
     * ``areas`` (``rules.area_rules``): advances ``pa_clock`` (B, n) s in place by ``dt``
       for robots whose centre is in a penalty area (|x| > ``pa_x``, |y| < ``pa_y``), the
       ``keeper`` in its own not counted (`CambadaTeam._area_clock`); then the four area boxes
       of `area_boxes` (geometry (4, 2, 2), ``allowed`` (2,)), for the field robots (not the
-      keeper, not ``exempt`` (B, n) bool) with ``pa_clock`` < ``stay`` as fresh.
+      keeper, not the Toucher of our set piece, ``own_sp`` (B,) bool) with ``pa_clock`` <
+      ``stay`` as fresh.
 
     Every box in that order by `respect_box_row`, then `_store_robot_frame` into out
     (B, n, 3), as `keep_out_boxes`. With ``circle`` then, on the fields of ``their_sp`` (B,)
@@ -346,7 +347,7 @@ def obey_rules_rows(pos, vel, cos_yaw, sin_yaw, actual, kickoff, kickoff_line, t
     for b in range(B):
         if areas:
             for i in range(n):
-                field[i] = i != keeper and not exempt[b, i]
+                field[i] = i != keeper and not (own_sp[b] and role[b, i] == toucher)
                 fresh[i] = pa_clock[b, i] < stay
                 if field[i] and fresh[i]:
                     d[i] = math.hypot(pos[b, i, 0] - team_ball[b, 0], pos[b, i, 1] - team_ball[b, 1])
@@ -357,13 +358,13 @@ def obey_rules_rows(pos, vel, cos_yaw, sin_yaw, actual, kickoff, kickoff_line, t
                     if j != i and d[j] == d[i] and d[i] < np.inf:
                         return True
         for i in range(n):
-            c, s = cos_yaw[b, i], sin_yaw[b, i]
+            c, s = math.cos(yaw[b, i]), math.sin(yaw[b, i])
             v0, v1 = vel[b, i, 0], vel[b, i, 1]
             wx, wy = c * v0 - s * v1, s * v0 + c * v1
             px, py, ax, ay = pos[b, i, 0], pos[b, i, 1], actual[b, i, 0], actual[b, i, 1]
             if kickoff:
                 if kickoff_line[b]:
-                    lox = taker_line if toucher[b, i] else half_line
+                    lox = taker_line if role[b, i] == toucher else half_line
                     wx, wy = respect_box_row(px, py, wx, wy, lox, -1e3, 1e4, 1e4, ax, ay, approach, v_max, accel)
                 else:
                     wx, wy = respect_box_row(px, py, wx, wy, 1e4, 1e4, 1e4, 1e4, ax, ay, approach, v_max, accel)
@@ -590,7 +591,8 @@ def np_min(v):
 def cycle_estimates(pos, sees_ball, seen_ball, seen_ball_vel, ball_age, has_ball_age, sees_opp, seen_opps, opp_age,
                     has_opp_age, wm_ball, wm_opps, wm_mates, mate_ok, far, goal_x, guard_radius, ball, opps,
                     opp_known, team_ball, team_ball_vel, team_opps, team_known, obstacles, obstacle_ok, goal_open,
-                    goal_open_own):
+                    goal_open_own, packet_age, staleness, phase, restart_ours, play, dropped_ball, fresh, own_sp,
+                    opp_sp):
     """`cycle._estimates` and the obstacles and goal checks of `Cycle.build`, fused (same
     float operations, numpy's argmin and min): pos (B, n, 2) m; the perception's sees_ball
     (B, n), seen_ball / seen_ball_vel (B, n, 2), ball_age (B, n) s (read if has_ball_age,
@@ -602,8 +604,17 @@ def cycle_estimates(pos, sees_ball, seen_ball, seen_ball_vel, ball_age, has_ball
     team_ball_vel (B, 2), team_opps (B, m, 2), team_known (B, m); obstacles (B, n, n + m, 2)
     with obstacle_ok (B, n, n + m) (no robot its own obstacle); goal_open (B,) and
     goal_open_own (B, n) (no opponent estimate within guard_radius of the goal). All in the
-    team frame."""
+    team frame. Also the rest of `Cycle.build`: fresh (B, n, n) packet_age <= staleness,
+    own_sp / opp_sp (B,) a set piece (phase neither ``play`` nor ``dropped_ball``) of ours
+    (restart_ours > 0) / theirs (< 0)."""
     B, n = sees_ball.shape
+    for b in range(B):
+        setpiece = phase[b] != play and phase[b] != dropped_ball
+        own_sp[b] = setpiece and restart_ours[b] > 0
+        opp_sp[b] = setpiece and restart_ours[b] < 0
+        for i in range(n):
+            for j in range(n):
+                fresh[b, i, j] = packet_age[b, i, j] <= staleness
     m = sees_opp.shape[2]
     age = np.empty(n)
     dist = np.empty(n)

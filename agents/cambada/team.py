@@ -373,21 +373,20 @@ class CambadaTeam:
             return vel
         view, rb = c.view, self.robot
         fs = view.field
-        yaw = view.yaw
-        cos_yaw, sin_yaw = np.cos(yaw), np.sin(yaw)
         actual = view.vel[..., :2]
         if areas:
             self._area_geometry_for(c, r)
-        exempt = c.own_sp[:, None] & (role == R["toucher"])
         out = np.empty(vel.shape)
-        tie = obey_rules_rows(view.pos, vel, cos_yaw, sin_yaw, actual, kickoff, c.kickoff_line, role == R["toucher"],
+        tie = obey_rules_rows(view.pos, vel, view.yaw, actual, role, R["toucher"], kickoff, c.kickoff_line,
                               KICKOFF_TAKER_LINE, -KICKOFF_MARGIN, areas, self.pa_clock, view.dt,
                               fs.half_length - fs.penalty_area_depth, fs.penalty_area_width / 2,
-                              r.goalkeeper if areas else -1, c.team_ball, exempt, AREA_STAY,
+                              r.goalkeeper if areas else -1, c.team_ball, c.own_sp, AREA_STAY,
                               self._area_allowed if areas else _NO_AREAS, self._area_geometry if areas else _NO_BOXES,
                               2.0, rb.max_speed, rb.max_accel, circle, c.opp_sp, c.ball, BARRIER_DISTANCE, out)
         if not tie:
             return out
+        exempt = c.own_sp[:, None] & (role == R["toucher"])
+        cos_yaw, sin_yaw = np.cos(view.yaw), np.sin(view.yaw)
         los, his = [], []
         if kickoff:
             lo, hi = _kickoff_box(c, role)
