@@ -24,8 +24,19 @@ tests/test_cambada_kernels.py compares them, on random inputs and on every call 
   `barrier_spot_rows` and `keep_away_rows` (`setplays`), `replacer_spot_rows`,
   `double_touch_rows` (`setplay.SetPlay`), `choose_receiver_rows` (passes);
 * behaviours: `shot_aim_rows`, `kick_rows` (`behaviours.kick_at`), `goalie_defend_rows`;
-* last filters: `keep_out_boxes` with `area_boxes` (`CambadaTeam._obey_rules`: the kickoff
-  half and the areas), `keep_out_circles` (`setplays.respect_their_circle`).
+* last filters: `keep_out_boxes` with `area_boxes` (`CambadaTeam._obey_rules_numpy`'s boxes:
+  the kickoff half and the areas), `keep_out_circles` (`setplays.respect_their_circle`), and
+  both fused with the penalty-area clock in `obey_rules_rows` (`CambadaTeam._last_filters`);
+* the glue of `CambadaTeam.act`: `behave_masks` (the role masks of `_behave`) and
+  `finish_cycle` (approaching robots, pass flags, coordination counts, the actions).
+
+The whole behaviours are compiled in the sibling modules, each one call per behaviour or
+role step: `kernels_roles` (times to the ball, Striker choice, pass protocol),
+`kernels_setplay`, `kernels_support` (Supporter, Barrier, Goalie, coach) and
+`kernels_striker`; they call the row kernels here (`move_rows`, `avoid_push`,
+`approach_rows`, `kick_rows`, `time_to_ball_rows`, ...). numba's cache sees changes to a
+kernel's own file only: after changing one of these, delete the ``__pycache__/*.nbi`` /
+``*.nbc`` files (docs/cambada.md).
 """
 
 from __future__ import annotations
@@ -54,19 +65,11 @@ def move_rows(pos, yaw, target, face, obstacles, ok, radius, max_speed, brake, c
             for k in range(K):
                 if not ok[i, k]:
                     continue
-                ax, ay = pos[i, 0] - obstacles[i, k, 0], pos[i, 1] - obstacles[i, k, 1]
-                d = math.sqrt(ax * ax + ay * ay)
-                if d <= 1e-6 or d >= radius[i, k]:
-                    continue
-                if -(ax * ux + ay * uy) <= -0.2:
-                    continue
-                st = (radius[i, k] - d) / radius[i, k]
-                bx, by = ax / d, ay / d
-                sx, sy = -by, bx
-                if sx * ux + sy * uy + 1e-9 < 0:
-                    sx, sy = -sx, -sy
-                px += (bx + sx) * st
-                py += (by + sy) * st
+                hit, gx, gy = avoid_push(pos[i, 0] - obstacles[i, k, 0], pos[i, 1] - obstacles[i, k, 1], ux, uy,
+                                         radius[i, k])
+                if hit:
+                    px += gx
+                    py += gy
         vx += 1.2 * px
         vy += 1.2 * py
         norm = math.sqrt(vx * vx + vy * vy)
@@ -92,6 +95,24 @@ def move_rows(pos, yaw, target, face, obstacles, ok, radius, max_speed, brake, c
         err = (face[i] - yaw[i] + math.pi) % (2 * math.pi) - math.pi
         rate = min(min(6.0 * abs(err), 0.8 * math.sqrt(2 * turn_accel * abs(err))), w_max)
         out[i, 2] = math.copysign(rate, err) / w_max if err != 0 else 0.0
+
+
+@numba.njit(cache=True, nogil=True)
+def avoid_push(ax, ay, ux, uy, radius):
+    """bMove's push away from one obstacle (`behaviours._move`): offset (ax, ay) m from the
+    obstacle to the robot, unit heading (ux, uy) to the target, avoidance ``radius`` m.
+    Returns (pushes, x, y): False (and zeros) when the obstacle is out of reach or behind."""
+    d = math.sqrt(ax * ax + ay * ay)
+    if d <= 1e-6 or d >= radius:
+        return False, 0.0, 0.0
+    if -(ax * ux + ay * uy) <= -0.2:
+        return False, 0.0, 0.0
+    st = (radius - d) / radius
+    bx, by = ax / d, ay / d
+    sx, sy = -by, bx
+    if sx * ux + sy * uy + 1e-9 < 0:
+        sx, sy = -sx, -sy
+    return True, (bx + sx) * st, (by + sy) * st
 
 
 SEARCH_STEP, SEARCH_GROWTH = 0.04, 0.15
@@ -911,17 +932,26 @@ def double_touch_rows(was_toucher, went_live, pos, team_ball, team_opps, touch, 
             block_clock[b] = 0.0
         else:
             block_clock[b] = block_clock[b] + dt
-        skip = max(blocked[b], 0)
-        bx, by = team_ball[b, 0], team_ball[b, 1]
-        other = False
-        for i in range(n):
-            if i != skip and math.hypot(pos[b, i, 0] - bx, pos[b, i, 1] - by) < touch:
-                other = True
-        for k in range(team_opps.shape[1]):
-            if math.hypot(team_opps[b, k, 0] - bx, team_opps[b, k, 1] - by) < touch:
-                other = True
-        if block_clock[b] > timeout or other:
-            blocked[b] = -1
+        lift_block(b, pos, team_ball, team_opps, touch, timeout, blocked, block_clock)
+
+
+@_jit
+def lift_block(b, pos, ball, opps, touch, timeout, blocked, block_clock):
+    """The end of `double_touch_rows` on field ``b``: the block lifts (``blocked[b]`` = -1)
+    after ``timeout`` s on ``block_clock`` or when anyone else comes within ``touch`` m of
+    the ``ball`` (B, 2): a robot of ``pos`` (B, n, 2) other than the blocked one (robot 0
+    with none, as the numpy reference), or an opponent of ``opps`` (B, m, 2)."""
+    skip = max(blocked[b], 0)
+    bx, by = ball[b, 0], ball[b, 1]
+    other = False
+    for i in range(pos.shape[1]):
+        if i != skip and math.hypot(pos[b, i, 0] - bx, pos[b, i, 1] - by) < touch:
+            other = True
+    for k in range(opps.shape[1]):
+        if math.hypot(opps[b, k, 0] - bx, opps[b, k, 1] - by) < touch:
+            other = True
+    if block_clock[b] > timeout or other:
+        blocked[b] = -1
 
 
 @_jit

@@ -27,7 +27,7 @@ import math
 
 import numpy as np
 
-from agents.cambada.kernels import _jit, move_rows, np_argmin, replacer_spot_rows
+from agents.cambada.kernels import _jit, lift_block, move_rows, np_argmin, replacer_spot_rows
 from agents.cambada.roles import R
 from soccer_env.referee import CORNER, KICKOFF, PLAY
 
@@ -84,23 +84,6 @@ def compose_spot_rows(fields, phase, own_sp, kickoff, ball, open_spot, clearing,
 
 
 @_jit
-def _lift_block(b, pos, ball, opps, touch, timeout, blocked, block_clock):
-    """The end of `kernels.double_touch_rows` on field ``b`` (whose ``blocked`` >= 0): the
-    block lifts after ``timeout`` s or when anyone else comes within ``touch`` m of the ball."""
-    skip = blocked[b]
-    bx, by = ball[b, 0], ball[b, 1]
-    other = False
-    for i in range(pos.shape[1]):
-        if i != skip and math.hypot(pos[b, i, 0] - bx, pos[b, i, 1] - by) < touch:
-            other = True
-    for k in range(opps.shape[1]):
-        if math.hypot(opps[b, k, 0] - bx, opps[b, k, 1] - by) < touch:
-            other = True
-    if block_clock[b] > timeout or other:
-        blocked[b] = -1
-
-
-@_jit
 def setplay_update_rows(phase, ours, own_sp, kickoff, prev_role, pos, ball, ball_vel, opps, par, prev_phase,
                         prev_ours, blocked, block_clock, sp_clock, clearing, volley_sp, volley_robot, volley_clock,
                         open_spot, volley_spot, replacer_spot, alone, started):
@@ -136,7 +119,7 @@ def setplay_update_rows(phase, ours, own_sp, kickoff, prev_role, pos, ball, ball
         else:
             block_clock[b] = block_clock[b] + dt
         if blocked[b] >= 0:
-            _lift_block(b, pos, ball, opps, par[U_TOUCH], par[U_TIMEOUT], blocked, block_clock)
+            lift_block(b, pos, ball, opps, par[U_TOUCH], par[U_TIMEOUT], blocked, block_clock)
         # 2. The live volley (volley_sp still last cycle's).
         first, rep = 0, False
         for i in range(n):

@@ -34,7 +34,7 @@ import math
 import numba
 import numpy as np
 
-from agents.cambada.kernels import approach_rows
+from agents.cambada.kernels import approach_rows, avoid_push
 
 _jit = numba.njit(cache=True, nogil=True, fastmath=False)
 
@@ -215,19 +215,10 @@ def _move_row(px, py, yaw, tx, ty, face, obstacles, ok, b, i, max_speed, brake, 
         for k in range(ok.shape[2]):
             if not ok[b, i, k]:
                 continue
-            ax, ay = px - obstacles[b, i, k, 0], py - obstacles[b, i, k, 1]
-            d = math.sqrt(ax * ax + ay * ay)
-            if d <= 1e-6 or d >= radius:
-                continue
-            if -(ax * ux + ay * uy) <= -0.2:
-                continue
-            st = (radius - d) / radius
-            bx, by = ax / d, ay / d
-            sx, sy = -by, bx
-            if sx * ux + sy * uy + 1e-9 < 0:
-                sx, sy = -sx, -sy
-            qx += (bx + sx) * st
-            qy += (by + sy) * st
+            hit, gx, gy = avoid_push(px - obstacles[b, i, k, 0], py - obstacles[b, i, k, 1], ux, uy, radius)
+            if hit:
+                qx += gx
+                qy += gy
     vx += 1.2 * qx
     vy += 1.2 * qy
     norm = math.sqrt(vx * vx + vy * vy)
