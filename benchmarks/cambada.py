@@ -66,7 +66,7 @@ def speed(fields: int = 64, threads: int = 2, seconds: float = 5.0) -> dict:
     r = teams_vs_raw(CambadaTeam(), CambadaTeam(), fields=fields, team_size=5, nthread=threads, seconds=seconds,
                      warmup=10, seed=0)
     return {"fields": fields, "threads": threads, "cambada_steps_per_s": r["team_steps_per_s"],
-            "raw_env_steps_per_s": r["raw_steps_per_s"], "ratio": r["ratio"], "target": 0.3}
+            "raw_env_steps_per_s": r["raw_steps_per_s"], "ratio": r["ratio"], "target": 0.8}
 
 
 PAIRINGS: tuple[tuple[str, int, bool], ...] = (("chase", 5, False), ("chase", 3, False), ("chase", 1, False),
