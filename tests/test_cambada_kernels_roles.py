@@ -173,16 +173,20 @@ def _checked(monkeypatch) -> dict[str, int]:
                                                       "noise_per_m": 0.02, "occlusion": True},
                                           "radio": {"quality": 0.6, "latency": 0.08}}], ids=["msl", "sensing"])
 def test_roles_match_numpy_in_play(monkeypatch, strategy, options):
-    """Every fused role and pass call in 300 control cycles of CAMBADA (``strategy``, blue)
-    vs CAMBADA (default, yellow) equals its numpy reference."""
+    """Every fused role and pass call in 300 or more control cycles of CAMBADA (``strategy``,
+    blue) vs CAMBADA (default, yellow) equals its numpy reference, and every path is taken."""
     calls = _checked(monkeypatch)
     blue = CambadaTeam(CambadaParams.from_dict({"strategy": strategy}))
     env = soccer_env.vector_env(num_fields=6, team_size=5, opponent="cambada", nthread=1, **options)
     env.reset(seed=5)
     act = team_actions(env, blue, 5)
-    for _ in range(300):
-        env.step(act())
     names = [f"times_{strategy}", f"striker_roles_{strategy}", "times_implicit+belief", "had_role", "pass_roles",
-             "passer", "passer_aiming", "receiver"]
-    for name in names + (["receiver_catching"] if not options else []):
+             "passer", "passer_aiming", "receiver"] + (["receiver_catching"] if not options else [])
+    # At least 300 cycles, and on until every path has been checked (how soon a pass is
+    # caught depends on the MuJoCo build's trajectories).
+    for cycle in range(1500):
+        env.step(act())
+        if cycle >= 300 and all(calls.get(name, 0) > 0 for name in names):
+            break
+    for name in names:
         assert calls.get(name, 0) > 0, (name, calls)
