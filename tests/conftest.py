@@ -34,3 +34,17 @@ def run(env, steps, actions=None):
         for k, v in info["events"].items():
             total[k] = total.get(k, 0) + v
     return total
+
+
+def same(a, b) -> None:
+    """``a`` and ``b`` are equal bit for bit: same shape, same dtype, same values (nan equal
+    to nan for floats); the check of the compiled kernels against their numpy references."""
+    a, b = np.asarray(a), np.asarray(b)
+    assert a.shape == b.shape and a.dtype == b.dtype, (a.shape, b.shape, a.dtype, b.dtype)
+    assert np.array_equal(a, b, equal_nan=a.dtype.kind == "f")
+
+
+def same_command(a, b) -> None:
+    """Two CAMBADA `behaviours.Command`s equal bit for bit (`same` on each array)."""
+    for name in ("vel", "kick", "lob", "dribble"):
+        same(getattr(a, name), getattr(b, name))

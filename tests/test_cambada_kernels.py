@@ -21,15 +21,10 @@ from agents.cambada.worldmodel import WorldModel
 from soccer_env.config import RobotSpec
 from soccer_env.evaluation import team_actions
 from soccer_env.field import FieldSpec
+from tests.conftest import same as _same
 
 F = FieldSpec()
 RNG = np.random.default_rng(7)
-
-
-def _same(a, b) -> None:
-    a, b = np.asarray(a), np.asarray(b)
-    assert a.shape == b.shape and a.dtype == b.dtype
-    assert np.array_equal(a, b, equal_nan=a.dtype.kind == "f")
 
 
 def _points(*shape: int, spread: float = 9.0) -> np.ndarray:

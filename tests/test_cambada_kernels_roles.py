@@ -18,19 +18,10 @@ from agents.cambada.prediction import AnalyticTimeToBall, LearnedTimeToBall
 from agents.cambada.team import CambadaTeam
 from agents.cambada.worldmodel import MSG, MSG_SIZE
 from soccer_env.evaluation import team_actions
+from tests.conftest import same as _same
+from tests.conftest import same_command as _same_cmd
 
 RNG = np.random.default_rng(11)
-
-
-def _same(a, b) -> None:
-    a, b = np.asarray(a), np.asarray(b)
-    assert a.shape == b.shape and a.dtype == b.dtype, (a.shape, b.shape, a.dtype, b.dtype)
-    assert np.array_equal(a, b, equal_nan=a.dtype.kind == "f")
-
-
-def _same_cmd(a, b) -> None:
-    for k in ("vel", "kick", "lob", "dribble"):
-        _same(getattr(a, k), getattr(b, k))
 
 
 def _same_protocol(p: PassProtocol, q: PassProtocol) -> None:

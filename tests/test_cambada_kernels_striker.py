@@ -19,14 +19,9 @@ from agents.cambada.passing import PassProtocol
 from soccer_env.config import RobotSpec
 from soccer_env.evaluation import team_actions
 from soccer_env.field import FieldSpec
+from tests.conftest import same as _same
 
 RNG = np.random.default_rng(11)
-
-
-def _same(a, b) -> None:
-    a, b = np.asarray(a), np.asarray(b)
-    assert a.shape == b.shape and a.dtype == b.dtype
-    assert np.array_equal(a, b, equal_nan=a.dtype.kind == "f")
 
 
 def _both(strk: st.Striker, c, passes, aim, mask, was) -> tuple:

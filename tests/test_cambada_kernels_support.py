@@ -21,21 +21,12 @@ from soccer_env.config import RobotSpec
 from soccer_env.evaluation import team_actions
 from soccer_env.field import FieldSpec
 from soccer_env.referee import DROPPED_BALL, FREE_KICK, PLAY
+from tests.conftest import same as _same
+from tests.conftest import same_command as _same_command
 
 F = FieldSpec()
 ROBOT = RobotSpec()
 RNG = np.random.default_rng(11)
-
-
-def _same(a, b) -> None:
-    a, b = np.asarray(a), np.asarray(b)
-    assert a.shape == b.shape and a.dtype == b.dtype, (a.shape, b.shape, a.dtype, b.dtype)
-    assert np.array_equal(a, b, equal_nan=a.dtype.kind == "f")
-
-
-def _same_command(a, b) -> None:
-    for x, y in ((a.vel, b.vel), (a.kick, b.kick), (a.lob, b.lob), (a.dribble, b.dribble)):
-        _same(x, y)
 
 
 def _cycle(B: int, n: int = 5, m: int = 5, near: bool = False) -> types.SimpleNamespace:

@@ -7,12 +7,7 @@ import numpy as np
 import soccer_env
 from soccer_env.partial import full_perception
 from soccer_env.teams import TeamView
-
-
-def _same(a, b) -> None:
-    a, b = np.asarray(a), np.asarray(b)
-    assert a.shape == b.shape and a.dtype == b.dtype
-    assert np.array_equal(a, b)
+from tests.conftest import same as _same
 
 
 def test_fast_view_equals_plain_sources():
