@@ -165,6 +165,17 @@ BENCHMARKS: dict[str, tuple[str, Callable[[], dict[str, Any]]]] = {
 """Record name -> (the equivalent command, the measurement)."""
 
 
+def machine() -> str:
+    """The machine and the builds a record was measured with (the figures, and the
+    behaviour fingerprints, depend on the MuJoCo, numpy and numba builds)."""
+    import mujoco
+    import numba
+    import numpy
+
+    return (f"{platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}, "
+            f"mujoco {mujoco.__version__}, numpy {numpy.__version__}, numba {numba.__version__}")
+
+
 def measure(name: str, out: pathlib.Path = RECORDS) -> pathlib.Path:
     """Run benchmark ``name`` and store its record; returns the JSON path."""
     if name not in BENCHMARKS:
@@ -174,7 +185,7 @@ def measure(name: str, out: pathlib.Path = RECORDS) -> pathlib.Path:
     data = fn()
     record = {"name": name, "date": datetime.date.today().isoformat(), "command": command,
               "seconds": round(time.perf_counter() - t0, 1),
-              "machine": f"{platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}",
+              "machine": machine(),
               "data": data}
     out.mkdir(parents=True, exist_ok=True)
     path = out / f"{name}.json"
