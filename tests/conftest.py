@@ -48,3 +48,25 @@ def same_command(a, b) -> None:
     """Two CAMBADA `behaviours.Command`s equal bit for bit (`same` on each array)."""
     for name in ("vel", "kick", "lob", "dribble"):
         same(getattr(a, name), getattr(b, name))
+
+
+def assert_stays_in_half_at_kickoff(make) -> None:
+    """A team kept in its own half at both kickoffs: ``make(kickoff_team)`` gives (env, team)
+    with the team playing blue (robots 0-4) against a static opponent. No blue robot's
+    centre crosses x = 0 while a kickoff is not in play, no ``kickoff_position`` offence, and
+    our own kickoff is taken."""
+    from soccer_env.referee import KICKOFF
+
+    for kicking in ("blue", "yellow"):
+        env, team = make(kicking)
+        xs = []
+        for _ in range(200):
+            if env.referee.phase[0] == KICKOFF:
+                xs.append(env.physics.robot_pose()[0, :5, 0].max())
+            _, _, _, _, info = env.step(team.act(env.team_view(0)))
+            assert info["events"]["kickoff_position"][0, 0] == 0
+            if kicking == "yellow" and env.referee.phase[0] == KICKOFF and len(xs) > 60:
+                break  # the static opponent never kicks: enough waiting
+        assert xs and max(xs) < 0.0
+        if kicking == "blue":
+            assert env.referee.phase[0] != KICKOFF  # our kickoff was taken, from our half

@@ -7,6 +7,7 @@ from agents.cambada import CambadaTeam
 from soccer_env.referee import KICKOFF, PLAY
 from soccer_env.scenario import place
 from soccer_env.vector import SoccerVectorEnv
+from tests.conftest import assert_stays_in_half_at_kickoff
 
 
 def _env(team_size=3, **rules):
@@ -32,19 +33,7 @@ def _play(env, team, steps, stop_on=()):
 
 
 def test_cambada_stays_in_its_half_at_kickoff():
-    for kicking in ("blue", "yellow"):
-        env, team = _env(team_size=5, kickoff_team=kicking)
-        xs = []
-        for _ in range(200):
-            if env.referee.phase[0] == KICKOFF:
-                xs.append(env.physics.robot_pose()[0, :5, 0].max())
-            _, _, _, _, info = env.step(team.act(env.team_view(0)))
-            assert info["events"]["kickoff_position"][0, 0] == 0
-            if kicking == "yellow" and env.referee.phase[0] == KICKOFF and len(xs) > 60:
-                break  # the static opponent never kicks: enough waiting
-        assert xs and max(xs) < 0.0
-        if kicking == "blue":
-            assert env.referee.phase[0] != KICKOFF  # our kickoff was taken, from our half
+    assert_stays_in_half_at_kickoff(lambda kicking: _env(team_size=5, kickoff_team=kicking))
 
 
 def test_cambada_passes_before_shooting_when_one_touch_would_not_count():

@@ -13,10 +13,10 @@ from agents.styles import common as C
 from soccer_env.config import RobotSpec
 from soccer_env.field import FieldSpec
 from soccer_env.match import play_match
-from soccer_env.referee import KICKOFF
 from soccer_env.scenario import place
 from soccer_env.teams import TEAMS_BUILTIN, make_team
 from soccer_env.vector import SoccerVectorEnv
+from tests.conftest import assert_stays_in_half_at_kickoff
 
 STYLES = ("keeper", "zonal")
 HL = FieldSpec().half_length
@@ -205,19 +205,7 @@ def test_keeps_the_set_piece_distance_at_their_free_kick(style):
 
 @pytest.mark.parametrize("style", STYLES)
 def test_stays_in_its_half_at_kickoff(style):
-    for kicking in ("blue", "yellow"):
-        env, team = _env(style, kickoff_team=kicking)
-        xs = []
-        for _ in range(200):
-            if env.referee.phase[0] == KICKOFF:
-                xs.append(env.physics.robot_pose()[0, :5, 0].max())
-            _, _, _, _, info = env.step(team.act(env.team_view(0)))
-            assert info["events"]["kickoff_position"][0, 0] == 0
-            if kicking == "yellow" and env.referee.phase[0] == KICKOFF and len(xs) > 60:
-                break
-        assert xs and max(xs) < 0.0
-        if kicking == "blue":
-            assert env.referee.phase[0] != KICKOFF  # our kickoff was taken, from our half
+    assert_stays_in_half_at_kickoff(lambda kicking: _env(style, kickoff_team=kicking))
 
 
 @pytest.mark.parametrize("style", STYLES)

@@ -92,9 +92,17 @@ def move_rows(pos, yaw, target, face, obstacles, ok, radius, max_speed, brake, c
         c, s = math.cos(yaw[i]), math.sin(yaw[i])
         out[i, 0] = c * vx + s * vy
         out[i, 1] = -s * vx + c * vy
-        err = (face[i] - yaw[i] + math.pi) % (2 * math.pi) - math.pi
-        rate = min(min(6.0 * abs(err), 0.8 * math.sqrt(2 * turn_accel * abs(err))), w_max)
-        out[i, 2] = math.copysign(rate, err) / w_max if err != 0 else 0.0
+        out[i, 2] = turn_command(face[i], yaw[i], turn_accel, w_max)
+
+
+@numba.njit(cache=True, nogil=True)
+def turn_command(face, yaw, turn_accel, w_max):
+    """bMove's normalised angular command (`behaviours._robot_frame` without the ball): turn
+    from ``yaw`` towards ``face`` (rad) at most ``w_max`` rad/s, braking in time at
+    ``turn_accel`` rad/s^2."""
+    err = (face - yaw + math.pi) % (2 * math.pi) - math.pi
+    rate = min(min(6.0 * abs(err), 0.8 * math.sqrt(2 * turn_accel * abs(err))), w_max)
+    return math.copysign(rate, err) / w_max if err != 0 else 0.0
 
 
 @numba.njit(cache=True, nogil=True)

@@ -34,7 +34,7 @@ import math
 import numba
 import numpy as np
 
-from agents.cambada.kernels import approach_rows, avoid_push
+from agents.cambada.kernels import approach_rows, avoid_push, turn_command
 
 _jit = numba.njit(cache=True, nogil=True, fastmath=False)
 
@@ -226,9 +226,7 @@ def _move_row(px, py, yaw, tx, ty, face, obstacles, ok, b, i, max_speed, brake, 
         vx, vy = vx / max(norm, 1e-9) * max_speed, vy / max(norm, 1e-9) * max_speed
     # (move_rows' keep-out circle lies at 1e9 m: it changes nothing.)
     c, s = math.cos(yaw), math.sin(yaw)
-    err = (face - yaw + math.pi) % (2 * math.pi) - math.pi
-    rate = min(min(6.0 * abs(err), 0.8 * math.sqrt(2 * prm[P_TURN_ACCEL] * abs(err))), w_max)
-    return c * vx + s * vy, -s * vx + c * vy, (math.copysign(rate, err) / w_max if err != 0 else 0.0)
+    return c * vx + s * vy, -s * vx + c * vy, turn_command(face, yaw, prm[P_TURN_ACCEL], w_max)
 
 
 @_jit
@@ -237,11 +235,8 @@ def _kick_row(px, py, yaw, face, holding, power, obstacles, ok, b, i, tolerance,
     c, s = math.cos(yaw), math.sin(yaw)
     v0 = c * 0.0 + s * 0.0
     v1 = -s * 0.0 + c * 0.0
-    err = (face - yaw + math.pi) % (2 * math.pi) - math.pi
-    a = abs(err)
-    rate = min(min(6.0 * a, 0.8 * math.sqrt(2 * prm[P_BALL_TURN_ACCEL] * a)), prm[P_BALL_W_MAX])
-    sign = 1.0 if err > 0 else (-1.0 if err < 0 else err * 0.0)
-    v2 = sign * rate / prm[P_W_MAX]
+    err = _wrap(face - yaw)
+    v2 = _hold_turn(yaw, face, prm)
     clear = True
     for k in range(ok.shape[2]):
         rx, ry = obstacles[b, i, k, 0] - px, obstacles[b, i, k, 1] - py

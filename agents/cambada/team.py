@@ -475,7 +475,8 @@ class CambadaTeam:
 
     def _area_clock(self, c: Cycle, r) -> None:
         """Advance ``pa_clock`` (B, n): s each robot's centre has been in a penalty area
-        without a break (the keeper ``r.goalkeeper`` in its own not counted)."""
+        without a break (the keeper ``r.goalkeeper`` in its own not counted). The numpy
+        reference of the clock `kernels.obey_rules_rows` advances in `_last_filters`."""
         fs, pos = c.view.field, c.view.pos
         in_pa = (np.abs(pos[..., 0]) > fs.half_length - fs.penalty_area_depth) & (
             np.abs(pos[..., 1]) < fs.penalty_area_width / 2)

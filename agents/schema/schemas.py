@@ -165,24 +165,26 @@ def goal_counts(w: World) -> np.ndarray:
     return touched.sum(1, keepdims=True) + ~touched >= need
 
 
-def near_dribble_limit(w: World) -> np.ndarray:
-    """nearDribbleLimit: the robot's carry (``view.carried``) is within ``dribble_margin``
-    (plus its braking distance) of ``rules.dribble_limit``."""
+def _carry_within(w: World, margin: float) -> np.ndarray:
+    """(B, n) the robot's carry (``view.carried``, m) is within ``margin`` m plus its braking
+    distance (speed^2 / 6) of ``rules.dribble_limit``; all False without the limit."""
     r = w.view.rules
     if r is None or r.dribble_limit <= 0:
         return np.zeros((w.B, w.n), bool)
     brake = norm2(w.view.vel[..., :2]) ** 2 / 6.0
-    return np.asarray(w.view.carried) > r.dribble_limit - w.params.dribble_margin - brake
+    return np.asarray(w.view.carried) > r.dribble_limit - margin - brake
+
+
+def near_dribble_limit(w: World) -> np.ndarray:
+    """nearDribbleLimit: the carry is within ``dribble_margin`` of the dribble limit
+    (`_carry_within`)."""
+    return _carry_within(w, w.params.dribble_margin)
 
 
 def must_release(w: World) -> np.ndarray:
-    """mustRelease: the carry (``view.carried``) is within ``release_margin`` (plus the
-    braking distance) of ``rules.dribble_limit``: the holder kicks now, wherever it faces."""
-    r = w.view.rules
-    if r is None or r.dribble_limit <= 0:
-        return np.zeros((w.B, w.n), bool)
-    brake = norm2(w.view.vel[..., :2]) ** 2 / 6.0
-    return np.asarray(w.view.carried) > r.dribble_limit - w.params.release_margin - brake
+    """mustRelease: the carry is within ``release_margin`` of the dribble limit
+    (`_carry_within`): the holder kicks now, wherever it faces."""
+    return _carry_within(w, w.params.release_margin)
 
 
 def opponent_distance(w: World) -> np.ndarray:

@@ -14,6 +14,8 @@ import math
 import numba
 import numpy as np
 
+from agents.cambada.kernels import turn_command
+
 _jit = numba.njit(cache=True, nogil=True)
 
 
@@ -61,9 +63,7 @@ def drive_rows(pos, yaw, target, face, max_speed, brake, v_max, w_max, turn_acce
         c, s = math.cos(yaw[r]), math.sin(yaw[r])
         out[r, 0] = c * vx + s * vy
         out[r, 1] = -s * vx + c * vy
-        err = (face[r] - yaw[r] + math.pi) % (2.0 * math.pi) - math.pi
-        rate = min(min(6.0 * abs(err), 0.8 * math.sqrt(2.0 * turn_accel * abs(err))), w_max)
-        out[r, 2] = math.copysign(rate, err) / w_max if err != 0.0 else 0.0
+        out[r, 2] = turn_command(face[r], yaw[r], turn_accel, w_max)
 
 
 @_jit
