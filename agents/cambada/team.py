@@ -41,18 +41,21 @@ from agents.cambada.coordination import knowledge
 from agents.cambada.cycle import AREA_MARGIN, AREA_STAY, KICKOFF_MARGIN, Cycle
 from agents.cambada.geometry import norm2
 from agents.cambada.goalie import goalie
+from agents.cambada import kernels_behave as kb
 from agents.cambada.kernels import area_boxes, behave_masks, finish_cycle, keep_out_boxes, obey_rules_rows
+from agents.cambada.kernels_striker import P_DRIBBLE_ON, P_FLAT_KICK, P_MIN_KICK, P_NEED_TOUCHES
+from agents.cambada.kernels_support import goalie_clear_rows, packed_params
 from agents.cambada.kernels_roles import (STRATEGY_CODE, had_role_rows, striker_roles_rows, times_belief,
                                           times_explicit, times_implicit)
 from agents.cambada.params import CambadaParams
-from agents.cambada.passing import NONE, PassProtocol, pass_roles, passer, receiver
+from agents.cambada.passing import NONE, TRYING, PassProtocol, pass_roles, passer, receiver
 from agents.cambada.positioning import Coach
 from agents.cambada.prediction import AnalyticTimeToBall, TimeToBall
 from agents.cambada.roles import R, ROLES, believed_fastest
 from agents.cambada.setplay import KICKOFF_TAKER_LINE, SetPlay
 from agents.cambada.setplays import BARRIER_DISTANCE, respect_their_circle
 from agents.cambada.striker import Striker, shot_aim
-from agents.cambada.support import barrier, barrier_roles, supporter
+from agents.cambada.support import _NO_GUARDS, _formation_table, _guard_array, barrier, barrier_roles, supporter
 from agents.cambada.worldmodel import MSG, MSG_SIZE, WorldModel
 from soccer_env.config import RobotSpec
 from soccer_env.referee import PLAY
@@ -62,6 +65,41 @@ from soccer_env.teams import TeamRoles, TeamView
 _NO_AREAS = np.zeros(2, np.int64)
 _NO_BOXES = np.zeros((4, 2, 2))
 """Stand-ins for the allowed counts and box corners of `kernels.obey_rules_rows` without area rules."""
+
+_IDS = np.zeros(kb.ID_SIZE, np.int64)
+(_IDS[kb.ID_GOALIE], _IDS[kb.ID_STRIKER], _IDS[kb.ID_SUPPORTER], _IDS[kb.ID_PASSER], _IDS[kb.ID_RECEIVER],
+ _IDS[kb.ID_TOUCHER], _IDS[kb.ID_REPLACER], _IDS[kb.ID_BARRIER]) = (
+    R["goalie"], R["striker"], R["supporter"], R["passer"], R["receiver"], R["toucher"], R["replacer"], R["barrier"])
+_IDS[kb.ID_NONE], _IDS[kb.ID_TRYING], _IDS[kb.ID_PLAY] = NONE, TRYING, PLAY
+_IDS.flags.writeable = False
+"""The role ids and constants of `kernels_behave` (its ``ID_*`` layout)."""
+
+
+class _BehaveBuffers:
+    """The scratch arrays of the fused `CambadaTeam._behave` for B fields of n robots (made
+    at reset; the shapes stay until the next): role masks, the shot aim, the heading vectors,
+    the Command, the Supporters', Barrier's, Goalie's and Striker's outputs, the filtered
+    velocities and the calls' state (`kernels_behave`)."""
+
+    def __init__(self, B: int, n: int) -> None:
+        self.shape = (B, n)
+        self.masks, self.anyof = np.empty((7, B, n), bool), np.empty(8, bool)
+        self.aim, self.D = np.empty((B, n, 2)), np.empty((2, 2, B, n))
+        self.cmd_vel, self.cmd_kick = np.empty((B, n, 3)), np.empty((B, n))
+        self.cmd_lob, self.cmd_dribble = np.empty((B, n), bool), np.empty((B, n), bool)
+        self.sup, self.bar = np.empty((B, n, 3)), np.empty((B, n, 3))
+        self.g_vel, self.g_kick = np.empty((B, n, 3)), np.empty((B, n))
+        self.g_lob, self.g_dribble, self.g_clear = np.empty((B, n), bool), np.empty((B, n), bool), np.empty((B, n), bool)
+        self.was = np.empty((B, n), bool)
+        self.s_vel, self.s_kick = np.empty((B, n, 3)), np.empty((B, n))
+        self.s_outb, self.s_info = np.empty((3, B, n), bool), np.empty((7, B, n), np.int64)
+        self.P, self.CI = np.empty((5, 3 * B * n)), np.empty(B * n, np.int64)
+        self.no_angles = np.empty(0)
+        self.out_vel = np.empty((B, n, 3))
+        self.live = np.empty(B, bool)
+        self.no_catching = np.zeros((B, n), bool)  # never written
+        self.state = np.zeros(kb.S_SIZE, np.int64)
+        self.fprm_key, self.fprm = None, np.zeros(kb.F_SIZE)
 
 
 def _rows_alike(x: np.ndarray) -> bool:
@@ -153,6 +191,7 @@ class CambadaTeam:
         self.pa_clock = np.zeros((B, n))             # s each robot has been in a penalty area
         self.now = 0.0
         self._pass_under_way = self._catching = None  # set by act (roles_now)
+        self._bf = _BehaveBuffers(B, n)               # the fused _behave's scratch
         self.stats = {"cycles": 0, "free_ball_cycles": 0, "one_striker_cycles": 0, "passes_tried": 0}
 
     def act(self, view: TeamView, roles: np.ndarray | None = None) -> np.ndarray:
@@ -168,8 +207,7 @@ class CambadaTeam:
         role = self._assign_roles(c, times, known)
         if roles is not None:
             role = self._apply_overrides(role, roles)
-        cmd, catching = self._behave(c, role)
-        actions = self._finish(view, role, cmd, catching)
+        actions = self._behave(c, role)
         self.role = role
         self._broadcast(role, times, known)
         self.now += view.dt
@@ -355,8 +393,130 @@ class CambadaTeam:
         return np.where((roles >= 0) & ~keep, roles, role)
 
     # ------------------------------------------------------------------ behaviours
-    def _behave(self, c: Cycle, role: np.ndarray) -> tuple[bh.Command, np.ndarray]:
-        """Every robot's Command for its role, and (B, n) bool the Receivers catching a pass."""
+    def _behave(self, c: Cycle, role: np.ndarray) -> np.ndarray:
+        """Every robot's Command for its role, the last filters and the cycle's bookkeeping:
+        returns the (B, n, 6) motion actions and sets ``approaching``, ``_pass_under_way``,
+        ``_catching`` and the ``stats`` as `_finish_reference` (and the pass protocol, the
+        Striker's commitment and ``pa_clock`` as `_behave_reference` with `_last_filters`).
+        Three compiled calls (`kernels_behave.behave_prep`, ``behave_main``, ``behave_tail``)
+        with numpy's arctan2 of the headings between them; the Goalie's clearing, the Passer,
+        the Receiver, the set piece's Toucher and Replacer, and a tie in the area boxes run as
+        in the reference when some field has them. Equal to `_behave_reference` followed by
+        `_finish_reference`, bit for bit."""
+        view, wm, passes, rb = c.view, c.wm, self.passes, self.robot
+        B, n = role.shape
+        bf = self.__dict__.get("_bf")
+        if bf is None or bf.shape != (B, n):
+            bf = self._bf = _BehaveBuffers(B, n)
+        fs = view.field
+        pos, yaw, vel, hold = view.pos, view.yaw, view.vel, view.holding
+        masks, anyof, aim, state = bf.masks, bf.anyof, bf.aim, bf.state
+        kb.behave_prep(role, self._incoming, passes.flag, _IDS, c.opps, float(fs.half_length), float(fs.goal_width),
+                       pos, wm.ball, masks, anyof, aim, bf.D)
+        H = np.arctan2(bf.D[0], bf.D[1])  # (2, B, n): the headings to the believed ball and to the aim, rad
+        c.__dict__["_ball_heading"] = H[0]  # `support.ball_heading`
+        prm = packed_params(fs, rb)
+        sp = self.params.support
+        kprm = self.striker._params(fs, passes, c.rules, n)
+        touched, carried = hold, bf.s_kick  # stand-ins the Striker does not read
+        if anyof[3]:
+            if kprm[P_NEED_TOUCHES] > 1:
+                touched = np.asarray(view.touched, bool)
+            if kprm[P_DRIBBLE_ON]:
+                carried = view.carried
+        kb.behave_main(masks, anyof, _IDS, role, self.role, pos, yaw, vel, H[0], wm.ball, wm.ball_vel, c.team_ball,
+                       c.team_opps, c.obstacles, c.obstacle_ok, self.coach.positioning, c.field_player, c.opp_sp,
+                       view.phase, _formation_table(self.coach.formation, c.field_player),
+                       _guard_array(sp.guard_distances) if sp.guards else _NO_GUARDS, prm, self._barrier_spot,
+                       self.goalie, hold, self.striker.behaviour, aim, H[1], c.opps, c.opp_known, wm.mates,
+                       wm.mate_ok, wm.opps, touched, c.goal_open_own, carried, passes.flag, kprm, bf.cmd_vel,
+                       bf.cmd_kick, bf.cmd_lob, bf.cmd_dribble, bf.sup, bf.bar, bf.g_vel, bf.g_kick, bf.g_lob,
+                       bf.g_dribble, bf.g_clear, bf.was, bf.s_vel, bf.s_kick, bf.s_outb, bf.s_info, bf.P, bf.CI, state)
+        if state[kb.S_CLEAR]:  # the Goalie clears: the kick's heading by numpy's arctan2 (`goalie.goalie`)
+            half = fs.half_width
+            away = np.zeros(pos.shape)
+            away[..., 1] = np.where(wm.ball[..., 1] > 0, half * 0.6, -half * 0.6)
+            goalie_clear_rows(bf.g_clear, pos, yaw, wm.ball, wm.ball_vel, bh.heading_to(pos, away), hold, c.obstacles,
+                              c.obstacle_ok, prm, bf.g_vel, bf.g_kick, bf.g_dribble)
+            bh.Command(bf.cmd_vel, bf.cmd_kick, bf.cmd_lob, bf.cmd_dribble).update(
+                masks[2], bh.Command(bf.g_vel, bf.g_kick, bf.g_lob, bf.g_dribble))
+        R_, Rc = int(state[kb.S_R]), int(state[kb.S_RC])
+        ang = face_clear = bf.no_angles
+        if R_:  # the Striker's kicks' and moves' headings by numpy's arctan2 (`Striker.command`)
+            P = bf.P
+            ang = face_clear = np.arctan2(P[0, :R_], P[1, :R_])
+            if Rc:  # the clearances: the heading that sends the ball there with the robot's motion
+                spd = kprm[P_MIN_KICK] + 0.8 * (kprm[P_FLAT_KICK] - kprm[P_MIN_KICK])
+                out = ang[bf.CI[:Rc]]
+                face_clear = np.arctan2(np.sin(out) * spd - P[2, :Rc], np.cos(out) * spd - P[3, :Rc])
+        r = c.rules
+        areas = bool(r is not None and r.area_rules)
+        kickoff = bool(c.kickoff_line.any())
+        circle = bool(c.opp_sp.any())
+        if areas:
+            self._area_geometry_for(c, r)
+        fprm = self._filter_params(bf, fs, view.dt)
+        keeper = r.goalkeeper if areas else -1
+        allowed, geometry = (self._area_allowed, self._area_geometry) if areas else (_NO_AREAS, _NO_BOXES)
+        actual = vel[..., :2]
+        approaching, under_way = np.empty((B, n), bool), np.empty((B, n), bool)
+        in_flight, actions = np.empty((B, n), bool), np.empty((B, n, 6))
+        filters = areas or kickoff or circle
+        catching = bf.no_catching
+        kb.behave_tail(anyof, masks[3], pos, yaw, hold, aim, wm.ball, c.obstacles, c.obstacle_ok, ang, face_clear,
+                       bf.s_info, bf.P, kprm, bf.s_vel, bf.s_kick, bf.s_outb, bf.cmd_vel, bf.cmd_kick, bf.cmd_lob,
+                       bf.cmd_dribble, passes.target, passes.clock, filters, _IDS, fprm, role, actual, kickoff,
+                       c.kickoff_line, areas, self.pa_clock, keeper, c.team_ball, c.own_sp, allowed, geometry, circle,
+                       c.opp_sp, c.ball, passes.flag, catching, self.setplay.volley_robot, view.phase, bf.out_vel,
+                       bf.live, approaching, under_way, in_flight, actions, state)
+        cmd_vel, cmd_kick, cmd_lob, cmd_dribble = bf.cmd_vel, bf.cmd_kick, bf.cmd_lob, bf.cmd_dribble
+        started = int(state[kb.S_STARTED])
+        if state[kb.S_STATUS] == kb.REST:  # the roles whose commands run in numpy's order (`_behave_reference`)
+            cmd = bh.Command(cmd_vel, cmd_kick, cmd_lob, cmd_dribble)
+            if anyof[4] or anyof[7] or started:
+                cmd = passer(c, passes, rb, masks[4], cmd)
+            if anyof[5]:
+                rec, catching = receiver(c, passes, rb, self._incoming, aim, mask=masks[5])
+                cmd = cmd.where(masks[5], rec)
+            if anyof[6]:
+                cmd = self.setplay.command(c, role, cmd)
+            cmd_vel, cmd_kick, cmd_lob, cmd_dribble = cmd.vel, cmd.kick, cmd.lob, cmd.dribble
+            kb.filters_finish(filters, _IDS, fprm, role, pos, cmd_vel, yaw, actual, kickoff, c.kickoff_line, areas,
+                              self.pa_clock, keeper, c.team_ball, c.own_sp, allowed, geometry, circle, c.opp_sp, c.ball,
+                              passes.flag, catching, self.setplay.volley_robot, view.phase, hold, cmd_kick, cmd_lob,
+                              cmd_dribble, bf.out_vel, bf.live, approaching, under_way, in_flight, actions, state)
+        if state[kb.S_STATUS] == kb.TIE:  # numpy's area boxes (`_last_filters`), then the end of the cycle
+            out = self._tie_filters(c, cmd_vel, role, kickoff, circle, bf.out_vel)
+            free, one = finish_cycle(role, passes.flag, catching, self.setplay.volley_live, view.phase, hold, out,
+                                     cmd_kick, cmd_lob, cmd_dribble, R["striker"], R["passer"], R["receiver"],
+                                     R["replacer"], NONE, PLAY, approaching, under_way, in_flight, actions)
+        else:
+            free, one = int(state[kb.S_FREE]), int(state[kb.S_ONE])
+        self.approaching, self._pass_under_way, self._catching = approaching, under_way, in_flight
+        stats = self.stats
+        stats["passes_tried"] += started
+        stats["cycles"] += B
+        stats["free_ball_cycles"] += free
+        stats["one_striker_cycles"] += one
+        return actions
+
+    def _filter_params(self, bf: _BehaveBuffers, fs, dt: float) -> np.ndarray:
+        """The `kernels_behave.F_*` parameters of the last filters for the field ``fs`` and
+        the control period ``dt`` s (kept while they stay the same)."""
+        if bf.fprm_key is not None and bf.fprm_key[0] is fs and bf.fprm_key[1] == dt:
+            return bf.fprm
+        rb, f = self.robot, bf.fprm
+        f[kb.F_TAKER_LINE], f[kb.F_HALF_LINE], f[kb.F_DT] = KICKOFF_TAKER_LINE, -KICKOFF_MARGIN, dt
+        f[kb.F_PA_X], f[kb.F_PA_Y] = fs.half_length - fs.penalty_area_depth, fs.penalty_area_width / 2
+        f[kb.F_STAY], f[kb.F_APPROACH], f[kb.F_V_MAX], f[kb.F_ACCEL] = AREA_STAY, 2.0, rb.max_speed, rb.max_accel
+        f[kb.F_RADIUS] = BARRIER_DISTANCE
+        bf.fprm_key = (fs, dt)
+        return f
+
+    def _behave_reference(self, c: Cycle, role: np.ndarray) -> tuple[bh.Command, np.ndarray]:
+        """Every robot's Command for its role, and (B, n) bool the Receivers catching a pass:
+        the reference of `_behave` (with `_finish_reference` after it), one call per
+        behaviour."""
         rb, passes = self.robot, self.passes
         aim = shot_aim(c)
         B, n = self.B, self.n
@@ -427,6 +587,16 @@ class CambadaTeam:
                               2.0, rb.max_speed, rb.max_accel, circle, c.opp_sp, c.ball, BARRIER_DISTANCE, out)
         if not tie:
             return out
+        return self._tie_filters(c, vel, role, kickoff, circle, out)
+
+    def _tie_filters(self, c: Cycle, vel: np.ndarray, role: np.ndarray, kickoff: bool, circle: bool,
+                     out: np.ndarray) -> np.ndarray:
+        """`_last_filters` after `kernels.obey_rules_rows` found two robots exactly as far
+        from the ball (area rules on; ``pa_clock`` already advanced): the boxes by
+        `kernels.keep_out_boxes` into ``out`` (B, n, 3) with numpy's area boxes
+        (`_area_box_arrays`), then with ``circle`` `_keep_out_of_circle`."""
+        view, rb, r = c.view, self.robot, c.rules
+        actual = view.vel[..., :2]
         exempt = c.own_sp[:, None] & (role == R["toucher"])
         cos_yaw, sin_yaw = np.cos(view.yaw), np.sin(view.yaw)
         los, his = [], []
@@ -530,8 +700,10 @@ class CambadaTeam:
         out[f] = respect_their_circle(view.pos[f], view.yaw[f], vel[f], view.vel[f, :, :2], c.ball[f], self.robot)
         return out
 
-    def _finish(self, view: TeamView, role: np.ndarray, cmd: bh.Command, catching: np.ndarray) -> np.ndarray:
-        """The cycle's bookkeeping and actions in one compiled pass (`kernels.finish_cycle`):
+    def _finish_reference(self, view: TeamView, role: np.ndarray, cmd: bh.Command,
+                          catching: np.ndarray) -> np.ndarray:
+        """The reference of the end of `_behave`, after `_behave_reference`: the cycle's
+        bookkeeping and actions in one compiled pass (`kernels.finish_cycle`):
         ``approaching`` (B, n) (the Striker, a Passer without a pass under way, a Receiver
         catching a pass that left, the Replacer of a live volley), ``_pass_under_way``,
         ``_catching`` (a pass in flight to the robot: a catching Receiver, or that Replacer:
