@@ -47,7 +47,7 @@ _jit = numba.njit(cache=True, nogil=True, fastmath=False)
 (F_TAKER_LINE, F_HALF_LINE, F_DT, F_PA_X, F_PA_Y, F_STAY, F_APPROACH, F_V_MAX, F_ACCEL, F_RADIUS,
  F_SIZE) = range(11)
 # ``state`` (int64) entries: what the calls found and counted.
-(S_CLEAR, S_R, S_RC, S_STARTED, S_STATUS, S_FREE, S_ONE, S_SIZE) = range(8)
+(S_CLEAR, S_R, S_RC, S_STARTED, S_STATUS, S_FREE, S_ONE, S_KICKOFF, S_CIRCLE, S_SIZE) = range(10)
 DONE, REST, TIE = 0, 1, 2
 """``state[S_STATUS]`` after `behave_tail` / `filters_finish`: the actions are written; the
 numpy-side roles (Passer, Receiver, set piece) must run first (then `filters_finish`); a tie
@@ -55,14 +55,14 @@ in the area boxes (numpy's fallback, then `kernels.finish_cycle`)."""
 
 
 @_jit
-def behave_prep(role, incoming, pass_flag, ids, opps, goal_x, goal_width, pos, ball, masks, anyof, aim, D):
-    """Step 1 (module doc): role / incoming / pass_flag (B, n) int, ids (``ID_*``), opps
-    (B, n, m, 2) each robot's opponent estimates (m), goal_x / goal_width the goal line's x
-    and the goal's width (m), pos (B, n, 2) m, ball (B, n, 2) the believed ball (m). Writes
+def behave_prep(role, incoming, pass_flag, ids, goal, opps, pos, ball, masks, anyof, aim, D):
+    """Step 1 (module doc): role / incoming / pass_flag (B, n) int, ids (``ID_*``), goal
+    (2,) the goal line's x and the goal's width (m), opps (B, n, m, 2) each robot's opponent
+    estimates (m), pos (B, n, 2) m, ball (B, n, 2) the believed ball (m). Writes
     masks (7, B, n) / anyof (8,) as `kernels.behave_masks`, aim (B, n, 2) as
     `kernels.shot_aim_rows`, and D (2, 2, B, n): D[0] the y, D[1] the x components (m) of
     the vectors to the ball (D[:, 0]) and to the aim (D[:, 1]) for numpy's arctan2."""
-    shot_aim_rows(opps, goal_x, goal_width, aim)
+    shot_aim_rows(opps, goal[0], goal[1], aim)
     behave_masks(role, incoming, pass_flag, ids[ID_GOALIE], ids[ID_STRIKER], ids[ID_SUPPORTER], ids[ID_PASSER],
                  ids[ID_RECEIVER], ids[ID_TOUCHER], ids[ID_REPLACER], ids[ID_BARRIER], ids[ID_NONE], masks, anyof)
     B, n = role.shape
@@ -90,13 +90,13 @@ def _copy_where(mask, vel, kick, lob, dribble, cmd_vel, cmd_kick, cmd_lob, cmd_d
 
 
 @_jit
-def behave_main(masks, anyof, ids, role, prev_role, pos, yaw, vel, face, ball, ball_vel, team_ball, team_opps,
+def behave_main(masks, anyof, ids, role, prev_role, pos, yaw, vel, H, ball, ball_vel, team_ball, team_opps,
                 obstacles, obstacle_ok, positioning, field_player, opp_sp, phase, formation, guards, prm, spot,
-                keeper, hold, behaviour, aim, h_aim, opps, opp_ok, mates, mate_ok, wm_opps, touched, open_own,
+                keeper, hold, behaviour, aim, opps, opp_ok, mates, mate_ok, wm_opps, touched, open_own,
                 carried, flag, kprm, cmd_vel, cmd_kick, cmd_lob, cmd_dribble, sup, bar, g_vel, g_kick, g_lob,
                 g_dribble, g_clear, was, s_vel, s_kick, s_outb, s_info, P, CI, state):
-    """Step 2 (module doc), the arguments as the row kernels named there take them (face
-    (B, n) the heading to the believed ball, h_aim (B, n) to the aim, rad, numpy's; prm the
+    """Step 2 (module doc), the arguments as the row kernels named there take them (H
+    (2, B, n) the headings to the believed ball and to the aim, rad, numpy's; prm the
     `kernels_support` and kprm the `kernels_striker` parameters; prev_role (B, n) last
     cycle's roles). Writes the Command cmd_* (B, n) (zeros, kick -1: no kick, lob and
     dribbler off, then the Supporters' and Barrier's velocities and the Goalie's Command),
@@ -105,6 +105,7 @@ def behave_main(masks, anyof, ids, role, prev_role, pos, yaw, vel, face, ball, b
     Goalie's Command still to finish and copy), state[S_R], state[S_RC] (the Striker's rows
     for `kernels_striker.striker_finish`, 0 without a Striker)."""
     B, n = role.shape
+    face, h_aim = H[0], H[1]
     for b in range(B):
         for i in range(n):
             cmd_vel[b, i, 0], cmd_vel[b, i, 1], cmd_vel[b, i, 2] = 0.0, 0.0, 0.0
@@ -143,20 +144,27 @@ def behave_main(masks, anyof, ids, role, prev_role, pos, yaw, vel, face, ball, b
 
 
 @_jit
-def filters_finish(filters, ids, fprm, role, pos, vel, yaw, actual, kickoff, kickoff_line, areas, pa_clock, keeper,
-                   team_ball, own_sp, allowed, geometry, circle, their_sp, centre, flag, catching, volley_robot,
-                   phase, holding, kick, lob, dribble, out_vel, live, approaching, under_way, in_flight, actions,
-                   state):
-    """The last filters and the end of the cycle: with ``filters`` (some rule or their set
-    piece's circle applies) `kernels.obey_rules_rows` from the Command's vel (B, n, 3) into
-    out_vel (the rules' and circle's arguments in ``fprm`` (``F_*``) and as there); on a tie
-    state[S_STATUS] = TIE and nothing more. Then `kernels.finish_cycle` with the filtered
-    velocities (vel without filters), the volley live where volley_robot (B,) >= 0 (``live``
-    (B,) bool scratch), writing approaching / under_way / in_flight (B, n) bool and actions
-    (B, n, 6), and state[S_FREE], state[S_ONE] its counts, state[S_STATUS] = DONE."""
+def filters_finish(areas, ids, fprm, role, pos, vel, yaw, velocity, kickoff_line, pa_clock, keeper, team_ball, own_sp,
+                   allowed, geometry, their_sp, centre, flag, catching, volley_robot, phase, holding, kick, lob,
+                   dribble, out_vel, live, approaching, under_way, in_flight, actions, state):
+    """The last filters and the end of the cycle: when some rule applies (``areas``: the
+    area rules; a kickoff not in play on a field of ``kickoff_line`` (B,) bool) or their set
+    piece's circle (``their_sp`` (B,) bool) `kernels.obey_rules_rows` from the Command's vel
+    (B, n, 3) into out_vel (the robots' actual velocities the first two columns of
+    ``velocity`` (B, n, 3) m/s; the other parameters in ``fprm`` (``F_*``) and as there); on
+    a tie state[S_STATUS] = TIE and nothing more. Then `kernels.finish_cycle` with the
+    filtered velocities (vel without filters), the volley live where volley_robot (B,) >= 0
+    (``live`` (B,) bool scratch), writing approaching / under_way / in_flight (B, n) bool and
+    actions (B, n, 6), and state[S_FREE], state[S_ONE] its counts, state[S_STATUS] = DONE;
+    state[S_KICKOFF] and state[S_CIRCLE] say whether the kickoff box and the circle applied."""
+    kickoff, circle = False, False
+    for b in range(kickoff_line.shape[0]):
+        kickoff = kickoff or kickoff_line[b]
+        circle = circle or their_sp[b]
+    state[S_KICKOFF], state[S_CIRCLE] = kickoff, circle
     final = vel
-    if filters:
-        tie = obey_rules_rows(pos, vel, yaw, actual, role, ids[ID_TOUCHER], kickoff, kickoff_line,
+    if areas or kickoff or circle:
+        tie = obey_rules_rows(pos, vel, yaw, velocity[:, :, :2], role, ids[ID_TOUCHER], kickoff, kickoff_line,
                               fprm[F_TAKER_LINE], fprm[F_HALF_LINE], areas, pa_clock, fprm[F_DT], fprm[F_PA_X],
                               fprm[F_PA_Y], keeper, team_ball, own_sp, fprm[F_STAY], allowed, geometry,
                               fprm[F_APPROACH], fprm[F_V_MAX], fprm[F_ACCEL], circle, their_sp, centre,
@@ -176,10 +184,9 @@ def filters_finish(filters, ids, fprm, role, pos, vel, yaw, actual, kickoff, kic
 
 @_jit
 def behave_tail(anyof, striking, pos, yaw, hold, aim, ball, obstacles, obstacle_ok, ang, face_clear, s_info, P, kprm,
-                s_vel, s_kick, s_outb, cmd_vel, cmd_kick, cmd_lob, cmd_dribble, target, clock, filters, ids, fprm,
-                role, actual, kickoff, kickoff_line, areas, pa_clock, keeper, team_ball, own_sp, allowed,
-                geometry, circle, their_sp, centre, flag, catching, volley_robot, phase, out_vel, live, approaching,
-                under_way, in_flight, actions, state):
+                s_vel, s_kick, s_outb, cmd_vel, cmd_kick, cmd_lob, cmd_dribble, target, clock, areas, ids, fprm,
+                role, velocity, kickoff_line, pa_clock, keeper, team_ball, own_sp, allowed, geometry, their_sp, centre,
+                flag, catching, volley_robot, phase, out_vel, live, approaching, under_way, in_flight, actions, state):
     """Step 3 (module doc): with state[S_R] rows `kernels_striker.striker_finish` (ang (R,)
     and face_clear (Rc,) numpy's headings, rad), the Striker's Command s_* copied into cmd_*
     where ``striking`` (B, n); its pass starts (s_outb[2]) set flag TRYING, target the
@@ -211,7 +218,6 @@ def behave_tail(anyof, striking, pos, yaw, hold, aim, ball, obstacles, obstacle_
     if anyof[4] or anyof[7] or state[S_STARTED] > 0 or anyof[5] or anyof[6]:
         state[S_STATUS] = REST
         return
-    filters_finish(filters, ids, fprm, role, pos, cmd_vel, yaw, actual, kickoff, kickoff_line, areas, pa_clock, keeper,
-                   team_ball, own_sp, allowed, geometry, circle, their_sp, centre, flag, catching, volley_robot, phase,
-                   hold, cmd_kick, cmd_lob, cmd_dribble, out_vel, live, approaching, under_way, in_flight, actions,
-                   state)
+    filters_finish(areas, ids, fprm, role, pos, cmd_vel, yaw, velocity, kickoff_line, pa_clock, keeper, team_ball,
+                   own_sp, allowed, geometry, their_sp, centre, flag, catching, volley_robot, phase, hold, cmd_kick,
+                   cmd_lob, cmd_dribble, out_vel, live, approaching, under_way, in_flight, actions, state)

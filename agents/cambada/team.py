@@ -99,7 +99,8 @@ class _BehaveBuffers:
         self.live = np.empty(B, bool)
         self.no_catching = np.zeros((B, n), bool)  # never written
         self.state = np.zeros(kb.S_SIZE, np.int64)
-        self.fprm_key, self.fprm = None, np.zeros(kb.F_SIZE)
+        self.Dy, self.Dx, self.H = self.D[0], self.D[1], np.empty((2, B, n))
+        self.key = self.params = None  # `CambadaTeam._behave_params`
 
 
 def _rows_alike(x: np.ndarray) -> bool:
@@ -403,35 +404,34 @@ class CambadaTeam:
         the Receiver, the set piece's Toucher and Replacer, and a tie in the area boxes run as
         in the reference when some field has them. Equal to `_behave_reference` followed by
         `_finish_reference`, bit for bit."""
-        view, wm, passes, rb = c.view, c.wm, self.passes, self.robot
+        view, wm, passes = c.view, c.wm, self.passes
         B, n = role.shape
         bf = self.__dict__.get("_bf")
         if bf is None or bf.shape != (B, n):
             bf = self._bf = _BehaveBuffers(B, n)
-        fs = view.field
+        fs, rules = view.field, c.rules
+        key = bf.key
+        if key is None or key[0] is not fs or key[1] is not rules or key[2] != view.dt or key[3] is not passes \
+                or key[4] is not self.coach.formation:
+            self._behave_params(bf, c, fs, rules, view.dt)
+        goal, prm, kprm, table, guards, fprm, areas, keeper, allowed, geometry = bf.params
         pos, yaw, vel, hold = view.pos, view.yaw, view.vel, view.holding
         masks, anyof, aim, state = bf.masks, bf.anyof, bf.aim, bf.state
-        kb.behave_prep(role, self._incoming, passes.flag, _IDS, c.opps, float(fs.half_length), float(fs.goal_width),
-                       pos, wm.ball, masks, anyof, aim, bf.D)
-        H = np.arctan2(bf.D[0], bf.D[1])  # (2, B, n): the headings to the believed ball and to the aim, rad
-        c.__dict__["_ball_heading"] = H[0]  # `support.ball_heading`
-        prm = packed_params(fs, rb)
-        sp = self.params.support
-        kprm = self.striker._params(fs, passes, c.rules, n)
+        kb.behave_prep(role, self._incoming, passes.flag, _IDS, goal, c.opps, pos, wm.ball, masks, anyof, aim, bf.D)
+        np.arctan2(bf.Dy, bf.Dx, out=bf.H)  # the headings to the believed ball and to the aim, rad
         touched, carried = hold, bf.s_kick  # stand-ins the Striker does not read
         if anyof[3]:
             if kprm[P_NEED_TOUCHES] > 1:
                 touched = np.asarray(view.touched, bool)
             if kprm[P_DRIBBLE_ON]:
                 carried = view.carried
-        kb.behave_main(masks, anyof, _IDS, role, self.role, pos, yaw, vel, H[0], wm.ball, wm.ball_vel, c.team_ball,
+        kb.behave_main(masks, anyof, _IDS, role, self.role, pos, yaw, vel, bf.H, wm.ball, wm.ball_vel, c.team_ball,
                        c.team_opps, c.obstacles, c.obstacle_ok, self.coach.positioning, c.field_player, c.opp_sp,
-                       view.phase, _formation_table(self.coach.formation, c.field_player),
-                       _guard_array(sp.guard_distances) if sp.guards else _NO_GUARDS, prm, self._barrier_spot,
-                       self.goalie, hold, self.striker.behaviour, aim, H[1], c.opps, c.opp_known, wm.mates,
-                       wm.mate_ok, wm.opps, touched, c.goal_open_own, carried, passes.flag, kprm, bf.cmd_vel,
-                       bf.cmd_kick, bf.cmd_lob, bf.cmd_dribble, bf.sup, bf.bar, bf.g_vel, bf.g_kick, bf.g_lob,
-                       bf.g_dribble, bf.g_clear, bf.was, bf.s_vel, bf.s_kick, bf.s_outb, bf.s_info, bf.P, bf.CI, state)
+                       view.phase, table, guards, prm, self._barrier_spot, self.goalie, hold, self.striker.behaviour,
+                       aim, c.opps, c.opp_known, wm.mates, wm.mate_ok, wm.opps, touched, c.goal_open_own, carried,
+                       passes.flag, kprm, bf.cmd_vel, bf.cmd_kick, bf.cmd_lob, bf.cmd_dribble, bf.sup, bf.bar,
+                       bf.g_vel, bf.g_kick, bf.g_lob, bf.g_dribble, bf.g_clear, bf.was, bf.s_vel, bf.s_kick, bf.s_outb,
+                       bf.s_info, bf.P, bf.CI, state)
         if state[kb.S_CLEAR]:  # the Goalie clears: the kick's heading by numpy's arctan2 (`goalie.goalie`)
             half = fs.half_width
             away = np.zeros(pos.shape)
@@ -440,78 +440,80 @@ class CambadaTeam:
                               c.obstacle_ok, prm, bf.g_vel, bf.g_kick, bf.g_dribble)
             bh.Command(bf.cmd_vel, bf.cmd_kick, bf.cmd_lob, bf.cmd_dribble).update(
                 masks[2], bh.Command(bf.g_vel, bf.g_kick, bf.g_lob, bf.g_dribble))
-        R_, Rc = int(state[kb.S_R]), int(state[kb.S_RC])
         ang = face_clear = bf.no_angles
+        R_ = state[kb.S_R]
         if R_:  # the Striker's kicks' and moves' headings by numpy's arctan2 (`Striker.command`)
             P = bf.P
             ang = face_clear = np.arctan2(P[0, :R_], P[1, :R_])
+            Rc = state[kb.S_RC]
             if Rc:  # the clearances: the heading that sends the ball there with the robot's motion
                 spd = kprm[P_MIN_KICK] + 0.8 * (kprm[P_FLAT_KICK] - kprm[P_MIN_KICK])
                 out = ang[bf.CI[:Rc]]
                 face_clear = np.arctan2(np.sin(out) * spd - P[2, :Rc], np.cos(out) * spd - P[3, :Rc])
-        r = c.rules
-        areas = bool(r is not None and r.area_rules)
-        kickoff = bool(c.kickoff_line.any())
-        circle = bool(c.opp_sp.any())
-        if areas:
-            self._area_geometry_for(c, r)
-        fprm = self._filter_params(bf, fs, view.dt)
-        keeper = r.goalkeeper if areas else -1
-        allowed, geometry = (self._area_allowed, self._area_geometry) if areas else (_NO_AREAS, _NO_BOXES)
-        actual = vel[..., :2]
         approaching, under_way = np.empty((B, n), bool), np.empty((B, n), bool)
         in_flight, actions = np.empty((B, n), bool), np.empty((B, n, 6))
-        filters = areas or kickoff or circle
         catching = bf.no_catching
         kb.behave_tail(anyof, masks[3], pos, yaw, hold, aim, wm.ball, c.obstacles, c.obstacle_ok, ang, face_clear,
                        bf.s_info, bf.P, kprm, bf.s_vel, bf.s_kick, bf.s_outb, bf.cmd_vel, bf.cmd_kick, bf.cmd_lob,
-                       bf.cmd_dribble, passes.target, passes.clock, filters, _IDS, fprm, role, actual, kickoff,
-                       c.kickoff_line, areas, self.pa_clock, keeper, c.team_ball, c.own_sp, allowed, geometry, circle,
-                       c.opp_sp, c.ball, passes.flag, catching, self.setplay.volley_robot, view.phase, bf.out_vel,
-                       bf.live, approaching, under_way, in_flight, actions, state)
-        cmd_vel, cmd_kick, cmd_lob, cmd_dribble = bf.cmd_vel, bf.cmd_kick, bf.cmd_lob, bf.cmd_dribble
+                       bf.cmd_dribble, passes.target, passes.clock, areas, _IDS, fprm, role, vel, c.kickoff_line,
+                       self.pa_clock, keeper, c.team_ball, c.own_sp, allowed, geometry, c.opp_sp, c.ball, passes.flag,
+                       catching, self.setplay.volley_robot, view.phase, bf.out_vel, bf.live, approaching, under_way,
+                       in_flight, actions, state)
         started = int(state[kb.S_STARTED])
-        if state[kb.S_STATUS] == kb.REST:  # the roles whose commands run in numpy's order (`_behave_reference`)
-            cmd = bh.Command(cmd_vel, cmd_kick, cmd_lob, cmd_dribble)
-            if anyof[4] or anyof[7] or started:
-                cmd = passer(c, passes, rb, masks[4], cmd)
-            if anyof[5]:
-                rec, catching = receiver(c, passes, rb, self._incoming, aim, mask=masks[5])
-                cmd = cmd.where(masks[5], rec)
-            if anyof[6]:
-                cmd = self.setplay.command(c, role, cmd)
-            cmd_vel, cmd_kick, cmd_lob, cmd_dribble = cmd.vel, cmd.kick, cmd.lob, cmd.dribble
-            kb.filters_finish(filters, _IDS, fprm, role, pos, cmd_vel, yaw, actual, kickoff, c.kickoff_line, areas,
-                              self.pa_clock, keeper, c.team_ball, c.own_sp, allowed, geometry, circle, c.opp_sp, c.ball,
-                              passes.flag, catching, self.setplay.volley_robot, view.phase, hold, cmd_kick, cmd_lob,
-                              cmd_dribble, bf.out_vel, bf.live, approaching, under_way, in_flight, actions, state)
-        if state[kb.S_STATUS] == kb.TIE:  # numpy's area boxes (`_last_filters`), then the end of the cycle
-            out = self._tie_filters(c, cmd_vel, role, kickoff, circle, bf.out_vel)
-            free, one = finish_cycle(role, passes.flag, catching, self.setplay.volley_live, view.phase, hold, out,
-                                     cmd_kick, cmd_lob, cmd_dribble, R["striker"], R["passer"], R["receiver"],
-                                     R["replacer"], NONE, PLAY, approaching, under_way, in_flight, actions)
-        else:
-            free, one = int(state[kb.S_FREE]), int(state[kb.S_ONE])
+        status = state[kb.S_STATUS]
+        if status != kb.DONE:
+            cmd = bh.Command(bf.cmd_vel, bf.cmd_kick, bf.cmd_lob, bf.cmd_dribble)
+            if status == kb.REST:  # the roles whose commands run as in `_behave_reference`
+                if anyof[4] or anyof[7] or started:
+                    cmd = passer(c, passes, self.robot, masks[4], cmd)
+                if anyof[5]:
+                    rec, catching = receiver(c, passes, self.robot, self._incoming, aim, mask=masks[5])
+                    cmd = cmd.where(masks[5], rec)
+                if anyof[6]:
+                    cmd = self.setplay.command(c, role, cmd)
+                kb.filters_finish(areas, _IDS, fprm, role, pos, cmd.vel, yaw, vel, c.kickoff_line, self.pa_clock,
+                                  keeper, c.team_ball, c.own_sp, allowed, geometry, c.opp_sp, c.ball, passes.flag,
+                                  catching, self.setplay.volley_robot, view.phase, hold, cmd.kick, cmd.lob,
+                                  cmd.dribble, bf.out_vel, bf.live, approaching, under_way, in_flight, actions, state)
+            if state[kb.S_STATUS] == kb.TIE:  # numpy's area boxes (`_last_filters`), then the end of the cycle
+                out = self._tie_filters(c, cmd.vel, role, bool(state[kb.S_KICKOFF]), bool(state[kb.S_CIRCLE]),
+                                        bf.out_vel)
+                free, one = finish_cycle(role, passes.flag, catching, self.setplay.volley_live, view.phase, hold, out,
+                                         cmd.kick, cmd.lob, cmd.dribble, R["striker"], R["passer"], R["receiver"],
+                                         R["replacer"], NONE, PLAY, approaching, under_way, in_flight, actions)
+                state[kb.S_FREE], state[kb.S_ONE] = free, one
         self.approaching, self._pass_under_way, self._catching = approaching, under_way, in_flight
         stats = self.stats
         stats["passes_tried"] += started
         stats["cycles"] += B
-        stats["free_ball_cycles"] += free
-        stats["one_striker_cycles"] += one
+        stats["free_ball_cycles"] += int(state[kb.S_FREE])
+        stats["one_striker_cycles"] += int(state[kb.S_ONE])
         return actions
 
-    def _filter_params(self, bf: _BehaveBuffers, fs, dt: float) -> np.ndarray:
-        """The `kernels_behave.F_*` parameters of the last filters for the field ``fs`` and
-        the control period ``dt`` s (kept while they stay the same)."""
-        if bf.fprm_key is not None and bf.fprm_key[0] is fs and bf.fprm_key[1] == dt:
-            return bf.fprm
-        rb, f = self.robot, bf.fprm
+    def _behave_params(self, bf: _BehaveBuffers, c: Cycle, fs, rules, dt: float) -> None:
+        """``bf.params`` of the fused `_behave` for the field ``fs``, the ``rules`` (None: no
+        rules), the control period ``dt`` s, the pass protocol and the formation, kept on
+        ``bf`` while those stay the same objects: the goal (x, width) m, the parameter vectors
+        of `kernels_support` (`kernels_support.packed_params`), `kernels_striker`
+        (`Striker._params`) and the last filters (``F_*``), the formation table and guard
+        distances of the Supporters, and the area rules' switch, keeper, allowed counts and
+        box corners (`_area_geometry_for`)."""
+        rb, passes, sp = self.robot, self.passes, self.params.support
+        areas = bool(rules is not None and rules.area_rules)
+        if areas:
+            self._area_geometry_for(c, rules)
+        f = np.zeros(kb.F_SIZE)
         f[kb.F_TAKER_LINE], f[kb.F_HALF_LINE], f[kb.F_DT] = KICKOFF_TAKER_LINE, -KICKOFF_MARGIN, dt
         f[kb.F_PA_X], f[kb.F_PA_Y] = fs.half_length - fs.penalty_area_depth, fs.penalty_area_width / 2
         f[kb.F_STAY], f[kb.F_APPROACH], f[kb.F_V_MAX], f[kb.F_ACCEL] = AREA_STAY, 2.0, rb.max_speed, rb.max_accel
         f[kb.F_RADIUS] = BARRIER_DISTANCE
-        bf.fprm_key = (fs, dt)
-        return f
+        bf.params = (np.array([float(fs.half_length), float(fs.goal_width)]), packed_params(fs, rb),
+                     self.striker._params(fs, passes, rules, self.n),
+                     _formation_table(self.coach.formation, self.field_player),
+                     _guard_array(sp.guard_distances) if sp.guards else _NO_GUARDS, f, areas,
+                     rules.goalkeeper if areas else -1, self._area_allowed if areas else _NO_AREAS,
+                     self._area_geometry if areas else _NO_BOXES)
+        bf.key = (fs, rules, dt, passes, self.coach.formation)
 
     def _behave_reference(self, c: Cycle, role: np.ndarray) -> tuple[bh.Command, np.ndarray]:
         """Every robot's Command for its role, and (B, n) bool the Receivers catching a pass:
