@@ -43,8 +43,8 @@ from agents.cambada.geometry import norm2
 from agents.cambada.goalie import goalie
 from agents.cambada import kernels_behave as kb
 from agents.cambada.kernels import area_boxes, behave_masks, finish_cycle, keep_out_boxes, obey_rules_rows
-from agents.cambada.kernels_striker import P_DRIBBLE_ON, P_NEED_TOUCHES
-from agents.cambada.kernels_support import packed_params
+from agents.cambada.kernels_striker import P_DRIBBLE_ON, P_FLAT_KICK, P_MIN_KICK, P_NEED_TOUCHES
+from agents.cambada.kernels_support import goalie_clear_rows, packed_params
 from agents.cambada.kernels_roles import (STRATEGY_CODE, had_role_rows, striker_roles_rows, times_belief,
                                           times_explicit, times_implicit)
 from agents.cambada.params import CambadaParams
@@ -399,13 +399,11 @@ class CambadaTeam:
         returns the (B, n, 6) motion actions and sets ``approaching``, ``_pass_under_way``,
         ``_catching`` and the ``stats`` as `_finish_reference` (and the pass protocol, the
         Striker's commitment and ``pa_clock`` as `_behave_reference` with `_last_filters`).
-        Two compiled calls (`kernels_behave.behave_prep`, ``behave_rows``) with numpy's
-        arctan2 of the headings to the ball and the aim between them (the Goalie's and
-        Striker's own headings by numpy inside the second, in object mode); on fields with a
-        Passer, a pass under way, a Receiver or a set piece's Toucher or Replacer their calls
-        run as in the reference, then `kernels_behave.filters_finish`, and a tie in the area
-        boxes takes the numpy boxes (`_tie_filters`). Equal to `_behave_reference` followed
-        by `_finish_reference`, bit for bit."""
+        Three compiled calls (`kernels_behave.behave_prep`, ``behave_main``, ``behave_tail``)
+        with numpy's arctan2 of the headings between them; the Goalie's clearing, the Passer,
+        the Receiver, the set piece's Toucher and Replacer, and a tie in the area boxes run as
+        in the reference when some field has them. Equal to `_behave_reference` followed by
+        `_finish_reference`, bit for bit."""
         view, wm, passes = c.view, c.wm, self.passes
         B, n = role.shape
         bf = self.__dict__.get("_bf")
@@ -427,18 +425,40 @@ class CambadaTeam:
                 touched = np.asarray(view.touched, bool)
             if kprm[P_DRIBBLE_ON]:
                 carried = view.carried
-        approaching, under_way = np.empty((B, n), bool), np.empty((B, n), bool)
-        in_flight, actions = np.empty((B, n), bool), np.empty((B, n, 6))
-        catching = bf.no_catching
-        kb.behave_rows(masks, anyof, _IDS, role, self.role, pos, yaw, vel, bf.H, wm.ball, wm.ball_vel, c.team_ball,
+        kb.behave_main(masks, anyof, _IDS, role, self.role, pos, yaw, vel, bf.H, wm.ball, wm.ball_vel, c.team_ball,
                        c.team_opps, c.obstacles, c.obstacle_ok, self.coach.positioning, c.field_player, c.opp_sp,
                        view.phase, table, guards, prm, self._barrier_spot, self.goalie, hold, self.striker.behaviour,
                        aim, c.opps, c.opp_known, wm.mates, wm.mate_ok, wm.opps, touched, c.goal_open_own, carried,
-                       passes.flag, passes.target, passes.clock, kprm, bf.cmd_vel, bf.cmd_kick, bf.cmd_lob,
-                       bf.cmd_dribble, bf.sup, bf.bar, bf.g_vel, bf.g_kick, bf.g_lob, bf.g_dribble, bf.g_clear, bf.was,
-                       bf.s_vel, bf.s_kick, bf.s_outb, bf.s_info, bf.P, bf.CI, areas, fprm, c.kickoff_line,
-                       self.pa_clock, keeper, c.own_sp, allowed, geometry, c.ball, catching, self.setplay.volley_robot,
-                       bf.out_vel, bf.live, approaching, under_way, in_flight, actions, state)
+                       passes.flag, kprm, bf.cmd_vel, bf.cmd_kick, bf.cmd_lob, bf.cmd_dribble, bf.sup, bf.bar,
+                       bf.g_vel, bf.g_kick, bf.g_lob, bf.g_dribble, bf.g_clear, bf.was, bf.s_vel, bf.s_kick, bf.s_outb,
+                       bf.s_info, bf.P, bf.CI, state)
+        if state[kb.S_CLEAR]:  # the Goalie clears: the kick's heading by numpy's arctan2 (`goalie.goalie`)
+            half = fs.half_width
+            away = np.zeros(pos.shape)
+            away[..., 1] = np.where(wm.ball[..., 1] > 0, half * 0.6, -half * 0.6)
+            goalie_clear_rows(bf.g_clear, pos, yaw, wm.ball, wm.ball_vel, bh.heading_to(pos, away), hold, c.obstacles,
+                              c.obstacle_ok, prm, bf.g_vel, bf.g_kick, bf.g_dribble)
+            bh.Command(bf.cmd_vel, bf.cmd_kick, bf.cmd_lob, bf.cmd_dribble).update(
+                masks[2], bh.Command(bf.g_vel, bf.g_kick, bf.g_lob, bf.g_dribble))
+        ang = face_clear = bf.no_angles
+        R_ = state[kb.S_R]
+        if R_:  # the Striker's kicks' and moves' headings by numpy's arctan2 (`Striker.command`)
+            P = bf.P
+            ang = face_clear = np.arctan2(P[0, :R_], P[1, :R_])
+            Rc = state[kb.S_RC]
+            if Rc:  # the clearances: the heading that sends the ball there with the robot's motion
+                spd = kprm[P_MIN_KICK] + 0.8 * (kprm[P_FLAT_KICK] - kprm[P_MIN_KICK])
+                out = ang[bf.CI[:Rc]]
+                face_clear = np.arctan2(np.sin(out) * spd - P[2, :Rc], np.cos(out) * spd - P[3, :Rc])
+        approaching, under_way = np.empty((B, n), bool), np.empty((B, n), bool)
+        in_flight, actions = np.empty((B, n), bool), np.empty((B, n, 6))
+        catching = bf.no_catching
+        kb.behave_tail(anyof, masks[3], pos, yaw, hold, aim, wm.ball, c.obstacles, c.obstacle_ok, ang, face_clear,
+                       bf.s_info, bf.P, kprm, bf.s_vel, bf.s_kick, bf.s_outb, bf.cmd_vel, bf.cmd_kick, bf.cmd_lob,
+                       bf.cmd_dribble, passes.target, passes.clock, areas, _IDS, fprm, role, vel, c.kickoff_line,
+                       self.pa_clock, keeper, c.team_ball, c.own_sp, allowed, geometry, c.opp_sp, c.ball, passes.flag,
+                       catching, self.setplay.volley_robot, view.phase, bf.out_vel, bf.live, approaching, under_way,
+                       in_flight, actions, state)
         started = int(state[kb.S_STARTED])
         status = state[kb.S_STATUS]
         if status != kb.DONE:
