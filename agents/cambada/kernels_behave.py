@@ -1,26 +1,28 @@
 """The behaviour phase of `CambadaTeam.act` fused (issue 17): `CambadaTeam._behave` (every
 robot's Command for its role), `CambadaTeam._last_filters` (the rules' boxes and their set
-piece's circle) and `CambadaTeam._finish` (bookkeeping and actions) in three compiled calls
-with numpy's ``arctan2`` between them (numpy's differs from libm's in the last bit on some
-hosts, so the kernels never compute one):
+piece's circle) and the end of the cycle (`CambadaTeam._finish_reference`: bookkeeping and
+actions) in two compiled calls (three when the Goalie clears or the Striker kicks) with
+numpy's ``arctan2`` between them (numpy's differs from libm's in the last bit on some hosts,
+so the kernels never compute one):
 
 1. `behave_prep`: the shot aim (`kernels.shot_aim_rows`, `striker.shot_aim`), the role masks
    (`kernels.behave_masks`) and the vectors whose headings numpy takes next: to the believed
    ball (`support.ball_heading`) and to the aim (the Striker's ``h_aim``);
 2. `behave_main`: the Command zeroed (`behaviours.Command.zeros`), the Supporters
    (`kernels_support.supporter_rows`), the Barrier (`kernels_support.barrier_rows`), the
-   Goalie (`kernels_support.goalie_rows`, its Command copied in unless it clears the ball:
-   then `goalie.goalie`'s clearing runs in numpy between the calls) and the Striker's
-   decision (`kernels_striker.striker_decide`);
-3. `behave_tail`: the Striker's command (`kernels_striker.striker_finish`, after numpy's
-   arctan2 of its headings) copied in, the passes it starts (`passing.PassProtocol.start`, in
-   place), then, unless a Passer, a pass under way, a Receiver or a set piece's Toucher or
-   Replacer needs the numpy-side calls (`passing.passer`, `passing.receiver`,
-   `setplay.SetPlay.command`), the last filters (`kernels.obey_rules_rows`) and the end of the
-   cycle (`kernels.finish_cycle`); on those cycles `filters_finish` does the last part after
-   them. A tie in distance to the ball for the area boxes (`kernels.obey_rules_rows` returns
-   True) is handed back to numpy (`CambadaTeam._last_filters`'s fallback) and
-   `kernels.finish_cycle` called after it.
+   Goalie (`kernels_support.goalie_rows`, its Command copied in unless it clears the ball)
+   and the Striker's decision (`kernels_striker.striker_decide`); unless the Goalie clears or
+   the Striker has rows to finish (both need numpy's arctan2: `goalie.goalie`'s clearing and
+   `striker.Striker.command`'s headings run in numpy, then `behave_tail` is called from
+   Python) it goes on with step 3 itself;
+3. `behave_tail`: the Striker's command (`kernels_striker.striker_finish`) copied in, the
+   passes it starts (`passing.PassProtocol.start`, in place), then, unless a Passer, a pass
+   under way, a Receiver or a set piece's Toucher or Replacer needs the numpy-side calls
+   (`passing.passer`, `passing.receiver`, `setplay.SetPlay.command`), `filters_finish`: the
+   last filters (`kernels.obey_rules_rows`) and the end of the cycle (`kernels.finish_cycle`);
+   on the cycles with those roles `filters_finish` is called after them. A tie in distance
+   to the ball for the area boxes (`kernels.obey_rules_rows` returns True) is handed back to
+   numpy (`CambadaTeam._tie_filters`) and `kernels.finish_cycle` called after it.
 
 Every number is computed by the same row kernels, in the same order, as the Python glue it
 replaces, which stays as the reference: `CambadaTeam._behave_reference` and
@@ -47,7 +49,7 @@ _jit = numba.njit(cache=True, nogil=True, fastmath=False)
 (F_TAKER_LINE, F_HALF_LINE, F_DT, F_PA_X, F_PA_Y, F_STAY, F_APPROACH, F_V_MAX, F_ACCEL, F_RADIUS,
  F_SIZE) = range(11)
 # ``state`` (int64) entries: what the calls found and counted.
-(S_CLEAR, S_R, S_RC, S_STARTED, S_STATUS, S_FREE, S_ONE, S_KICKOFF, S_CIRCLE, S_SIZE) = range(10)
+(S_CLEAR, S_R, S_RC, S_STARTED, S_STATUS, S_FREE, S_ONE, S_KICKOFF, S_CIRCLE, S_TAILED, S_SIZE) = range(11)
 DONE, REST, TIE = 0, 1, 2
 """``state[S_STATUS]`` after `behave_tail` / `filters_finish`: the actions are written; the
 numpy-side roles (Passer, Receiver, set piece) must run first (then `filters_finish`); a tie
@@ -94,7 +96,9 @@ def behave_main(masks, anyof, ids, role, prev_role, pos, yaw, vel, H, ball, ball
                 obstacles, obstacle_ok, positioning, field_player, opp_sp, phase, formation, guards, prm, spot,
                 keeper, hold, behaviour, aim, opps, opp_ok, mates, mate_ok, wm_opps, touched, open_own,
                 carried, flag, kprm, cmd_vel, cmd_kick, cmd_lob, cmd_dribble, sup, bar, g_vel, g_kick, g_lob,
-                g_dribble, g_clear, was, s_vel, s_kick, s_outb, s_info, P, CI, state):
+                g_dribble, g_clear, was, s_vel, s_kick, s_outb, s_info, P, CI, target, clock, areas, fprm,
+                kickoff_line, pa_clock, area_keeper, own_sp, allowed, geometry, centre, catching, volley_robot,
+                out_vel, live, approaching, under_way, in_flight, actions, state):
     """Step 2 (module doc), the arguments as the row kernels named there take them (H
     (2, B, n) the headings to the believed ball and to the aim, rad, numpy's; prm the
     `kernels_support` and kprm the `kernels_striker` parameters; prev_role (B, n) last
@@ -103,7 +107,10 @@ def behave_main(masks, anyof, ids, role, prev_role, pos, yaw, vel, H, ball, ball
     the Goalie's Command g_* with its clear (B, n) bool, the Striker's arrays s_* / P / CI /
     ``was`` as `kernels_striker.striker_decide`, and state[S_CLEAR] (robots clearing: the
     Goalie's Command still to finish and copy), state[S_R], state[S_RC] (the Striker's rows
-    for `kernels_striker.striker_finish`, 0 without a Striker)."""
+    for `kernels_striker.striker_finish`, 0 without a Striker). When neither needs numpy's
+    arctan2 (no clearing Goalie, no Striker rows to finish) it goes on with `behave_tail`
+    itself (its arguments as there; ``area_keeper`` the area rules' keeper, -1 none) and
+    sets state[S_TAILED]."""
     B, n = role.shape
     face, h_aim = H[0], H[1]
     for b in range(B):
@@ -141,6 +148,15 @@ def behave_main(masks, anyof, ids, role, prev_role, pos, yaw, vel, H, ball, ball
                                wm_opps, field_player, touched, open_own, obstacles, obstacle_ok, ball, ball_vel, vel,
                                carried, flag, kprm, s_vel, s_kick, s_outb, s_info, P, CI)
         state[S_R], state[S_RC] = R, Rc
+    state[S_TAILED] = 0
+    if state[S_CLEAR] == 0 and state[S_R] == 0:
+        state[S_TAILED] = 1
+        none = np.empty(0)
+        behave_tail(anyof, striking, pos, yaw, hold, aim, ball, obstacles, obstacle_ok, none, none, s_info, P, kprm,
+                    s_vel, s_kick, s_outb, cmd_vel, cmd_kick, cmd_lob, cmd_dribble, target, clock, areas, ids, fprm,
+                    role, vel, kickoff_line, pa_clock, area_keeper, team_ball, own_sp, allowed, geometry, opp_sp,
+                    centre, flag, catching, volley_robot, phase, out_vel, live, approaching, under_way, in_flight,
+                    actions, state)
 
 
 @_jit

@@ -399,11 +399,14 @@ class CambadaTeam:
         returns the (B, n, 6) motion actions and sets ``approaching``, ``_pass_under_way``,
         ``_catching`` and the ``stats`` as `_finish_reference` (and the pass protocol, the
         Striker's commitment and ``pa_clock`` as `_behave_reference` with `_last_filters`).
-        Three compiled calls (`kernels_behave.behave_prep`, ``behave_main``, ``behave_tail``)
-        with numpy's arctan2 of the headings between them; the Goalie's clearing, the Passer,
-        the Receiver, the set piece's Toucher and Replacer, and a tie in the area boxes run as
-        in the reference when some field has them. Equal to `_behave_reference` followed by
-        `_finish_reference`, bit for bit."""
+        Two compiled calls (`kernels_behave.behave_prep`, ``behave_main``) with numpy's
+        arctan2 of the headings to the ball and the aim between them; a third
+        (`kernels_behave.behave_tail`) after numpy's arctan2 when the Goalie clears or the
+        Striker kicks (`_behave_headings`). The Passer, the Receiver and the set piece's
+        Toucher and Replacer run as in the reference on the cycles that have them, then
+        `kernels_behave.filters_finish`; a tie in the area boxes takes numpy's boxes
+        (`_tie_filters`). Equal to `_behave_reference` followed by `_finish_reference`, bit
+        for bit."""
         view, wm, passes = c.view, c.wm, self.passes
         B, n = role.shape
         bf = self.__dict__.get("_bf")
@@ -425,40 +428,21 @@ class CambadaTeam:
                 touched = np.asarray(view.touched, bool)
             if kprm[P_DRIBBLE_ON]:
                 carried = view.carried
+        approaching, under_way = np.empty((B, n), bool), np.empty((B, n), bool)
+        in_flight, actions = np.empty((B, n), bool), np.empty((B, n, 6))
+        catching = bf.no_catching
         kb.behave_main(masks, anyof, _IDS, role, self.role, pos, yaw, vel, bf.H, wm.ball, wm.ball_vel, c.team_ball,
                        c.team_opps, c.obstacles, c.obstacle_ok, self.coach.positioning, c.field_player, c.opp_sp,
                        view.phase, table, guards, prm, self._barrier_spot, self.goalie, hold, self.striker.behaviour,
                        aim, c.opps, c.opp_known, wm.mates, wm.mate_ok, wm.opps, touched, c.goal_open_own, carried,
                        passes.flag, kprm, bf.cmd_vel, bf.cmd_kick, bf.cmd_lob, bf.cmd_dribble, bf.sup, bf.bar,
                        bf.g_vel, bf.g_kick, bf.g_lob, bf.g_dribble, bf.g_clear, bf.was, bf.s_vel, bf.s_kick, bf.s_outb,
-                       bf.s_info, bf.P, bf.CI, state)
-        if state[kb.S_CLEAR]:  # the Goalie clears: the kick's heading by numpy's arctan2 (`goalie.goalie`)
-            half = fs.half_width
-            away = np.zeros(pos.shape)
-            away[..., 1] = np.where(wm.ball[..., 1] > 0, half * 0.6, -half * 0.6)
-            goalie_clear_rows(bf.g_clear, pos, yaw, wm.ball, wm.ball_vel, bh.heading_to(pos, away), hold, c.obstacles,
-                              c.obstacle_ok, prm, bf.g_vel, bf.g_kick, bf.g_dribble)
-            bh.Command(bf.cmd_vel, bf.cmd_kick, bf.cmd_lob, bf.cmd_dribble).update(
-                masks[2], bh.Command(bf.g_vel, bf.g_kick, bf.g_lob, bf.g_dribble))
-        ang = face_clear = bf.no_angles
-        R_ = state[kb.S_R]
-        if R_:  # the Striker's kicks' and moves' headings by numpy's arctan2 (`Striker.command`)
-            P = bf.P
-            ang = face_clear = np.arctan2(P[0, :R_], P[1, :R_])
-            Rc = state[kb.S_RC]
-            if Rc:  # the clearances: the heading that sends the ball there with the robot's motion
-                spd = kprm[P_MIN_KICK] + 0.8 * (kprm[P_FLAT_KICK] - kprm[P_MIN_KICK])
-                out = ang[bf.CI[:Rc]]
-                face_clear = np.arctan2(np.sin(out) * spd - P[2, :Rc], np.cos(out) * spd - P[3, :Rc])
-        approaching, under_way = np.empty((B, n), bool), np.empty((B, n), bool)
-        in_flight, actions = np.empty((B, n), bool), np.empty((B, n, 6))
-        catching = bf.no_catching
-        kb.behave_tail(anyof, masks[3], pos, yaw, hold, aim, wm.ball, c.obstacles, c.obstacle_ok, ang, face_clear,
-                       bf.s_info, bf.P, kprm, bf.s_vel, bf.s_kick, bf.s_outb, bf.cmd_vel, bf.cmd_kick, bf.cmd_lob,
-                       bf.cmd_dribble, passes.target, passes.clock, areas, _IDS, fprm, role, vel, c.kickoff_line,
-                       self.pa_clock, keeper, c.team_ball, c.own_sp, allowed, geometry, c.opp_sp, c.ball, passes.flag,
-                       catching, self.setplay.volley_robot, view.phase, bf.out_vel, bf.live, approaching, under_way,
-                       in_flight, actions, state)
+                       bf.s_info, bf.P, bf.CI, passes.target, passes.clock, areas, fprm, c.kickoff_line, self.pa_clock,
+                       keeper, c.own_sp, allowed, geometry, c.ball, catching, self.setplay.volley_robot, bf.out_vel,
+                       bf.live, approaching, under_way, in_flight, actions, state)
+        if not state[kb.S_TAILED]:  # numpy's arctan2 for the Goalie's clearing or the Striker's rows, then the tail
+            self._behave_headings(c, bf, prm, kprm, areas, fprm, keeper, allowed, geometry, role, catching, approaching,
+                                  under_way, in_flight, actions)
         started = int(state[kb.S_STARTED])
         status = state[kb.S_STATUS]
         if status != kb.DONE:
@@ -489,6 +473,41 @@ class CambadaTeam:
         stats["free_ball_cycles"] += int(state[kb.S_FREE])
         stats["one_striker_cycles"] += int(state[kb.S_ONE])
         return actions
+
+    def _behave_headings(self, c: Cycle, bf: _BehaveBuffers, prm: np.ndarray, kprm: np.ndarray, areas: bool,
+                         fprm: np.ndarray, keeper: int, allowed: np.ndarray, geometry: np.ndarray, role: np.ndarray,
+                         catching: np.ndarray, approaching: np.ndarray, under_way: np.ndarray, in_flight: np.ndarray,
+                         actions: np.ndarray) -> None:
+        """`_behave` on the cycles where `kernels_behave.behave_main` stopped for numpy's
+        arctan2: the Goalie's clearing (the heading to its clearing point, `goalie.goalie`,
+        then `kernels_support.goalie_clear_rows` and its Command copied in) and the Striker's
+        kick and move headings (`striker.Striker.command`), then `kernels_behave.behave_tail`."""
+        view, wm, passes, state = c.view, c.wm, self.passes, bf.state
+        pos, yaw, hold = view.pos, view.yaw, view.holding
+        if state[kb.S_CLEAR]:
+            half = view.field.half_width
+            away = np.zeros(pos.shape)
+            away[..., 1] = np.where(wm.ball[..., 1] > 0, half * 0.6, -half * 0.6)
+            goalie_clear_rows(bf.g_clear, pos, yaw, wm.ball, wm.ball_vel, bh.heading_to(pos, away), hold, c.obstacles,
+                              c.obstacle_ok, prm, bf.g_vel, bf.g_kick, bf.g_dribble)
+            bh.Command(bf.cmd_vel, bf.cmd_kick, bf.cmd_lob, bf.cmd_dribble).update(
+                bf.masks[2], bh.Command(bf.g_vel, bf.g_kick, bf.g_lob, bf.g_dribble))
+        ang = face_clear = bf.no_angles
+        R_ = state[kb.S_R]
+        if R_:
+            P = bf.P
+            ang = face_clear = np.arctan2(P[0, :R_], P[1, :R_])
+            Rc = state[kb.S_RC]
+            if Rc:  # the clearances: the heading that sends the ball there with the robot's motion
+                spd = kprm[P_MIN_KICK] + 0.8 * (kprm[P_FLAT_KICK] - kprm[P_MIN_KICK])
+                out = ang[bf.CI[:Rc]]
+                face_clear = np.arctan2(np.sin(out) * spd - P[2, :Rc], np.cos(out) * spd - P[3, :Rc])
+        kb.behave_tail(bf.anyof, bf.masks[3], pos, yaw, hold, bf.aim, wm.ball, c.obstacles, c.obstacle_ok, ang,
+                       face_clear, bf.s_info, bf.P, kprm, bf.s_vel, bf.s_kick, bf.s_outb, bf.cmd_vel, bf.cmd_kick,
+                       bf.cmd_lob, bf.cmd_dribble, passes.target, passes.clock, areas, _IDS, fprm, role, view.vel,
+                       c.kickoff_line, self.pa_clock, keeper, c.team_ball, c.own_sp, allowed, geometry, c.opp_sp,
+                       c.ball, passes.flag, catching, self.setplay.volley_robot, view.phase, bf.out_vel, bf.live,
+                       approaching, under_way, in_flight, actions, state)
 
     def _behave_params(self, bf: _BehaveBuffers, c: Cycle, fs, rules, dt: float) -> None:
         """``bf.params`` of the fused `_behave` for the field ``fs``, the ``rules`` (None: no
