@@ -5,7 +5,8 @@ actions, ``approaching``, ``_pass_under_way``, ``_catching``, the ``stats``, the
 protocol, the Striker's commitment and ``pa_clock``. On every call during short games (the
 MSL rules; limited, noisy perception with a lossy radio; the three coordination strategies),
 and on the same cycles with random roles and pass states (every path: Passer, Receiver, set
-piece, Goalie clearing, role overrides)."""
+piece, Goalie clearing, role overrides; and with two robots exactly as far from the ball, the
+area boxes' tie that numpy's boxes settle)."""
 
 import copy
 
@@ -13,6 +14,7 @@ import numpy as np
 import pytest
 
 import soccer_env
+from agents.cambada import kernels_behave as kb
 from agents.cambada.params import CambadaParams
 from agents.cambada.passing import NONE, PASSED, READY, TRYING
 from agents.cambada.roles import R
@@ -74,6 +76,20 @@ def _randomised(team: CambadaTeam, role: np.ndarray, rng: np.random.Generator) -
     return role, {"flag": flag, "target": target, "clock": clock, "incoming": incoming}
 
 
+def _tied(c):
+    """A copy of the cycle ``c`` whose view has robots 1 and 2 of every field mirrored about
+    the team's ball (exactly as far from it: the area boxes' tie, handed to numpy)."""
+    out = _fresh_cycle(c)
+    view = copy.copy(c.view)
+    pos = view.pos.copy()
+    d = pos[:, 1] - c.team_ball
+    pos[:, 2, 0] = c.team_ball[:, 0] + d[:, 0]
+    pos[:, 2, 1] = c.team_ball[:, 1] - d[:, 1]
+    view.__dict__["pos"] = pos
+    out.view = view
+    return out
+
+
 def _apply(team: CambadaTeam, state: dict) -> None:
     team.passes.flag = state["flag"].copy()
     team.passes.target = state["target"].copy()
@@ -105,12 +121,17 @@ def _checked(monkeypatch, rng: np.random.Generator, random_every: int) -> dict:
             a, b = _twin(self), _twin(self)
             _apply(a, state)
             _apply(b, state)
-            got = FUSED(a, _fresh_cycle(c), rrole)
-            ref = _reference(b, _fresh_cycle(c), rrole)
+            tie = calls["cycles"] % (2 * random_every) == 0
+            ca = _tied(c) if tie else _fresh_cycle(c)
+            cb = copy.copy(ca)
+            got = FUSED(a, ca, rrole)
+            ref = _reference(b, cb, rrole)
             _same(got, ref)
             _same_state(a, b)
             count("random")
             paths(a)
+            if a._bf.state[kb.S_STATUS] == kb.TIE:
+                count("tie")
         twin = _twin(self)
         ref = _reference(twin, _fresh_cycle(c), role)
         got = FUSED(self, c, role)
@@ -127,9 +148,9 @@ def _checked(monkeypatch, rng: np.random.Generator, random_every: int) -> dict:
 @pytest.mark.parametrize("options", [{}, SENSING], ids=["msl", "sensing"])
 def test_behave_fused_matches_reference_in_play(monkeypatch, strategy, options):
     """Every `_behave` call in 250 control cycles of CAMBADA (``strategy``, blue) vs CAMBADA
-    (yellow) equals the reference, and so do randomised copies of every 7th call; the
-    Supporter, Goalie, Striker (and its finishing rows), set-piece and Passer paths are
-    taken."""
+    (yellow) equals the reference, and so do randomised copies of every 7th call (every
+    other one with an area-box tie); the Supporter, Goalie, Striker (and its finishing rows),
+    set-piece, Passer, Receiver and tie paths are taken."""
     calls = _checked(monkeypatch, np.random.default_rng(3), 7)
     blue = CambadaTeam(CambadaParams.from_dict({"strategy": strategy}))
     env = soccer_env.vector_env(num_fields=4, team_size=5, opponent="cambada", nthread=1, **options)
@@ -137,7 +158,7 @@ def test_behave_fused_matches_reference_in_play(monkeypatch, strategy, options):
     act = team_actions(env, blue, 5)
     for _ in range(250):
         env.step(act())
-    for name in ("support", "goalie", "striker", "striker_finish", "set_piece", "passer", "receiver", "random"):
+    for name in ("support", "goalie", "striker", "striker_finish", "set_piece", "passer", "receiver", "random", "tie"):
         assert calls.get(name, 0) > 0, (name, calls)
 
 

@@ -145,6 +145,10 @@ def test_kernels_match_numpy_in_play(monkeypatch, options):
 
     monkeypatch.setattr(bh, "kick_at", kick_checked)
     monkeypatch.setattr(CambadaTeam, "_last_filters", obey_checked)
+    # The per-call checks above sit in the former glue, `_behave_reference` (the fused `_behave`
+    # equals it bit for bit: tests/test_cambada_fused_behave.py).
+    monkeypatch.setattr(CambadaTeam, "_behave", lambda self, c, role: self._finish_reference(
+        c.view, role, *self._behave_reference(c, role)))
     monkeypatch.setattr(WorldModel, "_integrate_ball", integrate_checked)
     monkeypatch.setattr(Cycle, "build", classmethod(build_checked))
     import agents.cambada.goalie as goalie_module
