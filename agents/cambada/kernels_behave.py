@@ -50,6 +50,11 @@ _jit = numba.njit(cache=True, nogil=True, fastmath=False)
  F_SIZE) = range(11)
 # ``state`` (int64) entries: what the calls found and counted.
 (S_CLEAR, S_R, S_RC, S_STARTED, S_STATUS, S_FREE, S_ONE, S_KICKOFF, S_CIRCLE, S_TAILED, S_SIZE) = range(11)
+# The packed scratch of `behave_main`: V (6, B, n, 3), K (3, B, n), Bo (14, B, n) bool (the
+# role masks of `behave_prep` first).
+V_CMD, V_SUP, V_BAR, V_GOALIE, V_STRIKER, V_OUT, V_SIZE = range(7)
+K_CMD, K_GOALIE, K_STRIKER, K_SIZE = range(4)
+B_LOB, B_DRIBBLE, B_G_LOB, B_G_DRIBBLE, B_G_CLEAR, B_WAS, B_NO_CATCH, B_SIZE = range(7, 15)
 DONE, REST, TIE = 0, 1, 2
 """``state[S_STATUS]`` after `behave_tail` / `filters_finish`: the actions are written; the
 numpy-side roles (Passer, Receiver, set piece) must run first (then `filters_finish`); a tie
@@ -92,20 +97,22 @@ def _copy_where(mask, vel, kick, lob, dribble, cmd_vel, cmd_kick, cmd_lob, cmd_d
 
 
 @_jit
-def behave_main(masks, anyof, ids, role, prev_role, pos, yaw, vel, H, ball, ball_vel, team_ball, team_opps,
-                obstacles, obstacle_ok, positioning, field_player, opp_sp, phase, formation, guards, prm, spot,
-                keeper, hold, behaviour, aim, opps, opp_ok, mates, mate_ok, wm_opps, touched, open_own,
-                carried, flag, kprm, cmd_vel, cmd_kick, cmd_lob, cmd_dribble, sup, bar, g_vel, g_kick, g_lob,
-                g_dribble, g_clear, was, s_vel, s_kick, s_outb, s_info, P, CI, target, clock, areas, fprm,
-                kickoff_line, pa_clock, area_keeper, own_sp, allowed, geometry, centre, catching, volley_robot,
-                out_vel, live, approaching, under_way, in_flight, actions, state):
+def behave_main(anyof, ids, role, prev_role, pos, yaw, vel, H, ball, ball_vel, team_ball, team_opps, obstacles,
+                obstacle_ok, positioning, field_player, opp_sp, phase, formation, guards, prm, spot, keeper, hold,
+                behaviour, aim, opps, opp_ok, mates, mate_ok, wm_opps, touched, open_own, carried, flag, kprm, V, K, Bo,
+                s_outb, s_info, P, CI, target, clock, areas, fprm, kickoff_line, pa_clock, area_keeper, own_sp,
+                allowed, geometry, centre, volley_robot, live, approaching, under_way, in_flight, actions, state):
     """Step 2 (module doc), the arguments as the row kernels named there take them (H
     (2, B, n) the headings to the believed ball and to the aim, rad, numpy's; prm the
     `kernels_support` and kprm the `kernels_striker` parameters; prev_role (B, n) last
-    cycle's roles). Writes the Command cmd_* (B, n) (zeros, kick -1: no kick, lob and
-    dribbler off, then the Supporters' and Barrier's velocities and the Goalie's Command),
-    the Goalie's Command g_* with its clear (B, n) bool, the Striker's arrays s_* / P / CI /
-    ``was`` as `kernels_striker.striker_decide`, and state[S_CLEAR] (robots clearing: the
+    cycle's roles), the scratch packed (`V_*`, `K_*`, `B_*`: V (6, B, n, 3) the Command's,
+    Supporters', Barrier's, Goalie's, Striker's and the filtered velocities, K (3, B, n) the
+    Command's, Goalie's and Striker's kick powers, Bo (14, B, n) bool the role masks of
+    `behave_prep`, lob / dribbler of the Command and the Goalie's, the Goalie's clear, the
+    Strikers of last cycle, and no robot catching a pass). Writes the Command (zeros, kick -1:
+    no kick, lob and dribbler off, then the Supporters' and Barrier's velocities and the
+    Goalie's Command), the Goalie's Command with its clear, the Striker's arrays s_outb /
+    s_info / P / CI as `kernels_striker.striker_decide`, and state[S_CLEAR] (robots clearing: the
     Goalie's Command still to finish and copy), state[S_R], state[S_RC] (the Striker's rows
     for `kernels_striker.striker_finish`, 0 without a Striker). When neither needs numpy's
     arctan2 (no clearing Goalie, no Striker rows to finish) it goes on with `behave_tail`
@@ -113,13 +120,17 @@ def behave_main(masks, anyof, ids, role, prev_role, pos, yaw, vel, H, ball, ball
     sets state[S_TAILED]."""
     B, n = role.shape
     face, h_aim = H[0], H[1]
+    cmd_vel, sup, bar, g_vel, s_vel, out_vel = V[V_CMD], V[V_SUP], V[V_BAR], V[V_GOALIE], V[V_STRIKER], V[V_OUT]
+    cmd_kick, g_kick, s_kick = K[K_CMD], K[K_GOALIE], K[K_STRIKER]
+    cmd_lob, cmd_dribble, g_lob, g_dribble = Bo[B_LOB], Bo[B_DRIBBLE], Bo[B_G_LOB], Bo[B_G_DRIBBLE]
+    g_clear, was, catching = Bo[B_G_CLEAR], Bo[B_WAS], Bo[B_NO_CATCH]
     for b in range(B):
         for i in range(n):
             cmd_vel[b, i, 0], cmd_vel[b, i, 1], cmd_vel[b, i, 2] = 0.0, 0.0, 0.0
             cmd_kick[b, i] = -1.0
             cmd_lob[b, i] = False
             cmd_dribble[b, i] = False
-    support, barriers, goalies, striking = masks[0], masks[1], masks[2], masks[3]
+    support, barriers, goalies, striking = Bo[0], Bo[1], Bo[2], Bo[3]
     supporter_rows(pos, yaw, vel, face, ball, team_ball, team_opps, obstacles, obstacle_ok, positioning, role,
                    support, field_player, opp_sp, phase, formation, guards, prm, sup)
     for b in range(B):

@@ -83,21 +83,20 @@ class _BehaveBuffers:
 
     def __init__(self, B: int, n: int) -> None:
         self.shape = (B, n)
-        self.masks, self.anyof = np.empty((7, B, n), bool), np.empty(8, bool)
+        self.V, self.K = np.empty((kb.V_SIZE, B, n, 3)), np.empty((kb.K_SIZE, B, n))
+        self.Bo = np.zeros((kb.B_SIZE, B, n), bool)
+        self.masks, self.anyof = self.Bo[:7], np.empty(8, bool)
         self.aim, self.D = np.empty((B, n, 2)), np.empty((2, 2, B, n))
-        self.cmd_vel, self.cmd_kick = np.empty((B, n, 3)), np.empty((B, n))
-        self.cmd_lob, self.cmd_dribble = np.empty((B, n), bool), np.empty((B, n), bool)
-        self.sup, self.bar = np.empty((B, n, 3)), np.empty((B, n, 3))
-        self.g_vel, self.g_kick = np.empty((B, n, 3)), np.empty((B, n))
-        self.g_lob, self.g_dribble, self.g_clear = np.empty((B, n), bool), np.empty((B, n), bool), np.empty((B, n), bool)
-        self.was = np.empty((B, n), bool)
-        self.s_vel, self.s_kick = np.empty((B, n, 3)), np.empty((B, n))
+        self.cmd_vel, self.sup, self.bar, self.g_vel, self.s_vel, self.out_vel = (
+            self.V[k] for k in (kb.V_CMD, kb.V_SUP, kb.V_BAR, kb.V_GOALIE, kb.V_STRIKER, kb.V_OUT))
+        self.cmd_kick, self.g_kick, self.s_kick = (self.K[k] for k in (kb.K_CMD, kb.K_GOALIE, kb.K_STRIKER))
+        self.cmd_lob, self.cmd_dribble, self.g_lob, self.g_dribble, self.g_clear, self.was, self.no_catching = (
+            self.Bo[k] for k in (kb.B_LOB, kb.B_DRIBBLE, kb.B_G_LOB, kb.B_G_DRIBBLE, kb.B_G_CLEAR, kb.B_WAS,
+                                 kb.B_NO_CATCH))  # no_catching: never written
         self.s_outb, self.s_info = np.empty((3, B, n), bool), np.empty((7, B, n), np.int64)
         self.P, self.CI = np.empty((5, 3 * B * n)), np.empty(B * n, np.int64)
         self.no_angles = np.empty(0)
-        self.out_vel = np.empty((B, n, 3))
         self.live = np.empty(B, bool)
-        self.no_catching = np.zeros((B, n), bool)  # never written
         self.state = np.zeros(kb.S_SIZE, np.int64)
         self.Dy, self.Dx, self.H = self.D[0], self.D[1], np.empty((2, B, n))
         self.key = self.params = None  # `CambadaTeam._behave_params`
@@ -431,15 +430,13 @@ class CambadaTeam:
         approaching, under_way = np.empty((B, n), bool), np.empty((B, n), bool)
         in_flight, actions = np.empty((B, n), bool), np.empty((B, n, 6))
         catching = bf.no_catching
-        kb.behave_main(masks, anyof, _IDS, role, self.role, pos, yaw, vel, bf.H, wm.ball, wm.ball_vel, c.team_ball,
+        kb.behave_main(anyof, _IDS, role, self.role, pos, yaw, vel, bf.H, wm.ball, wm.ball_vel, c.team_ball,
                        c.team_opps, c.obstacles, c.obstacle_ok, self.coach.positioning, c.field_player, c.opp_sp,
                        view.phase, table, guards, prm, self._barrier_spot, self.goalie, hold, self.striker.behaviour,
                        aim, c.opps, c.opp_known, wm.mates, wm.mate_ok, wm.opps, touched, c.goal_open_own, carried,
-                       passes.flag, kprm, bf.cmd_vel, bf.cmd_kick, bf.cmd_lob, bf.cmd_dribble, bf.sup, bf.bar,
-                       bf.g_vel, bf.g_kick, bf.g_lob, bf.g_dribble, bf.g_clear, bf.was, bf.s_vel, bf.s_kick, bf.s_outb,
-                       bf.s_info, bf.P, bf.CI, passes.target, passes.clock, areas, fprm, c.kickoff_line, self.pa_clock,
-                       keeper, c.own_sp, allowed, geometry, c.ball, catching, self.setplay.volley_robot, bf.out_vel,
-                       bf.live, approaching, under_way, in_flight, actions, state)
+                       passes.flag, kprm, bf.V, bf.K, bf.Bo, bf.s_outb, bf.s_info, bf.P, bf.CI, passes.target,
+                       passes.clock, areas, fprm, c.kickoff_line, self.pa_clock, keeper, c.own_sp, allowed, geometry,
+                       c.ball, self.setplay.volley_robot, bf.live, approaching, under_way, in_flight, actions, state)
         if not state[kb.S_TAILED]:  # numpy's arctan2 for the Goalie's clearing or the Striker's rows, then the tail
             self._behave_headings(c, bf, prm, kprm, areas, fprm, keeper, allowed, geometry, role, catching, approaching,
                                   under_way, in_flight, actions)
