@@ -179,3 +179,30 @@ def test_behave_fused_single_field_and_overrides(monkeypatch):
         env.step(team.act(env.team_view(0), roles=roles))
     assert calls["cycles"] == 400 and calls.get("random", 0) > 0 and calls.get("goalie", 0) > 0
 
+
+
+def test_behave_fused_survives_copy_and_pickle():
+    """A deep copy and a pickle round trip of a team mid-game (its scratch arrays made anew:
+    `team._BehaveBuffers`, views of the packed arrays again) play on exactly as the team
+    itself: the same actions and state in three runs of the same game."""
+    import pickle
+
+    def play(swap):
+        env = soccer_env.vector_env(num_fields=3, team_size=5, opponent="cambada", nthread=1)
+        env.reset(seed=4)
+        team = CambadaTeam()
+        team.reset(1, "blue", env.sizes, env.num_fields)
+        out = []
+        for k in range(150):
+            if k == 60:
+                team = swap(team)
+                assert team._bf.cmd_vel.base is team._bf.V and team._bf.no_catching.base is team._bf.Bo
+            out.append(team.act(env.team_view(0)))
+            env.step(out[-1])
+        return np.array(out), team
+
+    ref, team = play(lambda t: t)
+    for swap in (copy.deepcopy, lambda t: pickle.loads(pickle.dumps(t))):
+        got, other = play(swap)
+        _same(got, ref)
+        _same_state(other, team)

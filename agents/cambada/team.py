@@ -101,6 +101,11 @@ class _BehaveBuffers:
         self.Dy, self.Dx, self.H = self.D[0], self.D[1], np.empty((2, B, n))
         self.key = self.params = None  # `CambadaTeam._behave_params`
 
+    def __reduce__(self):
+        """Pickled (and deep-copied) as fresh buffers of the same shape: everything in them is
+        rewritten every cycle, and the named arrays must stay views of the packed ones."""
+        return (_BehaveBuffers, self.shape)
+
 
 def _rows_alike(x: np.ndarray) -> bool:
     """``x`` (B, n, ...) is the same, bit for bit, for every n (a broadcast along axis 1, or equal bytes)."""
