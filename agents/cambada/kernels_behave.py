@@ -29,6 +29,11 @@ replaces, which stays as the reference: `CambadaTeam._behave_reference` and
 `CambadaTeam._finish_reference` (tests/test_cambada_fused_behave.py compares them bit for
 bit). Frames and units as in those kernels: positions m and velocities m/s in the team
 frame, headings rad, commands normalised in the robot frame.
+
+numba's on-disk cache of these kernels holds the code of the row kernels they call (in
+`kernels`, `kernels_striker`, `kernels_support`) but notices changes to this file only:
+after changing any of those, delete the caches (``find agents soccer_env -name '*.nb[ic]'
+-delete``, docs/cambada.md).
 """
 
 from __future__ import annotations
