@@ -16,6 +16,7 @@ from agents.cambada import striker as st
 from agents.cambada.cycle import Cycle
 from agents.cambada.params import StrikerParams
 from agents.cambada.passing import PassProtocol
+from agents.cambada.team import CambadaTeam
 from soccer_env.config import RobotSpec
 from soccer_env.evaluation import team_actions
 from soccer_env.field import FieldSpec
@@ -131,6 +132,10 @@ def test_command_matches_numpy_in_play(monkeypatch, options):
         return out
 
     monkeypatch.setattr(st.Striker, "command", checked)
+    # These calls sit in the former glue, `_behave_reference` (the fused `_behave` equals it bit
+    # for bit: tests/test_cambada_fused_behave.py).
+    monkeypatch.setattr(CambadaTeam, "_behave", lambda self, c, role: self._finish_reference(
+        c.view, role, *self._behave_reference(c, role)))
     env = soccer_env.vector_env(num_fields=4, team_size=5, opponent="cambada", nthread=1, **options)
     env.reset(seed=3)
     act = team_actions(env, "cambada", 4)

@@ -17,6 +17,7 @@ from agents.cambada.formation import Formation, available
 from agents.cambada.params import SupportParams
 from agents.cambada.positioning import Coach
 from agents.cambada.roles import R
+from agents.cambada.team import CambadaTeam
 from soccer_env.config import RobotSpec
 from soccer_env.evaluation import team_actions
 from soccer_env.field import FieldSpec
@@ -186,6 +187,10 @@ def test_support_kernels_match_numpy_in_play(monkeypatch, options):
         _same(self.clock, other.clock)
 
     monkeypatch.setattr(Coach, "update", update_checked)
+    # These calls sit in the former glue, `_behave_reference` (the fused `_behave` equals it bit
+    # for bit: tests/test_cambada_fused_behave.py).
+    monkeypatch.setattr(CambadaTeam, "_behave", lambda self, c, role: self._finish_reference(
+        c.view, role, *self._behave_reference(c, role)))
     env = soccer_env.vector_env(num_fields=4, team_size=5, opponent="cambada", nthread=1, **options)
     env.reset(seed=5)
     act = team_actions(env, "cambada", 4)

@@ -242,7 +242,8 @@ def behave_tail(anyof, striking, pos, yaw, hold, aim, ball, obstacles, obstacle_
                     clock[b, i] = 0.0
                     started += 1
                 if striking[b, i]:
-                    cmd_vel[b, i, 0], cmd_vel[b, i, 1], cmd_vel[b, i, 2] = s_vel[b, i, 0], s_vel[b, i, 1], s_vel[b, i, 2]
+                    for k in range(3):
+                        cmd_vel[b, i, k] = s_vel[b, i, k]
                     cmd_kick[b, i] = s_kick[b, i]
                     cmd_lob[b, i] = s_outb[0, b, i]
                     cmd_dribble[b, i] = s_outb[1, b, i]

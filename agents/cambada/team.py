@@ -37,16 +37,16 @@ from __future__ import annotations
 import numpy as np
 
 from agents.cambada import behaviours as bh
+from agents.cambada import kernels_behave as kb
 from agents.cambada.coordination import knowledge
 from agents.cambada.cycle import AREA_MARGIN, AREA_STAY, KICKOFF_MARGIN, Cycle
 from agents.cambada.geometry import norm2
 from agents.cambada.goalie import goalie
-from agents.cambada import kernels_behave as kb
 from agents.cambada.kernels import area_boxes, behave_masks, finish_cycle, keep_out_boxes, obey_rules_rows
-from agents.cambada.kernels_striker import P_DRIBBLE_ON, P_FLAT_KICK, P_MIN_KICK, P_NEED_TOUCHES
-from agents.cambada.kernels_support import goalie_clear_rows, packed_params
 from agents.cambada.kernels_roles import (STRATEGY_CODE, had_role_rows, striker_roles_rows, times_belief,
                                           times_explicit, times_implicit)
+from agents.cambada.kernels_striker import P_DRIBBLE_ON, P_FLAT_KICK, P_MIN_KICK, P_NEED_TOUCHES
+from agents.cambada.kernels_support import goalie_clear_rows, packed_params
 from agents.cambada.params import CambadaParams
 from agents.cambada.passing import NONE, TRYING, PassProtocol, pass_roles, passer, receiver
 from agents.cambada.positioning import Coach
