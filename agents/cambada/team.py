@@ -421,16 +421,16 @@ class CambadaTeam:
         if key is None or key[0] is not fs or key[1] is not rules or key[2] != view.dt or key[3] is not passes \
                 or key[4] is not self.coach.formation:
             self._behave_params(bf, c, fs, rules, view.dt)
-        goal, prm, kprm, table, guards, fprm, areas, keeper, allowed, geometry = bf.params
+        goal, prm, kprm, table, guards, fprm, areas, keeper, allowed, geometry, touches, dribble = bf.params
         pos, yaw, vel, hold = view.pos, view.yaw, view.vel, view.holding
         masks, anyof, aim, state = bf.masks, bf.anyof, bf.aim, bf.state
         kb.behave_prep(role, self._incoming, passes.flag, _IDS, goal, c.opps, pos, wm.ball, masks, anyof, aim, bf.D)
         np.arctan2(bf.Dy, bf.Dx, out=bf.H)  # the headings to the believed ball and to the aim, rad
         touched, carried = hold, bf.s_kick  # stand-ins the Striker does not read
-        if anyof[3]:
-            if kprm[P_NEED_TOUCHES] > 1:
+        if (touches or dribble) and anyof[3]:
+            if touches:
                 touched = np.asarray(view.touched, bool)
-            if kprm[P_DRIBBLE_ON]:
+            if dribble:
                 carried = view.carried
         approaching, under_way = np.empty((B, n), bool), np.empty((B, n), bool)
         in_flight, actions = np.empty((B, n), bool), np.empty((B, n, 6))
@@ -445,8 +445,9 @@ class CambadaTeam:
         if not state[kb.S_TAILED]:  # numpy's arctan2 for the Goalie's clearing or the Striker's rows, then the tail
             self._behave_headings(c, bf, prm, kprm, areas, fprm, keeper, allowed, geometry, role, catching, approaching,
                                   under_way, in_flight, actions)
-        started = int(state[kb.S_STARTED])
-        status = state[kb.S_STATUS]
+        st = state.tolist()
+        started = st[kb.S_STARTED]
+        status = st[kb.S_STATUS]
         if status != kb.DONE:
             cmd = bh.Command(bf.cmd_vel, bf.cmd_kick, bf.cmd_lob, bf.cmd_dribble)
             if status == kb.REST:  # the roles whose commands run as in `_behave_reference`
@@ -468,12 +469,13 @@ class CambadaTeam:
                                          cmd.kick, cmd.lob, cmd.dribble, R["striker"], R["passer"], R["receiver"],
                                          R["replacer"], NONE, PLAY, approaching, under_way, in_flight, actions)
                 state[kb.S_FREE], state[kb.S_ONE] = free, one
+            st = state.tolist()
         self.approaching, self._pass_under_way, self._catching = approaching, under_way, in_flight
         stats = self.stats
         stats["passes_tried"] += started
         stats["cycles"] += B
-        stats["free_ball_cycles"] += int(state[kb.S_FREE])
-        stats["one_striker_cycles"] += int(state[kb.S_ONE])
+        stats["free_ball_cycles"] += st[kb.S_FREE]
+        stats["one_striker_cycles"] += st[kb.S_ONE]
         return actions
 
     def _behave_headings(self, c: Cycle, bf: _BehaveBuffers, prm: np.ndarray, kprm: np.ndarray, areas: bool,
@@ -518,7 +520,8 @@ class CambadaTeam:
         of `kernels_support` (`kernels_support.packed_params`), `kernels_striker`
         (`Striker._params`) and the last filters (``F_*``), the formation table and guard
         distances of the Supporters, and the area rules' switch, keeper, allowed counts and
-        box corners (`_area_geometry_for`)."""
+        box corners (`_area_geometry_for`), and whether the Striker reads ``view.touched``
+        (``rules.goal_touches`` > 1) and ``view.carried`` (a dribble limit)."""
         rb, passes, sp = self.robot, self.passes, self.params.support
         areas = bool(rules is not None and rules.area_rules)
         if areas:
@@ -534,6 +537,8 @@ class CambadaTeam:
                      _guard_array(sp.guard_distances) if sp.guards else _NO_GUARDS, f, areas,
                      rules.goalkeeper if areas else -1, self._area_allowed if areas else _NO_AREAS,
                      self._area_geometry if areas else _NO_BOXES)
+        kprm = bf.params[2]
+        bf.params += (bool(kprm[P_NEED_TOUCHES] > 1), bool(kprm[P_DRIBBLE_ON]))  # the Striker reads touched, carried
         bf.key = (fs, rules, dt, passes, self.coach.formation)
 
     def _behave_reference(self, c: Cycle, role: np.ndarray) -> tuple[bh.Command, np.ndarray]:
