@@ -15,8 +15,7 @@ the yellow team by the built-in random TeamPolicy):
   the two (median of the rounds): CAMBADA's fixed per-call cost (target >= 0.5).
 * ``cambada vs cambada``: `SoccerVectorEnv.step` with CAMBADA on both sides on B fields
   against the raw env of the same size (random motion actions, a static opponent), in
-  alternating rounds (`soccer_env.evaluation.teams_vs_raw` measures the same once each;
-  target >= 0.8).
+  alternating rounds (`soccer_env.evaluation.teams_vs_raw`; target >= 0.8).
 * ``sensing``: `SoccerVectorEnv.step` under the partial-observability sections
   (`SENSING_OPTIONS`: field of view 180 deg with occlusion, radio quality 0.5; both teams)
   against the same env without them, at B fields and at B = 1, in rounds alternating
@@ -121,21 +120,12 @@ def bench_cambada_vs_cambada(seconds: float, fields: int, threads: int, team_siz
                              rounds: int = 3) -> dict:
     """Field-steps/s of CAMBADA vs CAMBADA on ``fields`` fields against the raw env (module doc)."""
     from agents.cambada import CambadaTeam
-    from soccer_env.evaluation import team_actions
+    from soccer_env.evaluation import teams_vs_raw
 
-    team = soccer_env.vector_env(num_fields=fields, nthread=threads, team_size=team_size, opponent=CambadaTeam())
-    raw = soccer_env.vector_env(num_fields=fields, nthread=threads, team_size=team_size, opponent="static")
-    envs = {"team": team, "raw": raw}
-    for env in envs.values():
-        env.reset(seed=0)
-    acts = {"team": team_actions(team, CambadaTeam(), 1), "raw": random_actions(raw, 0, pool=16)}
-    rates: dict[str, list[float]] = {"team": [], "raw": []}
-    for _ in range(rounds):
-        for name, env in envs.items():
-            rates[name].append(env_throughput(env, acts[name], seconds / rounds, warmup=3))
-    on, off = float(np.median(rates["team"])), float(np.median(rates["raw"]))
-    return {"name": f"CAMBADA vs CAMBADA (B={fields}), vs raw", "env_steps_per_s": on, "raw_steps_per_s": off,
-            "ratio": on / off, "target": 0.8}
+    r = teams_vs_raw(CambadaTeam(), CambadaTeam(), fields=fields, team_size=team_size, nthread=threads,
+                     seconds=seconds, warmup=3, rounds=rounds)
+    return {"name": f"CAMBADA vs CAMBADA (B={fields}), vs raw", "env_steps_per_s": r["team_steps_per_s"],
+            "raw_steps_per_s": r["raw_steps_per_s"], "ratio": r["ratio"], "target": 0.8}
 
 
 SENSING_OPTIONS = {"sensing": {"fov": 180.0, "occlusion": True}, "radio": {"quality": 0.5}}

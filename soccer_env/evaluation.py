@@ -868,25 +868,34 @@ def env_throughput(env: Any, act: Callable[[], Any], seconds: float = 5.0, warmu
 
 
 def teams_vs_raw(blue: TeamPolicy | str, yellow: TeamPolicy | str, fields: int = 64, team_size: int = 5,
-                 nthread: int = 0, seconds: float = 5.0, warmup: int = 10, seed: int = 0,
+                 nthread: int = 0, seconds: float = 5.0, warmup: int = 10, seed: int = 0, rounds: int = 3,
                  **options: Any) -> dict[str, Any]:
     """An env of ``fields`` fields with ``blue`` and ``yellow`` playing, against the raw env
-    of the same size (random motion actions for blue, a static yellow: no team policy),
-    measured one after the other in the same run, in field-steps/s.
+    of the same size (random motion actions for blue, a static yellow: no team policy), in
+    field-steps/s: ``rounds`` rounds alternating between the two (``seconds`` in all per
+    side), the median of each side's rounds, so that both sides see the same machine load.
 
-    Returns {"fields", "threads", "team_steps_per_s", "raw_steps_per_s", "ratio"}.
+    Returns {"fields", "threads", "team_steps_per_s", "raw_steps_per_s", "ratio", "rounds"}
+    (``rounds``: the per-round ratios).
     """
     from soccer_env.vector import SoccerVectorEnv
 
+    if rounds < 1:
+        raise ValueError(f"rounds must be >= 1, got {rounds}")
     env = SoccerVectorEnv(num_fields=fields, nthread=nthread, team_size=team_size, opponent=make_team(yellow),
                           **options)
-    env.reset(seed=seed)
-    team = env_throughput(env, team_actions(env, blue, seed + 1), seconds, warmup)
     raw_env = SoccerVectorEnv(num_fields=fields, nthread=nthread, team_size=team_size, opponent="static", **options)
+    env.reset(seed=seed)
     raw_env.reset(seed=seed)
-    raw = env_throughput(raw_env, random_actions(raw_env, seed, pool=16), seconds, warmup)
+    acts = {"team": team_actions(env, blue, seed + 1), "raw": random_actions(raw_env, seed, pool=16)}
+    envs = {"team": env, "raw": raw_env}
+    rates: dict[str, list[float]] = {"team": [], "raw": []}
+    for _ in range(rounds):
+        for name, e in envs.items():
+            rates[name].append(env_throughput(e, acts[name], seconds / rounds, warmup))
+    team, raw = float(np.median(rates["team"])), float(np.median(rates["raw"]))
     return {"fields": fields, "threads": nthread, "team_steps_per_s": team, "raw_steps_per_s": raw,
-            "ratio": team / raw}
+            "ratio": team / raw, "rounds": [t / r for t, r in zip(rates["team"], rates["raw"])]}
 
 
 __all__ = ["ORIGINS", "TeamSpec", "t975", "interval95", "GoingForBall", "RankedGoingForBall", "Criterion", "SPLIT", "approaching", "split_class",

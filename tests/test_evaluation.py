@@ -140,3 +140,14 @@ def test_evaluation_module_imports_no_team_code():
 
     src = open(soccer_env.evaluation.__file__).read()  # no deferred (in-function) imports either
     assert not re.findall(r"^\s*(?:from|import)\s+(?:agents|training|benchmarks)\b", src, re.M)
+
+
+def test_teams_vs_raw_alternates_rounds():
+    from soccer_env.evaluation import teams_vs_raw
+
+    r = teams_vs_raw("chase", "chase", fields=2, team_size=2, seconds=0.3, warmup=2, rounds=2)
+    assert r["team_steps_per_s"] > 0 and r["raw_steps_per_s"] > 0
+    assert len(r["rounds"]) == 2 and all(x > 0 for x in r["rounds"])
+    assert r["ratio"] == pytest.approx(r["team_steps_per_s"] / r["raw_steps_per_s"])
+    with pytest.raises(ValueError, match="rounds"):
+        teams_vs_raw("chase", "chase", fields=1, team_size=1, rounds=0)
