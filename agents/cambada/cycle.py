@@ -39,6 +39,7 @@ import numpy as np
 from soccer_env.perception import Perception
 from soccer_env.teams import TeamView
 from agents.cambada.geometry import norm2
+from agents.cambada import kernels_perceive as kp
 from agents.cambada.kernels import cycle_estimates
 from agents.cambada.worldmodel import WorldModel
 from soccer_env.referee import DROPPED_BALL, KICKOFF, PLAY
@@ -139,6 +140,19 @@ class Cycle:
                    (norm2(opps - goal) > GOAL_GUARD_RADIUS).all(2), team_ball, team_vel, team_opps, team_known)
 
     @classmethod
+    def from_buffers(cls, view: TeamView, wm: WorldModel, inbox: np.ndarray, age: np.ndarray,
+                     buffers: CycleBuffers) -> Cycle:
+        """This cycle's inputs as `kernels_perceive.perceive_cycle` left them in ``buffers``
+        (the estimates, obstacles, goal checks, set pieces and the cached properties
+        `goal_counts`, `near_dribble_limit`, `kickoff_line`, `their_circle`, equal to `build`
+        and those properties), without the dataclass' per-field checks."""
+        c = cls.__new__(cls)
+        d = c.__dict__
+        d.update(buffers.fields)
+        d["view"], d["wm"], d["inbox"], d["age"] = view, wm, inbox, age
+        return c
+
+    @classmethod
     def _build_compiled(cls, view: TeamView, wm: WorldModel, seen: Perception, inbox: np.ndarray, age: np.ndarray,
                         field_player: np.ndarray) -> Cycle:
         """`build` without full information, its estimates, obstacles and goal checks by the
@@ -224,6 +238,45 @@ class Cycle:
     def k(self) -> int:
         """Number of field players."""
         return int(self.field_player.sum())
+
+
+class CycleBuffers:
+    """The arrays `kernels_perceive.perceive_cycle` writes, allocated once per
+    `CambadaTeam.reset` for B fields, n robots and m opponents, with the team's
+    ``field_player`` (n,) bool (shapes, dtypes and units as
+    the `Cycle` fields and the world model's arrays they become; grouped where the kernel
+    takes one array for several: ``balls`` (4, B, n, 2) rows ``kernels_perceive.V_*``,
+    ``robot_flags`` (4, B, n) rows ``R_*``, ``flags`` (5, B) rows ``F_*``, ``team_vecs``
+    (2, B, 2) the team's ball and its velocity). ``fields`` holds the `Cycle` fields and
+    cached properties as views of them (`Cycle.from_buffers`). Every call of the kernel
+    rewrites them: a `Cycle` is valid until the team's next act."""
+
+    def __init__(self, B: int, n: int, m: int, field_player: np.ndarray) -> None:
+        self.sight_noise = np.zeros((B, 2))
+        self.mates, self.mate_yaw = np.zeros((B, n, n, 2)), np.zeros((B, n, n))
+        self.mate_vel, self.mate_ok = np.zeros((B, n, n, 2)), np.zeros((B, n, n), bool)
+        self.wm_opps = np.zeros((B, n, m, 2))
+        self.balls = np.zeros((4, B, n, 2))
+        self.robot_flags = np.zeros((4, B, n), bool)
+        self.flags = np.zeros((5, B), bool)
+        self.opps, self.opp_known = np.zeros((B, n, m, 2)), np.zeros((B, n, m), bool)
+        self.team_vecs = np.zeros((2, B, 2))
+        self.team_opps, self.team_known = np.zeros((B, m, 2)), np.zeros((B, m), bool)
+        self.obstacles, self.obstacle_ok = np.zeros((B, n, n + m, 2)), np.zeros((B, n, n + m), bool)
+        self.fresh = np.zeros((B, n, n), bool)
+        self.times, self.known = np.zeros((B, n, n)), np.zeros((B, n, n), bool)
+        self.wm_ball, self.wm_ball_vel = self.balls[kp.V_WM_BALL], self.balls[kp.V_WM_BALL_VEL]
+        self.ball_known = self.robot_flags[kp.R_BALL_KNOWN]
+        self.exact = self.flags[kp.F_EXACT]
+        f, r = self.flags, self.robot_flags
+        self.fields = {
+            "field_player": field_player, "fresh": self.fresh, "obstacles": self.obstacles, "obstacle_ok": self.obstacle_ok,
+            "own_sp": f[kp.F_OWN_SP], "opp_sp": f[kp.F_OPP_SP], "goal_open": f[kp.F_GOAL_OPEN],
+            "ball": self.balls[kp.V_BALL], "opps": self.opps, "opp_known": self.opp_known,
+            "goal_open_own": r[kp.R_GOAL_OPEN_OWN], "team_ball": self.team_vecs[0], "team_ball_vel": self.team_vecs[1],
+            "team_opps": self.team_opps, "team_opp_known": self.team_known,
+            "goal_counts": r[kp.R_GOAL_COUNTS], "near_dribble_limit": r[kp.R_NEAR_DRIBBLE],
+            "kickoff_line": f[kp.F_KICKOFF_LINE], "their_circle": self.balls[kp.V_CIRCLE]}
 
 
 def _estimates(view: TeamView, wm: WorldModel, seen: Perception) -> tuple[np.ndarray, ...]:

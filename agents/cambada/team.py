@@ -38,10 +38,13 @@ import numpy as np
 
 from agents.cambada import behaviours as bh
 from agents.cambada.coordination import knowledge
-from agents.cambada.cycle import AREA_MARGIN, AREA_STAY, KICKOFF_MARGIN, Cycle
+from agents.cambada import kernels_perceive as kp
+from agents.cambada.cycle import (AREA_MARGIN, AREA_STAY, DRIBBLE_MARGIN, FAR, GOAL_GUARD_RADIUS, KICKOFF_MARGIN, Cycle,
+                                  CycleBuffers)
 from agents.cambada.geometry import norm2
 from agents.cambada.goalie import goalie
 from agents.cambada.kernels import area_boxes, behave_masks, finish_cycle, keep_out_boxes, obey_rules_rows
+from agents.cambada.kernels_perceive import message_rows, perceive_cycle
 from agents.cambada.kernels_roles import (STRATEGY_CODE, had_role_rows, striker_roles_rows, times_belief,
                                           times_explicit, times_implicit)
 from agents.cambada.params import CambadaParams
@@ -53,15 +56,20 @@ from agents.cambada.setplay import KICKOFF_TAKER_LINE, SetPlay
 from agents.cambada.setplays import BARRIER_DISTANCE, respect_their_circle
 from agents.cambada.striker import Striker, shot_aim
 from agents.cambada.support import barrier, barrier_roles, supporter
-from agents.cambada.worldmodel import MSG, MSG_SIZE, WorldModel
+from agents.cambada.worldmodel import _BALL_COLUMNS, MSG, MSG_SIZE, WorldModel
 from soccer_env.config import RobotSpec
-from soccer_env.referee import PLAY
+from soccer_env.referee import DROPPED_BALL, KICKOFF, PLAY
 from soccer_env.teams import TeamRoles, TeamView
 
 
 _NO_AREAS = np.zeros(2, np.int64)
 _NO_BOXES = np.zeros((4, 2, 2))
 """Stand-ins for the allowed counts and box corners of `kernels.obey_rules_rows` without area rules."""
+_NO_AGE = np.zeros((1, 1, 1))
+_NO_TOUCH = np.zeros((1, 1), bool)
+_NO_PRM = np.zeros(8)
+"""Stand-ins for the arrays `kernels_perceive.perceive_cycle` does not read: a perception's absent
+ages, ``touched`` / ``carried`` without their rules, the time model without the analytic one."""
 
 
 def _rows_alike(x: np.ndarray) -> bool:
@@ -153,6 +161,7 @@ class CambadaTeam:
         self.pa_clock = np.zeros((B, n))             # s each robot has been in a penalty area
         self.now = 0.0
         self._pass_under_way = self._catching = None  # set by act (roles_now)
+        self._setup_fused_perception(B, n, m)
         self.stats = {"cycles": 0, "free_ball_cycles": 0, "one_striker_cycles": 0, "passes_tried": 0}
 
     def act(self, view: TeamView, roles: np.ndarray | None = None) -> np.ndarray:
@@ -161,10 +170,8 @@ class CambadaTeam:
         start = view.episode_start
         if start.any():
             self._reset_fields(np.flatnonzero(start))
-        c, seen = self._perceive(view)
+        c, times, known = self._perceive(view)
         self.cycle = c  # this cycle's shared inputs and estimates (inspection, tests)
-        times, known = self._times(c, seen)
-        self.coach.update(view, c.team_ball)
         role = self._assign_roles(c, times, known)
         if roles is not None:
             role = self._apply_overrides(role, roles)
@@ -209,18 +216,129 @@ class CambadaTeam:
         self._announced[fields] = np.inf
         self.pa_clock[fields] = 0.0
 
-    def _perceive(self, view: TeamView) -> tuple[Cycle, object]:
+    def _setup_fused_perception(self, B: int, n: int, m: int) -> None:
+        """The buffers and constants of the compiled perception (`_perceive`), once per reset;
+        None where it does not apply (8 or more robots: the ball integration is numpy's;
+        ``full_information``: the truth)."""
+        self._pb = None
+        if n >= 8 or self.params.coordination.full_information:
+            return
+        wm = self.wm
+        self._pb = pb = CycleBuffers(B, n, m, self.field_player)
+        wm.mates, wm.mate_yaw, wm.mate_vel, wm.mate_ok = pb.mates, pb.mate_yaw, pb.mate_vel, pb.mate_ok
+        self._pconsts = c = np.zeros(kp.C_SIZE)
+        c[kp.C_STALENESS], c[kp.C_FAKE], c[kp.C_FAR] = float(wm.staleness), float(wm.fake_ball_distance), FAR
+        c[kp.C_REPORT_VAR], c[kp.C_GUARD] = wm.report_std**2, GOAL_GUARD_RADIUS
+        self._piconsts = i = np.zeros(kp.I_SIZE, np.int64)
+        i[kp.I_GOALIE] = -1 if wm.goalie is None else int(wm.goalie)
+        i[kp.I_PLAY], i[kp.I_DROPPED], i[kp.I_KICKOFF] = PLAY, DROPPED_BALL, KICKOFF
+        self._pcols = np.array([MSG[k] for k in ("x", "y", "yaw", "vx", "vy", "time_to_ball")] + list(_BALL_COLUMNS),
+                               np.int64)
+        self._msg_cols = np.array(list(MSG.values()), np.int64)
+        self._msg = np.zeros((B, n, MSG_SIZE))
+        self._own_time = np.zeros((B, n))
+        self._pkey = (None, None, None)  # the field, rules and dt ``_pconsts`` / ``_piconsts`` were set for
+
+    def _perceive_consts(self, view: TeamView, rules) -> None:
+        """Set the view-dependent entries of the compiled perception's constants."""
+        fs, dt = view.field, view.dt
+        key = self._pkey
+        if key[0] is fs and key[1] is rules and key[2] == dt:
+            return
+        c, i = self._pconsts, self._piconsts
+        c[kp.C_GOAL_X], c[kp.C_DT], c[kp.C_PERIOD] = float(fs.half_length), float(dt), float(self.coach.period)
+        i[kp.I_NEED] = 0 if rules is None else min(rules.goal_touches, self.n)
+        i[kp.I_DRIBBLE] = rules is not None and rules.dribble_limit > 0
+        c[kp.C_DRIBBLE_LINE] = rules.dribble_limit - DRIBBLE_MARGIN if i[kp.I_DRIBBLE] else 0.0
+        i[kp.I_KICKOFF_RULE] = rules is not None and bool(rules.kickoff_positions)
+        self._pkey = (fs, rules, dt)
+
+    def _perceive(self, view: TeamView) -> tuple[Cycle, np.ndarray, np.ndarray]:
         """Radio in, perception (``view.perception``), world-model update (its sighting noise
-        the sensing section's, per field); the cycle's shared inputs and the perception
-        (`soccer_env.perception.Perception`)."""
+        the sensing section's, per field), the cycle's shared inputs and cached properties,
+        the times to the ball each robot knows (B, observer, teammate) s and which it knows
+        (`_times`), and the coach's assignment: one compiled call
+        (`kernels_perceive.perceive_cycle`) into the buffers of this reset, equal to
+        `_perceive_reference` (which runs instead for 8 or more robots and with
+        ``full_information``; the times of a predictor other than the analytic one are
+        `_times_numpy`'s)."""
+        pb = self._pb
+        if pb is None:
+            c, _, times, known = self._perceive_reference(view)
+            return c, times, known
+        inbox, age = self.radio.receive(self.now)
+        seen = view.perception
+        wm = self.wm
+        noise = view.sensing_noise
+        if np.shape(noise) != (self.B, 2):
+            wm.set_sight_noise(noise)  # raises the reference's ValueError
+        wm.pos, wm.yaw, wm.vel = seen.pos, seen.yaw, seen.vel
+        wm.seen, wm._age = seen, age
+        # The world model's state the kernel updates in place (another path may have replaced it).
+        if wm.ball is not pb.wm_ball:
+            pb.wm_ball[...] = wm.ball
+            wm.ball = pb.wm_ball
+        if wm.ball_vel is not pb.wm_ball_vel:
+            pb.wm_ball_vel[...] = wm.ball_vel
+            wm.ball_vel = pb.wm_ball_vel
+        if wm.opps is not pb.wm_opps:
+            pb.wm_opps[...] = wm.opps
+            wm.opps = pb.wm_opps
+        rules = getattr(view, "rules", None)
+        self._perceive_consts(view, rules)
+        ic = self._piconsts
+        analytic = type(self.predictor) is AnalyticTimeToBall
+        ic[kp.I_STRATEGY] = STRATEGY_CODE[self.params.coordination.strategy] if analytic else -1
+        ball_age, mate_age, opp_age = seen.ball_age, seen.mate_age, seen.opp_age
+        ic[kp.I_HAS_BALL_AGE], ic[kp.I_HAS_MATE_AGE], ic[kp.I_HAS_OPP_AGE] = \
+            ball_age is not None, mate_age is not None, opp_age is not None
+        wm._all_exact = perceive_cycle(
+            seen.pos, seen.yaw, seen.vel, seen.sees_ball, seen.ball, seen.ball_vel,
+            _NO_AGE[0] if ball_age is None else ball_age, seen.mates, seen.mate_yaw, seen.mate_vel, seen.sees_mate,
+            _NO_AGE if mate_age is None else mate_age, seen.sees_opp, seen.opps, _NO_AGE if opp_age is None else opp_age,
+            inbox, age, noise, view.phase, view.restart_ours, view.touched if ic[kp.I_NEED] > 1 else _NO_TOUCH,
+            view.carried if ic[kp.I_DRIBBLE] else _NO_AGE[0], view.vel, view.pos, self._pconsts, ic, self._pcols,
+            self.predictor.packed() if analytic else _NO_PRM, self._announced, self.field_player, self.coach._table,
+            self.coach.clock, self.coach.positioning, pb.sight_noise, pb.mates, pb.mate_yaw, pb.mate_vel, pb.mate_ok,
+            pb.wm_opps, pb.balls, pb.robot_flags, pb.flags, pb.opps, pb.opp_known, pb.team_vecs, pb.team_opps,
+            pb.team_known, pb.obstacles, pb.obstacle_ok, pb.fresh, pb.times, pb.known)
+        wm.sight_noise, wm._exact, wm.ball_known = pb.sight_noise, pb.exact, pb.ball_known
+        wm.mates, wm.mate_yaw, wm.mate_vel, wm.mate_ok = pb.mates, pb.mate_yaw, pb.mate_vel, pb.mate_ok
+        c = Cycle.from_buffers(view, wm, inbox, age, pb)
+        if not analytic:
+            return c, *self._times_numpy(c, seen)
+        return c, pb.times, pb.known
+
+    def _perceive_reference(self, view: TeamView) -> tuple[Cycle, object, np.ndarray, np.ndarray]:
+        """The reference of `_perceive`: the cycle (its cached properties computed), the
+        perception, the times and which are known; numpy and smaller compiled calls."""
         inbox, age = self.radio.receive(self.now)
         seen = view.perception
         self.wm.update(seen, inbox, age, sight_noise=view.sensing_noise)
-        return Cycle.build(view, self.wm, seen, inbox, age, self.field_player,
-                           self.params.coordination.full_information), seen
+        c = Cycle.build(view, self.wm, seen, inbox, age, self.field_player,
+                        self.params.coordination.full_information)
+        times, known = self._times(c, seen)
+        self.coach.update(view, c.team_ball)
+        c.goal_counts, c.near_dribble_limit, c.kickoff_line, c.their_circle  # noqa: B018 (computed now, as the kernel)
+        return c, seen, times, known
 
     def _broadcast(self, role: np.ndarray, times: np.ndarray, known: np.ndarray) -> None:
-        """Radio out: every robot's state, role, pass flag and own time to the ball."""
+        """Radio out: every robot's state, role, pass flag and own time to the ball (the
+        messages by the compiled `kernels_perceive.message_rows` into a buffer the radio
+        copies, equal to `WorldModel.message`; `_broadcast_reference` without it)."""
+        self.last_times, self.last_known = times, known
+        if self._pb is None:
+            return self._broadcast_reference(role, times, known)
+        if not self.radio.due(self.now):  # nothing sent this cycle: no message to build
+            return
+        wm, seen, passes = self.wm, self.wm.seen, self.passes
+        message_rows(wm.pos, wm.yaw, wm.vel, seen.ball, seen.ball_vel, seen.sees_ball, role, passes.flag,
+                     passes.target, times, self._msg_cols, self._own_time, self._msg)
+        if self.radio.send(self.now, self._msg):
+            self._announced = self._own_time.copy()
+
+    def _broadcast_reference(self, role: np.ndarray, times: np.ndarray, known: np.ndarray) -> None:
+        """The reference of `_broadcast` (`WorldModel.message`)."""
         self.last_times, self.last_known = times, known
         if not self.radio.due(self.now):  # nothing sent this cycle: no message to build
             return
