@@ -383,17 +383,55 @@ def _all_seen(shape: tuple[int, ...]) -> np.ndarray:
     return out
 
 
+class FullPerception(Perception):
+    """The `soccer_env.perception.Perception` of full information (`full_perception`): its
+    per-observer arrays (``ball``, ``ball_vel``, ``sees_ball``, ``mates``, ``mate_yaw``,
+    ``mate_vel``, ``sees_mate``, ``opps``, ``sees_opp``) are made on first read, each the
+    read-only view `full_perception` documents; ``sources`` holds the team-frame arrays they
+    repeat: (pos (B, n, 2) m, yaw (B, n) rad, vel (B, n, 2) m/s, ball_pos (B, >= 2) m,
+    ball_vel (B, >= 2) m/s, opp_pos (B, m, 2) m). Built with all its fields (as
+    ``dataclasses.replace`` does) it is a plain, eager Perception."""
+
+    @property
+    def untouched(self) -> bool:
+        """None of the per-observer arrays has been made (read) yet: they are exactly the
+        ``sources`` repeated."""
+        d = self.__dict__
+        return "sources" in d and d.keys().isdisjoint(_LAZY)
+
+    def __getattr__(self, name: str):
+        make = _LAZY.get(name)
+        src = self.__dict__.get("sources")
+        if make is None or src is None:
+            raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
+        value = self.__dict__[name] = make(*src)
+        return value
+
+
+_LAZY = {
+    "ball": lambda pos, yaw, vel, ball, ball_vel, opp: _spread(ball, pos.shape[1], 2),
+    "ball_vel": lambda pos, yaw, vel, ball, ball_vel, opp: _spread(ball_vel, pos.shape[1], 2),
+    "sees_ball": lambda pos, yaw, vel, ball, ball_vel, opp: _all_seen(yaw.shape),
+    "mates": lambda pos, yaw, vel, ball, ball_vel, opp: _spread(pos, pos.shape[1]),
+    "mate_yaw": lambda pos, yaw, vel, ball, ball_vel, opp: _spread(yaw, pos.shape[1]),
+    "mate_vel": lambda pos, yaw, vel, ball, ball_vel, opp: _spread(vel, pos.shape[1]),
+    "sees_mate": lambda pos, yaw, vel, ball, ball_vel, opp: _all_seen(yaw.shape + (yaw.shape[1],)),
+    "opps": lambda pos, yaw, vel, ball, ball_vel, opp: _spread(opp, pos.shape[1]),
+    "sees_opp": lambda pos, yaw, vel, ball, ball_vel, opp: _all_seen(yaw.shape + (opp.shape[1],)),
+}
+"""How `FullPerception` makes each per-observer array from its ``sources``."""
+
+
 def full_perception(pos: np.ndarray, yaw: np.ndarray, vel: np.ndarray, ball_pos: np.ndarray, ball_vel: np.ndarray,
                     opp_pos: np.ndarray) -> Perception:
     """Perception with everything visible and exact (full information), team frame. The
     per-observer arrays are read-only views repeating the truth along the observer axis
-    (stride 0), and the ``sees_*`` arrays shared read-only all-True arrays."""
-    B, n = yaw.shape
-    m = opp_pos.shape[1]
-    return Perception(
-        pos=pos, yaw=yaw, vel=vel, ball=_spread(ball_pos, n, 2), ball_vel=_spread(ball_vel, n, 2),
-        sees_ball=_all_seen((B, n)), mates=_spread(pos, n), mate_yaw=_spread(yaw, n), mate_vel=_spread(vel, n),
-        sees_mate=_all_seen((B, n, n)), opps=_spread(opp_pos, n), sees_opp=_all_seen((B, n, m)))
+    (stride 0), and the ``sees_*`` arrays shared read-only all-True arrays; they are made on
+    first read (a `FullPerception`)."""
+    per = FullPerception.__new__(FullPerception)
+    per.__dict__.update(pos=pos, yaw=yaw, vel=vel, ball_age=None, mate_age=None, opp_age=None,
+                        sources=(pos, yaw, vel, ball_pos, ball_vel, opp_pos))
+    return per
 
 
-__all__ = ["TeamSenses", "Radio", "added_features", "full_perception", "MESSAGE_FIELDS", "NO_INTENTION"]
+__all__ = ["TeamSenses", "Radio", "added_features", "full_perception", "FullPerception", "MESSAGE_FIELDS", "NO_INTENTION"]

@@ -101,14 +101,19 @@ class TeamView:
 
     def __getattr__(self, name: str) -> np.ndarray:
         if name in VIEW_FIELDS:
-            if name in TRUE_STATE and self.__dict__.get("sensed"):
-                raise AttributeError(f"TeamView.{name} is the true state, and team {self.team} plays under the sensing "
-                                     f"section: decide from view.perception (what each robot perceives), or call "
-                                     f"view.true({name!r}) for an oracle")
-            value = self.__dict__["_sources"][name]()
-            setattr(self, name, value)
-            return value
+            return self._lazy(name)
         raise AttributeError(f"TeamView has no {name!r}; its arrays: {list(VIEW_FIELDS)}")
+
+    def _lazy(self, name: str) -> Any:
+        """The `VIEW_FIELDS` array ``name`` from its source, cached for this view (the true
+        state under sensing raises AttributeError)."""
+        if name in TRUE_STATE and self.__dict__.get("sensed"):
+            raise AttributeError(f"TeamView.{name} is the true state, and team {self.team} plays under the sensing "
+                                 f"section: decide from view.perception (what each robot perceives), or call "
+                                 f"view.true({name!r}) for an oracle")
+        value = self.__dict__["_sources"][name]()
+        self.__dict__[name] = value
+        return value
 
     def true(self, name: str) -> np.ndarray:
         """The true-state array ``name`` (`TRUE_STATE`) also under sensing (oracles, evaluation)."""
@@ -118,6 +123,27 @@ class TeamView:
         if key not in self.__dict__:
             self.__dict__[key] = self.__dict__["_sources"][name]()
         return self.__dict__[key]
+
+
+class _ViewField:
+    """A `VIEW_FIELDS` name on `TeamView`: a non-data descriptor that computes the array on
+    first read (``TeamView._lazy``) and caches it in the view's ``__dict__`` (which later
+    reads find first), without the failed lookup `TeamView.__getattr__` needs. An
+    AttributeError it raises (the true state under sensing) reaches ``__getattr__``, which
+    raises it again."""
+
+    def __init__(self, name: str) -> None:
+        self.name = name
+
+    def __get__(self, view: Any, owner: type | None = None) -> Any:
+        if view is None:
+            return self
+        return view._lazy(self.name)
+
+
+for _name in VIEW_FIELDS:
+    setattr(TeamView, _name, _ViewField(_name))
+del _name
 
 
 @runtime_checkable

@@ -72,29 +72,43 @@ class _TruthView(TeamView):
     them; everything else as `TeamView`."""
 
     def __getattr__(self, name: str):
-        if name in _TRUTH_NAMES or name == "_vel2":
+        if name == "_vel2":
+            self._compute_truth()
+            return self.__dict__[name]
+        return TeamView.__getattr__(self, name)
+
+    def _lazy(self, name: str):
+        if name in _TRUTH_SET:
             self._compute_truth()
             return self.__dict__[name]
         if name == "perception":
-            self.perception = full_perception(self.pos, self.yaw, self._vel2, self.ball_pos, self.ball_vel,
-                                              self.opp_pos)
-            return self.perception
-        return TeamView.__getattr__(self, name)
+            d = self.__dict__
+            if "_vel2" not in d:
+                self._compute_truth()
+            # Each read as a plain attribute would be (a value set on the view wins).
+            d["perception"] = per = full_perception(self.pos, self.yaw, d["_vel2"], self.ball_pos, self.ball_vel,
+                                                    self.opp_pos)
+            return per
+        return TeamView._lazy(self, name)
 
     def _compute_truth(self) -> None:
-        phys, first, opp_first, sign, turn = self.__dict__["_truth_args"]
+        d = self.__dict__
+        phys, first, opp_first, sign, turn = d["_truth_args"]
         B, n, m = self.num_fields, self.n, self.m
-        arrays = {"pos": np.empty((B, n, 2)), "yaw": np.empty((B, n)), "vel": np.empty((B, n, 3)),
-                  "_vel2": np.empty((B, n, 2)), "opp_pos": np.empty((B, m, 2)), "opp_yaw": np.empty((B, m)),
-                  "ball_pos": np.empty((B, 3)), "ball_vel": np.empty((B, 3))}
+        pos, yaw, vel, vel2 = np.empty((B, n, 2)), np.empty((B, n)), np.empty((B, n, 3)), np.empty((B, n, 2))
+        opp_pos, opp_yaw, ball_pos, ball_vel = np.empty((B, m, 2)), np.empty((B, m)), np.empty((B, 3)), np.empty((B, 3))
         kernels.team_truth(phys.robot_pose(), phys.robot_vel(), phys.ball_pos(), phys.ball_vel(), first, opp_first,
-                           sign, turn, *arrays.values())
-        for name, value in arrays.items():
-            self.__dict__.setdefault(name, value)
+                           sign, turn, pos, yaw, vel, vel2, opp_pos, opp_yaw, ball_pos, ball_vel)
+        # Values already on the view (set by its user) are kept.
+        for name, value in (("pos", pos), ("yaw", yaw), ("vel", vel), ("_vel2", vel2), ("opp_pos", opp_pos),
+                            ("opp_yaw", opp_yaw), ("ball_pos", ball_pos), ("ball_vel", ball_vel)):
+            if name not in d:
+                d[name] = value
 
 
 _TRUTH_NAMES = ("pos", "yaw", "vel", "opp_pos", "opp_yaw", "ball_pos", "ball_vel")
 """The true-state arrays a `_TruthView` computes at once."""
+_TRUTH_SET = frozenset(_TRUTH_NAMES)
 
 
 class SoccerVectorEnv:
@@ -443,6 +457,8 @@ class SoccerVectorEnv:
             kernels.team_restart(ref.phase, ref.restart_team, t, out)
             return out
 
+        members = slice(first, first + len(own))  # the team's robots, a contiguous range (as ``own``)
+
         def last_touch() -> np.ndarray:
             out = np.empty(self.num_fields, np.int64)
             kernels.team_touch(ref.last_touch, first, len(own), out)
@@ -451,13 +467,13 @@ class SoccerVectorEnv:
         sources = {
             "obs": lambda: obs.team(t),
             **{name: truth[name] for name in ("pos", "yaw", "vel", "opp_pos", "opp_yaw", "ball_pos", "ball_vel")},
-            "holding": lambda: phys.holding[:, own].copy(),
+            "holding": lambda: phys.holding[:, members].copy(),
             "phase": lambda: ref.phase.copy(),
             "restart_ours": restart_ours,
             "last_touch": last_touch,
             "episode_start": lambda: self._episode_start.copy(),
-            "touched": lambda: ref.touched[:, own].copy(),
-            "carried": lambda: ref.carried[:, own].copy(),
+            "touched": lambda: ref.touched[:, members].copy(),
+            "carried": lambda: ref.carried[:, members].copy(),
             "perception": lambda: self._perception(t),
             "radio": lambda: Radio(self.senses[t]),
             "sensing_noise": lambda: self._sensing_noise(t),

@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 import soccer_env
+import agents.cambada.team as team_module
 from agents.cambada import CambadaTeam
 from agents.cambada.cycle import Cycle
 from agents.cambada.kernels_perceive import message_rows
@@ -53,6 +54,20 @@ def _compare(team, ref, got, want) -> int:
     return k + len(_CACHED) + 2 + len(_WM)
 
 
+@pytest.fixture
+def kernel_calls(monkeypatch):
+    """Counts the calls of the compiled perception (the fused path, not the reference)."""
+    calls = []
+    fused = team_module.perceive_cycle
+
+    def counted(*a):
+        calls.append(1)
+        return fused(*a)
+
+    monkeypatch.setattr(team_module, "perceive_cycle", counted)
+    return calls
+
+
 def _checked(team, calls):
     """Wrap ``team._perceive`` so that every call also runs the reference on a copy of the
     team taken before it (the same view, the radio as it was) and compares them."""
@@ -70,7 +85,7 @@ def _checked(team, calls):
 
 @pytest.mark.parametrize("strategy", ["implicit+belief", "implicit", "explicit"])
 @pytest.mark.parametrize("sensed", [False, True])
-def test_fused_perceive_equals_reference_in_games(strategy, sensed):
+def test_fused_perceive_equals_reference_in_games(strategy, sensed, kernel_calls):
     """Every call of a short MSL game (CAMBADA against CAMBADA, the second one checked too),
     with full information or the lossy sensing and radio sections."""
     sections = {"sensing": SENSING, "radio": RADIO} if sensed else {}
@@ -80,7 +95,7 @@ def test_fused_perceive_equals_reference_in_games(strategy, sensed):
     _checked(yellow, calls)
     soccer_env.play_match(blue, yellow, team_size=5, duration=120 * 0.04, seed=5, fields=3, nthread=1,
                           rules="msl", **sections)
-    assert len(calls) == 2 * 120
+    assert len(calls) == 2 * 120 and len(kernel_calls) == len(calls)
     phases = np.concatenate(calls)
     assert (phases != 0).any() and (phases == 0).any()  # set pieces and play
 
@@ -166,7 +181,7 @@ def _random_view(B, n, m, rules, ages, noise):
 
 @pytest.mark.parametrize("strategy", ["implicit+belief", "implicit", "explicit"])
 @pytest.mark.parametrize("ages", [False, True])
-def test_fused_perceive_equals_reference_on_random_inputs(strategy, ages):
+def test_fused_perceive_equals_reference_on_random_inputs(strategy, ages, kernel_calls):
     """Random perceptions, inboxes (fresh, stale, never heard), noise (exact and noisy
     fields), rules (MSL, none, no dribble limit or kickoff positions) and predictors."""
     B, n, m = 9, 5, 4
@@ -194,6 +209,7 @@ def test_fused_perceive_equals_reference_on_random_inputs(strategy, ages):
             before = copy.deepcopy(team)
             got = team._perceive(view)
             assert _compare(team, before, got, before._perceive_reference(view)) > 20
+            assert len(kernel_calls) == 4 * trial + step + 1  # the compiled call, every time
             team.coach.clock[::2] = np.inf  # assign again on some fields
 
 
@@ -209,3 +225,41 @@ def test_set_sight_noise_errors_are_kept():
     team.radio = _Radio(np.zeros((2, 3, 3, MSG_SIZE)), np.full((2, 3, 3), np.inf))
     with pytest.raises(ValueError, match="sight_noise"):
         team._perceive(view)
+
+
+def test_a_copy_plays_on_like_the_original():
+    """A deep copy of a team mid-game (its buffers' views made again) acts exactly as the
+    original from the same views."""
+    team = CambadaTeam()
+    env = soccer_env.vector_env(num_fields=2, team_size=4, opponent=team, controlled="blue", autoreset=False)
+    env.reset(seed=4)
+    rng = np.random.default_rng(1)
+    for _ in range(30):
+        env.step(rng.uniform(-1, 1, (2, 4, 6)))
+    twin = copy.deepcopy(team)
+    twin.radio = None
+    assert twin.wm.ball is not team.wm.ball
+    for _ in range(30):
+        view = env.team_view(1)
+        twin_view = copy.copy(view)
+        radio = copy.deepcopy(view.radio.channel(team.radio_channel, MSG_SIZE))
+        twin_view.__dict__["radio"] = types.SimpleNamespace(channel=lambda name, size, r=radio: r)
+        out, twin_out = team.act(view), twin.act(twin_view)
+        same(out, twin_out)
+        same(team.cycle.team_ball, twin.cycle.team_ball)
+        same(team.wm.ball, twin.wm.ball)
+        env.step(rng.uniform(-1, 1, (2, 4, 6)))
+
+
+def test_a_replaced_method_is_used(kernel_calls):
+    """Where a method the compiled call stands for is replaced (here `_times` in a
+    subclass), `_perceive` runs the reference path with it."""
+    seen = []
+
+    class Team(CambadaTeam):
+        def _times(self, c, perception):
+            seen.append(1)
+            return super()._times(c, perception)
+
+    soccer_env.play_match(Team(), CambadaTeam(), team_size=3, duration=10 * 0.04, seed=1, fields=1, nthread=1)
+    assert len(seen) >= 10 and len(kernel_calls) == len(seen)  # the other team's calls only

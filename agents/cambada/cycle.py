@@ -265,6 +265,29 @@ class CycleBuffers:
         self.obstacles, self.obstacle_ok = np.zeros((B, n, n + m, 2)), np.zeros((B, n, n + m), bool)
         self.fresh = np.zeros((B, n, n), bool)
         self.times, self.known = np.zeros((B, n, n)), np.zeros((B, n, n), bool)
+        # A full perception's per-observer arrays (`soccer_env.partial.FullPerception`), as the kernel spreads them.
+        self.seen_ball, self.seen_ball_vel = np.zeros((B, n, 2)), np.zeros((B, n, 2))
+        self.seen_mates, self.seen_mate_yaw = np.zeros((B, n, n, 2)), np.zeros((B, n, n))
+        self.seen_mate_vel, self.seen_opps = np.zeros((B, n, n, 2)), np.zeros((B, n, m, 2))
+        self.sees_ball, self.sees_mate, self.sees_opp = np.ones((B, n), bool), np.ones((B, n, n), bool), \
+            np.ones((B, n, m), bool)
+        self.field_player = field_player
+        self._views()
+
+    _VIEWS = ("wm_ball", "wm_ball_vel", "ball_known", "exact", "fields")
+
+    def __getstate__(self) -> dict:
+        """Pickle (and deep-copy) support: the arrays without the views of them (a copy would
+        make the views independent arrays); `__setstate__` makes them again."""
+        return {k: v for k, v in self.__dict__.items() if k not in self._VIEWS}
+
+    def __setstate__(self, state: dict) -> None:
+        self.__dict__.update(state)
+        self._views()
+
+    def _views(self) -> None:
+        """The named views of the grouped arrays, and ``fields``."""
+        field_player = self.field_player
         self.wm_ball, self.wm_ball_vel = self.balls[kp.V_WM_BALL], self.balls[kp.V_WM_BALL_VEL]
         self.ball_known = self.robot_flags[kp.R_BALL_KNOWN]
         self.exact = self.flags[kp.F_EXACT]

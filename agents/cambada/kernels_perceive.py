@@ -48,7 +48,7 @@ _jit = numba.njit(cache=True, nogil=True, fastmath=False)
 C_STALENESS, C_FAKE, C_REPORT_VAR, C_FAR, C_GOAL_X, C_GUARD, C_DRIBBLE_LINE, C_DT, C_PERIOD, C_SIZE = range(10)
 # Layout of ``iconsts`` (int64).
 (I_GOALIE, I_PLAY, I_DROPPED, I_KICKOFF, I_NEED, I_DRIBBLE, I_KICKOFF_RULE, I_STRATEGY, I_HAS_BALL_AGE,
- I_HAS_MATE_AGE, I_HAS_OPP_AGE, I_SIZE) = range(12)
+ I_HAS_MATE_AGE, I_HAS_OPP_AGE, I_FULL, I_SIZE) = range(13)
 # Rows of the (B,) bool buffer ``flags``, the (B, n) bool ``robot_flags``, the (B, n, 2) ``balls``.
 F_OWN_SP, F_OPP_SP, F_GOAL_OPEN, F_KICKOFF_LINE, F_EXACT = range(5)
 R_GOAL_OPEN_OWN, R_GOAL_COUNTS, R_NEAR_DRIBBLE, R_BALL_KNOWN = range(4)
@@ -137,8 +137,29 @@ def _fuse_mates_rows(pos, seen_mates, seen_yaw, seen_vel, sees_mate, mate_age, h
 
 
 @_jit
+def spread_truth(pos, yaw, vel, ball_pos, ball_vel, opp_pos, ball, ball_v, mates, mate_yaw, mate_vel, opps):
+    """The per-observer arrays of a full perception (`soccer_env.partial.FullPerception`) from
+    its sources: pos (B, n, 2), yaw (B, n), vel (B, n, 2), ball_pos / ball_vel (B, >= 2),
+    opp_pos (B, m, 2) repeated for every observer into ball / ball_v (B, n, 2), mates
+    (B, n, n, 2), mate_yaw (B, n, n), mate_vel (B, n, n, 2), opps (B, n, m, 2)."""
+    B, n = yaw.shape
+    m = opp_pos.shape[1]
+    for b in range(B):
+        for i in range(n):
+            for a in range(2):
+                ball[b, i, a], ball_v[b, i, a] = ball_pos[b, a], ball_vel[b, a]
+            for j in range(n):
+                mates[b, i, j, 0], mates[b, i, j, 1] = pos[b, j, 0], pos[b, j, 1]
+                mate_yaw[b, i, j] = yaw[b, j]
+                mate_vel[b, i, j, 0], mate_vel[b, i, j, 1] = vel[b, j, 0], vel[b, j, 1]
+            for k in range(m):
+                opps[b, i, k, 0], opps[b, i, k, 1] = opp_pos[b, k, 0], opp_pos[b, k, 1]
+
+
+@_jit
 def perceive_cycle(pos, yaw, vel, sees_ball, seen_ball, seen_ball_vel, ball_age, seen_mates, seen_mate_yaw,
-                   seen_mate_vel, sees_mate, mate_age, sees_opp, seen_opps, opp_age, inbox, age, noise, phase,
+                   seen_mate_vel, sees_mate, mate_age, sees_opp, seen_opps, opp_age, truth_ball, truth_ball_vel,
+                   truth_opps, inbox, age, noise, phase,
                    restart_ours, touched, carried, view_vel, view_pos, consts, iconsts, cols, prm, announced, field_player,
                    table, coach_clock, positioning, sight_noise, wm_mates, wm_mate_yaw, wm_mate_vel, mate_ok, wm_opps,
                    balls, robot_flags, flags, opps, opp_known, team_vecs, team_opps, team_known, obstacles,
@@ -149,7 +170,10 @@ def perceive_cycle(pos, yaw, vel, sees_ball, seen_ball, seen_ball_vel, ball_age,
     vel (B, n, 2), sees_ball (B, n), seen_ball / seen_ball_vel (B, n, 2), ball_age (B, n),
     seen_mates (B, n, n, 2), seen_mate_yaw (B, n, n), seen_mate_vel (B, n, n, 2), sees_mate
     (B, n, n), mate_age (B, n, n), sees_opp (B, n, m), seen_opps (B, n, m, 2), opp_age
-    (B, n, m); the ages read only where ``iconsts`` says the perception has them); the radio's
+    (B, n, m); the ages read only where ``iconsts`` says the perception has them; with
+    ``I_FULL`` a full perception whose per-observer arrays are written here first by
+    `spread_truth` from pos, yaw, vel and its truth_ball / truth_ball_vel (B, >= 2),
+    truth_opps (B, m, 2), the sees_* all True); the radio's
     inbox (B, n, n, K) and age (B, n, n) s; noise (B, 2) the sighting noise in force (m, m/m);
     the view's phase, restart_ours (B,), touched (B, n) bool (read with the goal-touches
     rule), carried (B, n) m (read with the dribble limit), view_vel (B, n, 3), view_pos (B, n,
@@ -173,6 +197,9 @@ def perceive_cycle(pos, yaw, vel, sees_ball, seen_ball, seen_ball_vel, ball_age,
     has_ball_age, has_mate_age, has_opp_age = iconsts[I_HAS_BALL_AGE] != 0, iconsts[I_HAS_MATE_AGE] != 0, \
         iconsts[I_HAS_OPP_AGE] != 0
     exact = flags[F_EXACT]
+    if iconsts[I_FULL] != 0:
+        spread_truth(pos, yaw, vel, truth_ball, truth_ball_vel, truth_opps, seen_ball, seen_ball_vel, seen_mates,
+                     seen_mate_yaw, seen_mate_vel, seen_opps)
     # The sighting noise in force (`WorldModel.set_sight_noise`).
     all_exact = True
     for b in range(B):

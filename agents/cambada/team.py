@@ -58,6 +58,7 @@ from agents.cambada.striker import Striker, shot_aim
 from agents.cambada.support import barrier, barrier_roles, supporter
 from agents.cambada.worldmodel import _BALL_COLUMNS, MSG, MSG_SIZE, WorldModel
 from soccer_env.config import RobotSpec
+from soccer_env.partial import FullPerception
 from soccer_env.referee import DROPPED_BALL, KICKOFF, PLAY
 from soccer_env.teams import TeamRoles, TeamView
 
@@ -168,7 +169,7 @@ class CambadaTeam:
         self.coach.load(view.field)
         self.radio = view.radio.channel(self.radio_channel, MSG_SIZE)
         start = view.episode_start
-        if start.any():
+        if np.count_nonzero(start):  # (start.any(), without its Python wrapper)
             self._reset_fields(np.flatnonzero(start))
         c, times, known = self._perceive(view)
         self.cycle = c  # this cycle's shared inputs and estimates (inspection, tests)
@@ -220,7 +221,7 @@ class CambadaTeam:
         """The buffers and constants of the compiled perception (`_perceive`), once per reset;
         None where it does not apply (8 or more robots: the ball integration is numpy's;
         ``full_information``: the truth)."""
-        self._pb = None
+        self._pb = self._seen_ball = None
         if n >= 8 or self.params.coordination.full_information:
             return
         wm = self.wm
@@ -259,12 +260,16 @@ class CambadaTeam:
         the times to the ball each robot knows (B, observer, teammate) s and which it knows
         (`_times`), and the coach's assignment: one compiled call
         (`kernels_perceive.perceive_cycle`) into the buffers of this reset, equal to
-        `_perceive_reference` (which runs instead for 8 or more robots and with
-        ``full_information``; the times of a predictor other than the analytic one are
-        `_times_numpy`'s)."""
+        `_perceive_reference`, which runs instead for 8 or more robots, with
+        ``full_information``, and where a method the kernel stands for is replaced (in a
+        subclass or patched: `_times`, `Coach.update`, `Cycle.build`, `WorldModel.update`,
+        `WorldModel._integrate_ball`, `_FUSED_PARTS`); the times of a predictor other than the
+        analytic one are `_times_numpy`'s."""
         pb = self._pb
-        if pb is None:
+        if pb is None or (type(self)._times, type(self.coach).update, Cycle.__dict__["build"], type(self.wm).update,
+                          type(self.wm)._integrate_ball) != _FUSED_PARTS:
             c, _, times, known = self._perceive_reference(view)
+            self._seen_ball = None  # `_broadcast` by its reference
             return c, times, known
         inbox, age = self.radio.receive(self.now)
         seen = view.perception
@@ -292,11 +297,25 @@ class CambadaTeam:
         ball_age, mate_age, opp_age = seen.ball_age, seen.mate_age, seen.opp_age
         ic[kp.I_HAS_BALL_AGE], ic[kp.I_HAS_MATE_AGE], ic[kp.I_HAS_OPP_AGE] = \
             ball_age is not None, mate_age is not None, opp_age is not None
+        # A full perception none of whose per-observer arrays was read yet: the kernel spreads its sources.
+        full = type(seen) is FullPerception and seen.untouched
+        ic[kp.I_FULL] = full
+        if full:
+            _, _, _, t_ball, t_ball_vel, t_opps = seen.sources
+            s_ball, s_ball_vel, sees_ball = pb.seen_ball, pb.seen_ball_vel, pb.sees_ball
+            s_mates, s_mate_yaw, s_mate_vel, sees_mate = pb.seen_mates, pb.seen_mate_yaw, pb.seen_mate_vel, pb.sees_mate
+            s_opps, sees_opp = pb.seen_opps, pb.sees_opp
+        else:
+            t_ball, t_ball_vel, t_opps = _NO_AGE[0], _NO_AGE[0], _NO_AGE
+            s_ball, s_ball_vel, sees_ball = seen.ball, seen.ball_vel, seen.sees_ball
+            s_mates, s_mate_yaw, s_mate_vel, sees_mate = seen.mates, seen.mate_yaw, seen.mate_vel, seen.sees_mate
+            s_opps, sees_opp = seen.opps, seen.sees_opp
+        self._seen_ball = (s_ball, s_ball_vel, sees_ball)  # what `_broadcast` sends
         wm._all_exact = perceive_cycle(
-            seen.pos, seen.yaw, seen.vel, seen.sees_ball, seen.ball, seen.ball_vel,
-            _NO_AGE[0] if ball_age is None else ball_age, seen.mates, seen.mate_yaw, seen.mate_vel, seen.sees_mate,
-            _NO_AGE if mate_age is None else mate_age, seen.sees_opp, seen.opps, _NO_AGE if opp_age is None else opp_age,
-            inbox, age, noise, view.phase, view.restart_ours, view.touched if ic[kp.I_NEED] > 1 else _NO_TOUCH,
+            seen.pos, seen.yaw, seen.vel, sees_ball, s_ball, s_ball_vel,
+            _NO_AGE[0] if ball_age is None else ball_age, s_mates, s_mate_yaw, s_mate_vel, sees_mate,
+            _NO_AGE if mate_age is None else mate_age, sees_opp, s_opps, _NO_AGE if opp_age is None else opp_age,
+            t_ball, t_ball_vel, t_opps, inbox, age, noise, view.phase, view.restart_ours, view.touched if ic[kp.I_NEED] > 1 else _NO_TOUCH,
             view.carried if ic[kp.I_DRIBBLE] else _NO_AGE[0], view.vel, view.pos, self._pconsts, ic, self._pcols,
             self.predictor.packed() if analytic else _NO_PRM, self._announced, self.field_player, self.coach._table,
             self.coach.clock, self.coach.positioning, pb.sight_noise, pb.mates, pb.mate_yaw, pb.mate_vel, pb.mate_ok,
@@ -327,13 +346,14 @@ class CambadaTeam:
         messages by the compiled `kernels_perceive.message_rows` into a buffer the radio
         copies, equal to `WorldModel.message`; `_broadcast_reference` without it)."""
         self.last_times, self.last_known = times, known
-        if self._pb is None:
+        if self._seen_ball is None:  # `_perceive` took its reference path
             return self._broadcast_reference(role, times, known)
         if not self.radio.due(self.now):  # nothing sent this cycle: no message to build
             return
-        wm, seen, passes = self.wm, self.wm.seen, self.passes
-        message_rows(wm.pos, wm.yaw, wm.vel, seen.ball, seen.ball_vel, seen.sees_ball, role, passes.flag,
-                     passes.target, times, self._msg_cols, self._own_time, self._msg)
+        wm, passes = self.wm, self.passes
+        ball, ball_vel, sees_ball = self._seen_ball  # the perception's, as `_perceive` read it
+        message_rows(wm.pos, wm.yaw, wm.vel, ball, ball_vel, sees_ball, role, passes.flag, passes.target, times,
+                     self._msg_cols, self._own_time, self._msg)
         if self.radio.send(self.now, self._msg):
             self._announced = self._own_time.copy()
 
@@ -668,5 +688,9 @@ class CambadaTeam:
         self.stats["one_striker_cycles"] += one
         return actions
 
+
+_FUSED_PARTS = (CambadaTeam._times, Coach.update, Cycle.__dict__["build"], WorldModel.update,
+                WorldModel._integrate_ball)
+"""The methods `CambadaTeam._perceive`'s compiled call stands for, as defined here."""
 
 __all__ = ["CambadaTeam", "ROLES"]
