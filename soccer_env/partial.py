@@ -434,4 +434,5 @@ def full_perception(pos: np.ndarray, yaw: np.ndarray, vel: np.ndarray, ball_pos:
     return per
 
 
-__all__ = ["TeamSenses", "Radio", "added_features", "full_perception", "FullPerception", "MESSAGE_FIELDS", "NO_INTENTION"]
+__all__ = ["TeamSenses", "Radio", "added_features", "full_perception", "FullPerception", "MESSAGE_FIELDS",
+           "NO_INTENTION"]

@@ -58,13 +58,12 @@ def _compare(team, ref, got, want) -> int:
 def kernel_calls(monkeypatch):
     """Counts the calls of the compiled perception (the fused path, not the reference)."""
     calls = []
-    fused = team_module.perceive_cycle
+    for name in ("perceive_cycle", "perceive_full"):
+        def counted(*a, fused=getattr(team_module, name), name=name):
+            calls.append(name)
+            return fused(*a)
 
-    def counted(*a):
-        calls.append(1)
-        return fused(*a)
-
-    monkeypatch.setattr(team_module, "perceive_cycle", counted)
+        monkeypatch.setattr(team_module, name, counted)
     return calls
 
 
@@ -96,6 +95,7 @@ def test_fused_perceive_equals_reference_in_games(strategy, sensed, kernel_calls
     soccer_env.play_match(blue, yellow, team_size=5, duration=120 * 0.04, seed=5, fields=3, nthread=1,
                           rules="msl", **sections)
     assert len(calls) == 2 * 120 and len(kernel_calls) == len(calls)
+    assert set(kernel_calls) == {"perceive_cycle" if sensed else "perceive_full"}  # a full perception: its sources
     phases = np.concatenate(calls)
     assert (phases != 0).any() and (phases == 0).any()  # set pieces and play
 
@@ -107,7 +107,8 @@ def test_fused_broadcast_equals_world_model_message():
     wm = WorldModel(B, n, 3)
     seen = types.SimpleNamespace(ball=RNG.normal(size=(B, n, 2)), ball_vel=RNG.normal(size=(B, n, 2)),
                                  sees_ball=RNG.random((B, n)) < 0.5)
-    wm.pos, wm.yaw, wm.vel, wm.seen = RNG.normal(size=(B, n, 2)), RNG.normal(size=(B, n)), RNG.normal(size=(B, n, 2)), seen
+    wm.pos, wm.yaw, wm.vel = RNG.normal(size=(B, n, 2)), RNG.normal(size=(B, n)), RNG.normal(size=(B, n, 2))
+    wm.seen = seen
     role, flag, target = RNG.integers(0, 8, (B, n)), RNG.integers(0, 4, (B, n)), RNG.integers(-1, n, (B, n))
     times = RNG.exponential(2.0, (B, n, n))
     times[0, 1, 1] = np.inf

@@ -241,63 +241,53 @@ class Cycle:
 
 
 class CycleBuffers:
-    """The arrays `kernels_perceive.perceive_cycle` writes, allocated once per
-    `CambadaTeam.reset` for B fields, n robots and m opponents, with the team's
-    ``field_player`` (n,) bool (shapes, dtypes and units as
-    the `Cycle` fields and the world model's arrays they become; grouped where the kernel
-    takes one array for several: ``balls`` (4, B, n, 2) rows ``kernels_perceive.V_*``,
-    ``robot_flags`` (4, B, n) rows ``R_*``, ``flags`` (5, B) rows ``F_*``, ``team_vecs``
-    (2, B, 2) the team's ball and its velocity). ``fields`` holds the `Cycle` fields and
-    cached properties as views of them (`Cycle.from_buffers`). Every call of the kernel
-    rewrites them: a `Cycle` is valid until the team's next act."""
+    """The arrays `kernels_perceive.perceive_cycle` / ``perceive_full`` write, allocated once
+    per `CambadaTeam.reset` for B fields, n robots and m opponents, with the team's
+    ``field_player`` (n,) bool: two flat buffers, ``fbuf`` float64 and ``bbuf`` bool, and the
+    arrays of `kernels_perceive.FLOAT_BUFFERS` and ``BOOL_BUFFERS`` as views of them (shapes by
+    `kernels_perceive.buffer_shapes`, dtypes and units as the `Cycle` fields and the world
+    model's arrays they become; grouped where the kernel takes one array for several:
+    ``balls`` (4, B, n, 2) rows ``kernels_perceive.V_*``, ``robot_flags`` (4, B, n) rows
+    ``R_*``, ``flags`` (5, B) rows ``F_*``, ``team_vecs`` (2, B, 2) the team's ball and its
+    velocity). ``fields`` holds the `Cycle` fields and cached properties as views of them
+    (`Cycle.from_buffers`). Every call of the kernel rewrites them: a `Cycle` is valid until
+    the team's next act."""
 
     def __init__(self, B: int, n: int, m: int, field_player: np.ndarray) -> None:
-        self.sight_noise = np.zeros((B, 2))
-        self.mates, self.mate_yaw = np.zeros((B, n, n, 2)), np.zeros((B, n, n))
-        self.mate_vel, self.mate_ok = np.zeros((B, n, n, 2)), np.zeros((B, n, n), bool)
-        self.wm_opps = np.zeros((B, n, m, 2))
-        self.balls = np.zeros((4, B, n, 2))
-        self.robot_flags = np.zeros((4, B, n), bool)
-        self.flags = np.zeros((5, B), bool)
-        self.opps, self.opp_known = np.zeros((B, n, m, 2)), np.zeros((B, n, m), bool)
-        self.team_vecs = np.zeros((2, B, 2))
-        self.team_opps, self.team_known = np.zeros((B, m, 2)), np.zeros((B, m), bool)
-        self.obstacles, self.obstacle_ok = np.zeros((B, n, n + m, 2)), np.zeros((B, n, n + m), bool)
-        self.fresh = np.zeros((B, n, n), bool)
-        self.times, self.known = np.zeros((B, n, n)), np.zeros((B, n, n), bool)
-        # A full perception's per-observer arrays (`soccer_env.partial.FullPerception`), as the kernel spreads them.
-        self.seen_ball, self.seen_ball_vel = np.zeros((B, n, 2)), np.zeros((B, n, 2))
-        self.seen_mates, self.seen_mate_yaw = np.zeros((B, n, n, 2)), np.zeros((B, n, n))
-        self.seen_mate_vel, self.seen_opps = np.zeros((B, n, n, 2)), np.zeros((B, n, m, 2))
-        self.sees_ball, self.sees_mate, self.sees_opp = np.ones((B, n), bool), np.ones((B, n, n), bool), \
-            np.ones((B, n, m), bool)
-        self.field_player = field_player
+        self.B, self.n, self.m, self.field_player = B, n, m, field_player
+        self.foffs, self.boffs = kp.buffer_offsets(B, n, m)
+        self.fbuf = np.zeros(int(self.foffs[-1]))
+        self.bbuf = np.zeros(int(self.boffs[-1]), bool)
         self._views()
+        self.sees_ball[...], self.sees_mate[...], self.sees_opp[...] = True, True, True
 
-    _VIEWS = ("wm_ball", "wm_ball_vel", "ball_known", "exact", "fields")
+    _STATE = ("B", "n", "m", "field_player", "foffs", "boffs", "fbuf", "bbuf")
 
     def __getstate__(self) -> dict:
-        """Pickle (and deep-copy) support: the arrays without the views of them (a copy would
-        make the views independent arrays); `__setstate__` makes them again."""
-        return {k: v for k, v in self.__dict__.items() if k not in self._VIEWS}
+        """Pickle (and deep-copy) support: the flat buffers without the views of them (a copy
+        would make the views independent arrays); `__setstate__` makes them again."""
+        return {k: self.__dict__[k] for k in self._STATE}
 
     def __setstate__(self, state: dict) -> None:
         self.__dict__.update(state)
         self._views()
 
     def _views(self) -> None:
-        """The named views of the grouped arrays, and ``fields``."""
-        field_player = self.field_player
+        """The named views of the flat buffers, and ``fields``."""
+        shapes = kp.buffer_shapes(self.B, self.n, self.m)
+        for buf, offs, names in ((self.fbuf, self.foffs, kp.FLOAT_BUFFERS), (self.bbuf, self.boffs, kp.BOOL_BUFFERS)):
+            for k, name in enumerate(names):
+                setattr(self, name, buf[offs[k]:offs[k + 1]].reshape(shapes[name]))
         self.wm_ball, self.wm_ball_vel = self.balls[kp.V_WM_BALL], self.balls[kp.V_WM_BALL_VEL]
         self.ball_known = self.robot_flags[kp.R_BALL_KNOWN]
         self.exact = self.flags[kp.F_EXACT]
         f, r = self.flags, self.robot_flags
         self.fields = {
-            "field_player": field_player, "fresh": self.fresh, "obstacles": self.obstacles, "obstacle_ok": self.obstacle_ok,
-            "own_sp": f[kp.F_OWN_SP], "opp_sp": f[kp.F_OPP_SP], "goal_open": f[kp.F_GOAL_OPEN],
-            "ball": self.balls[kp.V_BALL], "opps": self.opps, "opp_known": self.opp_known,
-            "goal_open_own": r[kp.R_GOAL_OPEN_OWN], "team_ball": self.team_vecs[0], "team_ball_vel": self.team_vecs[1],
-            "team_opps": self.team_opps, "team_opp_known": self.team_known,
+            "field_player": self.field_player, "fresh": self.fresh, "obstacles": self.obstacles,
+            "obstacle_ok": self.obstacle_ok, "own_sp": f[kp.F_OWN_SP], "opp_sp": f[kp.F_OPP_SP],
+            "goal_open": f[kp.F_GOAL_OPEN], "ball": self.balls[kp.V_BALL], "opps": self.opps,
+            "opp_known": self.opp_known, "goal_open_own": r[kp.R_GOAL_OPEN_OWN], "team_ball": self.team_vecs[0],
+            "team_ball_vel": self.team_vecs[1], "team_opps": self.team_opps, "team_opp_known": self.team_known,
             "goal_counts": r[kp.R_GOAL_COUNTS], "near_dribble_limit": r[kp.R_NEAR_DRIBBLE],
             "kickoff_line": f[kp.F_KICKOFF_LINE], "their_circle": self.balls[kp.V_CIRCLE]}
 

@@ -1,7 +1,10 @@
-"""Compiled (numba) kernel of CAMBADA's perception phase, fused (issue 17).
+"""Compiled (numba) kernels of CAMBADA's perception phase, fused (issue 17).
 
-`perceive_cycle` does in one call what `CambadaTeam._perceive_reference` does with a
-chain of numpy calls and smaller kernels, before the roles are assigned:
+`perceive_cycle` (any perception) and `perceive_full` (a full perception,
+`soccer_env.partial.FullPerception`, whose per-observer arrays it spreads from the truth
+itself, `spread_truth`) do in one call, through `_perceive_core`, what
+`CambadaTeam._perceive_reference` does with a chain of numpy calls and smaller kernels,
+before the roles are assigned:
 
 * the world-model update (`worldmodel.WorldModel.update`): the sighting noise in force
   (`WorldModel.set_sight_noise`), the teammates (the full, exact perception copied, or the
@@ -17,11 +20,13 @@ chain of numpy calls and smaller kernels, before the roles are assigned:
 `message_rows` builds the radio messages (`WorldModel.message`) and the own times to the
 ball `CambadaTeam._broadcast` announces.
 
-Every output goes into arrays allocated once per `CambadaTeam.reset` (the shapes are fixed
-between resets). The float operations are the references' in the same order (the rules of
+Every output goes into two flat buffers (float64, bool) allocated once per
+`CambadaTeam.reset` (the shapes are fixed between resets; `cycle.CycleBuffers` holds them
+and the named views, `FLOAT_BUFFERS` / `BOOL_BUFFERS` their layout), so the call takes few
+arguments. The float operations are the references' in the same order (the rules of
 `agents.cambada.kernels`: sums of at most 7 terms left to right, ``sqrt`` / ``hypot`` as
 numpy gives them here, no ``arctan2``), so the results are equal bit for bit;
-tests/test_cambada_fused_perceive.py compares `perceive_cycle` with
+tests/test_cambada_fused_perceive.py compares `perceive_cycle` and `perceive_full` with
 `CambadaTeam._perceive_reference` and `message_rows` with `WorldModel.message`, on random
 inputs and on every call of short games. The references stay the numpy code next to their
 callers. numba's cache sees this file only: after a change to a kernel called here
@@ -44,11 +49,11 @@ from agents.cambada.kernels_support import coach_rows
 
 _jit = numba.njit(cache=True, nogil=True, fastmath=False)
 
-# Layout of the `perceive_cycle` argument ``consts`` (float64).
+# Layout of the argument ``consts`` (float64) of `perceive_cycle` / `perceive_full`.
 C_STALENESS, C_FAKE, C_REPORT_VAR, C_FAR, C_GOAL_X, C_GUARD, C_DRIBBLE_LINE, C_DT, C_PERIOD, C_SIZE = range(10)
 # Layout of ``iconsts`` (int64).
 (I_GOALIE, I_PLAY, I_DROPPED, I_KICKOFF, I_NEED, I_DRIBBLE, I_KICKOFF_RULE, I_STRATEGY, I_HAS_BALL_AGE,
- I_HAS_MATE_AGE, I_HAS_OPP_AGE, I_FULL, I_SIZE) = range(13)
+ I_HAS_MATE_AGE, I_HAS_OPP_AGE, I_SIZE) = range(12)
 # Rows of the (B,) bool buffer ``flags``, the (B, n) bool ``robot_flags``, the (B, n, 2) ``balls``.
 F_OWN_SP, F_OPP_SP, F_GOAL_OPEN, F_KICKOFF_LINE, F_EXACT = range(5)
 R_GOAL_OPEN_OWN, R_GOAL_COUNTS, R_NEAR_DRIBBLE, R_BALL_KNOWN = range(4)
@@ -56,6 +61,40 @@ V_BALL, V_CIRCLE, V_WM_BALL, V_WM_BALL_VEL = range(4)
 # Packet columns of ``cols`` (int64): x, y, yaw, vx, vy, time_to_ball, then the seven of
 # `worldmodel._BALL_COLUMNS` (x, y, ball_x, ball_y, ball_vx, ball_vy, sees_ball).
 P_X, P_Y, P_YAW, P_VX, P_VY, P_TIME = range(6)
+
+FLOAT_BUFFERS = ("sight_noise", "mates", "mate_yaw", "mate_vel", "wm_opps", "balls", "opps", "team_vecs", "team_opps",
+                 "obstacles", "times", "seen_ball", "seen_ball_vel", "seen_mates", "seen_mate_yaw", "seen_mate_vel",
+                 "seen_opps")
+BOOL_BUFFERS = ("mate_ok", "robot_flags", "flags", "opp_known", "team_known", "obstacle_ok", "fresh", "known",
+                "sees_ball", "sees_mate", "sees_opp")
+"""The kernels' output arrays in the order they lie in the flat float64 and bool buffers
+(`buffer_shapes`, `cycle.CycleBuffers`): the world model's (sight noise, teammates,
+opponents, in ``balls`` its ball), the cycle's, the times, and a full perception's
+per-observer arrays (``seen_*``, ``sees_*``: all True)."""
+
+
+def buffer_shapes(B: int, n: int, m: int) -> dict[str, tuple[int, ...]]:
+    """The shape of every array of `FLOAT_BUFFERS` and `BOOL_BUFFERS` for B fields, n robots
+    and m opponents (as `_carve_float` / `_carve_bool` cut them)."""
+    return {"sight_noise": (B, 2), "mates": (B, n, n, 2), "mate_yaw": (B, n, n), "mate_vel": (B, n, n, 2),
+            "wm_opps": (B, n, m, 2), "balls": (4, B, n, 2), "opps": (B, n, m, 2), "team_vecs": (2, B, 2),
+            "team_opps": (B, m, 2), "obstacles": (B, n, n + m, 2), "times": (B, n, n), "seen_ball": (B, n, 2),
+            "seen_ball_vel": (B, n, 2), "seen_mates": (B, n, n, 2), "seen_mate_yaw": (B, n, n),
+            "seen_mate_vel": (B, n, n, 2), "seen_opps": (B, n, m, 2),
+            "mate_ok": (B, n, n), "robot_flags": (4, B, n), "flags": (5, B), "opp_known": (B, n, m),
+            "team_known": (B, m), "obstacle_ok": (B, n, n + m), "fresh": (B, n, n), "known": (B, n, n),
+            "sees_ball": (B, n), "sees_mate": (B, n, n), "sees_opp": (B, n, m)}
+
+
+def buffer_offsets(B: int, n: int, m: int) -> tuple[np.ndarray, np.ndarray]:
+    """(len + 1,) int64 start offsets of the `FLOAT_BUFFERS` and the `BOOL_BUFFERS` in their
+    flat buffers (the last entry: the buffer's size)."""
+    shapes = buffer_shapes(B, n, m)
+    out = []
+    for names in (FLOAT_BUFFERS, BOOL_BUFFERS):
+        sizes = [int(np.prod(shapes[k])) for k in names]
+        out.append(np.concatenate([[0], np.cumsum(sizes)]).astype(np.int64))
+    return out[0], out[1]
 
 
 @_jit
@@ -157,31 +196,27 @@ def spread_truth(pos, yaw, vel, ball_pos, ball_vel, opp_pos, ball, ball_v, mates
 
 
 @_jit
-def perceive_cycle(pos, yaw, vel, sees_ball, seen_ball, seen_ball_vel, ball_age, seen_mates, seen_mate_yaw,
-                   seen_mate_vel, sees_mate, mate_age, sees_opp, seen_opps, opp_age, truth_ball, truth_ball_vel,
-                   truth_opps, inbox, age, noise, phase,
-                   restart_ours, touched, carried, view_vel, view_pos, consts, iconsts, cols, prm, announced, field_player,
-                   table, coach_clock, positioning, sight_noise, wm_mates, wm_mate_yaw, wm_mate_vel, mate_ok, wm_opps,
-                   balls, robot_flags, flags, opps, opp_known, team_vecs, team_opps, team_known, obstacles,
-                   obstacle_ok, fresh, times, known):
+def _perceive_core(pos, yaw, vel, sees_ball, seen_ball, seen_ball_vel, ball_age, seen_mates, seen_mate_yaw,
+                   seen_mate_vel, sees_mate, mate_age, sees_opp, seen_opps, opp_age, inbox, age, noise, phase,
+                   restart_ours, touched, carried, view_vel, view_pos, consts, iconsts, cols, prm, announced,
+                   field_player, table, coach_clock, positioning, sight_noise, wm_mates, wm_mate_yaw, wm_mate_vel,
+                   mate_ok, wm_opps, balls, robot_flags, flags, opps, opp_known, team_vecs, team_opps, team_known,
+                   obstacles, obstacle_ok, fresh, times, known):
     """One perception cycle (module doc), in place.
 
     Inputs: the perception (`soccer_env.perception.Perception`: pos (B, n, 2), yaw (B, n),
     vel (B, n, 2), sees_ball (B, n), seen_ball / seen_ball_vel (B, n, 2), ball_age (B, n),
     seen_mates (B, n, n, 2), seen_mate_yaw (B, n, n), seen_mate_vel (B, n, n, 2), sees_mate
     (B, n, n), mate_age (B, n, n), sees_opp (B, n, m), seen_opps (B, n, m, 2), opp_age
-    (B, n, m); the ages read only where ``iconsts`` says the perception has them; with
-    ``I_FULL`` a full perception whose per-observer arrays are written here first by
-    `spread_truth` from pos, yaw, vel and its truth_ball / truth_ball_vel (B, >= 2),
-    truth_opps (B, m, 2), the sees_* all True); the radio's
+    (B, n, m); the ages read only where ``iconsts`` says the perception has them); the radio's
     inbox (B, n, n, K) and age (B, n, n) s; noise (B, 2) the sighting noise in force (m, m/m);
     the view's phase, restart_ours (B,), touched (B, n) bool (read with the goal-touches
     rule), carried (B, n) m (read with the dribble limit), view_vel (B, n, 3), view_pos (B, n,
-    2) m (the estimates' and the coach's robots); ``consts`` /
-    ``iconsts`` (layouts ``C_*`` / ``I_*``), packet columns ``cols`` (``P_*``), the analytic
-    time model ``prm`` (`prediction.AnalyticTimeToBall.packed`; strategy -1: no times),
-    announced (B, n) s the robots' last announced times, field_player (n,), the coach's
-    formation ``table`` (P, 11), clock (B,) s and positioning (B, n) (both updated).
+    2) m (the estimates' and the coach's robots); ``consts`` / ``iconsts`` (layouts ``C_*`` /
+    ``I_*``), packet columns ``cols`` (``P_*``), the analytic time model ``prm``
+    (`prediction.AnalyticTimeToBall.packed`; strategy -1: no times), announced (B, n) s the
+    robots' last announced times, field_player (n,), the coach's formation ``table`` (P, 11),
+    clock (B,) s and positioning (B, n) (both updated).
 
     State updated in place: sight_noise (B, 2), the world model's teammates wm_mates,
     wm_mate_yaw, wm_mate_vel, mate_ok and opponents wm_opps (B, n, m, 2); in ``balls``
@@ -197,9 +232,6 @@ def perceive_cycle(pos, yaw, vel, sees_ball, seen_ball, seen_ball_vel, ball_age,
     has_ball_age, has_mate_age, has_opp_age = iconsts[I_HAS_BALL_AGE] != 0, iconsts[I_HAS_MATE_AGE] != 0, \
         iconsts[I_HAS_OPP_AGE] != 0
     exact = flags[F_EXACT]
-    if iconsts[I_FULL] != 0:
-        spread_truth(pos, yaw, vel, truth_ball, truth_ball_vel, truth_opps, seen_ball, seen_ball_vel, seen_mates,
-                     seen_mate_yaw, seen_mate_vel, seen_opps)
     # The sighting noise in force (`WorldModel.set_sight_noise`).
     all_exact = True
     for b in range(B):
@@ -274,6 +306,89 @@ def perceive_cycle(pos, yaw, vel, sees_ball, seen_ball, seen_ball_vel, ball_age,
     # The coach.
     coach_rows(table, team_vecs[0], view_pos, field_player, coach_clock, consts[C_DT], consts[C_PERIOD], positioning)
     return all_exact
+
+
+@_jit
+def _cut(buf, offs, k):
+    return buf[offs[k]:offs[k + 1]]
+
+
+@_jit
+def _outputs(B, n, m, fbuf, foffs, bbuf, boffs):
+    """The output arrays of `FLOAT_BUFFERS` and `BOOL_BUFFERS` cut from the flat buffers."""
+    sight_noise = _cut(fbuf, foffs, 0).reshape((B, 2))
+    mates = _cut(fbuf, foffs, 1).reshape((B, n, n, 2))
+    mate_yaw = _cut(fbuf, foffs, 2).reshape((B, n, n))
+    mate_vel = _cut(fbuf, foffs, 3).reshape((B, n, n, 2))
+    wm_opps = _cut(fbuf, foffs, 4).reshape((B, n, m, 2))
+    balls = _cut(fbuf, foffs, 5).reshape((4, B, n, 2))
+    opps = _cut(fbuf, foffs, 6).reshape((B, n, m, 2))
+    team_vecs = _cut(fbuf, foffs, 7).reshape((2, B, 2))
+    team_opps = _cut(fbuf, foffs, 8).reshape((B, m, 2))
+    obstacles = _cut(fbuf, foffs, 9).reshape((B, n, n + m, 2))
+    times = _cut(fbuf, foffs, 10).reshape((B, n, n))
+    mate_ok = _cut(bbuf, boffs, 0).reshape((B, n, n))
+    robot_flags = _cut(bbuf, boffs, 1).reshape((4, B, n))
+    flags = _cut(bbuf, boffs, 2).reshape((5, B))
+    opp_known = _cut(bbuf, boffs, 3).reshape((B, n, m))
+    team_known = _cut(bbuf, boffs, 4).reshape((B, m))
+    obstacle_ok = _cut(bbuf, boffs, 5).reshape((B, n, n + m))
+    fresh = _cut(bbuf, boffs, 6).reshape((B, n, n))
+    known = _cut(bbuf, boffs, 7).reshape((B, n, n))
+    return (sight_noise, mates, mate_yaw, mate_vel, mate_ok, wm_opps, balls, robot_flags, flags, opps, opp_known,
+            team_vecs, team_opps, team_known, obstacles, obstacle_ok, fresh, times, known)
+
+
+@_jit
+def perceive_full(pos, yaw, vel, truth_ball, truth_ball_vel, truth_opps, inbox, age, noise, phase, restart_ours,
+                  touched, carried, view_vel, view_pos, consts, iconsts, cols, prm, announced, field_player, table,
+                  coach_clock, positioning, fbuf, foffs, bbuf, boffs):
+    """`_perceive_core` for a full perception (`soccer_env.partial.FullPerception`) from its
+    sources pos (B, n, 2), yaw (B, n), vel (B, n, 2), truth_ball / truth_ball_vel (B, >= 2),
+    truth_opps (B, m, 2): its per-observer arrays spread into the buffers first
+    (`spread_truth`, the sees_* all True), the outputs in the flat buffers fbuf / bbuf at
+    foffs / boffs (`FLOAT_BUFFERS`, `BOOL_BUFFERS`); the other arguments as `_perceive_core`'s."""
+    B, n = yaw.shape
+    m = truth_opps.shape[1]
+    seen_ball = _cut(fbuf, foffs, 11).reshape((B, n, 2))
+    seen_ball_vel = _cut(fbuf, foffs, 12).reshape((B, n, 2))
+    seen_mates = _cut(fbuf, foffs, 13).reshape((B, n, n, 2))
+    seen_mate_yaw = _cut(fbuf, foffs, 14).reshape((B, n, n))
+    seen_mate_vel = _cut(fbuf, foffs, 15).reshape((B, n, n, 2))
+    seen_opps = _cut(fbuf, foffs, 16).reshape((B, n, m, 2))
+    sees_ball = _cut(bbuf, boffs, 8).reshape((B, n))
+    sees_mate = _cut(bbuf, boffs, 9).reshape((B, n, n))
+    sees_opp = _cut(bbuf, boffs, 10).reshape((B, n, m))
+    spread_truth(pos, yaw, vel, truth_ball, truth_ball_vel, truth_opps, seen_ball, seen_ball_vel, seen_mates,
+                 seen_mate_yaw, seen_mate_vel, seen_opps)
+    (sight_noise, mates, mate_yaw, mate_vel, mate_ok, wm_opps, balls, robot_flags, flags, opps, opp_known, team_vecs,
+     team_opps, team_known, obstacles, obstacle_ok, fresh, times, known) = _outputs(B, n, m, fbuf, foffs, bbuf, boffs)
+    no_age = np.zeros((1, 1, 1))
+    return _perceive_core(pos, yaw, vel, sees_ball, seen_ball, seen_ball_vel, no_age[0], seen_mates, seen_mate_yaw,
+                          seen_mate_vel, sees_mate, no_age, sees_opp, seen_opps, no_age, inbox, age, noise, phase,
+                          restart_ours, touched, carried, view_vel, view_pos, consts, iconsts, cols, prm, announced,
+                          field_player, table, coach_clock, positioning, sight_noise, mates, mate_yaw, mate_vel,
+                          mate_ok, wm_opps, balls, robot_flags, flags, opps, opp_known, team_vecs, team_opps,
+                          team_known, obstacles, obstacle_ok, fresh, times, known)
+
+
+@_jit
+def perceive_cycle(pos, yaw, vel, sees_ball, seen_ball, seen_ball_vel, ball_age, seen_mates, seen_mate_yaw,
+                   seen_mate_vel, sees_mate, mate_age, sees_opp, seen_opps, opp_age, inbox, age, noise, phase,
+                   restart_ours, touched, carried, view_vel, view_pos, consts, iconsts, cols, prm, announced,
+                   field_player, table, coach_clock, positioning, fbuf, foffs, bbuf, boffs):
+    """`_perceive_core` for any perception (its arrays as there), the outputs in the flat
+    buffers fbuf / bbuf at foffs / boffs (`FLOAT_BUFFERS`, `BOOL_BUFFERS`)."""
+    B, n = sees_ball.shape
+    m = sees_opp.shape[2]
+    (sight_noise, mates, mate_yaw, mate_vel, mate_ok, wm_opps, balls, robot_flags, flags, opps, opp_known, team_vecs,
+     team_opps, team_known, obstacles, obstacle_ok, fresh, times, known) = _outputs(B, n, m, fbuf, foffs, bbuf, boffs)
+    return _perceive_core(pos, yaw, vel, sees_ball, seen_ball, seen_ball_vel, ball_age, seen_mates, seen_mate_yaw,
+                          seen_mate_vel, sees_mate, mate_age, sees_opp, seen_opps, opp_age, inbox, age, noise, phase,
+                          restart_ours, touched, carried, view_vel, view_pos, consts, iconsts, cols, prm, announced,
+                          field_player, table, coach_clock, positioning, sight_noise, mates, mate_yaw, mate_vel,
+                          mate_ok, wm_opps, balls, robot_flags, flags, opps, opp_known, team_vecs, team_opps,
+                          team_known, obstacles, obstacle_ok, fresh, times, known)
 
 
 @_jit

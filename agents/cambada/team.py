@@ -44,7 +44,7 @@ from agents.cambada.cycle import (AREA_MARGIN, AREA_STAY, DRIBBLE_MARGIN, FAR, G
 from agents.cambada.geometry import norm2
 from agents.cambada.goalie import goalie
 from agents.cambada.kernels import area_boxes, behave_masks, finish_cycle, keep_out_boxes, obey_rules_rows
-from agents.cambada.kernels_perceive import message_rows, perceive_cycle
+from agents.cambada.kernels_perceive import message_rows, perceive_cycle, perceive_full
 from agents.cambada.kernels_roles import (STRATEGY_CODE, had_role_rows, striker_roles_rows, times_belief,
                                           times_explicit, times_implicit)
 from agents.cambada.params import CambadaParams
@@ -67,6 +67,7 @@ _NO_AREAS = np.zeros(2, np.int64)
 _NO_BOXES = np.zeros((4, 2, 2))
 """Stand-ins for the allowed counts and box corners of `kernels.obey_rules_rows` without area rules."""
 _NO_AGE = np.zeros((1, 1, 1))
+_NO_AGE2 = _NO_AGE[0]
 _NO_TOUCH = np.zeros((1, 1), bool)
 _NO_PRM = np.zeros(8)
 """Stand-ins for the arrays `kernels_perceive.perceive_cycle` does not read: a perception's absent
@@ -259,7 +260,9 @@ class CambadaTeam:
         the sensing section's, per field), the cycle's shared inputs and cached properties,
         the times to the ball each robot knows (B, observer, teammate) s and which it knows
         (`_times`), and the coach's assignment: one compiled call
-        (`kernels_perceive.perceive_cycle`) into the buffers of this reset, equal to
+        (`kernels_perceive.perceive_full` for a full perception not read yet, from its
+        sources; else `kernels_perceive.perceive_cycle`) into the buffers of this reset
+        (`cycle.CycleBuffers`), equal to
         `_perceive_reference`, which runs instead for 8 or more robots, with
         ``full_information``, and where a method the kernel stands for is replaced (in a
         subclass or patched: `_times`, `Coach.update`, `Cycle.build`, `WorldModel.update`,
@@ -297,30 +300,26 @@ class CambadaTeam:
         ball_age, mate_age, opp_age = seen.ball_age, seen.mate_age, seen.opp_age
         ic[kp.I_HAS_BALL_AGE], ic[kp.I_HAS_MATE_AGE], ic[kp.I_HAS_OPP_AGE] = \
             ball_age is not None, mate_age is not None, opp_age is not None
-        # A full perception none of whose per-observer arrays was read yet: the kernel spreads its sources.
-        full = type(seen) is FullPerception and seen.untouched
-        ic[kp.I_FULL] = full
-        if full:
-            _, _, _, t_ball, t_ball_vel, t_opps = seen.sources
-            s_ball, s_ball_vel, sees_ball = pb.seen_ball, pb.seen_ball_vel, pb.sees_ball
-            s_mates, s_mate_yaw, s_mate_vel, sees_mate = pb.seen_mates, pb.seen_mate_yaw, pb.seen_mate_vel, pb.sees_mate
-            s_opps, sees_opp = pb.seen_opps, pb.sees_opp
+        coach = self.coach
+        touched = view.touched if ic[kp.I_NEED] > 1 else _NO_TOUCH
+        carried = view.carried if ic[kp.I_DRIBBLE] else _NO_AGE2
+        prm = self.predictor.packed() if analytic else _NO_PRM
+        if type(seen) is FullPerception and seen.untouched:  # its per-observer arrays spread by the kernel
+            pos, yaw, vel, t_ball, t_ball_vel, t_opps = seen.sources
+            self._seen_ball = (pb.seen_ball, pb.seen_ball_vel, pb.sees_ball)  # what `_broadcast` sends
+            wm._all_exact = perceive_full(
+                pos, yaw, vel, t_ball, t_ball_vel, t_opps, inbox, age, noise, view.phase, view.restart_ours, touched,
+                carried, view.vel, view.pos, self._pconsts, ic, self._pcols, prm, self._announced, self.field_player,
+                coach._table, coach.clock, coach.positioning, pb.fbuf, pb.foffs, pb.bbuf, pb.boffs)
         else:
-            t_ball, t_ball_vel, t_opps = _NO_AGE[0], _NO_AGE[0], _NO_AGE
-            s_ball, s_ball_vel, sees_ball = seen.ball, seen.ball_vel, seen.sees_ball
-            s_mates, s_mate_yaw, s_mate_vel, sees_mate = seen.mates, seen.mate_yaw, seen.mate_vel, seen.sees_mate
-            s_opps, sees_opp = seen.opps, seen.sees_opp
-        self._seen_ball = (s_ball, s_ball_vel, sees_ball)  # what `_broadcast` sends
-        wm._all_exact = perceive_cycle(
-            seen.pos, seen.yaw, seen.vel, sees_ball, s_ball, s_ball_vel,
-            _NO_AGE[0] if ball_age is None else ball_age, s_mates, s_mate_yaw, s_mate_vel, sees_mate,
-            _NO_AGE if mate_age is None else mate_age, sees_opp, s_opps, _NO_AGE if opp_age is None else opp_age,
-            t_ball, t_ball_vel, t_opps, inbox, age, noise, view.phase, view.restart_ours, view.touched if ic[kp.I_NEED] > 1 else _NO_TOUCH,
-            view.carried if ic[kp.I_DRIBBLE] else _NO_AGE[0], view.vel, view.pos, self._pconsts, ic, self._pcols,
-            self.predictor.packed() if analytic else _NO_PRM, self._announced, self.field_player, self.coach._table,
-            self.coach.clock, self.coach.positioning, pb.sight_noise, pb.mates, pb.mate_yaw, pb.mate_vel, pb.mate_ok,
-            pb.wm_opps, pb.balls, pb.robot_flags, pb.flags, pb.opps, pb.opp_known, pb.team_vecs, pb.team_opps,
-            pb.team_known, pb.obstacles, pb.obstacle_ok, pb.fresh, pb.times, pb.known)
+            self._seen_ball = (seen.ball, seen.ball_vel, seen.sees_ball)
+            wm._all_exact = perceive_cycle(
+                seen.pos, seen.yaw, seen.vel, seen.sees_ball, seen.ball, seen.ball_vel,
+                _NO_AGE2 if ball_age is None else ball_age, seen.mates, seen.mate_yaw, seen.mate_vel, seen.sees_mate,
+                _NO_AGE if mate_age is None else mate_age, seen.sees_opp, seen.opps,
+                _NO_AGE if opp_age is None else opp_age, inbox, age, noise, view.phase, view.restart_ours, touched,
+                carried, view.vel, view.pos, self._pconsts, ic, self._pcols, prm, self._announced, self.field_player,
+                coach._table, coach.clock, coach.positioning, pb.fbuf, pb.foffs, pb.bbuf, pb.boffs)
         wm.sight_noise, wm._exact, wm.ball_known = pb.sight_noise, pb.exact, pb.ball_known
         wm.mates, wm.mate_yaw, wm.mate_vel, wm.mate_ok = pb.mates, pb.mate_yaw, pb.mate_vel, pb.mate_ok
         c = Cycle.from_buffers(view, wm, inbox, age, pb)
