@@ -20,6 +20,7 @@ from agents.cambada.prediction import AnalyticTimeToBall
 from agents.cambada.worldmodel import MSG, MSG_SIZE, WorldModel
 from soccer_env.config import RulesSpec
 from soccer_env.field import FieldSpec
+from soccer_env.partial import full_perception
 from soccer_env.perception import Perception
 from tests.conftest import same
 
@@ -164,7 +165,7 @@ def _random_view(B, n, m, rules, ages, noise):
                mates=RNG.uniform(-6, 6, (B, n, n, 2)), mate_yaw=RNG.uniform(-np.pi, np.pi, (B, n, n)),
                mate_vel=RNG.normal(size=(B, n, n, 2)), sees_mate=sees_mate, opps=RNG.uniform(-6, 6, (B, n, m, 2)),
                sees_opp=sees_opp)
-    if ages:
+    if ages is True:
         def age(seen):
             a = np.where(seen, 0.0, RNG.choice([0.04, 0.5, 1.9, 2.0, 3.0, np.inf], seen.shape))
             return a
@@ -173,6 +174,9 @@ def _random_view(B, n, m, rules, ages, noise):
         per["ball"][1] = per["ball"][1, :1]  # a field whose robots see one ball (ties to the nearest)
         per["ball_vel"][1] = per["ball_vel"][1, :1]
     perception = Perception(**per)
+    if ages == "full":  # the env's full perception (`soccer_env.partial.FullPerception`), its arrays not read yet
+        perception = full_perception(pos, per["yaw"], per["vel"], RNG.uniform(-6, 6, (B, 3)), RNG.normal(size=(B, 3)),
+                                     RNG.uniform(-6, 6, (B, m, 2)))
     vel = np.concatenate([per["vel"], RNG.normal(size=(B, n, 1))], -1)
     return types.SimpleNamespace(
         num_fields=B, n=n, m=m, field=FieldSpec(), dt=0.04, rules=rules, perception=perception, pos=pos,
@@ -181,10 +185,11 @@ def _random_view(B, n, m, rules, ages, noise):
 
 
 @pytest.mark.parametrize("strategy", ["implicit+belief", "implicit", "explicit"])
-@pytest.mark.parametrize("ages", [False, True])
+@pytest.mark.parametrize("ages", [False, True, "full"])
 def test_fused_perceive_equals_reference_on_random_inputs(strategy, ages, kernel_calls):
-    """Random perceptions, inboxes (fresh, stale, never heard), noise (exact and noisy
-    fields), rules (MSL, none, no dribble limit or kickoff positions) and predictors."""
+    """Random perceptions (without ages, with ages, the env's full perception), inboxes
+    (fresh, stale, never heard), noise (exact and noisy fields), rules (MSL, none, no
+    dribble limit or kickoff positions) and predictors."""
     B, n, m = 9, 5, 4
     for trial, rules in enumerate([RulesSpec(), None, RulesSpec(dribble_limit=0.0, kickoff_positions=False,
                                                                  goal_touches=1)]):
@@ -211,6 +216,7 @@ def test_fused_perceive_equals_reference_on_random_inputs(strategy, ages, kernel
             got = team._perceive(view)
             assert _compare(team, before, got, before._perceive_reference(view)) > 20
             assert len(kernel_calls) == 4 * trial + step + 1  # the compiled call, every time
+            assert kernel_calls[-1] == ("perceive_full" if ages == "full" else "perceive_cycle")
             team.coach.clock[::2] = np.inf  # assign again on some fields
 
 
