@@ -23,6 +23,8 @@ from typing import Any
 import numpy as np
 
 _EPS = 1e-9
+_all, _any = np.logical_and.reduce, np.logical_or.reduce
+"""``ready.all()`` / ``ready.any()`` of a (B,) bool array, without the methods' Python wrappers."""
 
 
 class TeamRadio:
@@ -97,9 +99,9 @@ class TeamRadio:
         for item in self._pending:
             due, sent, msg, arrive = item
             ready = due <= now + _EPS                                   # (B,)
-            if ready.all():
+            if _all(ready):
                 got = arrive.transpose(0, 2, 1)                         # [receiver, sender]
-            elif ready.any():
+            elif _any(ready):
                 got = arrive.transpose(0, 2, 1) & ready[:, None, None]
                 arrive[ready] = False
                 keep.append(item)

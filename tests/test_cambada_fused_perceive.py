@@ -224,7 +224,8 @@ class _Slow(AnalyticTimeToBall):
     """The analytic model under another type (`CambadaTeam._times` takes its numpy path)."""
 
 
-def test_set_sight_noise_errors_are_kept():
+def test_sight_noise_as_the_reference_takes_it():
+    """A wrong shape raises the reference's ValueError; one pair is every field's."""
     team = CambadaTeam()
     team.reset(0, "blue", (3, 3), 2)
     team.coach.load(FieldSpec())
@@ -232,6 +233,10 @@ def test_set_sight_noise_errors_are_kept():
     team.radio = _Radio(np.zeros((2, 3, 3, MSG_SIZE)), np.full((2, 3, 3), np.inf))
     with pytest.raises(ValueError, match="sight_noise"):
         team._perceive(view)
+    for pair in ([0.0, 0.0], [0.05, 0.01]):  # one (base, per_m) pair for every field, as the reference takes it
+        view = _random_view(2, 3, 3, None, False, np.array(pair))
+        before = copy.deepcopy(team)
+        assert _compare(team, before, team._perceive(view), before._perceive_reference(view)) > 20
 
 
 def test_a_copy_plays_on_like_the_original():

@@ -228,32 +228,34 @@ class CambadaTeam:
         wm = self.wm
         self._pb = pb = CycleBuffers(B, n, m, self.field_player)
         wm.mates, wm.mate_yaw, wm.mate_vel, wm.mate_ok = pb.mates, pb.mate_yaw, pb.mate_vel, pb.mate_ok
-        self._pconsts = c = np.zeros(kp.C_SIZE)
-        c[kp.C_STALENESS], c[kp.C_FAKE], c[kp.C_FAR] = float(wm.staleness), float(wm.fake_ball_distance), FAR
-        c[kp.C_REPORT_VAR], c[kp.C_GUARD] = wm.report_std**2, GOAL_GUARD_RADIUS
+        self._pconsts = np.zeros(kp.C_SIZE)
         self._piconsts = i = np.zeros(kp.I_SIZE, np.int64)
-        i[kp.I_GOALIE] = -1 if wm.goalie is None else int(wm.goalie)
         i[kp.I_PLAY], i[kp.I_DROPPED], i[kp.I_KICKOFF] = PLAY, DROPPED_BALL, KICKOFF
         self._pcols = np.array([MSG[k] for k in ("x", "y", "yaw", "vx", "vy", "time_to_ball")] + list(_BALL_COLUMNS),
                                np.int64)
         self._msg_cols = np.array(list(MSG.values()), np.int64)
         self._msg = np.zeros((B, n, MSG_SIZE))
         self._own_time = np.zeros((B, n))
-        self._pkey = (None, None, None)  # the field, rules and dt ``_pconsts`` / ``_piconsts`` were set for
+        self._pkey = None  # what ``_pconsts`` / ``_piconsts`` were set for (`_perceive_consts`)
 
     def _perceive_consts(self, view: TeamView, rules) -> None:
-        """Set the view-dependent entries of the compiled perception's constants."""
-        fs, dt = view.field, view.dt
-        key = self._pkey
-        if key[0] is fs and key[1] is rules and key[2] == dt:
+        """Set the compiled perception's constants from the view (field, rules, control
+        period), the world model and the coach, where one of them changed."""
+        wm, coach = self.wm, self.coach
+        key = (view.field, rules, view.dt, wm.staleness, wm.fake_ball_distance, wm.report_std, wm.goalie, coach.period)
+        if key == self._pkey:
             return
+        fs = view.field
         c, i = self._pconsts, self._piconsts
-        c[kp.C_GOAL_X], c[kp.C_DT], c[kp.C_PERIOD] = float(fs.half_length), float(dt), float(self.coach.period)
+        c[kp.C_STALENESS], c[kp.C_FAKE], c[kp.C_FAR] = float(wm.staleness), float(wm.fake_ball_distance), FAR
+        c[kp.C_REPORT_VAR], c[kp.C_GUARD] = wm.report_std**2, GOAL_GUARD_RADIUS
+        c[kp.C_GOAL_X], c[kp.C_DT], c[kp.C_PERIOD] = float(fs.half_length), float(view.dt), float(coach.period)
+        i[kp.I_GOALIE] = -1 if wm.goalie is None else int(wm.goalie)
         i[kp.I_NEED] = 0 if rules is None else min(rules.goal_touches, self.n)
         i[kp.I_DRIBBLE] = rules is not None and rules.dribble_limit > 0
         c[kp.C_DRIBBLE_LINE] = rules.dribble_limit - DRIBBLE_MARGIN if i[kp.I_DRIBBLE] else 0.0
         i[kp.I_KICKOFF_RULE] = rules is not None and bool(rules.kickoff_positions)
-        self._pkey = (fs, rules, dt)
+        self._pkey = key
 
     def _perceive(self, view: TeamView) -> tuple[Cycle, np.ndarray, np.ndarray]:
         """Radio in, perception (``view.perception``), world-model update (its sighting noise
@@ -277,9 +279,10 @@ class CambadaTeam:
         inbox, age = self.radio.receive(self.now)
         seen = view.perception
         wm = self.wm
-        noise = view.sensing_noise
-        if np.shape(noise) != (self.B, 2):
-            wm.set_sight_noise(noise)  # raises the reference's ValueError
+        noise = np.asarray(view.sensing_noise, dtype=float)
+        if noise.shape != (self.B, 2):
+            wm.set_sight_noise(noise)  # raises the reference's ValueError, or takes one (base, per_m) pair
+            noise = wm.sight_noise
         wm.pos, wm.yaw, wm.vel = seen.pos, seen.yaw, seen.vel
         wm.seen, wm._age = seen, age
         # The world model's state the kernel updates in place (another path may have replaced it).
