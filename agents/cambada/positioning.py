@@ -95,7 +95,9 @@ class Coach:
     def update(self, view, ball: np.ndarray) -> None:
         """Advance the clocks by the view's ``dt`` and assign the fields that are due, for the
         ball at ``ball`` (B, 2) (the team's estimate, `cycle.Cycle.team_ball`). The
-        assignment compiled (`kernels_support.coach_rows`), equal to `update_numpy`."""
+        assignment compiled (`kernels_support.coach_rows`), equal to `update_numpy`.
+        `CambadaTeam._perceive` runs the same kernel inside its one compiled call
+        (`kernels_perceive.perceive_cycle`)."""
         coach_rows(self._table, ball, view.pos, self.field_player, self.clock, float(view.dt), float(self.period),
                    self.positioning)
 

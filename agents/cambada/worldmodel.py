@@ -101,7 +101,9 @@ class WorldModel:
 
     def update(self, seen: Perception, inbox: np.ndarray, age: np.ndarray, sight_noise: Any = None) -> None:
         """Fuse this cycle's perception with the radio ``inbox`` (B, recv, send, K), ``age``
-        (B, recv, send) s; ``sight_noise`` (B, 2) the sighting noise in force (None: keep)."""
+        (B, recv, send) s; ``sight_noise`` (B, 2) the sighting noise in force (None: keep).
+        The reference of the world-model part of `kernels_perceive.perceive_cycle`
+        (`CambadaTeam._perceive`, which writes these arrays into its buffers in place)."""
         if sight_noise is not None:
             self.set_sight_noise(sight_noise)
         self.pos, self.yaw, self.vel = seen.pos, seen.yaw, seen.vel
@@ -196,7 +198,8 @@ class WorldModel:
                 time_to_ball: np.ndarray) -> np.ndarray:
         """(B, n, MSG_SIZE) radio messages of every robot: its own pose, the ball as it
         perceives it itself (not its fused belief, so that beliefs cannot echo each other),
-        its role, pass flag and target and its predicted time to the ball."""
+        its role, pass flag and target and its predicted time to the ball. The reference of
+        `kernels_perceive.message_rows` (`CambadaTeam._broadcast`)."""
         out = np.zeros((self.B, self.n, MSG_SIZE))
         out[..., MSG["x"]], out[..., MSG["y"]] = self.pos[..., 0], self.pos[..., 1]
         out[..., MSG["yaw"]] = self.yaw
