@@ -45,20 +45,27 @@ from agents.cambada.kernels import area_boxes, behave_masks, finish_cycle, keep_
 from agents.cambada.kernels_roles import (STRATEGY_CODE, had_role_rows, striker_roles_rows, times_belief,
                                           times_explicit, times_implicit)
 from agents.cambada.params import CambadaParams
-from agents.cambada.passing import NONE, PassProtocol, pass_roles, passer, receiver
+from agents.cambada.kernels_rolephase import (NEED_CALL, NEED_TIMES, TIMES_ASK, TIMES_GIVEN, TIMES_PREDICT,
+                                              TIMES_SAME, roles_phase)
+from agents.cambada.kernels_support import packed_params
+from agents.cambada.passing import NONE, PassProtocol, pass_roles, pass_roles_numpy, passer, receiver
 from agents.cambada.positioning import Coach
 from agents.cambada.prediction import AnalyticTimeToBall, TimeToBall
 from agents.cambada.roles import R, ROLES, believed_fastest
-from agents.cambada.setplay import KICKOFF_TAKER_LINE, SetPlay
+from agents.cambada.setplay import KICKOFF_TAKER_LINE, TOUCHER_PREFERENCE, SetPlay
 from agents.cambada.setplays import BARRIER_DISTANCE, respect_their_circle
 from agents.cambada.striker import Striker, shot_aim
-from agents.cambada.support import barrier, barrier_roles, supporter
+from agents.cambada.support import barrier, barrier_roles, barrier_roles_numpy, supporter
 from agents.cambada.worldmodel import MSG, MSG_SIZE, WorldModel
 from soccer_env.config import RobotSpec
 from soccer_env.referee import PLAY
 from soccer_env.teams import TeamRoles, TeamView
 
 
+_COL_ROLE, _COL_FLAG, _COL_TARGET = MSG["role"], MSG["pass_flag"], MSG["pass_target"]
+"""The radio packet's columns `kernels_rolephase.roles_phase` reads."""
+_NO_TIME_MODEL = np.zeros(8)
+"""Stand-in for the packed time model of `kernels_rolephase.roles_phase` where it predicts none."""
 _NO_AREAS = np.zeros(2, np.int64)
 _NO_BOXES = np.zeros((4, 2, 2))
 """Stand-ins for the allowed counts and box corners of `kernels.obey_rules_rows` without area rules."""
@@ -153,6 +160,7 @@ class CambadaTeam:
         self.pa_clock = np.zeros((B, n))             # s each robot has been in a penalty area
         self.now = 0.0
         self._pass_under_way = self._catching = None  # set by act (roles_now)
+        self._role_buffers(B, n)
         self.stats = {"cycles": 0, "free_ball_cycles": 0, "one_striker_cycles": 0, "passes_tried": 0}
 
     def act(self, view: TeamView, roles: np.ndarray | None = None) -> np.ndarray:
@@ -165,9 +173,7 @@ class CambadaTeam:
         self.cycle = c  # this cycle's shared inputs and estimates (inspection, tests)
         times, known = self._times(c, seen)
         self.coach.update(view, c.team_ball)
-        role = self._assign_roles(c, times, known)
-        if roles is not None:
-            role = self._apply_overrides(role, roles)
+        role = self._assign_roles(c, times, known, roles)
         cmd, catching = self._behave(c, role)
         actions = self._finish(view, role, cmd, catching)
         self.role = role
@@ -279,20 +285,120 @@ class CambadaTeam:
             return np.repeat(once, mates.shape[1], axis=1)
         return self.predictor.predict(mates, yaw, vel, ball, ball_vel)
 
-    def _assign_roles(self, c: Cycle, times: np.ndarray, known: np.ndarray) -> np.ndarray:
-        """(B, n) every robot's role this cycle, decided by itself from its own belief."""
-        self.setplay.update(c, self.role)
-        role, eligible = self._striker_roles(c, times, known)
-        role, self._incoming = pass_roles(self.passes, role, c.inbox, c.fresh)
+    def _assign_roles(self, c: Cycle, times: np.ndarray, known: np.ndarray,
+                      roles: np.ndarray | None = None) -> np.ndarray:
+        """(B, n) every robot's role this cycle, decided by itself from its own belief, with
+        the overrides ``roles`` (B, n) of ``act`` (-1: keep; `_apply_overrides`) if given.
+        Also sets ``_incoming`` (B, n) the teammate passing to each robot (-1 none) and
+        ``_barrier_spot`` (B, n, 2) m each robot's Barrier spot (its position where it has
+        none, and on a cycle without any set piece of theirs).
+
+        One compiled call (`kernels_rolephase.roles_phase`) on most cycles; two, with numpy
+        between, on a cycle that calls a set piece of ours (`SetPlay._called`), or whose
+        Toucher choice needs its own times from a time model other than the analytic one. Equal to `_assign_roles_reference` and then
+        `_apply_overrides`; that composed path is taken instead while one of the steps it
+        fuses is not the stock one (a subclass or a patched method, see `_stock_roles`)."""
+        sp = self.setplay
+        if (type(sp).update, type(sp).assign_roles, type(sp).override_roles, type(self)._striker_roles,
+                type(self)._had_role, type(self)._apply_overrides, pass_roles, barrier_roles) != _STOCK_ROLES:
+            role = self._assign_roles_reference(c, times, known)
+            return role if roles is None else self._apply_overrides(role, roles)
+        try:
+            ov = self._no_overrides
+        except AttributeError:  # unpickled from before the fused role phase
+            self._role_buffers(self.B, self.n)
+            ov = self._no_overrides
+        late = None
+        if roles is not None:
+            r = np.asarray(roles)
+            if r.shape == ov.shape and r.dtype.kind in "iu":
+                ov = np.ascontiguousarray(r, np.int64)
+            else:  # anything np.where takes (broadcast, other dtypes): after the kernel, as the reference
+                late = roles
+        view, wm = c.view, c.wm
+        par = self._role_params(c)
+        co = self.params.coordination
+        if self.predictor is sp.time_model and co.strategy == "implicit+belief":
+            mode, tprm = TIMES_SAME, _NO_TIME_MODEL
+        elif type(sp.time_model) is AnalyticTimeToBall:
+            mode, tprm = TIMES_PREDICT, sp.time_model.packed()
+        else:
+            mode, tprm = TIMES_ASK, _NO_TIME_MODEL
+        role, incoming, eligible, spot = np.empty(ov.shape, np.int64), self._incoming, self._eligible_out, self._barrier_spot
+        args = (view.phase, view.restart_ours, c.own_sp, c.opp_sp, par[0], view.pos, c.team_ball, c.team_ball_vel,
+                c.team_opps, c.inbox, c.fresh, _COL_ROLE, _COL_FLAG, _COL_TARGET, wm.mates, wm.mate_ok, wm.mate_yaw,
+                wm.mate_vel, wm.ball, wm.ball_vel, times, known)
+        state = (tprm, self.field_player, par[1], par[2], self.goalie, self.role, self._believed, self.passes.flag, par[3],
+                 par[4], TOUCHER_PREFERENCE, sp.prev_phase, sp.prev_ours, sp.blocked, sp.block_clock, sp.sp_clock,
+                 sp.clearing, sp.volley_sp, sp.volley_robot, sp.volley_clock, sp.open_spot, sp.volley_spot,
+                 sp.replacer_spot, sp.alone, sp._started, ov, par[5], role, incoming, eligible, spot)
+        need, live = roles_phase(0, *args, self._sp_times, mode, *state)
+        if need:
+            if need & NEED_CALL:
+                sp._called(c, np.flatnonzero(sp._started))
+            sp_times = self._sp_times
+            if need & NEED_TIMES:
+                mode, sp_times = TIMES_GIVEN, sp.time_model.predict(wm.mates, wm.mate_yaw, wm.mate_vel,
+                                                                    wm.ball[:, :, None, :], wm.ball_vel[:, :, None, :])
+            need, live = roles_phase(1, *args, sp_times, mode, *state)
+        sp._live_any = live > 0
+        return role if late is None else self._apply_overrides(role, late)
+
+    def _role_buffers(self, B: int, n: int) -> None:
+        """The role phase's outputs and stand-ins, made once per `reset` (the shapes stay):
+        ``_incoming`` (B, n), ``_barrier_spot`` (B, n, 2) m, ``_eligible_out`` (B, n, n) (`_eligible`), ``_sp_times`` (B, n, n) s (the Toucher choice's
+        times where they are not the coordination's), and
+        ``_no_overrides`` (B, n) all -1 (no role override)."""
+        self._incoming = np.full((B, n), -1, np.int64)
+        self._barrier_spot = np.zeros((B, n, 2))
+        self._eligible_out = np.zeros((B, n, n), bool)
+        self._sp_times = np.zeros((B, n, n))
+        self._no_overrides = np.full((B, n), -1, np.int64)
+        self._role_key = None
+
+    def _role_params(self, c: Cycle) -> tuple:
+        """`kernels_rolephase.roles_phase`'s parameters for this cycle's field, rules, control
+        period and tunables: (kickoff_positions, strategy code, hysteresis s, `SetPlay`'s
+        update parameters, `kernels_support.packed_params`, protect_volley), kept while the
+        objects stay the same."""
+        view = c.view
+        rules, co, sp = getattr(view, "rules", None), self.params.coordination, self.params.setplays
+        key = self._role_key
+        if (key is not None and key[0] is view.field and key[1] is rules and key[2] == view.dt and key[3] is co
+                and key[4] is sp):  # the tunables are frozen
+            return self._role_par
+        self._role_key = (view.field, rules, view.dt, co, sp)
+        self._role_par = (bool(rules is not None and rules.kickoff_positions), STRATEGY_CODE[co.strategy],
+                          float(co.hysteresis), self.setplay._update_params(c), packed_params(view.field, None),
+                          bool(sp.protect_volley))
+        return self._role_par
+
+    def _assign_roles_reference(self, c: Cycle, times: np.ndarray, known: np.ndarray,
+                                numpy: bool = False) -> np.ndarray:
+        """The reference of `_assign_roles` (before the overrides): its steps one Python call
+        each, compiled (or with ``numpy`` their numpy references: `SetPlay.update_numpy`,
+        `_striker_roles_numpy`, `passing.pass_roles_numpy`, `SetPlay.assign_roles_numpy`,
+        `_had_role_numpy`, `support.barrier_roles_numpy`); sets ``_incoming`` and
+        ``_barrier_spot``."""
+        sp = self.setplay
+        if numpy:
+            sp.update_numpy(c, self.role)
+            role, eligible = self._striker_roles_numpy(c, times, known)
+            role, self._incoming = pass_roles_numpy(self.passes, role, c.inbox, c.fresh)
+        else:
+            sp.update(c, self.role)
+            role, eligible = self._striker_roles(c, times, known)
+            role, self._incoming = pass_roles(self.passes, role, c.inbox, c.fresh)
         if c.own_sp.any():
-            analytic = self.predictor is self.setplay.time_model
+            analytic = self.predictor is sp.time_model
             same = analytic and self.params.coordination.strategy == "implicit+belief"
-            role = self.setplay.assign_roles(c, role, times if same else None, eligible,
-                                             self._had_role(R["toucher"], c))
-        role, self._barrier_spot = barrier_roles(c, role)
+            args = (c, role, times if same else None, eligible)
+            role = (sp.assign_roles_numpy(*args, self._had_role_numpy(R["toucher"], c)) if numpy
+                    else sp.assign_roles(*args, self._had_role(R["toucher"], c)))
+        role, self._barrier_spot = (barrier_roles_numpy if numpy else barrier_roles)(c, role)
         if self.goalie >= 0:
             role[:, self.goalie] = R["goalie"]
-        return self.setplay.override_roles(role)
+        return sp.override_roles(role)
 
     def _striker_roles(self, c: Cycle, times: np.ndarray, known: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(B, n) roles, Striker for the robots that believe themselves fastest, Supporter
@@ -552,3 +658,9 @@ class CambadaTeam:
 
 
 __all__ = ["CambadaTeam", "ROLES"]
+
+
+_STOCK_ROLES = (SetPlay.update, SetPlay.assign_roles, SetPlay.override_roles, CambadaTeam._striker_roles,
+                CambadaTeam._had_role, CambadaTeam._apply_overrides, pass_roles, barrier_roles)
+"""The steps `CambadaTeam._assign_roles` fuses, as shipped: while any differs (a subclass
+overrides it, or it is patched), it takes the composed path, which calls them."""
