@@ -271,6 +271,8 @@ def test_fused_roles_random(monkeypatch, seed):
         times = rng.uniform(0, 6, (B, n, n))
         known = rng.random((B, n, n)) < 0.8
         roles = np.where(rng.random((B, n)) < 0.2, rng.integers(0, len(R), (B, n)), -1) if cycle % 2 else None
+        if cycle == 3:  # other dtypes (np.where's promotion, as `_apply_overrides`), a broadcast row
+            roles = [roles.astype(np.int32), roles.astype(float), roles[0], roles.astype(np.uint8)][seed % 4]
         refs = [_copy_for_reference(team), _copy_for_reference(team)]
         expect = []
         for other, numpy in zip(refs, (False, True)):
@@ -284,3 +286,14 @@ def test_fused_roles_random(monkeypatch, seed):
     assert live > 0
     assert any(stage == 0 and code & 1 for stage, code in codes) and (1, 0) in codes  # a set piece called
     assert any(stage == 0 and code & 2 for stage, code in codes) == (seed >= 6)  # times asked of the caller
+
+
+def test_second_call_arguments_line_up():
+    """`_assign_roles` swaps in the Toucher's times and their mode at the kernel's own
+    positions of ``sp_times`` / ``times_mode`` for the second call."""
+    import inspect
+
+    from agents.cambada.kernels_rolephase import roles_phase
+
+    names = list(inspect.signature(roles_phase.py_func).parameters)
+    assert names[team_module._SP_TIMES_ARG:team_module._SP_TIMES_ARG + 2] == ["sp_times", "times_mode"]

@@ -306,7 +306,8 @@ def pass_roles(p: PassProtocol, role: np.ndarray, inbox: np.ndarray,
     PASSED is the Passer; one a teammate aims a pass at (as heard over the radio, ``inbox``
     (B, n, n, MSG_SIZE), ``fresh`` (B, n, n)) is the Receiver. Also returns (B, n) the
     index of the teammate passing to each robot (-1 none). Compiled
-    (`kernels_roles.pass_roles_rows`), equal to `pass_roles_numpy`."""
+    (`kernels_roles.pass_roles_rows`), equal to `pass_roles_numpy`; in play called inside
+    the fused role phase (`kernels_rolephase.roles_phase`)."""
     out, incoming = np.empty(role.shape, np.int64), np.empty(role.shape, np.int64)
     pass_roles_rows(p.flag, inbox, fresh, MSG["pass_flag"], MSG["pass_target"], role, out, incoming)
     return out, incoming

@@ -26,6 +26,9 @@ spot) by each robot's belief, `SetPlay.override_roles` keeps a live volley's rol
 (`kernels_setplay`), equal bit for bit to their numpy references `SetPlay.update_numpy`,
 `SetPlay.assign_roles_numpy` and `SetPlay.command_numpy` (`toucher_replacer`); the choices
 made when a set piece is called (`setplays.open_spot`, `setplays.volley_spot`) stay numpy.
+In play `CambadaTeam._assign_roles` runs `update`, `assign_roles` and `override_roles` (but
+`_called`) inside its one compiled call (`kernels_rolephase.roles_phase`), on the same state
+arrays; these methods are its reference (`CambadaTeam._assign_roles_reference`).
 """
 
 from __future__ import annotations

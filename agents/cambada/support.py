@@ -88,7 +88,8 @@ def barrier_roles(c: Cycle, role: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     believes): returns ``role`` (B, n) with Barrier for those who got a spot and Supporter
     for the rest on those fields, and (B, n, 2) the spots (the robot's position where it has
     none). One compiled call (`kernels_support.barrier_role_rows`), equal to
-    `barrier_roles_numpy`."""
+    `barrier_roles_numpy`; in play called inside the fused role phase
+    (`kernels_rolephase.roles_phase`)."""
     if not c.opp_sp.any():
         return role, c.view.pos
     view, wm = c.view, c.wm

@@ -15,7 +15,8 @@ the <= 5 robots where it reads better):
 3. roles (`roles`), every cycle, locally: Striker by implicit coordination on predicted
    times to the ball (`prediction`, `coordination`), Passer/Receiver from the pass protocol
    (`passing`), Toucher/Replacer at our set pieces (`setplay.SetPlay`) and Barrier at
-   theirs (`support`);
+   theirs (`support`); all of it (the set-play state machine's update included) one
+   compiled call, `kernels_rolephase.roles_phase` (`CambadaTeam._assign_roles`);
 4. behaviours -> motion actions: `striker`, `support` (Supporter, Barrier), `goalie`,
    `passing` (Passer, Receiver), `setplay` (Toucher, Replacer).
 
@@ -64,6 +65,9 @@ from soccer_env.teams import TeamRoles, TeamView
 
 _COL_ROLE, _COL_FLAG, _COL_TARGET = MSG["role"], MSG["pass_flag"], MSG["pass_target"]
 """The radio packet's columns `kernels_rolephase.roles_phase` reads."""
+_SP_TIMES_ARG = 23
+"""The position of ``sp_times`` (then ``times_mode``) among `kernels_rolephase.roles_phase`'s arguments."""
+_IMPLICIT_BELIEF = STRATEGY_CODE["implicit+belief"]
 _NO_TIME_MODEL = np.zeros(8)
 """Stand-in for the packed time model of `kernels_rolephase.roles_phase` where it predicts none."""
 _NO_AREAS = np.zeros(2, np.int64)
@@ -311,44 +315,43 @@ class CambadaTeam:
         late = None
         if roles is not None:
             r = np.asarray(roles)
-            if r.shape == ov.shape and r.dtype.kind in "iu":
+            if r.shape == ov.shape and r.dtype.kind == "i":  # np.where with int64: int64 roles
                 ov = np.ascontiguousarray(r, np.int64)
             else:  # anything np.where takes (broadcast, other dtypes): after the kernel, as the reference
                 late = roles
         view, wm = c.view, c.wm
         par = self._role_params(c)
-        co = self.params.coordination
-        if self.predictor is sp.time_model and co.strategy == "implicit+belief":
+        if self.predictor is sp.time_model and par[1] == _IMPLICIT_BELIEF:
             mode, tprm = TIMES_SAME, _NO_TIME_MODEL
         elif type(sp.time_model) is AnalyticTimeToBall:
             mode, tprm = TIMES_PREDICT, sp.time_model.packed()
         else:
             mode, tprm = TIMES_ASK, _NO_TIME_MODEL
-        role, incoming, eligible, spot = np.empty(ov.shape, np.int64), self._incoming, self._eligible_out, self._barrier_spot
-        args = (view.phase, view.restart_ours, c.own_sp, c.opp_sp, par[0], view.pos, c.team_ball, c.team_ball_vel,
+        role = np.empty(ov.shape, np.int64)  # new every cycle: the last cycle's stays ``self.role``
+        args = (0, view.phase, view.restart_ours, c.own_sp, c.opp_sp, par[0], view.pos, c.team_ball, c.team_ball_vel,
                 c.team_opps, c.inbox, c.fresh, _COL_ROLE, _COL_FLAG, _COL_TARGET, wm.mates, wm.mate_ok, wm.mate_yaw,
-                wm.mate_vel, wm.ball, wm.ball_vel, times, known)
-        state = (tprm, self.field_player, par[1], par[2], self.goalie, self.role, self._believed, self.passes.flag, par[3],
-                 par[4], TOUCHER_PREFERENCE, sp.prev_phase, sp.prev_ours, sp.blocked, sp.block_clock, sp.sp_clock,
-                 sp.clearing, sp.volley_sp, sp.volley_robot, sp.volley_clock, sp.open_spot, sp.volley_spot,
-                 sp.replacer_spot, sp.alone, sp._started, ov, par[5], role, incoming, eligible, spot)
-        need, live = roles_phase(0, *args, self._sp_times, mode, *state)
-        if need:
+                wm.mate_vel, wm.ball, wm.ball_vel, times, known, self._sp_times, mode, tprm, self.field_player,
+                par[1], par[2], self.goalie, self.role, self._believed, self.passes.flag, par[3], par[4],
+                TOUCHER_PREFERENCE, sp.prev_phase, sp.prev_ours, sp.blocked, sp.block_clock, sp.sp_clock, sp.clearing,
+                sp.volley_sp, sp.volley_robot, sp.volley_clock, sp.open_spot, sp.volley_spot, sp.replacer_spot,
+                sp.alone, sp._started, ov, par[5], role, self._incoming, self._eligible_out, self._barrier_spot)
+        need, live = roles_phase(*args)
+        if need:  # numpy between two calls (see the kernel's module doc)
             if need & NEED_CALL:
                 sp._called(c, np.flatnonzero(sp._started))
             sp_times = self._sp_times
             if need & NEED_TIMES:
                 mode, sp_times = TIMES_GIVEN, sp.time_model.predict(wm.mates, wm.mate_yaw, wm.mate_vel,
                                                                     wm.ball[:, :, None, :], wm.ball_vel[:, :, None, :])
-            need, live = roles_phase(1, *args, sp_times, mode, *state)
+            need, live = roles_phase(1, *args[1:_SP_TIMES_ARG], sp_times, mode, *args[_SP_TIMES_ARG + 2:])
         sp._live_any = live > 0
         return role if late is None else self._apply_overrides(role, late)
 
     def _role_buffers(self, B: int, n: int) -> None:
         """The role phase's outputs and stand-ins, made once per `reset` (the shapes stay):
-        ``_incoming`` (B, n), ``_barrier_spot`` (B, n, 2) m, ``_eligible_out`` (B, n, n) (`_eligible`), ``_sp_times`` (B, n, n) s (the Toucher choice's
-        times where they are not the coordination's), and
-        ``_no_overrides`` (B, n) all -1 (no role override)."""
+        ``_incoming`` (B, n), ``_barrier_spot`` (B, n, 2) m, ``_eligible_out`` (B, n, n)
+        (`_eligible`), ``_sp_times`` (B, n, n) s (the Toucher choice's times where they are
+        not the coordination's), and ``_no_overrides`` (B, n) all -1 (no role override)."""
         self._incoming = np.full((B, n), -1, np.int64)
         self._barrier_spot = np.zeros((B, n, 2))
         self._eligible_out = np.zeros((B, n, n), bool)
