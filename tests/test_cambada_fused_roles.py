@@ -297,3 +297,26 @@ def test_second_call_arguments_line_up():
 
     names = list(inspect.signature(roles_phase.py_func).parameters)
     assert names[team_module._SP_TIMES_ARG:team_module._SP_TIMES_ARG + 2] == ["sp_times", "times_mode"]
+
+
+def test_unpickled_from_before_the_fused_phase_plays_as_the_reference():
+    """A team pickled without the role phase's buffers makes them on its next role phase,
+    which equals the reference's."""
+    import pickle
+
+    env = soccer_env.vector_env(num_fields=2, team_size=5, opponent="cambada", nthread=1)
+    env.reset(seed=3)
+    team = CambadaTeam()
+    team.reset(3, "blue", env.sizes, env.num_fields)
+    for _ in range(30):
+        env.step(team.act(env.team_view(0)))
+    c, times, known = team.cycle, team.last_times, team.last_known
+    state = {k: v for k, v in team.__getstate__().items()
+             if k not in ("_incoming", "_barrier_spot", "_eligible_out", "_sp_times", "_no_overrides", "_role_key",
+                          "_role_par")}
+    old = CambadaTeam.__new__(CambadaTeam)
+    old.__dict__.update(state)
+    old = pickle.loads(pickle.dumps(old))
+    ref = _copy_for_reference(old)
+    expect = ref._assign_roles_reference(c, times, known)
+    _compare(old, ref, old._assign_roles(c, times, known), expect)
