@@ -312,8 +312,8 @@ def test_unpickled_from_before_the_fused_phase_plays_as_the_reference():
         env.step(team.act(env.team_view(0)))
     c, times, known = team.cycle, team.last_times, team.last_known
     state = {k: v for k, v in team.__getstate__().items()
-             if k not in ("_incoming", "_barrier_spot", "_eligible_out", "_sp_times", "_no_overrides", "_role_key",
-                          "_role_par")}
+             if k not in ("_incoming", "_barrier_spot", "_incoming_out", "_barrier_spot_out", "_eligible_out",
+                          "_sp_times", "_no_overrides", "_role_key", "_role_par")}
     old = CambadaTeam.__new__(CambadaTeam)
     old.__dict__.update(state)
     old = pickle.loads(pickle.dumps(old))

@@ -91,10 +91,10 @@ def _toucher_times(own_sp, mates, mate_yaw, mate_vel, ball, ball_vel, prm, out):
 @_jit
 def roles_phase(stage, phase, ours, own_sp, opp_sp, kickoff_positions, pos, team_ball, team_ball_vel, team_opps,
                 inbox, fresh, col_role, col_flag, col_target, mates, mate_ok, mate_yaw, mate_vel, ball, ball_vel,
-                times, known, sp_times, times_mode, tprm, field_player, strategy, hysteresis, goalie, prev_role, believed, pass_flag, upar, bprm, preference,
-                prev_phase, prev_ours, blocked, block_clock, sp_clock, clearing, volley_sp, volley_robot,
-                volley_clock, open_spot, volley_spot, replacer_spot, alone, started, overrides, protect_volley,
-                role, incoming, eligible, barrier_spot):
+                times, known, sp_times, times_mode, tprm, field_player, strategy, hysteresis, goalie, prev_role,
+                believed, pass_flag, upar, bprm, preference, prev_phase, prev_ours, blocked, block_clock, sp_clock,
+                clearing, volley_sp, volley_robot, volley_clock, open_spot, volley_spot, replacer_spot, alone,
+                started, overrides, protect_volley, role, incoming, eligible, barrier_spot):
     """`CambadaTeam._assign_roles_reference` followed by `CambadaTeam._apply_overrides`, in
     place (see the module doc).
 
@@ -107,12 +107,12 @@ def roles_phase(stage, phase, ours, own_sp, opp_sp, kickoff_positions, pos, team
     (B, n, n, 2) m/s and each robot's ``ball`` / ``ball_vel`` (B, n, 2) m, m/s, the
     coordination's ``times`` (B, n, n) s and ``known`` (B, n, n), ``sp_times`` (B, n, n) s the
     Toucher choice's times by ``times_mode`` (`TIMES_SAME` ...; the model ``tprm`` for
-    `TIMES_PREDICT`, which fills them on the fields of our set pieces), ``field_player`` (n,), ``strategy`` (`kernels_roles.STRATEGY_CODE`),
-    ``hysteresis`` s, ``goalie`` its index (-1 none), ``prev_role`` (B, n) last cycle's
-    roles, ``pass_flag`` (B, n) the own pass flags, ``upar`` (`kernels_setplay.U_*`), ``bprm``
-    (`kernels_support.packed_params`), ``preference`` s (`setplay.TOUCHER_PREFERENCE`),
-    ``overrides`` (B, n) roles replacing CAMBADA's (-1 keep; not on a live volley's field
-    with ``protect_volley``).
+    `TIMES_PREDICT`, which fills them on the fields of our set pieces), ``field_player``
+    (n,), ``strategy`` (`kernels_roles.STRATEGY_CODE`), ``hysteresis`` s, ``goalie`` its
+    index (-1 none), ``prev_role`` (B, n) last cycle's roles, ``pass_flag`` (B, n) the own
+    pass flags, ``upar`` (`kernels_setplay.U_*`), ``bprm`` (`kernels_support.packed_params`),
+    ``preference`` s (`setplay.TOUCHER_PREFERENCE`), ``overrides`` (B, n) roles replacing
+    CAMBADA's (-1 keep; not on a live volley's field with ``protect_volley``).
 
     State updated in place: ``believed`` (B, n) and the `SetPlay` arrays ``prev_phase`` ...
     ``started``. Outputs: ``role`` (B, n), ``incoming`` (B, n) the teammate passing to each

@@ -299,9 +299,10 @@ class CambadaTeam:
 
         One compiled call (`kernels_rolephase.roles_phase`) on most cycles; two, with numpy
         between, on a cycle that calls a set piece of ours (`SetPlay._called`), or whose
-        Toucher choice needs its own times from a time model other than the analytic one. Equal to `_assign_roles_reference` and then
-        `_apply_overrides`; that composed path is taken instead while one of the steps it
-        fuses is not the stock one (a subclass or a patched method, see `_stock_roles`)."""
+        Toucher choice needs its own times from a time model other than the analytic one.
+        Equal to `_assign_roles_reference` and then `_apply_overrides`; that composed path is
+        taken instead while one of the steps it fuses is not the stock one (a subclass or a
+        patched method or function: `_STOCK_ROLES`)."""
         sp = self.setplay
         if (type(sp).update, type(sp).assign_roles, type(sp).override_roles, type(self)._striker_roles,
                 type(self)._had_role, type(self)._apply_overrides, pass_roles, barrier_roles) != _STOCK_ROLES:
@@ -334,7 +335,8 @@ class CambadaTeam:
                 par[1], par[2], self.goalie, self.role, self._believed, self.passes.flag, par[3], par[4],
                 TOUCHER_PREFERENCE, sp.prev_phase, sp.prev_ours, sp.blocked, sp.block_clock, sp.sp_clock, sp.clearing,
                 sp.volley_sp, sp.volley_robot, sp.volley_clock, sp.open_spot, sp.volley_spot, sp.replacer_spot,
-                sp.alone, sp._started, ov, par[5], role, self._incoming, self._eligible_out, self._barrier_spot)
+                sp.alone, sp._started, ov, par[5], role, self._incoming_out, self._eligible_out,
+                self._barrier_spot_out)
         need, live = roles_phase(*args)
         if need:  # numpy between two calls (see the kernel's module doc)
             if need & NEED_CALL:
@@ -345,15 +347,18 @@ class CambadaTeam:
                                                                     wm.ball[:, :, None, :], wm.ball_vel[:, :, None, :])
             need, live = roles_phase(1, *args[1:_SP_TIMES_ARG], sp_times, mode, *args[_SP_TIMES_ARG + 2:])
         sp._live_any = live > 0
+        self._incoming, self._barrier_spot = self._incoming_out, self._barrier_spot_out
         return role if late is None else self._apply_overrides(role, late)
 
     def _role_buffers(self, B: int, n: int) -> None:
         """The role phase's outputs and stand-ins, made once per `reset` (the shapes stay):
-        ``_incoming`` (B, n), ``_barrier_spot`` (B, n, 2) m, ``_eligible_out`` (B, n, n)
-        (`_eligible`), ``_sp_times`` (B, n, n) s (the Toucher choice's times where they are
-        not the coordination's), and ``_no_overrides`` (B, n) all -1 (no role override)."""
-        self._incoming = np.full((B, n), -1, np.int64)
-        self._barrier_spot = np.zeros((B, n, 2))
+        ``_incoming_out`` (B, n) and ``_barrier_spot_out`` (B, n, 2) m (``_incoming`` and
+        ``_barrier_spot`` after every fused call; their own arrays, never the reference's
+        nor a view's), ``_eligible_out`` (B, n, n) (`_eligible`), ``_sp_times`` (B, n, n) s
+        (the Toucher choice's times where they are not the coordination's), and
+        ``_no_overrides`` (B, n) all -1 (no role override)."""
+        self._incoming_out = self._incoming = np.full((B, n), -1, np.int64)
+        self._barrier_spot_out = self._barrier_spot = np.zeros((B, n, 2))
         self._eligible_out = np.zeros((B, n, n), bool)
         self._sp_times = np.zeros((B, n, n))
         self._no_overrides = np.full((B, n), -1, np.int64)
