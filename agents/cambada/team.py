@@ -15,7 +15,8 @@ the <= 5 robots where it reads better):
 3. roles (`roles`), every cycle, locally: Striker by implicit coordination on predicted
    times to the ball (`prediction`, `coordination`), Passer/Receiver from the pass protocol
    (`passing`), Toucher/Replacer at our set pieces (`setplay.SetPlay`) and Barrier at
-   theirs (`support`);
+   theirs (`support`); all of it (the set-play state machine's update included) one
+   compiled call, `kernels_rolephase.roles_phase` (`CambadaTeam._assign_roles`);
 4. behaviours -> motion actions: `striker`, `support` (Supporter, Barrier), `goalie`,
    `passing` (Passer, Receiver), `setplay` (Toucher, Replacer).
 
@@ -39,32 +40,52 @@ import numpy as np
 from agents.cambada import behaviours as bh
 from agents.cambada import kernels_behave as kb
 from agents.cambada.coordination import knowledge
-from agents.cambada.cycle import AREA_MARGIN, AREA_STAY, KICKOFF_MARGIN, Cycle
+from agents.cambada import kernels_perceive as kp
+from agents.cambada.cycle import (AREA_MARGIN, AREA_STAY, DRIBBLE_MARGIN, FAR, GOAL_GUARD_RADIUS, KICKOFF_MARGIN, Cycle,
+                                  CycleBuffers)
 from agents.cambada.geometry import norm2
 from agents.cambada.goalie import goalie
 from agents.cambada.kernels import area_boxes, behave_masks, finish_cycle, keep_out_boxes, obey_rules_rows
+from agents.cambada.kernels_perceive import message_rows, perceive_cycle, perceive_full
 from agents.cambada.kernels_roles import (STRATEGY_CODE, had_role_rows, striker_roles_rows, times_belief,
                                           times_explicit, times_implicit)
 from agents.cambada.kernels_striker import P_DRIBBLE_ON, P_FLAT_KICK, P_MIN_KICK, P_NEED_TOUCHES
 from agents.cambada.kernels_support import goalie_clear_rows, packed_params
 from agents.cambada.params import CambadaParams
-from agents.cambada.passing import NONE, TRYING, PassProtocol, pass_roles, passer, receiver
+from agents.cambada.kernels_rolephase import (NEED_CALL, NEED_TIMES, TIMES_ASK, TIMES_GIVEN, TIMES_PREDICT,
+                                              TIMES_SAME, roles_phase)
+from agents.cambada.passing import NONE, TRYING, PassProtocol, pass_roles, pass_roles_numpy, passer, receiver
 from agents.cambada.positioning import Coach
 from agents.cambada.prediction import AnalyticTimeToBall, TimeToBall
 from agents.cambada.roles import R, ROLES, believed_fastest
-from agents.cambada.setplay import KICKOFF_TAKER_LINE, SetPlay
+from agents.cambada.setplay import KICKOFF_TAKER_LINE, TOUCHER_PREFERENCE, SetPlay
 from agents.cambada.setplays import BARRIER_DISTANCE, respect_their_circle
 from agents.cambada.striker import Striker, shot_aim
-from agents.cambada.support import _NO_GUARDS, _formation_table, _guard_array, barrier, barrier_roles, supporter
-from agents.cambada.worldmodel import MSG, MSG_SIZE, WorldModel
+from agents.cambada.support import (_NO_GUARDS, _formation_table, _guard_array, barrier, barrier_roles,
+                                    barrier_roles_numpy, supporter)
+from agents.cambada.worldmodel import _BALL_COLUMNS, MSG, MSG_SIZE, WorldModel
 from soccer_env.config import RobotSpec
-from soccer_env.referee import PLAY
+from soccer_env.partial import FullPerception
+from soccer_env.referee import DROPPED_BALL, KICKOFF, PLAY
 from soccer_env.teams import TeamRoles, TeamView
 
 
+_COL_ROLE, _COL_FLAG, _COL_TARGET = MSG["role"], MSG["pass_flag"], MSG["pass_target"]
+"""The radio packet's columns `kernels_rolephase.roles_phase` reads."""
+_SP_TIMES_ARG = 23
+"""The position of ``sp_times`` (then ``times_mode``) among `kernels_rolephase.roles_phase`'s arguments."""
+_IMPLICIT_BELIEF = STRATEGY_CODE["implicit+belief"]
+_NO_TIME_MODEL = np.zeros(8)
+"""Stand-in for the packed time model of `kernels_rolephase.roles_phase` where it predicts none."""
 _NO_AREAS = np.zeros(2, np.int64)
 _NO_BOXES = np.zeros((4, 2, 2))
 """Stand-ins for the allowed counts and box corners of `kernels.obey_rules_rows` without area rules."""
+_NO_AGE = np.zeros((1, 1, 1))
+_NO_AGE2 = _NO_AGE[0]
+_NO_TOUCH = np.zeros((1, 1), bool)
+_NO_PRM = np.zeros(8)
+"""Stand-ins for the arrays `kernels_perceive.perceive_cycle` does not read: a perception's absent
+ages, ``touched`` / ``carried`` without their rules, the time model without the analytic one."""
 
 _IDS = np.zeros(kb.ID_SIZE, np.int64)
 (_IDS[kb.ID_GOALIE], _IDS[kb.ID_STRIKER], _IDS[kb.ID_SUPPORTER], _IDS[kb.ID_PASSER], _IDS[kb.ID_RECEIVER],
@@ -196,6 +217,8 @@ class CambadaTeam:
         self.pa_clock = np.zeros((B, n))             # s each robot has been in a penalty area
         self.now = 0.0
         self._pass_under_way = self._catching = None  # set by act (roles_now)
+        self._setup_fused_perception(B, n, m)
+        self._role_buffers(B, n)
         self._bf = _BehaveBuffers(B, n)               # the fused _behave's scratch
         self.stats = {"cycles": 0, "free_ball_cycles": 0, "one_striker_cycles": 0, "passes_tried": 0}
 
@@ -203,15 +226,11 @@ class CambadaTeam:
         self.coach.load(view.field)
         self.radio = view.radio.channel(self.radio_channel, MSG_SIZE)
         start = view.episode_start
-        if start.any():
+        if np.count_nonzero(start):  # (start.any(), without its Python wrapper)
             self._reset_fields(np.flatnonzero(start))
-        c, seen = self._perceive(view)
+        c, times, known = self._perceive(view)
         self.cycle = c  # this cycle's shared inputs and estimates (inspection, tests)
-        times, known = self._times(c, seen)
-        self.coach.update(view, c.team_ball)
-        role = self._assign_roles(c, times, known)
-        if roles is not None:
-            role = self._apply_overrides(role, roles)
+        role = self._assign_roles(c, times, known, roles)
         actions = self._behave(c, role)
         self.role = role
         self._broadcast(role, times, known)
@@ -252,18 +271,149 @@ class CambadaTeam:
         self._announced[fields] = np.inf
         self.pa_clock[fields] = 0.0
 
-    def _perceive(self, view: TeamView) -> tuple[Cycle, object]:
+    def _setup_fused_perception(self, B: int, n: int, m: int) -> None:
+        """The buffers and constants of the compiled perception (`_perceive`), once per reset;
+        None where it does not apply (8 or more robots: the ball integration is numpy's;
+        ``full_information``: the truth)."""
+        self._pb = self._seen_ball = None
+        if n >= 8 or self.params.coordination.full_information:
+            return
+        wm = self.wm
+        self._pb = pb = CycleBuffers(B, n, m, self.field_player)
+        wm.mates, wm.mate_yaw, wm.mate_vel, wm.mate_ok = pb.mates, pb.mate_yaw, pb.mate_vel, pb.mate_ok
+        self._pconsts = np.zeros(kp.C_SIZE)
+        self._piconsts = i = np.zeros(kp.I_SIZE, np.int64)
+        i[kp.I_PLAY], i[kp.I_DROPPED], i[kp.I_KICKOFF] = PLAY, DROPPED_BALL, KICKOFF
+        self._pcols = np.array([MSG[k] for k in ("x", "y", "yaw", "vx", "vy", "time_to_ball")] + list(_BALL_COLUMNS),
+                               np.int64)
+        self._msg_cols = np.array(list(MSG.values()), np.int64)
+        self._msg = np.zeros((B, n, MSG_SIZE))
+        self._own_time = np.zeros((B, n))
+        self._pkey = None  # what ``_pconsts`` / ``_piconsts`` were set for (`_perceive_consts`)
+
+    def _perceive_consts(self, view: TeamView, rules) -> None:
+        """Set the compiled perception's constants from the view (field, rules, control
+        period), the world model and the coach, where one of them changed."""
+        wm, coach = self.wm, self.coach
+        key = (view.field, rules, view.dt, wm.staleness, wm.fake_ball_distance, wm.report_std, wm.goalie, coach.period)
+        if key == self._pkey:
+            return
+        fs = view.field
+        c, i = self._pconsts, self._piconsts
+        c[kp.C_STALENESS], c[kp.C_FAKE], c[kp.C_FAR] = float(wm.staleness), float(wm.fake_ball_distance), FAR
+        c[kp.C_REPORT_VAR], c[kp.C_GUARD] = wm.report_std**2, GOAL_GUARD_RADIUS
+        c[kp.C_GOAL_X], c[kp.C_DT], c[kp.C_PERIOD] = float(fs.half_length), float(view.dt), float(coach.period)
+        i[kp.I_GOALIE] = -1 if wm.goalie is None else int(wm.goalie)
+        i[kp.I_NEED] = 0 if rules is None else min(rules.goal_touches, self.n)
+        i[kp.I_DRIBBLE] = rules is not None and rules.dribble_limit > 0
+        c[kp.C_DRIBBLE_LINE] = rules.dribble_limit - DRIBBLE_MARGIN if i[kp.I_DRIBBLE] else 0.0
+        i[kp.I_KICKOFF_RULE] = rules is not None and bool(rules.kickoff_positions)
+        self._pkey = key
+
+    def _perceive(self, view: TeamView) -> tuple[Cycle, np.ndarray, np.ndarray]:
         """Radio in, perception (``view.perception``), world-model update (its sighting noise
-        the sensing section's, per field); the cycle's shared inputs and the perception
-        (`soccer_env.perception.Perception`)."""
+        the sensing section's, per field), the cycle's shared inputs and cached properties,
+        the times to the ball each robot knows (B, observer, teammate) s and which it knows
+        (`_times`), and the coach's assignment: one compiled call
+        (`kernels_perceive.perceive_full` for a full perception not read yet, from its
+        sources; else `kernels_perceive.perceive_cycle`) into the buffers of this reset
+        (`cycle.CycleBuffers`), equal to
+        `_perceive_reference`, which runs instead for 8 or more robots, with
+        ``full_information``, and where a method the kernel stands for is replaced (in a
+        subclass or patched: `_times`, `Coach.update`, `Cycle.build`, `WorldModel.update`,
+        `WorldModel._integrate_ball`, `_FUSED_PARTS`); the times of a predictor other than the
+        analytic one are `_times_numpy`'s."""
+        pb = self._pb
+        if pb is None or (type(self)._times, type(self.coach).update, Cycle.__dict__["build"], type(self.wm).update,
+                          type(self.wm)._integrate_ball) != _FUSED_PARTS:
+            c, _, times, known = self._perceive_reference(view)
+            self._seen_ball = None  # `_broadcast` by its reference
+            return c, times, known
+        inbox, age = self.radio.receive(self.now)
+        seen = view.perception
+        wm = self.wm
+        noise = np.asarray(view.sensing_noise, dtype=float)
+        if noise.shape != (self.B, 2):
+            wm.set_sight_noise(noise)  # raises the reference's ValueError, or takes one (base, per_m) pair
+            noise = wm.sight_noise
+        wm.pos, wm.yaw, wm.vel = seen.pos, seen.yaw, seen.vel
+        wm.seen, wm._age = seen, age
+        # The world model's state the kernel updates in place (another path may have replaced it).
+        if wm.ball is not pb.wm_ball:
+            pb.wm_ball[...] = wm.ball
+            wm.ball = pb.wm_ball
+        if wm.ball_vel is not pb.wm_ball_vel:
+            pb.wm_ball_vel[...] = wm.ball_vel
+            wm.ball_vel = pb.wm_ball_vel
+        if wm.opps is not pb.wm_opps:
+            pb.wm_opps[...] = wm.opps
+            wm.opps = pb.wm_opps
+        rules = getattr(view, "rules", None)
+        self._perceive_consts(view, rules)
+        ic = self._piconsts
+        analytic = type(self.predictor) is AnalyticTimeToBall
+        ic[kp.I_STRATEGY] = STRATEGY_CODE[self.params.coordination.strategy] if analytic else -1
+        ball_age, mate_age, opp_age = seen.ball_age, seen.mate_age, seen.opp_age
+        ic[kp.I_HAS_BALL_AGE], ic[kp.I_HAS_MATE_AGE], ic[kp.I_HAS_OPP_AGE] = \
+            ball_age is not None, mate_age is not None, opp_age is not None
+        coach = self.coach
+        touched = view.touched if ic[kp.I_NEED] > 1 else _NO_TOUCH
+        carried = view.carried if ic[kp.I_DRIBBLE] else _NO_AGE2
+        prm = self.predictor.packed() if analytic else _NO_PRM
+        if type(seen) is FullPerception and seen.untouched:  # its per-observer arrays spread by the kernel
+            pos, yaw, vel, t_ball, t_ball_vel, t_opps = seen.sources
+            self._seen_ball = (pb.seen_ball, pb.seen_ball_vel, pb.sees_ball)  # what `_broadcast` sends
+            wm._all_exact = perceive_full(
+                pos, yaw, vel, t_ball, t_ball_vel, t_opps, inbox, age, noise, view.phase, view.restart_ours, touched,
+                carried, view.vel, view.pos, self._pconsts, ic, self._pcols, prm, self._announced, self.field_player,
+                coach._table, coach.clock, coach.positioning, pb.fbuf, pb.foffs, pb.bbuf, pb.boffs)
+        else:
+            self._seen_ball = (seen.ball, seen.ball_vel, seen.sees_ball)
+            wm._all_exact = perceive_cycle(
+                seen.pos, seen.yaw, seen.vel, seen.sees_ball, seen.ball, seen.ball_vel,
+                _NO_AGE2 if ball_age is None else ball_age, seen.mates, seen.mate_yaw, seen.mate_vel, seen.sees_mate,
+                _NO_AGE if mate_age is None else mate_age, seen.sees_opp, seen.opps,
+                _NO_AGE if opp_age is None else opp_age, inbox, age, noise, view.phase, view.restart_ours, touched,
+                carried, view.vel, view.pos, self._pconsts, ic, self._pcols, prm, self._announced, self.field_player,
+                coach._table, coach.clock, coach.positioning, pb.fbuf, pb.foffs, pb.bbuf, pb.boffs)
+        wm.sight_noise, wm._exact, wm.ball_known = pb.sight_noise, pb.exact, pb.ball_known
+        wm.mates, wm.mate_yaw, wm.mate_vel, wm.mate_ok = pb.mates, pb.mate_yaw, pb.mate_vel, pb.mate_ok
+        c = Cycle.from_buffers(view, wm, inbox, age, pb)
+        if not analytic:
+            return c, *self._times_numpy(c, seen)
+        return c, pb.times, pb.known
+
+    def _perceive_reference(self, view: TeamView) -> tuple[Cycle, object, np.ndarray, np.ndarray]:
+        """The reference of `_perceive`: the cycle (its cached properties computed), the
+        perception, the times and which are known; numpy and smaller compiled calls."""
         inbox, age = self.radio.receive(self.now)
         seen = view.perception
         self.wm.update(seen, inbox, age, sight_noise=view.sensing_noise)
-        return Cycle.build(view, self.wm, seen, inbox, age, self.field_player,
-                           self.params.coordination.full_information), seen
+        c = Cycle.build(view, self.wm, seen, inbox, age, self.field_player,
+                        self.params.coordination.full_information)
+        times, known = self._times(c, seen)
+        self.coach.update(view, c.team_ball)
+        c.goal_counts, c.near_dribble_limit, c.kickoff_line, c.their_circle  # noqa: B018 (computed now, as the kernel)
+        return c, seen, times, known
 
     def _broadcast(self, role: np.ndarray, times: np.ndarray, known: np.ndarray) -> None:
-        """Radio out: every robot's state, role, pass flag and own time to the ball."""
+        """Radio out: every robot's state, role, pass flag and own time to the ball (the
+        messages by the compiled `kernels_perceive.message_rows` into a buffer the radio
+        copies, equal to `WorldModel.message`; `_broadcast_reference` without it)."""
+        self.last_times, self.last_known = times, known
+        if self._seen_ball is None:  # `_perceive` took its reference path
+            return self._broadcast_reference(role, times, known)
+        if not self.radio.due(self.now):  # nothing sent this cycle: no message to build
+            return
+        wm, passes = self.wm, self.passes
+        ball, ball_vel, sees_ball = self._seen_ball  # the perception's, as `_perceive` read it
+        message_rows(wm.pos, wm.yaw, wm.vel, ball, ball_vel, sees_ball, role, passes.flag, passes.target, times,
+                     self._msg_cols, self._own_time, self._msg)
+        if self.radio.send(self.now, self._msg):
+            self._announced = self._own_time.copy()
+
+    def _broadcast_reference(self, role: np.ndarray, times: np.ndarray, known: np.ndarray) -> None:
+        """The reference of `_broadcast` (`WorldModel.message`)."""
         self.last_times, self.last_known = times, known
         if not self.radio.due(self.now):  # nothing sent this cycle: no message to build
             return
@@ -322,20 +472,124 @@ class CambadaTeam:
             return np.repeat(once, mates.shape[1], axis=1)
         return self.predictor.predict(mates, yaw, vel, ball, ball_vel)
 
-    def _assign_roles(self, c: Cycle, times: np.ndarray, known: np.ndarray) -> np.ndarray:
-        """(B, n) every robot's role this cycle, decided by itself from its own belief."""
-        self.setplay.update(c, self.role)
-        role, eligible = self._striker_roles(c, times, known)
-        role, self._incoming = pass_roles(self.passes, role, c.inbox, c.fresh)
+    def _assign_roles(self, c: Cycle, times: np.ndarray, known: np.ndarray,
+                      roles: np.ndarray | None = None) -> np.ndarray:
+        """(B, n) every robot's role this cycle, decided by itself from its own belief, with
+        the overrides ``roles`` (B, n) of ``act`` (-1: keep; `_apply_overrides`) if given.
+        Also sets ``_incoming`` (B, n) the teammate passing to each robot (-1 none) and
+        ``_barrier_spot`` (B, n, 2) m each robot's Barrier spot (its position where it has
+        none, and on a cycle without any set piece of theirs).
+
+        One compiled call (`kernels_rolephase.roles_phase`) on most cycles; two, with numpy
+        between, on a cycle that calls a set piece of ours (`SetPlay._called`), or whose
+        Toucher choice needs its own times from a time model other than the analytic one.
+        Equal to `_assign_roles_reference` and then `_apply_overrides`; that composed path is
+        taken instead while one of the steps it fuses is not the stock one (a subclass or a
+        patched method or function: `_STOCK_ROLES`)."""
+        sp = self.setplay
+        if (type(sp).update, type(sp).assign_roles, type(sp).override_roles, type(self)._striker_roles,
+                type(self)._had_role, type(self)._apply_overrides, pass_roles, barrier_roles) != _STOCK_ROLES:
+            role = self._assign_roles_reference(c, times, known)
+            return role if roles is None else self._apply_overrides(role, roles)
+        try:
+            ov = self._no_overrides
+        except AttributeError:  # unpickled from before the fused role phase
+            self._role_buffers(self.B, self.n)
+            ov = self._no_overrides
+        late = None
+        if roles is not None:
+            r = np.asarray(roles)
+            if r.shape == ov.shape and r.dtype.kind == "i":  # np.where with int64: int64 roles
+                ov = np.ascontiguousarray(r, np.int64)
+            else:  # anything np.where takes (broadcast, other dtypes): after the kernel, as the reference
+                late = roles
+        view, wm = c.view, c.wm
+        par = self._role_params(c)
+        if self.predictor is sp.time_model and par[1] == _IMPLICIT_BELIEF:
+            mode, tprm = TIMES_SAME, _NO_TIME_MODEL
+        elif type(sp.time_model) is AnalyticTimeToBall:
+            mode, tprm = TIMES_PREDICT, sp.time_model.packed()
+        else:
+            mode, tprm = TIMES_ASK, _NO_TIME_MODEL
+        role = np.empty(ov.shape, np.int64)  # new every cycle: the last cycle's stays ``self.role``
+        args = (0, view.phase, view.restart_ours, c.own_sp, c.opp_sp, par[0], view.pos, c.team_ball, c.team_ball_vel,
+                c.team_opps, c.inbox, c.fresh, _COL_ROLE, _COL_FLAG, _COL_TARGET, wm.mates, wm.mate_ok, wm.mate_yaw,
+                wm.mate_vel, wm.ball, wm.ball_vel, times, known, self._sp_times, mode, tprm, self.field_player,
+                par[1], par[2], self.goalie, self.role, self._believed, self.passes.flag, par[3], par[4],
+                TOUCHER_PREFERENCE, sp.prev_phase, sp.prev_ours, sp.blocked, sp.block_clock, sp.sp_clock, sp.clearing,
+                sp.volley_sp, sp.volley_robot, sp.volley_clock, sp.open_spot, sp.volley_spot, sp.replacer_spot,
+                sp.alone, sp._started, ov, par[5], role, self._incoming_out, self._eligible_out,
+                self._barrier_spot_out)
+        need, live = roles_phase(*args)
+        if need:  # numpy between two calls (see the kernel's module doc)
+            if need & NEED_CALL:
+                sp._called(c, np.flatnonzero(sp._started))
+            sp_times = self._sp_times
+            if need & NEED_TIMES:
+                mode, sp_times = TIMES_GIVEN, sp.time_model.predict(wm.mates, wm.mate_yaw, wm.mate_vel,
+                                                                    wm.ball[:, :, None, :], wm.ball_vel[:, :, None, :])
+            need, live = roles_phase(1, *args[1:_SP_TIMES_ARG], sp_times, mode, *args[_SP_TIMES_ARG + 2:])
+        sp._live_any = live > 0
+        self._incoming, self._barrier_spot = self._incoming_out, self._barrier_spot_out
+        return role if late is None else self._apply_overrides(role, late)
+
+    def _role_buffers(self, B: int, n: int) -> None:
+        """The role phase's outputs and stand-ins, made once per `reset` (the shapes stay):
+        ``_incoming_out`` (B, n) and ``_barrier_spot_out`` (B, n, 2) m (``_incoming`` and
+        ``_barrier_spot`` after every fused call; their own arrays, never the reference's
+        nor a view's), ``_eligible_out`` (B, n, n) (`_eligible`), ``_sp_times`` (B, n, n) s
+        (the Toucher choice's times where they are not the coordination's), and
+        ``_no_overrides`` (B, n) all -1 (no role override)."""
+        self._incoming_out = self._incoming = np.full((B, n), -1, np.int64)
+        self._barrier_spot_out = self._barrier_spot = np.zeros((B, n, 2))
+        self._eligible_out = np.zeros((B, n, n), bool)
+        self._sp_times = np.zeros((B, n, n))
+        self._no_overrides = np.full((B, n), -1, np.int64)
+        self._role_key = None
+
+    def _role_params(self, c: Cycle) -> tuple:
+        """`kernels_rolephase.roles_phase`'s parameters for this cycle's field, rules, control
+        period and tunables: (kickoff_positions, strategy code, hysteresis s, `SetPlay`'s
+        update parameters, `kernels_support.packed_params`, protect_volley), kept while the
+        objects stay the same."""
+        view = c.view
+        rules, co, sp = getattr(view, "rules", None), self.params.coordination, self.params.setplays
+        key = self._role_key
+        if (key is not None and key[0] is view.field and key[1] is rules and key[2] == view.dt and key[3] is co
+                and key[4] is sp):  # the tunables are frozen
+            return self._role_par
+        self._role_key = (view.field, rules, view.dt, co, sp)
+        self._role_par = (bool(rules is not None and rules.kickoff_positions), STRATEGY_CODE[co.strategy],
+                          float(co.hysteresis), self.setplay._update_params(c), packed_params(view.field, None),
+                          bool(sp.protect_volley))
+        return self._role_par
+
+    def _assign_roles_reference(self, c: Cycle, times: np.ndarray, known: np.ndarray,
+                                numpy: bool = False) -> np.ndarray:
+        """The reference of `_assign_roles` (before the overrides): its steps one Python call
+        each, compiled (or with ``numpy`` their numpy references: `SetPlay.update_numpy`,
+        `_striker_roles_numpy`, `passing.pass_roles_numpy`, `SetPlay.assign_roles_numpy`,
+        `_had_role_numpy`, `support.barrier_roles_numpy`); sets ``_incoming`` and
+        ``_barrier_spot``."""
+        sp = self.setplay
+        if numpy:
+            sp.update_numpy(c, self.role)
+            role, eligible = self._striker_roles_numpy(c, times, known)
+            role, self._incoming = pass_roles_numpy(self.passes, role, c.inbox, c.fresh)
+        else:
+            sp.update(c, self.role)
+            role, eligible = self._striker_roles(c, times, known)
+            role, self._incoming = pass_roles(self.passes, role, c.inbox, c.fresh)
         if c.own_sp.any():
-            analytic = self.predictor is self.setplay.time_model
+            analytic = self.predictor is sp.time_model
             same = analytic and self.params.coordination.strategy == "implicit+belief"
-            role = self.setplay.assign_roles(c, role, times if same else None, eligible,
-                                             self._had_role(R["toucher"], c))
-        role, self._barrier_spot = barrier_roles(c, role)
+            args = (c, role, times if same else None, eligible)
+            role = (sp.assign_roles_numpy(*args, self._had_role_numpy(R["toucher"], c)) if numpy
+                    else sp.assign_roles(*args, self._had_role(R["toucher"], c)))
+        role, self._barrier_spot = (barrier_roles_numpy if numpy else barrier_roles)(c, role)
         if self.goalie >= 0:
             role[:, self.goalie] = R["goalie"]
-        return self.setplay.override_roles(role)
+        return sp.override_roles(role)
 
     def _striker_roles(self, c: Cycle, times: np.ndarray, known: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(B, n) roles, Striker for the robots that believe themselves fastest, Supporter
@@ -751,4 +1005,14 @@ class CambadaTeam:
         return actions
 
 
+_FUSED_PARTS = (CambadaTeam._times, Coach.update, Cycle.__dict__["build"], WorldModel.update,
+                WorldModel._integrate_ball)
+"""The methods `CambadaTeam._perceive`'s compiled call stands for, as defined here."""
+
 __all__ = ["CambadaTeam", "ROLES"]
+
+
+_STOCK_ROLES = (SetPlay.update, SetPlay.assign_roles, SetPlay.override_roles, CambadaTeam._striker_roles,
+                CambadaTeam._had_role, CambadaTeam._apply_overrides, pass_roles, barrier_roles)
+"""The steps `CambadaTeam._assign_roles` fuses, as shipped: while any differs (a subclass
+overrides it, or it is patched), it takes the composed path, which calls them."""
