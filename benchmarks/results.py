@@ -112,8 +112,14 @@ def _rules() -> dict[str, Any]:
 
 
 def _peers() -> dict[str, Any]:
+    import importlib.util
+
     from benchmarks.peers import run
 
+    missing = [m for m in ("vmas", "dm_control") if importlib.util.find_spec(m) is None]
+    if missing:  # a record of "n/a" rows would replace the stored one
+        raise SystemExit(f"the peers record needs {' and '.join(missing)}: run it in .venv-peers "
+                         "(make bench-peers creates it: .venv-peers/bin/python -m benchmarks.results run peers)")
     return run(rounds=3, seconds=3.0, progress=True)
 
 

@@ -36,3 +36,14 @@ def test_a_measured_tournament_renders_its_figures(tmp_path):
     assert out.startswith("x\n") and out.endswith("y\n")
     with pytest.raises(ValueError, match="no renderer"):
         results.render("<!-- BEGIN results:nope -->\n<!-- END results:nope -->", tmp_path)
+
+
+def test_peers_record_refuses_to_run_without_the_peers():
+    import importlib.util
+
+    from benchmarks import results
+
+    if importlib.util.find_spec("vmas") and importlib.util.find_spec("dm_control"):
+        pytest.skip("the peers are installed here")
+    with pytest.raises(SystemExit, match="venv-peers"):
+        results._peers()
