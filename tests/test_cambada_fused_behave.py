@@ -36,7 +36,7 @@ def _twin(team: CambadaTeam) -> CambadaTeam:
     t.striker.behaviour = team.striker.behaviour.copy()
     t.pa_clock = team.pa_clock.copy()
     t.stats = dict(team.stats)
-    t.__dict__.pop("_bf", None)
+    t._bf = copy.deepcopy(team._bf)  # its own scratch buffers (fresh ones of the same shape)
     return t
 
 

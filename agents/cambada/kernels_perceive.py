@@ -361,15 +361,11 @@ def perceive_full(pos, yaw, vel, truth_ball, truth_ball_vel, truth_opps, inbox, 
     sees_opp = _cut(bbuf, boffs, 10).reshape((B, n, m))
     spread_truth(pos, yaw, vel, truth_ball, truth_ball_vel, truth_opps, seen_ball, seen_ball_vel, seen_mates,
                  seen_mate_yaw, seen_mate_vel, seen_opps)
-    (sight_noise, mates, mate_yaw, mate_vel, mate_ok, wm_opps, balls, robot_flags, flags, opps, opp_known, team_vecs,
-     team_opps, team_known, obstacles, obstacle_ok, fresh, times, known) = _outputs(B, n, m, fbuf, foffs, bbuf, boffs)
     no_age = np.zeros((1, 1, 1))
-    return _perceive_core(pos, yaw, vel, sees_ball, seen_ball, seen_ball_vel, no_age[0], seen_mates, seen_mate_yaw,
+    return perceive_cycle(pos, yaw, vel, sees_ball, seen_ball, seen_ball_vel, no_age[0], seen_mates, seen_mate_yaw,
                           seen_mate_vel, sees_mate, no_age, sees_opp, seen_opps, no_age, inbox, age, noise, phase,
                           restart_ours, touched, carried, view_vel, view_pos, consts, iconsts, cols, prm, announced,
-                          field_player, table, coach_clock, positioning, sight_noise, mates, mate_yaw, mate_vel,
-                          mate_ok, wm_opps, balls, robot_flags, flags, opps, opp_known, team_vecs, team_opps,
-                          team_known, obstacles, obstacle_ok, fresh, times, known)
+                          field_player, table, coach_clock, positioning, fbuf, foffs, bbuf, boffs)
 
 
 @_jit

@@ -35,7 +35,7 @@ from __future__ import annotations
 import numpy as np
 
 from agents.cambada.kernels import _jit
-from agents.cambada.kernels_roles import _predict, had_role_rows, pass_roles_rows, striker_roles_rows
+from agents.cambada.kernels_roles import _predict, _put, had_role_rows, pass_roles_rows, striker_roles_rows
 from agents.cambada.kernels_setplay import assign_rows, setplay_update_rows
 from agents.cambada.kernels_support import barrier_role_rows
 from agents.cambada.roles import R
@@ -73,10 +73,9 @@ def _toucher_times(own_sp, mates, mate_yaw, mate_vel, ball, ball_vel, prm, out):
         if own_sp[b]:
             for i in range(n):
                 for j in range(k):
-                    P[r, 0], P[r, 1], Y[r] = mates[b, i, j, 0], mates[b, i, j, 1], mate_yaw[b, i, j]
-                    V[r, 0], V[r, 1] = mate_vel[b, i, j, 0], mate_vel[b, i, j, 1]
-                    BL[r, 0], BL[r, 1], BV[r, 0], BV[r, 1] = ball[b, i, 0], ball[b, i, 1], ball_vel[b, i, 0], \
-                        ball_vel[b, i, 1]
+                    _put(P, Y, V, BL, BV, r, mates[b, i, j, 0], mates[b, i, j, 1], mate_yaw[b, i, j],
+                         mate_vel[b, i, j, 0], mate_vel[b, i, j, 1], ball[b, i, 0], ball[b, i, 1], ball_vel[b, i, 0],
+                         ball_vel[b, i, 1])
                     r += 1
     _predict(P, Y, V, BL, BV, prm, t)
     r = 0

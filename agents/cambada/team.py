@@ -242,6 +242,18 @@ class CambadaTeam:
         which holds the env's TeamView)."""
         return {k: v for k, v in self.__dict__.items() if k != "cycle"}
 
+    def __setstate__(self, state: dict) -> None:
+        """Unpickling: a team pickled after a reset but before the fused phases existed gets
+        their buffers here (`_setup_fused_perception`, `_role_buffers`, `_BehaveBuffers`)."""
+        self.__dict__.update(state)
+        if "B" in state:
+            if "_pb" not in state:
+                self._setup_fused_perception(self.B, self.n, self.m)
+            if "_no_overrides" not in state:
+                self._role_buffers(self.B, self.n)
+            if "_bf" not in state:
+                self._bf = _BehaveBuffers(self.B, self.n)
+
     def roles_now(self) -> TeamRoles | None:
         """This cycle's roles (`soccer_env.teams.TeamRoles`, for the role-level coordination
         figure of `soccer_env.evaluation.MatchRecorder`): each robot's role, the Passers
@@ -491,11 +503,7 @@ class CambadaTeam:
                 type(self)._had_role, type(self)._apply_overrides, pass_roles, barrier_roles) != _STOCK_ROLES:
             role = self._assign_roles_reference(c, times, known)
             return role if roles is None else self._apply_overrides(role, roles)
-        try:
-            ov = self._no_overrides
-        except AttributeError:  # unpickled from before the fused role phase
-            self._role_buffers(self.B, self.n)
-            ov = self._no_overrides
+        ov = self._no_overrides
         late = None
         if roles is not None:
             r = np.asarray(roles)
@@ -667,9 +675,7 @@ class CambadaTeam:
         for bit."""
         view, wm, passes = c.view, c.wm, self.passes
         B, n = role.shape
-        bf = self.__dict__.get("_bf")
-        if bf is None or bf.shape != (B, n):
-            bf = self._bf = _BehaveBuffers(B, n)
+        bf = self._bf
         fs, rules = view.field, c.rules
         key = bf.key
         if key is None or key[0] is not fs or key[1] is not rules or key[2] != view.dt or key[3] is not passes \
@@ -1008,11 +1014,9 @@ class CambadaTeam:
 _FUSED_PARTS = (CambadaTeam._times, Coach.update, Cycle.__dict__["build"], WorldModel.update,
                 WorldModel._integrate_ball)
 """The methods `CambadaTeam._perceive`'s compiled call stands for, as defined here."""
-
-__all__ = ["CambadaTeam", "ROLES"]
-
-
 _STOCK_ROLES = (SetPlay.update, SetPlay.assign_roles, SetPlay.override_roles, CambadaTeam._striker_roles,
                 CambadaTeam._had_role, CambadaTeam._apply_overrides, pass_roles, barrier_roles)
 """The steps `CambadaTeam._assign_roles` fuses, as shipped: while any differs (a subclass
 overrides it, or it is patched), it takes the composed path, which calls them."""
+
+__all__ = ["CambadaTeam", "ROLES"]
