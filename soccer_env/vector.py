@@ -427,11 +427,15 @@ class SoccerVectorEnv:
         phys, obs = self.physics, self.observer
         sign = 1.0 if t == 0 else -1.0
         flip = np.array([sign, sign, 1.0])
-        own, opp = obs.members[t], obs.members[1 - t]
+        # Each team's robots are a contiguous range of the physics arrays: sliced (not indexed
+        # by an index array, whose result is laid out field-last), every array below is a new
+        # C-contiguous one, the layout the compiled teams are compiled for.
+        own, opp = (slice(int(m[0]), int(m[0]) + len(m)) if len(m) else slice(0, 0)
+                    for m in (obs.members[t], obs.members[1 - t]))
 
-        def yaw(mem: np.ndarray) -> np.ndarray:
+        def yaw(mem: slice) -> np.ndarray:
             y = phys.robot_pose()[:, mem, 2]
-            return y if t == 0 else y + np.pi
+            return y.copy() if t == 0 else y + np.pi
 
         return {
             "pos": lambda: sign * phys.robot_pose()[:, own, :2],

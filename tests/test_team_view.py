@@ -40,3 +40,38 @@ def test_sensed_view_keeps_the_plain_path():
     env.reset(seed=0)
     view = env.team_view(0)
     assert type(view) is TeamView and view.sensed
+
+
+def test_view_arrays_are_contiguous_snapshots_with_and_without_sensing():
+    """Own and opponent state on every view is a new C-contiguous array (the layout the
+    compiled teams are compiled for, so a sensed team does not compile them a second time),
+    not a view of the physics state: it keeps its values after the env steps on."""
+    for options in ({}, {"sensing": {"fov": 120.0}}):
+        env = soccer_env.vector_env(num_fields=3, team_size=3, opponent="chase", **options)
+        env.reset(seed=2)
+        rng = np.random.default_rng(1)
+        env.step(rng.uniform(-1, 1, (3, 3, 6)))
+        for t in (0, 1):
+            T = env._truth(t)
+            before = {name: T[name]() for name in T}
+            for name, value in before.items():
+                assert value.flags.c_contiguous and value.flags.owndata, (options, t, name)
+            kept = {name: value.copy() for name, value in before.items()}
+            env.step(rng.uniform(-1, 1, (3, 3, 6)))
+            moved = False
+            for name, value in before.items():
+                assert np.array_equal(value, kept[name]), (options, t, name)
+                moved |= not np.array_equal(value, T[name]())
+            assert moved  # the state did change
+        view = env.team_view(0)
+        read = 0
+        for name in ("obs", "pos", "yaw", "vel", "holding", "opp_pos", "opp_yaw", "ball_pos", "ball_vel", "phase",
+                     "restart_ours", "last_touch", "episode_start"):
+            try:
+                value = getattr(view, name)
+            except AttributeError:  # the true state under sensing
+                assert options and name in ("opp_pos", "opp_yaw", "ball_pos", "ball_vel"), name
+                continue
+            assert value.flags.c_contiguous, (options, name)
+            read += 1
+        assert read == (9 if options else 13)
