@@ -86,6 +86,41 @@ def ball_geometry(pose, ball, grab_distance, tan_grab, grab_height, cos_out, sin
 
 
 @_jit
+def hold_update(held, dribble, kicked, in_zone, fwd, side, mouth_distance, hold_break_distance, out):
+    """The dribbler's holds after this step's kicks (`physics.Physics.control`), all (B, N):
+    ``held`` who holds the ball, ``dribble`` dribbler on, ``kicked`` who kicks now, and the
+    ball geometry ``in_zone`` and ``fwd`` / ``side`` m in the robot frame. A hold
+    stays while the dribbler is on, the robot does not kick and the ball is within
+    ``hold_break_distance`` of the mouth (``mouth_distance`` ahead); with the ball in the
+    zones of two robots with dribblers on (a ball fight) nobody holds it; a field without a
+    hold and without a fight gives it to the robot with its dribbler on and the ball in its
+    zone (there is at most one: two would be a fight). Writes ``out`` (B, N) and returns
+    whether it differs from ``held``."""
+    B, N = held.shape
+    changed = False
+    for b in range(B):
+        fighters = 0
+        for k in range(N):
+            if in_zone[b, k] and dribble[b, k] and not kicked[b, k]:
+                fighters += 1
+        fight = fighters >= 2
+        kept = False
+        for k in range(N):
+            keep = held[b, k] and dribble[b, k] and not kicked[b, k] and not fight and \
+                math.hypot(fwd[b, k] - mouth_distance, side[b, k]) < hold_break_distance
+            out[b, k] = keep
+            kept = kept or keep
+        if not kept and not fight:
+            for k in range(N):
+                if in_zone[b, k] and dribble[b, k] and not kicked[b, k]:
+                    out[b, k] = True
+        for k in range(N):
+            if out[b, k] != held[b, k]:
+                changed = True
+    return changed
+
+
+@_jit
 def fill_source(pose, vel, holding, kick_timer, ball, ball_vel, cos_, sin_, fwd, side, dist, zone, robots, ball_out,
                 rel):
     """Copy the per-robot and ball quantities into the observation source views.

@@ -20,7 +20,7 @@ Per control step (`Physics.control`, then `Physics.step`):
   or lobbed at ``lob_angle`` with the lob speed. The robot's own velocity is added.
 * **Dribbler.** A robot with the dribbler on and the ball in its zone engages a MuJoCo
   ``connect`` equality that holds the ball centre ``mouth_distance`` in front of it
-  (one holder per field; the closest wins). The hold is released when the dribbler is
+  (one holder per field). The hold is released when the dribbler is
   turned off, the robot kicks, contact pushes the ball ``hold_break_distance`` from the
   mouth point, or another robot with its dribbler on gets the ball into its own zone (a
   ball fight: while two robots contest it, neither holds it).
@@ -99,7 +99,6 @@ class Physics:
         self.target = np.zeros((num_fields, n, 3))
         self.kick_timer = np.zeros((num_fields, n))
         self.holding = np.zeros((num_fields, n), dtype=bool)
-        self._fields = np.arange(num_fields)
         self._attach()
         self._tan_grab = float(np.tan(robot.grab_angle))
         shape = (num_fields, n)
@@ -248,19 +247,11 @@ class Physics:
         kicked = (kick > 0) & (self.kick_timer <= 0) & in_zone
         if np.count_nonzero(kicked):
             kicked = self._kick(kicked, kick, lob, pose, dist)
-        # Dribbler: keep holds that are still valid; at most one new holder per field.
-        mouth_err = np.hypot(geo.fwd - r.mouth_distance, geo.side)
-        # A ball fight: the ball in the zones of two robots with dribblers on is held by neither.
-        fight = ((in_zone & dribble & ~kicked).sum(axis=1) >= 2)[:, None]
-        keep = held & dribble & ~kicked & (mouth_err < r.hold_break_distance) & ~fight
-        want = dribble & in_zone & ~kicked & ~keep.any(axis=1, keepdims=True) & ~fight
-        if np.count_nonzero(want):
-            first = np.argmin(np.where(want, dist, np.inf), axis=1)
-            new = np.zeros_like(want)
-            rows = want.any(axis=1)
-            new[self._fields[rows], first[rows]] = True
-            keep |= new
-        if not np.array_equal(keep, held):
+        # Dribbler: keep holds that are still valid; at most one new holder per field; a ball
+        # fight (the ball in the zones of two robots with dribblers on) is held by neither.
+        keep = np.empty_like(held)
+        if kernels.hold_update(held, dribble, kicked, in_zone, geo.fwd, geo.side, r.mouth_distance,
+                               r.hold_break_distance, keep):
             self.holding = keep
             self.eq_active[:] = keep
         return ControlResult(kicked=kicked, holding=self.holding)

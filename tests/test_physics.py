@@ -157,3 +157,40 @@ def test_ball_fight_nobody_holds():
     p.clear_ball(np.array([0]), np.array([[-7.72, 0.0]]))
     res = control(p, dribble=dribble)
     assert res.holding[0].tolist() == [True, False]
+
+
+def _holds_numpy(held, dribble, kicked, in_zone, fwd, side, dist):
+    """The dribbler's rule in numpy (as `Physics.control` had it): the reference of
+    `kernels.hold_update`."""
+    mouth_err = np.hypot(fwd - R.mouth_distance, side)
+    fight = ((in_zone & dribble & ~kicked).sum(axis=1) >= 2)[:, None]
+    keep = held & dribble & ~kicked & (mouth_err < R.hold_break_distance) & ~fight
+    want = dribble & in_zone & ~kicked & ~keep.any(axis=1, keepdims=True) & ~fight
+    first = np.argmin(np.where(want, dist, np.inf), axis=1)
+    rows = np.flatnonzero(want.any(axis=1))
+    keep[rows, first[rows]] = True
+    return keep
+
+
+def test_hold_update_is_the_dribbler_rule_on_random_states():
+    from soccer_env import kernels
+
+    rng = np.random.default_rng(3)
+    seen = {"fight": 0, "kept": 0, "new": 0}
+    for _ in range(400):
+        B, N = rng.integers(1, 6), rng.integers(2, 11)
+        held = np.zeros((B, N), bool)
+        held[np.arange(B), rng.integers(0, N, B)] = rng.random(B) < 0.6
+        dribble, kicked, in_zone = rng.random((B, N)) < 0.6, rng.random((B, N)) < 0.1, rng.random((B, N)) < 0.4
+        fwd = R.mouth_distance + rng.normal(0, R.hold_break_distance, (B, N))
+        side = rng.normal(0, R.hold_break_distance, (B, N))
+        dist = rng.uniform(0.1, 0.5, (B, N))
+        out = np.empty_like(held)
+        changed = kernels.hold_update(held, dribble, kicked, in_zone, fwd, side, R.mouth_distance,
+                                      R.hold_break_distance, out)
+        ref = _holds_numpy(held, dribble, kicked, in_zone, fwd, side, dist)
+        assert np.array_equal(out, ref) and changed == (not np.array_equal(ref, held))
+        seen["fight"] += int(((in_zone & dribble & ~kicked).sum(1) >= 2).sum())
+        seen["kept"] += int((out & held).sum())
+        seen["new"] += int((out & ~held).sum())
+    assert min(seen.values()) > 10, seen  # every branch met
