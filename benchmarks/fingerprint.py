@@ -7,7 +7,7 @@ Each case plays a fixed-seed run and hashes, after every control step, the globa
 rewards the env returned. Two runs of the same code give the same digest; a change of
 behaviour anywhere (physics, referee, a team's decisions) changes it. The digests depend
 on the numpy / MuJoCo / numba builds and on the CPU (numpy picks SIMD code by its
-instruction set: an AVX-512 machine gives other digests than an AVX2 one), so compare
+instruction set: two machines with the same builds gave different digests), so compare
 them on one machine, before and after.
 
 Cases:
