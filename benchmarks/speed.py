@@ -23,7 +23,9 @@ the yellow team by the built-in random TeamPolicy):
 
 The ratio env / reference is the figure of merit (targets: >= 0.5, >= 0.7, and >= 0.75
 for the sections at B = 64). Rates are `soccer_env.evaluation.throughput` (calls/s after
-a warm-up).
+a warm-up). Every row measures its two sides in rounds alternating between them (3 by
+default, ``--seconds`` in all per side) and takes the median of each side's rounds, so
+both sides see the same machine load.
 """
 
 from __future__ import annotations
@@ -58,9 +60,19 @@ def _parallel_stepper(team_size: int, opponent: str):
     return env, env_step
 
 
-def bench_parallel(seconds: float, team_size: int = 5) -> dict:
+def _alternating(steppers: dict, seconds: float, warmup: int, rounds: int) -> dict[str, float]:
+    """Calls/s of each stepper (name -> function), measured in ``rounds`` rounds alternating
+    between them (``seconds`` in all per stepper): the median of each one's rounds, so that
+    all see the same machine load."""
+    rates: dict[str, list[float]] = {name: [] for name in steppers}
+    for _ in range(rounds):
+        for name, step in steppers.items():
+            rates[name].append(throughput(step, seconds / rounds, warmup=warmup))
+    return {name: float(np.median(r)) for name, r in rates.items()}
+
+
+def bench_parallel(seconds: float, team_size: int = 5, rounds: int = 3) -> dict:
     env, env_step = _parallel_stepper(team_size, "random")
-    env_rate = throughput(env_step, seconds, warmup=20)
     rng = np.random.default_rng(0)
     phys = env.vec.physics
     model = phys.model
@@ -74,19 +86,19 @@ def bench_parallel(seconds: float, team_size: int = 5) -> dict:
         j[0] += 1
         mujoco.mj_step(model, data, nstep=phys.substeps)
 
-    raw_rate = throughput(raw_step, seconds, warmup=20)
-    return {"name": "parallel (B=1)", "env_steps_per_s": env_rate, "raw_steps_per_s": raw_rate,
-            "ratio": env_rate / raw_rate, "target": 0.5}
+    r = _alternating({"env": env_step, "raw": raw_step}, seconds, 20, rounds)
+    return {"name": "parallel (B=1)", "env_steps_per_s": r["env"], "raw_steps_per_s": r["raw"],
+            "ratio": r["env"] / r["raw"], "target": 0.5}
 
 
-def bench_vector(seconds: float, fields: int, threads: int, team_size: int = 5) -> dict:
+def bench_vector(seconds: float, fields: int, threads: int, team_size: int = 5, rounds: int = 3) -> dict:
     from mujoco import batch as mjbatch
 
     env = soccer_env.vector_env(num_fields=fields, nthread=threads, team_size=team_size, controlled="blue",
                                 opponent="random")
     env.reset(seed=0)
     rng = np.random.default_rng(0)
-    env_rate = env_throughput(env, random_actions(env, rng, pool=17), seconds, warmup=3)
+    acts = random_actions(env, rng, pool=17)
     phys = env.physics
     raw = mjbatch.Batch(phys.model, fields, threads)
     raw.bind("qpos")[:] = phys.qpos
@@ -99,21 +111,17 @@ def bench_vector(seconds: float, fields: int, threads: int, team_size: int = 5) 
         j[0] += 1
         raw.step(nstep=phys.substeps)
 
-    raw_rate = throughput(raw_step, seconds, warmup=3) * fields
-    return {"name": f"vector (B={fields}, {threads} threads)", "env_steps_per_s": env_rate,
-            "raw_steps_per_s": raw_rate, "ratio": env_rate / raw_rate, "target": 0.7}
+    r = _alternating({"env": lambda: env.step(acts()), "raw": raw_step}, seconds, 3, rounds)
+    return {"name": f"vector (B={fields}, {threads} threads)", "env_steps_per_s": r["env"] * fields,
+            "raw_steps_per_s": r["raw"] * fields, "ratio": r["env"] / r["raw"], "target": 0.7}
 
 
 def bench_cambada_opponent(seconds: float, team_size: int = 5, rounds: int = 3) -> dict:
     """Env-steps/s of `SoccerParallelEnv` vs CAMBADA against vs the random opponent (module doc)."""
-    steppers = {name: _parallel_stepper(team_size, name)[1] for name in ("random", "cambada")}
-    rates: dict[str, list[float]] = {name: [] for name in steppers}
-    for _ in range(rounds):
-        for name, step in steppers.items():
-            rates[name].append(throughput(step, seconds / rounds, warmup=20))
-    cam, rnd = float(np.median(rates["cambada"])), float(np.median(rates["random"]))
-    return {"name": "parallel (B=1), CAMBADA opponent vs random", "env_steps_per_s": cam, "raw_steps_per_s": rnd,
-            "ratio": cam / rnd, "target": 0.5}
+    r = _alternating({name: _parallel_stepper(team_size, name)[1] for name in ("random", "cambada")}, seconds, 20,
+                     rounds)
+    return {"name": "parallel (B=1), CAMBADA opponent vs random", "env_steps_per_s": r["cambada"],
+            "raw_steps_per_s": r["random"], "ratio": r["cambada"] / r["random"], "target": 0.5}
 
 
 def bench_cambada_vs_cambada(seconds: float, fields: int, threads: int, team_size: int = 5,
@@ -141,11 +149,9 @@ def bench_sensing(seconds: float, fields: int, threads: int, team_size: int = 5,
     for name, env in envs.items():
         env.reset(seed=0)
         acts[name] = random_actions(env, 0, pool=17)
-    rates: dict[str, list[float]] = {"off": [], "on": []}
-    for _ in range(rounds):
-        for name, env in envs.items():
-            rates[name].append(env_throughput(env, acts[name], seconds / rounds, warmup=3))
-    on, off = float(np.median(rates["on"])), float(np.median(rates["off"]))
+    r = _alternating({name: (lambda e=env, a=acts[name]: e.step(a())) for name, env in envs.items()}, seconds, 3,
+                     rounds)
+    on, off = r["on"] * fields, r["off"] * fields
     return {"name": f"sensing + radio (B={fields}), vs without", "env_steps_per_s": on, "raw_steps_per_s": off,
             "ratio": on / off, "target": target}
 
