@@ -420,18 +420,22 @@ class SoccerVectorEnv:
                                 t == 1)
         return view
 
+    def _members(self, t: int) -> slice:
+        """Team ``t``'s robots in the physics arrays: a contiguous range (`observation`'s
+        ``members``, blue first)."""
+        own = self.observer.members[t]
+        return slice(int(own[0]), int(own[0]) + len(own))
+
     def _truth(self, t: int) -> dict:
         """The true state of team ``t``'s world in its frame, name -> function (what
         `TeamSenses` perceives): own ``pos``, ``yaw``, ``vel``; ``opp_pos``, ``opp_yaw``,
         ``opp_vel``; ``ball_pos``, ``ball_vel``."""
-        phys, obs = self.physics, self.observer
+        phys = self.physics
         sign = 1.0 if t == 0 else -1.0
         flip = np.array([sign, sign, 1.0])
-        # Each team's robots are a contiguous range of the physics arrays: sliced (not indexed
-        # by an index array, whose result is laid out field-last), every array below is a new
-        # C-contiguous one, the layout the compiled teams are compiled for.
-        own, opp = (slice(int(m[0]), int(m[0]) + len(m)) if len(m) else slice(0, 0)
-                    for m in (obs.members[t], obs.members[1 - t]))
+        # Sliced (not indexed by an index array, whose result is laid out field-last), every
+        # array below is a new C-contiguous one, the layout the compiled teams are compiled for.
+        own, opp = self._members(t), self._members(1 - t)
 
         def yaw(mem: slice) -> np.ndarray:
             y = phys.robot_pose()[:, mem, 2]
@@ -452,8 +456,7 @@ class SoccerVectorEnv:
         """The `TeamView` arrays of team ``t`` (`soccer_env.teams.VIEW_FIELDS`), each a function
         of the current state in the team's frame (the true state from `_truth`)."""
         phys, ref, obs = self.physics, self.referee, self.observer
-        own = obs.members[t]
-        first = int(own[0])
+        members = self._members(t)
         truth = self._truth(t)
 
         def restart_ours() -> np.ndarray:
@@ -461,11 +464,9 @@ class SoccerVectorEnv:
             kernels.team_restart(ref.phase, ref.restart_team, t, out)
             return out
 
-        members = slice(first, first + len(own))  # the team's robots, a contiguous range (as ``own``)
-
         def last_touch() -> np.ndarray:
             out = np.empty(self.num_fields, np.int64)
-            kernels.team_touch(ref.last_touch, first, len(own), out)
+            kernels.team_touch(ref.last_touch, members.start, members.stop - members.start, out)
             return out
 
         sources = {

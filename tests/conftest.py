@@ -70,3 +70,27 @@ def assert_stays_in_half_at_kickoff(make) -> None:
         assert xs and max(xs) < 0.0
         if kicking == "blue":
             assert env.referee.phase[0] != KICKOFF  # our kickoff was taken, from our half
+
+
+def random_set_piece_view(B: int, n: int, m: int, rng, rules, phases, field):
+    """Random inputs for a stand-in `Cycle` of the CAMBADA kernel tests: balls (B, 2) m (an
+    eighth at the centre for kickoffs, an eighth deep in our half), robots near them, the
+    phase of each field drawn from ``phases``, the restart side (-1 theirs, 0 none, 1 ours)
+    and a stand-in TeamView of those (``field``, ``rules``, 0.04 s). Returns ball, pos,
+    opps, phase, ours, setpiece (phase is not PLAY), view."""
+    import types
+
+    from soccer_env.referee import PLAY
+
+    ball = rng.uniform(-10, 10, (B, 2))
+    ball[: B // 8] = 0.0  # kickoffs at the centre
+    ball[B // 8: B // 4] = [-9.0, 5.0]  # deep in our half
+    pos = ball[:, None, :] + rng.uniform(-1.5, 1.5, (B, n, 2)) * rng.choice([0.3, 1.0, 3.0], (B, n, 1))
+    opps = ball[:, None, :] + rng.uniform(-4, 4, (B, m, 2))
+    phase = rng.choice(phases, B)
+    ours = rng.choice([-1, 0, 1], B)
+    yaw = rng.uniform(-4, 4, (B, n))
+    vel = rng.uniform(-1, 1, (B, n, 3)) * rng.choice([0.1, 1.0], (B, n, 1))
+    view = types.SimpleNamespace(pos=pos, yaw=yaw, vel=vel, field=field, phase=phase, restart_ours=ours, dt=0.04,
+                                 rules=rules, num_fields=B, n=n, m=m)
+    return ball, pos, opps, phase, ours, phase != PLAY, view

@@ -23,7 +23,7 @@ from agents.cambada.worldmodel import MSG, MSG_SIZE
 from soccer_env.config import RulesSpec
 from soccer_env.field import FieldSpec
 from soccer_env.referee import CORNER, FREE_KICK, GOAL_KICK, KICKOFF, PLAY, THROW_IN
-from tests.conftest import same
+from tests.conftest import random_set_piece_view, same
 
 STATE = ("prev_phase", "prev_ours", "blocked", "block_clock", "sp_clock", "open_spot", "clearing", "volley_sp",
          "volley_spot", "volley_robot", "volley_clock", "replacer_spot", "alone", "_started", "_live_any")
@@ -191,18 +191,9 @@ F = FieldSpec()
 def _random_cycle(B: int, n: int, m: int, rng, rules):
     """A stand-in `Cycle` with random inputs (set pieces of both sides, radio packets with
     random roles and pass flags, beliefs near the truth)."""
-    ball = rng.uniform(-10, 10, (B, 2))
-    ball[: B // 8] = 0.0  # kickoffs at the centre
-    ball[B // 8: B // 4] = [-9.0, 5.0]  # deep in our half
-    pos = ball[:, None, :] + rng.uniform(-1.5, 1.5, (B, n, 2)) * rng.choice([0.3, 1.0, 3.0], (B, n, 1))
-    opps = ball[:, None, :] + rng.uniform(-4, 4, (B, m, 2))
-    phase = rng.choice([PLAY, PLAY, FREE_KICK, THROW_IN, CORNER, KICKOFF, GOAL_KICK], B)
-    ours = rng.choice([-1, 0, 1], B)
-    setpiece = phase != PLAY
-    yaw = rng.uniform(-4, 4, (B, n))
-    vel = rng.uniform(-1, 1, (B, n, 3)) * rng.choice([0.1, 1.0], (B, n, 1))
-    view = types.SimpleNamespace(pos=pos, yaw=yaw, vel=vel, field=F, phase=phase, restart_ours=ours, dt=0.04,
-                                 rules=rules, num_fields=B, n=n, m=m)
+    ball, pos, opps, phase, ours, setpiece, view = random_set_piece_view(
+        B, n, m, rng, rules, [PLAY, PLAY, FREE_KICK, THROW_IN, CORNER, KICKOFF, GOAL_KICK], F)
+    yaw = view.yaw
     mates = pos[:, None] + rng.normal(0, 0.05, (B, n, n, 2)) * (rng.random((B, n, 1, 1)) < 0.5)
     mate_ok = rng.random((B, n, n)) < 0.85
     wm = types.SimpleNamespace(mates=mates, mate_ok=mate_ok, mate_yaw=np.broadcast_to(yaw[:, None], (B, n, n)).copy(),

@@ -21,6 +21,7 @@ from soccer_env.config import RobotSpec, RulesSpec
 from soccer_env.evaluation import team_actions
 from soccer_env.field import FieldSpec
 from soccer_env.referee import CORNER, FREE_KICK, GOAL_KICK, KICKOFF, PLAY, THROW_IN
+from tests.conftest import random_set_piece_view
 
 F = FieldSpec()
 RB = RobotSpec()
@@ -75,18 +76,9 @@ def _setplay(B: int, n: int, rng, volley=True, open_setplays=True) -> SetPlay:
 def _cycle(B: int, n: int, m: int, rng, rules=None, kickoff_positions=False):
     """A stand-in `Cycle` with random inputs: balls near the robots so that every branch
     (at the ball, behind it, around it) is taken."""
-    ball = rng.uniform(-10, 10, (B, 2))
-    ball[: B // 8] = 0.0  # kickoffs at the centre
-    ball[B // 8: B // 4] = [-9.0, 5.0]  # deep in our half
-    pos = ball[:, None, :] + rng.uniform(-1.5, 1.5, (B, n, 2)) * rng.choice([0.3, 1.0, 3.0], (B, n, 1))
-    opps = ball[:, None, :] + rng.uniform(-4, 4, (B, m, 2))
-    phase = rng.choice([PLAY, FREE_KICK, THROW_IN, CORNER, KICKOFF, GOAL_KICK], B)
-    ours = rng.choice([-1, 0, 1], B)
-    setpiece = phase != PLAY
-    yaw = rng.uniform(-4, 4, (B, n))
-    vel = rng.uniform(-1, 1, (B, n, 3)) * rng.choice([0.1, 1.0], (B, n, 1))
-    view = types.SimpleNamespace(pos=pos, yaw=yaw, vel=vel, field=F, phase=phase, restart_ours=ours, dt=0.04,
-                                 rules=rules, num_fields=B, n=n, m=m)
+    ball, pos, opps, phase, ours, setpiece, view = random_set_piece_view(
+        B, n, m, rng, rules, [PLAY, FREE_KICK, THROW_IN, CORNER, KICKOFF, GOAL_KICK], F)
+    yaw = view.yaw
     obstacles = np.concatenate([np.broadcast_to(pos[:, None], (B, n, n, 2)),
                                 np.broadcast_to(opps[:, None], (B, n, m, 2))], 2).copy()
     obstacle_ok = rng.random((B, n, n + m)) < 0.8

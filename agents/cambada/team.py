@@ -75,8 +75,6 @@ _COL_ROLE, _COL_FLAG, _COL_TARGET = MSG["role"], MSG["pass_flag"], MSG["pass_tar
 _SP_TIMES_ARG = 23
 """The position of ``sp_times`` (then ``times_mode``) among `kernels_rolephase.roles_phase`'s arguments."""
 _IMPLICIT_BELIEF = STRATEGY_CODE["implicit+belief"]
-_NO_TIME_MODEL = np.zeros(8)
-"""Stand-in for the packed time model of `kernels_rolephase.roles_phase` where it predicts none."""
 _NO_AREAS = np.zeros(2, np.int64)
 _NO_BOXES = np.zeros((4, 2, 2))
 """Stand-ins for the allowed counts and box corners of `kernels.obey_rules_rows` without area rules."""
@@ -85,7 +83,8 @@ _NO_AGE2 = _NO_AGE[0]
 _NO_TOUCH = np.zeros((1, 1), bool)
 _NO_PRM = np.zeros(8)
 """Stand-ins for the arrays `kernels_perceive.perceive_cycle` does not read: a perception's absent
-ages, ``touched`` / ``carried`` without their rules, the time model without the analytic one."""
+ages, ``touched`` / ``carried`` without their rules, the time model without the analytic one
+(also `kernels_rolephase.roles_phase`'s where it predicts none)."""
 
 _IDS = np.zeros(kb.ID_SIZE, np.int64)
 (_IDS[kb.ID_GOALIE], _IDS[kb.ID_STRIKER], _IDS[kb.ID_SUPPORTER], _IDS[kb.ID_PASSER], _IDS[kb.ID_RECEIVER],
@@ -412,9 +411,9 @@ class CambadaTeam:
         """Radio out: every robot's state, role, pass flag and own time to the ball (the
         messages by the compiled `kernels_perceive.message_rows` into a buffer the radio
         copies, equal to `WorldModel.message`; `_broadcast_reference` without it)."""
-        self.last_times, self.last_known = times, known
         if self._seen_ball is None:  # `_perceive` took its reference path
             return self._broadcast_reference(role, times, known)
+        self.last_times, self.last_known = times, known
         if not self.radio.due(self.now):  # nothing sent this cycle: no message to build
             return
         wm, passes = self.wm, self.passes
@@ -514,11 +513,11 @@ class CambadaTeam:
         view, wm = c.view, c.wm
         par = self._role_params(c)
         if self.predictor is sp.time_model and par[1] == _IMPLICIT_BELIEF:
-            mode, tprm = TIMES_SAME, _NO_TIME_MODEL
+            mode, tprm = TIMES_SAME, _NO_PRM
         elif type(sp.time_model) is AnalyticTimeToBall:
             mode, tprm = TIMES_PREDICT, sp.time_model.packed()
         else:
-            mode, tprm = TIMES_ASK, _NO_TIME_MODEL
+            mode, tprm = TIMES_ASK, _NO_PRM
         role = np.empty(ov.shape, np.int64)  # new every cycle: the last cycle's stays ``self.role``
         args = (0, view.phase, view.restart_ours, c.own_sp, c.opp_sp, par[0], view.pos, c.team_ball, c.team_ball_vel,
                 c.team_opps, c.inbox, c.fresh, _COL_ROLE, _COL_FLAG, _COL_TARGET, wm.mates, wm.mate_ok, wm.mate_yaw,
